@@ -1,0 +1,1 @@
+# Module sim_physics: sources are added by its owner.

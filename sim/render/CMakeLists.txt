@@ -1,0 +1,1 @@
+# Module sim_render: sources are added by its owner.

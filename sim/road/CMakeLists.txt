@@ -1,0 +1,1 @@
+# Module sim_road: sources are added by its owner.

@@ -1,0 +1,1 @@
+# Module sim_scenario: sources are added by its owner.

@@ -1,0 +1,1 @@
+# Module sim_sensors: sources are added by its owner.

@@ -1,0 +1,1 @@
+# Module sim_writer: sources are added by its owner.

@@ -1,0 +1,1 @@
+# Module slam_eval: sources are added by its owner.

@@ -1,0 +1,1 @@
+# Module slam_feature: sources are added by its owner.

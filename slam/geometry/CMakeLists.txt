@@ -1,0 +1,3 @@
+abslam_module(NAME slam_geometry
+  SOURCES camera.cc
+  DEPS Eigen3::Eigen slam_util)

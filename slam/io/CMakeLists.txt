@@ -1,0 +1,1 @@
+# Module slam_io: sources are added by its owner.

@@ -1,0 +1,41 @@
+// Reading monocular sequences: this project's folders (SPEC.md section 3, EuRoC layout
+// mav0/cam0 + sensor.yaml), TUM (rgb.txt + calib.yaml or camera.txt) and KITTI odometry
+// (image_0/, times.txt, calib.txt with P0). Images are loaded lazily, one at a time.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slam/geometry/camera.h"
+
+namespace abslam {
+
+struct SequenceFrame {
+  int64_t timestamp_ns = 0;          // from sequence start or as the dataset gives it
+  std::filesystem::path image_path;  // absolute or relative to the working directory
+};
+
+struct Sequence {
+  std::filesystem::path root;
+  std::string layout;  // "euroc" (also this project's folders), "tum", "kitti"
+  PinholeCamera camera;
+  double fps = 30.0;
+  bool rgb = false;  // colour order of 3-channel images (Camera.RGB)
+  std::vector<SequenceFrame> frames;              // strictly increasing timestamps
+  std::optional<std::filesystem::path> groundtruth_tum;  // TUM-format GT when the folder has one
+};
+
+// Detects the layout and reads the index and calibration. Throws InputError (naming the
+// file, and the line for non-monotonic timestamps) on a missing calibration, an empty
+// folder or an unreadable index.
+Sequence OpenSequence(const std::filesystem::path& dir);
+
+// Loads one image as stored (grey or colour). Empty optional (and a warning through the
+// logger) when the file is missing, unreadable or corrupt: the caller records a skipped frame.
+std::optional<cv::Mat> LoadImage(const SequenceFrame& frame);
+
+}  // namespace abslam

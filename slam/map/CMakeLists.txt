@@ -1,0 +1,1 @@
+# Module slam_map: sources are added by its owner.

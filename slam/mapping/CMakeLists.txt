@@ -1,0 +1,1 @@
+# Module slam_mapping: sources are added by its owner.

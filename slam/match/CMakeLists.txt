@@ -1,0 +1,1 @@
+# Module slam_match: sources are added by its owner.

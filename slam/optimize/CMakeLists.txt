@@ -1,0 +1,1 @@
+# Module slam_optimize: sources are added by its owner.

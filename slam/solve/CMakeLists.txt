@@ -1,0 +1,1 @@
+# Module slam_solve: sources are added by its owner.

@@ -1,0 +1,1 @@
+# Module slam_system: sources are added by its owner.

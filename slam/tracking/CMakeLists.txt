@@ -1,0 +1,1 @@
+# Module slam_tracking: sources are added by its owner.

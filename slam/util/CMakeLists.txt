@@ -1,0 +1,3 @@
+abslam_module(NAME slam_util
+  SOURCES error.cc atomic_file.cc
+  DEPS spdlog::spdlog)

@@ -1,0 +1,40 @@
+#include <gtest/gtest.h>
+
+#include "slam/geometry/camera.h"
+#include "slam/geometry/rigid3.h"
+
+namespace abslam {
+namespace {
+
+TEST(Rigid3d, InverseComposesToIdentity) {
+  const Rigid3d b_from_a(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+                         Eigen::Vector3d(0.5, -1.0, 2.0));
+  const Rigid3d id = b_from_a * b_from_a.Inverse();
+  EXPECT_LT(RotationAngle(id.rotation), 1e-12);
+  EXPECT_LT(id.translation.norm(), 1e-12);
+  const Eigen::Vector3d p(1, 2, 3);
+  EXPECT_LT((b_from_a.Inverse() * (b_from_a * p) - p).norm(), 1e-12);
+}
+
+TEST(Sim3d, InverseAndApply) {
+  const Sim3d s(2.5, Eigen::Quaterniond(Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 0, -2));
+  const Eigen::Vector3d p(0.3, -0.2, 4.0);
+  EXPECT_LT((s.Inverse() * (s * p) - p).norm(), 1e-12);
+  EXPECT_NEAR((s * p - s * Eigen::Vector3d::Zero()).norm(), 2.5 * p.norm(), 1e-12);
+}
+
+TEST(PinholeCamera, ProjectUnprojectAndDistortionRoundTrip) {
+  PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90.0);
+  EXPECT_DOUBLE_EQ(cam.fx, 320.0);
+  EXPECT_DOUBLE_EQ(cam.cx, 319.5);
+  const Eigen::Vector3d p(0.4, -0.3, 2.0);
+  const Eigen::Vector2d uv = *cam.Project(p);
+  EXPECT_LT((cam.Unproject(uv) * 2.0 - p).norm(), 1e-12);
+  EXPECT_FALSE(cam.Project(Eigen::Vector3d(0, 0, -1)).has_value());
+  cam.dist = {-0.28, 0.07, 2e-4, -1e-4, 0.0};
+  const Eigen::Vector2d d = cam.Distort(uv);
+  EXPECT_LT((cam.Undistort(d) - uv).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace abslam

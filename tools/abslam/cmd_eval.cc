@@ -1,0 +1,19 @@
+// abslam eval: placeholder until its issue lands; it refuses to run rather than pretend.
+#include <cstdio>
+
+#include "tools/abslam/command.h"
+
+namespace abslam::cli {
+
+Command AddEval(CLI::App& parent) {
+  Command cmd;
+  cmd.app = parent.add_subcommand("eval", "(not built yet)");
+  cmd.app->allow_extras();
+  cmd.run = [] {
+    std::fprintf(stderr, "abslam eval: not available in this build yet\n");
+    return 2;
+  };
+  return cmd;
+}
+
+}  // namespace abslam::cli
