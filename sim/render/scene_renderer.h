@@ -1,0 +1,76 @@
+// The one entry point the generator uses to turn poses into images. It owns the off-screen
+// OpenGL context (OSMesa), the scene (road geometry from sim/road plus objects placed along
+// the route), lighting and weather, exposure blur and sensor noise. Frames: world z up;
+// camera optical frame x right, y down, z forward; pixels as in slam/geometry/camera.h.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/render/render_types.h"
+#include "slam/geometry/camera.h"
+#include "slam/geometry/rigid3.h"
+
+namespace abslam::sim {
+
+// A sample of the road centreline, for placing objects beside the road.
+struct CenterlineSample {
+  double s_m = 0.0;                  // distance along the route
+  Eigen::Vector3d position;          // on the road surface, world
+  Eigen::Vector3d tangent;           // unit, horizontal, direction of travel
+};
+
+// Road geometry handed over by sim/road. Material slots the road mesh uses:
+//   kRoadSurface: carriageway, uv.x in [0,1] from the left edge to the right edge, uv.y = s in metres;
+//   kShoulder: kerbs and shoulders, uv in metres; kGround: surrounding terrain, uv in metres.
+enum RoadMaterial : int { kRoadSurface = 0, kShoulder = 1, kGround = 2, kNumRoadMaterials = 3 };
+
+struct RoadGeometry {
+  std::vector<Mesh> meshes;  // Mesh::material is one of RoadMaterial
+  std::vector<CenterlineSample> centerline;  // spacing <= 1 m
+  double road_width_m = 7.0;
+  int lanes = 2;
+};
+
+struct RendererOptions {
+  PinholeCamera camera;                 // exactly the pinhole written to calib.yaml
+  std::filesystem::path scenes_root;    // folder holding scenes/<name>/
+  std::string scene = "town";
+  std::string time_of_day = "day";      // day | night
+  std::string weather = "clear";        // clear | rain | snow
+  double noise_sigma = 1.0;             // additive Gaussian, grey levels
+  uint64_t seed = 0;
+  bool grey = true;                     // write 8-bit grey (else 8-bit BGR)
+  void Check() const;
+};
+
+class SceneRenderer {
+ public:
+  // Builds the scene and the GL context. Throws InputError naming the file for a missing
+  // scene folder, a broken mesh or a missing texture.
+  SceneRenderer(const RendererOptions& options, const RoadGeometry& road);
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  // One exposure: the sub-frame poses spread over the open shutter (1 = no blur) are rendered
+  // and averaged in linear light, then lighting gain, noise and quantisation are applied.
+  // frame_index seeds the per-frame noise so that output is deterministic.
+  cv::Mat RenderExposure(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
+
+  // Metric depth along the optical axis (CV_32F, metres, 0 where nothing was hit).
+  cv::Mat RenderDepth(const Rigid3d& world_from_cam);
+
+  const RendererOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  RendererOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace abslam::sim
