@@ -1,0 +1,204 @@
+#include "slam/match/flow_matcher.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "slam/util/error.h"
+
+namespace abslam {
+
+void FlowOptions::Check() const {
+  Require(gaussian_kernel >= 1 && gaussian_kernel % 2 == 1 && gaussian_kernel <= 31,
+          "Flow.gaussianKernel: expected an odd integer in [1, 31], got " + std::to_string(gaussian_kernel));
+  Require(gaussian_sigma > 0.0 && gaussian_sigma <= 10.0,
+          "Flow.gaussianSigma: expected a real in (0, 10], got " + std::to_string(gaussian_sigma));
+  Require(window >= 5 && window % 2 == 1 && window <= 61,
+          "Flow.window: expected an odd integer in [5, 61], got " + std::to_string(window));
+  Require(pyramid_levels >= 0 && pyramid_levels <= 6,
+          "Flow.levels: expected an integer in [0, 6], got " + std::to_string(pyramid_levels));
+  Require(max_iterations >= 1 && max_iterations <= 100,
+          "Flow.maxIterations: expected an integer in [1, 100], got " + std::to_string(max_iterations));
+  Require(epsilon > 0.0, "Flow.epsilon: expected a real > 0");
+  Require(fb_threshold_px > 0.0 && fb_threshold_px <= 10.0,
+          "Flow.fbThreshold: expected a real in (0, 10] pixels, got " + std::to_string(fb_threshold_px));
+  Require(snap_radius_px >= 0.0 && snap_radius_px <= 20.0,
+          "Flow.snapRadius: expected a real in [0, 20] pixels, got " + std::to_string(snap_radius_px));
+}
+
+FlowMatcher::FlowMatcher(const FlowOptions& options) : options_(options) { options_.Check(); }
+
+void FlowMatcher::PushFrame(const cv::Mat& grey) {
+  CV_Assert(grey.type() == CV_8UC1);
+  cv::Mat filtered;
+  if (options_.gaussian_enabled && options_.gaussian_kernel > 1) {
+    cv::GaussianBlur(grey, filtered, cv::Size(options_.gaussian_kernel, options_.gaussian_kernel),
+                     options_.gaussian_sigma, options_.gaussian_sigma, cv::BORDER_REFLECT_101);
+  } else {
+    filtered = grey;
+  }
+  std::swap(prev_pyramid_, cur_pyramid_);
+  has_previous_ = has_current_ && image_size_ == grey.size();
+  cur_pyramid_.clear();
+  cv::buildOpticalFlowPyramid(filtered, cur_pyramid_, cv::Size(options_.window, options_.window),
+                              options_.pyramid_levels, true);
+  image_size_ = grey.size();
+  has_current_ = true;
+}
+
+namespace {
+
+// Nearest-keypoint lookup on a uniform grid, for snapping flow endpoints.
+class KeypointGrid {
+ public:
+  KeypointGrid(const std::vector<cv::KeyPoint>& kps, cv::Size size, float cell)
+      : kps_(kps), cell_(std::max(cell, 1.0f)) {
+    cols_ = std::max(1, static_cast<int>(std::ceil(size.width / cell_)));
+    rows_ = std::max(1, static_cast<int>(std::ceil(size.height / cell_)));
+    cells_.assign(static_cast<size_t>(cols_ * rows_), {});
+    for (size_t i = 0; i < kps.size(); ++i) {
+      const int cx = std::clamp(static_cast<int>(kps[i].pt.x / cell_), 0, cols_ - 1);
+      const int cy = std::clamp(static_cast<int>(kps[i].pt.y / cell_), 0, rows_ - 1);
+      cells_[cy * cols_ + cx].push_back(static_cast<int>(i));
+    }
+  }
+  int Nearest(const cv::Point2f& p, float radius) const {
+    const int x0 = std::max(0, static_cast<int>((p.x - radius) / cell_));
+    const int x1 = std::min(cols_ - 1, static_cast<int>((p.x + radius) / cell_));
+    const int y0 = std::max(0, static_cast<int>((p.y - radius) / cell_));
+    const int y1 = std::min(rows_ - 1, static_cast<int>((p.y + radius) / cell_));
+    int best = -1;
+    float best_d2 = radius * radius;
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        for (int i : cells_[y * cols_ + x]) {
+          const float dx = kps_[i].pt.x - p.x, dy = kps_[i].pt.y - p.y;
+          const float d2 = dx * dx + dy * dy;
+          if (d2 <= best_d2 && (best < 0 || d2 < best_d2 || i < best)) {
+            best_d2 = d2;
+            best = i;
+          }
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  const std::vector<cv::KeyPoint>& kps_;
+  float cell_;
+  int cols_ = 1, rows_ = 1;
+  std::vector<std::vector<int>> cells_;
+};
+
+}  // namespace
+
+std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
+                                          const std::vector<cv::KeyPoint>& cur_keypoints) const {
+  std::vector<FlowMatch> out;
+  if (!has_previous_ || queries.empty()) return out;
+  const cv::Size win(options_.window, options_.window);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations,
+                                  options_.epsilon);
+  const size_t n = queries.size();
+  std::vector<cv::Point2f> prev(n), cur(n);
+  for (size_t i = 0; i < n; ++i) {
+    prev[i] = queries[i].uv_prev;
+    cur[i] = queries[i].uv_predicted;
+  }
+  std::vector<uchar> status;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, prev, cur, status, err, win, options_.pyramid_levels,
+                           criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  // Where the prediction was given and the track failed, retry from zero motion: under a bump
+  // the constant-velocity guess can be further off than no guess at all.
+  std::vector<int> retry;
+  for (size_t i = 0; i < n; ++i) {
+    if (!status[i] && queries[i].uv_predicted != queries[i].uv_prev) retry.push_back(static_cast<int>(i));
+  }
+  if (!retry.empty()) {
+    std::vector<cv::Point2f> p2(retry.size()), c2(retry.size());
+    for (size_t k = 0; k < retry.size(); ++k) p2[k] = c2[k] = prev[retry[k]];
+    std::vector<uchar> s2;
+    std::vector<float> e2;
+    cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, p2, c2, s2, e2, win, options_.pyramid_levels,
+                             criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+    for (size_t k = 0; k < retry.size(); ++k) {
+      if (s2[k]) {
+        status[retry[k]] = 1;
+        cur[retry[k]] = c2[k];
+      }
+    }
+  }
+  // Forward-backward check.
+  std::vector<int> alive;
+  std::vector<cv::Point2f> fwd, back;
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point2f& c = cur[i];
+    if (status[i] && c.x >= 0.f && c.y >= 0.f && c.x <= image_size_.width - 1.f && c.y <= image_size_.height - 1.f) {
+      alive.push_back(static_cast<int>(i));
+      fwd.push_back(c);
+      back.push_back(prev[i]);
+    }
+  }
+  if (alive.empty()) return out;
+  std::vector<uchar> back_status;
+  cv::calcOpticalFlowPyrLK(cur_pyramid_, prev_pyramid_, fwd, back, back_status, err, win,
+                           options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  const float snap = static_cast<float>(options_.snap_radius_px);
+  KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));
+  out.reserve(alive.size());
+  for (size_t k = 0; k < alive.size(); ++k) {
+    if (!back_status[k]) continue;
+    const cv::Point2f d = back[k] - prev[alive[k]];
+    const float fb = std::sqrt(d.x * d.x + d.y * d.y);
+    if (fb > options_.fb_threshold_px) continue;
+    FlowMatch m;
+    m.query = alive[k];
+    m.uv_cur = fwd[k];
+    m.fb_error_px = fb;
+    m.keypoint = snap > 0.f ? grid.Nearest(fwd[k], snap) : -1;
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::vector<int> SelectSpreadPoints(const std::vector<cv::Point2f>& uv, const std::vector<float>& score,
+                                    cv::Size image_size, int budget, int grid_cols, int grid_rows) {
+  CV_Assert(uv.size() == score.size());
+  std::vector<int> selected;
+  if (budget <= 0 || uv.empty()) return selected;
+  if (static_cast<size_t>(budget) >= uv.size()) {
+    selected.resize(uv.size());
+    std::iota(selected.begin(), selected.end(), 0);
+    return selected;
+  }
+  std::vector<std::vector<int>> cells(static_cast<size_t>(grid_cols * grid_rows));
+  for (size_t i = 0; i < uv.size(); ++i) {
+    const int cx = std::clamp(static_cast<int>(uv[i].x * grid_cols / std::max(1, image_size.width)), 0, grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(uv[i].y * grid_rows / std::max(1, image_size.height)), 0, grid_rows - 1);
+    cells[cy * grid_cols + cx].push_back(static_cast<int>(i));
+  }
+  for (auto& c : cells) {
+    std::stable_sort(c.begin(), c.end(), [&](int a, int b) { return score[a] > score[b]; });
+  }
+  // Round robin over the cells: every cell gives its best point before any gives a second.
+  selected.reserve(budget);
+  for (size_t rank = 0; static_cast<int>(selected.size()) < budget; ++rank) {
+    bool any = false;
+    for (const auto& c : cells) {
+      if (rank < c.size()) {
+        selected.push_back(c[rank]);
+        any = true;
+        if (static_cast<int>(selected.size()) == budget) break;
+      }
+    }
+    if (!any) break;
+  }
+  return selected;
+}
+
+}  // namespace abslam

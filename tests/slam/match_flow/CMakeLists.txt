@@ -1,0 +1,1 @@
+abslam_test(NAME test_flow SOURCES flow_test.cc DEPS slam_match)

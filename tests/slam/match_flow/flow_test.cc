@@ -1,0 +1,208 @@
+// Optical-flow matcher, adaptive budget and rotation histogram against exact synthetic truth.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "slam/match/flow_budget.h"
+#include "slam/match/flow_matcher.h"
+#include "slam/match/rotation_histogram.h"
+#include "slam/util/error.h"
+
+namespace abslam {
+namespace {
+
+// Smooth random texture: white noise blurred, so that KLT has gradients everywhere.
+cv::Mat Texture(int w, int h, uint32_t seed) {
+  cv::Mat noise(h, w, CV_32F);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.f, 255.f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) noise.at<float>(y, x) = u(rng);
+  cv::Mat blurred;
+  cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 2.0);
+  cv::normalize(blurred, blurred, 0, 255, cv::NORM_MINMAX);
+  cv::Mat out;
+  blurred.convertTo(out, CV_8U);
+  return out;
+}
+
+cv::Mat Shift(const cv::Mat& img, float dx, float dy) {
+  cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
+  cv::Mat out;
+  cv::warpAffine(img, out, m, img.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT_101);
+  return out;
+}
+
+std::vector<FlowQuery> GridQueries(int w, int h, int step) {
+  std::vector<FlowQuery> q;
+  for (int y = 40; y < h - 40; y += step)
+    for (int x = 40; x < w - 40; x += step) q.push_back({cv::Point2f(x, y), cv::Point2f(x, y)});
+  return q;
+}
+
+TEST(FlowMatcher, RecoversKnownSubpixelShift) {
+  const cv::Mat a = Texture(320, 240, 1);
+  const float dx = 7.3f, dy = -4.6f;
+  FlowMatcher flow(FlowOptions{});
+  flow.PushFrame(a);
+  EXPECT_FALSE(flow.HasPrevious());
+  flow.PushFrame(Shift(a, dx, dy));
+  ASSERT_TRUE(flow.HasPrevious());
+  const auto queries = GridQueries(320, 240, 20);
+  const auto matches = flow.Track(queries, {});
+  ASSERT_GE(matches.size(), queries.size() * 9 / 10);
+  double worst = 0;
+  for (const auto& m : matches) {
+    const cv::Point2f truth = queries[m.query].uv_prev + cv::Point2f(dx, dy);
+    worst = std::max(worst, cv::norm(m.uv_cur - truth));
+    EXPECT_EQ(m.keypoint, -1);
+  }
+  EXPECT_LT(worst, 0.15);
+}
+
+TEST(FlowMatcher, BadPredictionFallsBackToZeroMotion) {
+  const cv::Mat a = Texture(320, 240, 2);
+  FlowMatcher flow(FlowOptions{});
+  flow.PushFrame(a);
+  flow.PushFrame(Shift(a, 3.0f, 2.0f));
+  auto queries = GridQueries(320, 240, 40);
+  for (auto& q : queries) q.uv_predicted = q.uv_prev + cv::Point2f(150.f, -120.f);  // wildly wrong guess
+  const auto matches = flow.Track(queries, {});
+  ASSERT_GE(matches.size(), queries.size() * 8 / 10);
+  for (const auto& m : matches) {
+    EXPECT_LT(cv::norm(m.uv_cur - (queries[m.query].uv_prev + cv::Point2f(3.f, 2.f))), 0.2);
+  }
+}
+
+TEST(FlowMatcher, ForwardBackwardRejectsUnrelatedImage) {
+  FlowMatcher flow(FlowOptions{});
+  flow.PushFrame(Texture(320, 240, 3));
+  flow.PushFrame(Texture(320, 240, 4));  // nothing in common
+  const auto queries = GridQueries(320, 240, 20);
+  const auto matches = flow.Track(queries, {});
+  EXPECT_LT(matches.size(), queries.size() / 5);
+}
+
+TEST(FlowMatcher, SnapsToNearestKeypointWithinRadius) {
+  const cv::Mat a = Texture(320, 240, 5);
+  FlowMatcher flow(FlowOptions{});
+  flow.PushFrame(a);
+  flow.PushFrame(Shift(a, 5.f, 0.f));
+  std::vector<FlowQuery> queries = {{cv::Point2f(100, 100), cv::Point2f(100, 100)},
+                                    {cv::Point2f(200, 120), cv::Point2f(200, 120)}};
+  std::vector<cv::KeyPoint> kps = {cv::KeyPoint(cv::Point2f(106.5f, 101.f), 31.f),   // 1.8 px from the track
+                                   cv::KeyPoint(cv::Point2f(210.f, 120.f), 31.f),    // 5 px: too far
+                                   cv::KeyPoint(cv::Point2f(105.0f, 103.5f), 31.f)};  // 3.5 px: too far
+  const auto matches = flow.Track(queries, kps);
+  ASSERT_EQ(matches.size(), 2u);
+  EXPECT_EQ(matches[0].keypoint, 0);
+  EXPECT_EQ(matches[1].keypoint, -1);
+}
+
+TEST(FlowMatcher, OptionsAreChecked) {
+  FlowOptions o;
+  o.window = 20;
+  try {
+    FlowMatcher f(o);
+    FAIL() << "even window accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Flow.window"), std::string::npos);
+  }
+  o = FlowOptions{};
+  o.gaussian_sigma = 0.0;
+  EXPECT_THROW(FlowMatcher{o}, InputError);
+}
+
+TEST(SelectSpreadPoints, CoversTheGridBeforeTakingSeconds) {
+  // 1000 candidates crowded into the top-left quarter plus one per cell elsewhere.
+  std::vector<cv::Point2f> uv;
+  std::vector<float> score;
+  for (int i = 0; i < 1000; ++i) {
+    uv.emplace_back(static_cast<float>(i % 40), static_cast<float>(i / 40));
+    score.push_back(100.f + i);
+  }
+  for (int cy = 0; cy < 4; ++cy)
+    for (int cx = 0; cx < 4; ++cx) {
+      uv.emplace_back(cx * 160.f + 80.f, cy * 120.f + 60.f);
+      score.push_back(1.f);
+    }
+  const auto sel = SelectSpreadPoints(uv, score, cv::Size(640, 480), 20, 4, 4);
+  ASSERT_EQ(sel.size(), 20u);
+  int lone = 0;
+  for (int i : sel) lone += i >= 1000;
+  EXPECT_EQ(lone, 15);  // every other cell contributes its only point
+  EXPECT_EQ(SelectSpreadPoints(uv, score, cv::Size(640, 480), 5000).size(), uv.size());
+}
+
+TEST(FlowBudget, DoublesOnShortageAndStepsBackWithHysteresis) {
+  FlowBudgetOptions o;
+  o.initial = 500;
+  o.min_budget = 100;
+  o.max_budget = 2000;
+  o.shortage_threshold = 50;
+  o.comfort_margin = 50;
+  o.calm_frames = 3;
+  FlowBudget b(o);
+  EXPECT_EQ(b.budget(), 500);
+  b.Update(20, 5000);
+  EXPECT_EQ(b.budget(), 1000);
+  b.Update(20, 5000);
+  EXPECT_EQ(b.budget(), 2000);
+  b.Update(20, 5000);
+  EXPECT_EQ(b.budget(), 2000);  // capped
+  b.Update(70, 5000);           // inside the hysteresis band: unchanged
+  b.Update(70, 5000);
+  b.Update(70, 5000);
+  EXPECT_EQ(b.budget(), 2000);
+  b.Update(200, 5000);
+  b.Update(200, 5000);
+  EXPECT_EQ(b.budget(), 2000);  // not yet calm_frames
+  b.Update(200, 5000);
+  EXPECT_EQ(b.budget(), 1250);  // half the excess over the start
+  for (int i = 0; i < 30; ++i) b.Update(200, 5000);
+  EXPECT_EQ(b.budget(), 500);   // back to the start, never below
+  b.Update(10, 700);
+  EXPECT_EQ(b.budget(), 700);   // capped by the points available
+  b.Reset();
+  EXPECT_EQ(b.budget(), 500);
+}
+
+TEST(FlowBudget, FixedWhenNotAdaptiveAndChecksOptions) {
+  FlowBudgetOptions o;
+  o.adaptive = false;
+  FlowBudget b(o);
+  b.Update(0, 5000);
+  EXPECT_EQ(b.budget(), o.initial);
+  o.initial = 0;
+  o.min_budget = 0;
+  EXPECT_THROW(FlowBudget{o}, InputError);
+}
+
+TEST(RotationConsistency, KeepsDominantRotationAndDropsOutliers) {
+  std::vector<float> d;
+  for (int i = 0; i < 100; ++i) d.push_back(10.f + (i % 5) - 2.f);   // consistent ~10 deg
+  for (int i = 0; i < 5; ++i) d.push_back(180.f + 3.f * i);           // 5 strays (< 10% of 100)
+  d.push_back(-350.f);                                                // = 10 deg
+  const auto keep = RotationConsistency(d);
+  for (int i = 0; i < 100; ++i) EXPECT_TRUE(keep[i]) << i;
+  for (int i = 100; i < 105; ++i) EXPECT_FALSE(keep[i]) << i;
+  EXPECT_TRUE(keep[105]);
+  // Near-zero differences of both signs fall into one bin and survive together.
+  const auto keep0 = RotationConsistency({-2.f, 2.f, 359.f, 1.f, 90.f});
+  EXPECT_TRUE(keep0[0] && keep0[1] && keep0[2] && keep0[3]);
+  EXPECT_TRUE(keep0[4]);  // a second bin with >= 10% of the fullest is also kept
+}
+
+TEST(RotationConsistency, OrbSlamQuirkBinsThirtyDegrees) {
+  // With the quirk, 5 and 14 deg share bin 0 (round(x/30)); 359 deg lands in bin 12.
+  const auto keep = RotationConsistency({5.f, 14.f, 3.f, 359.f, 100.f, 101.f, 200.f}, 30, true);
+  EXPECT_TRUE(keep[0] && keep[1] && keep[2]);
+  EXPECT_TRUE(keep[4] && keep[5]);  // bin 3 is the second fullest
+  // Bins 7 (200) and 12 (359) tie for third place; the lower bin wins, so only three are kept.
+  EXPECT_TRUE(keep[6]);
+  EXPECT_FALSE(keep[3]);
+}
+
+}  // namespace
+}  // namespace abslam
