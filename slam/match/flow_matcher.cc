@@ -141,13 +141,18 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
     if (status[i] && c.x >= 0.f && c.y >= 0.f && c.x <= image_size_.width - 1.f && c.y <= image_size_.height - 1.f) {
       alive.push_back(static_cast<int>(i));
       fwd.push_back(c);
-      back.push_back(prev[i]);
     }
   }
   if (alive.empty()) return out;
   std::vector<uchar> back_status;
+  // The backward pass starts from the tracked position itself, with no hint: seeding it with
+  // the original point would let a wrong forward track confirm itself. Fewer iterations
+  // suffice because a good track lands back within a fraction of a pixel.
+  const cv::TermCriteria back_criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                       std::min(options_.max_iterations, 10), options_.epsilon);
+  back = fwd;
   cv::calcOpticalFlowPyrLK(cur_pyramid_, prev_pyramid_, fwd, back, back_status, err, win,
-                           options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+                           options_.pyramid_levels, back_criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   const float snap = static_cast<float>(options_.snap_radius_px);
   KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));
   out.reserve(alive.size());

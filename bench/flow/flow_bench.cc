@@ -1,0 +1,50 @@
+// Cost of the optical-flow path per frame: filtering + pyramid of one image, and tracking N
+// points with the forward-backward check, at 640x480.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "slam/match/flow_matcher.h"
+
+namespace {
+
+cv::Mat Texture(int w, int h, uint32_t seed) {
+  cv::Mat noise(h, w, CV_8U);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::Mat out;
+  cv::GaussianBlur(noise, out, cv::Size(0, 0), 2.0);
+  cv::normalize(out, out, 0, 255, cv::NORM_MINMAX);
+  return out;
+}
+
+void BM_PushFrame(benchmark::State& state) {
+  const cv::Mat img = Texture(640, 480, 1);
+  abslam::FlowMatcher flow(abslam::FlowOptions{});
+  for (auto _ : state) flow.PushFrame(img);
+}
+BENCHMARK(BM_PushFrame)->Unit(benchmark::kMillisecond);
+
+void BM_Track(benchmark::State& state) {
+  const cv::Mat a = Texture(640, 480, 2);
+  cv::Mat b;
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 6.5, 0, 1, -3.2);
+  cv::warpAffine(a, b, m, a.size());
+  abslam::FlowMatcher flow(abslam::FlowOptions{});
+  flow.PushFrame(a);
+  flow.PushFrame(b);
+  std::vector<abslam::FlowQuery> q;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> ux(30, 610), uy(30, 450);
+  for (int i = 0; i < state.range(0); ++i) {
+    const cv::Point2f p(ux(rng), uy(rng));
+    q.push_back({p, p});
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(flow.Track(q, {}));
+}
+BENCHMARK(BM_Track)->Arg(250)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
