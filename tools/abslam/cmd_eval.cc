@@ -1,18 +1,70 @@
-// abslam eval: placeholder until its issue lands; it refuses to run rather than pretend.
+// abslam eval GT.txt EST.txt: evo-compatible ATE and RPE (SPEC.md sections 1 and 5).
 #include <cstdio>
+#include <string>
 
+#include "slam/eval/evaluate.h"
+#include "slam/util/atomic_file.h"
+#include "slam/util/error.h"
 #include "tools/abslam/command.h"
+#include "tools/plot/eval_plot.h"
 
 namespace abslam::cli {
+namespace {
+
+struct EvalArgs {
+  std::string gt_path, est_path;
+  std::string align = "sim3";
+  double delta = 1.0;
+  std::string delta_unit = "f";
+  double max_diff_s = 0.01;
+  std::string json_path, plot_path;
+};
+
+int RunEval(const EvalArgs& a) {
+  eval::EvalOptions options;
+  const auto mode = eval::ParseAlignMode(a.align);
+  Require(mode.has_value(), "--align: expected sim3, se3 or none, got '" + a.align + "'");
+  options.align = *mode;
+  Require(a.delta_unit == "f" || a.delta_unit == "m",
+          "--delta-unit: expected f (frames) or m (metres), got '" + a.delta_unit + "'");
+  options.delta_unit = a.delta_unit == "f" ? eval::DeltaUnit::kFrames : eval::DeltaUnit::kMetres;
+  options.delta = a.delta;
+  options.max_diff_s = a.max_diff_s;
+  options.Check();
+  const eval::Trajectory gt = eval::ReadTumTrajectory(a.gt_path);
+  const eval::Trajectory est = eval::ReadTumTrajectory(a.est_path);
+  const eval::EvalResult result = eval::EvaluateTrajectories(gt, est, options);
+  std::fputs(eval::FormatTable(result).c_str(), stdout);
+  if (!a.json_path.empty()) WriteFileAtomic(a.json_path, eval::ToJson(result));
+  if (!a.plot_path.empty()) {
+    plot::EvalPlotOptions plot_options;
+    plot_options.title = std::filesystem::path(a.est_path).filename().string();
+    plot::WriteEvalPlot(gt, result, a.plot_path, plot_options);
+  }
+  return 0;
+}
+
+}  // namespace
 
 Command AddEval(CLI::App& parent) {
+  auto args = std::make_shared<EvalArgs>();
   Command cmd;
-  cmd.app = parent.add_subcommand("eval", "(not built yet)");
-  cmd.app->allow_extras();
-  cmd.run = [] {
-    std::fprintf(stderr, "abslam eval: not available in this build yet\n");
-    return 2;
-  };
+  cmd.app = parent.add_subcommand(
+      "eval", "ATE and RPE of an estimated trajectory against ground truth (evo-compatible)");
+  cmd.app->add_option("gt", args->gt_path, "ground-truth trajectory, TUM format (metres)")
+      ->required();
+  cmd.app->add_option("est", args->est_path, "estimated trajectory, TUM format")->required();
+  cmd.app->add_option("--align", args->align, "alignment: sim3 (with scale), se3 or none")
+      ->capture_default_str();
+  cmd.app->add_option("--delta", args->delta, "RPE pair spacing, in --delta-unit")
+      ->capture_default_str();
+  cmd.app->add_option("--delta-unit", args->delta_unit, "RPE spacing unit: f (frames) or m (metres)")
+      ->capture_default_str();
+  cmd.app->add_option("--max-diff", args->max_diff_s, "association window in seconds")
+      ->capture_default_str();
+  cmd.app->add_option("--json", args->json_path, "write the results as JSON (SPEC section 5)");
+  cmd.app->add_option("--plot", args->plot_path, "write a PNG: top-down view and ATE along time");
+  cmd.run = [args] { return RunEval(*args); };
   return cmd;
 }
 

@@ -1,0 +1,105 @@
+// Association and Umeyama alignment, following evo core/sync.py and core/geometry.py.
+#include "slam/eval/alignment.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "slam/util/error.h"
+
+namespace abslam::eval {
+namespace {
+
+// numpy argmin(|stamps - query|) over a sorted list: the first index of the minimum.
+size_t NearestIndex(const std::vector<double>& stamps, double query) {
+  const auto lb = std::lower_bound(stamps.begin(), stamps.end(), query);
+  size_t best = static_cast<size_t>(lb - stamps.begin());
+  if (best == stamps.size()) best = stamps.size() - 1;
+  if (best > 0 && std::abs(stamps[best - 1] - query) <= std::abs(stamps[best] - query)) --best;
+  // Rounded differences can tie further left; argmin takes the earliest.
+  while (best > 0 && std::abs(stamps[best - 1] - query) == std::abs(stamps[best] - query)) --best;
+  return best;
+}
+
+}  // namespace
+
+Association AssociateByTimestamp(const std::vector<double>& gt_stamps_s,
+                                 const std::vector<double>& est_stamps_s, double max_diff_s) {
+  Association association;
+  if (gt_stamps_s.empty() || est_stamps_s.empty()) return association;
+  const bool est_longer = est_stamps_s.size() > gt_stamps_s.size();
+  const std::vector<double>& shorter = est_longer ? gt_stamps_s : est_stamps_s;
+  const std::vector<double>& longer = est_longer ? est_stamps_s : gt_stamps_s;
+  for (size_t i = 0; i < shorter.size(); ++i) {
+    const size_t j = NearestIndex(longer, shorter[i]);
+    if (std::abs(longer[j] - shorter[i]) <= max_diff_s) {
+      association.gt_index.push_back(est_longer ? i : j);
+      association.est_index.push_back(est_longer ? j : i);
+    }
+  }
+  return association;
+}
+
+const char* AlignModeName(AlignMode mode) {
+  switch (mode) {
+    case AlignMode::kSim3:
+      return "sim3";
+    case AlignMode::kSe3:
+      return "se3";
+    case AlignMode::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+std::optional<AlignMode> ParseAlignMode(const std::string& name) {
+  if (name == "sim3") return AlignMode::kSim3;
+  if (name == "se3") return AlignMode::kSe3;
+  if (name == "none") return AlignMode::kNone;
+  return std::nullopt;
+}
+
+UmeyamaResult UmeyamaAlign(const std::vector<Eigen::Vector3d>& source,
+                           const std::vector<Eigen::Vector3d>& target, bool with_scale) {
+  Require(source.size() == target.size() && !source.empty(),
+          "Umeyama alignment needs equally many source and target points (at least 1)");
+  const double n = static_cast<double>(source.size());
+  Eigen::Vector3d mean_x = Eigen::Vector3d::Zero(), mean_y = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < source.size(); ++i) {
+    mean_x += source[i];
+    mean_y += target[i];
+  }
+  mean_x /= n;
+  mean_y /= n;
+  double sigma_x = 0.0;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < source.size(); ++i) {
+    const Eigen::Vector3d dx = source[i] - mean_x;
+    sigma_x += dx.squaredNorm();
+    cov += (target[i] - mean_y) * dx.transpose();
+  }
+  sigma_x /= n;
+  cov /= n;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d d = svd.singularValues();
+  const Eigen::Matrix3d& u = svd.matrixU();
+  const Eigen::Matrix3d& v = svd.matrixV();
+  UmeyamaResult result;
+  int rank = 0;
+  for (int k = 0; k < 3; ++k) rank += d[k] > std::numeric_limits<double>::epsilon() ? 1 : 0;
+  result.degenerate = rank < 2;
+  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
+  if (u.determinant() * v.determinant() < 0.0) s(2, 2) = -1.0;
+  const Eigen::Matrix3d r = u * s * v.transpose();
+  double c = 1.0;
+  if (with_scale) {
+    Require(sigma_x > 0.0, "Sim(3) alignment impossible: all estimate positions coincide");
+    c = (d.asDiagonal() * s).trace() / sigma_x;
+  }
+  const Eigen::Vector3d t = mean_y - c * (r * mean_x);
+  result.target_from_source = Sim3d(c, Eigen::Quaterniond(r), t);
+  return result;
+}
+
+}  // namespace abslam::eval

@@ -1,0 +1,64 @@
+// Trajectory evaluation as `abslam eval` reports it (SPEC.md section 5): association, alignment,
+// ATE and RPE, completion, and the JSON/table output. Ground-truth units are metres; the
+// estimate's units are arbitrary (sim3 alignment recovers its scale). Called in-process by suite.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "slam/eval/alignment.h"
+#include "slam/eval/metrics.h"
+#include "slam/eval/trajectory.h"
+#include "slam/geometry/rigid3.h"
+
+namespace abslam::eval {
+
+struct EvalOptions {
+  AlignMode align = AlignMode::kSim3;  // sim3 (monocular scale), se3 or none
+  double delta = 1.0;                  // RPE pair spacing, in delta_unit
+  DeltaUnit delta_unit = DeltaUnit::kFrames;
+  double max_diff_s = 0.01;  // association window, |dt| <= max_diff_s
+  size_t min_pairs = 3;      // fewer matched pairs is an input error
+  void Check() const;        // throws InputError naming the flag
+};
+
+struct EvalResult {
+  size_t n_gt = 0, n_est = 0, n_pairs = 0;
+  double completion = 0.0;  // n_pairs / n_gt
+  AlignMode align = AlignMode::kSim3;
+  double scale = 1.0;          // scale applied to the estimate (1 unless sim3)
+  double path_length_m = 0.0;  // of the whole ground truth
+  ErrorStats ate;              // metres, position error after alignment
+  double ate_pct = 0.0;        // 100 * ate.rmse / path_length_m (0 when the path is 0)
+  ErrorStats rpe_trans;        // metres per pair, not divided by delta
+  ErrorStats rpe_rot_deg;      // degrees per pair
+  Sim3d gt_from_est;           // the alignment applied to the estimate
+  bool alignment_degenerate = false;  // see UmeyamaResult::degenerate (evo would refuse)
+
+  // Per matched pair k, in evo's order.
+  std::vector<size_t> pair_gt_index, pair_est_index;
+  std::vector<double> pair_timestamp_s;  // ground-truth stamp
+  std::vector<Eigen::Vector3d> pair_gt_position, pair_est_position;  // estimate aligned
+  std::vector<double> ate_errors_m;
+  // RPE pairs (indices into the matched pairs) and their errors.
+  std::vector<std::pair<size_t, size_t>> rpe_pairs;
+  std::vector<double> rpe_trans_errors_m, rpe_rot_errors_deg;
+  // Ground-truth poses with no estimate pair (tracking lost or not initialised), ascending.
+  std::vector<size_t> unmatched_gt_index;
+};
+
+// Throws InputError (message names the trajectory and what is missing) when a trajectory is
+// empty, no timestamps overlap within max_diff_s, or fewer than min_pairs pairs match.
+// RPE statistics have count 0 when no pair is `delta` apart (e.g. delta longer than the path).
+EvalResult EvaluateTrajectories(const Trajectory& gt, const Trajectory& est,
+                                const EvalOptions& options = {});
+
+// The SPEC section 5 object, keys in SPEC order. RPE stats with count 0 are written as null.
+std::string ToJson(const EvalResult& result);
+
+// Short human-readable table (several lines, ends with a newline).
+std::string FormatTable(const EvalResult& result);
+
+}  // namespace abslam::eval
