@@ -1,1 +1,4 @@
-# Module slam_map: sources are added by its owner.
+# slam_map: data only (Frame, KeyFrame, MapPoint, covisibility, Map/Atlas). Owner: slamcore.
+abslam_module(NAME slam_map
+  SOURCES frame.cc keyframe.cc map_point.cc map.cc
+  DEPS slam_geometry slam_util ${OpenCV_LIBS})

@@ -1,0 +1,146 @@
+#include "slam/map/frame.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace abslam {
+
+std::shared_ptr<const ScalePyramid> ScalePyramid::Make(int n_levels, double scale_factor) {
+  auto p = std::make_shared<ScalePyramid>();
+  p->n_levels = n_levels;
+  p->scale_factor = scale_factor;
+  p->log_scale_factor = std::log(scale_factor);
+  double s = 1.0;
+  for (int i = 0; i < n_levels; ++i) {
+    p->scale.push_back(s);
+    p->inv_scale.push_back(1.0 / s);
+    p->sigma2.push_back(s * s);
+    p->inv_sigma2.push_back(1.0 / (s * s));
+    s *= scale_factor;
+  }
+  return p;
+}
+
+int ScalePyramid::PredictLevel(double distance, double max_distance) const {
+  const double ratio = max_distance / std::max(distance, 1e-12);
+  int level = static_cast<int>(std::ceil(std::log(ratio) / log_scale_factor));
+  return std::clamp(level, 0, n_levels - 1);
+}
+
+ImageBounds ImageBounds::Of(const PinholeCamera& camera) {
+  ImageBounds b;
+  if (!camera.HasDistortion()) {
+    b.max_x = camera.width;
+    b.max_y = camera.height;
+    return b;
+  }
+  const Eigen::Vector2d c00 = camera.Undistort({0, 0});
+  const Eigen::Vector2d c10 = camera.Undistort({double(camera.width), 0});
+  const Eigen::Vector2d c01 = camera.Undistort({0, double(camera.height)});
+  const Eigen::Vector2d c11 = camera.Undistort({double(camera.width), double(camera.height)});
+  b.min_x = std::min(c00.x(), c01.x());
+  b.max_x = std::max(c10.x(), c11.x());
+  b.min_y = std::min(c00.y(), c10.y());
+  b.max_y = std::max(c01.y(), c11.y());
+  return b;
+}
+
+void FeatureGrid::Build(const std::vector<cv::KeyPoint>& keypoints_un, const ImageBounds& bounds) {
+  bounds_ = bounds;
+  inv_cell_w_ = kGridCols / std::max(1e-9, bounds.max_x - bounds.min_x);
+  inv_cell_h_ = kGridRows / std::max(1e-9, bounds.max_y - bounds.min_y);
+  cells_.assign(kGridCols * kGridRows, {});
+  const int n = static_cast<int>(keypoints_un.size());
+  for (auto& c : cells_) c.reserve(std::max(1, n / (kGridCols * kGridRows) * 2));
+  for (int i = 0; i < n; ++i) Add(i, keypoints_un[i].pt);
+}
+
+bool FeatureGrid::CellOf(const cv::Point2f& pt, int* cx, int* cy) const {
+  *cx = static_cast<int>(std::round((pt.x - bounds_.min_x) * inv_cell_w_));
+  *cy = static_cast<int>(std::round((pt.y - bounds_.min_y) * inv_cell_h_));
+  return *cx >= 0 && *cx < kGridCols && *cy >= 0 && *cy < kGridRows;
+}
+
+void FeatureGrid::Add(int index, const cv::Point2f& pt_un) {
+  int cx, cy;
+  if (CellOf(pt_un, &cx, &cy)) cells_[cy * kGridCols + cx].push_back(index);
+}
+
+std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_un, double x, double y,
+                                     double r, int min_level, int max_level) const {
+  std::vector<int> out;
+  if (cells_.empty()) return out;
+  const int min_cx = std::max(0, static_cast<int>(std::floor((x - bounds_.min_x - r) * inv_cell_w_)));
+  const int max_cx =
+      std::min(kGridCols - 1, static_cast<int>(std::ceil((x - bounds_.min_x + r) * inv_cell_w_)));
+  const int min_cy = std::max(0, static_cast<int>(std::floor((y - bounds_.min_y - r) * inv_cell_h_)));
+  const int max_cy =
+      std::min(kGridRows - 1, static_cast<int>(std::ceil((y - bounds_.min_y + r) * inv_cell_h_)));
+  if (min_cx >= kGridCols || max_cx < 0 || min_cy >= kGridRows || max_cy < 0) return out;
+  const bool check_levels = min_level > 0 || max_level >= 0;
+  for (int cy = min_cy; cy <= max_cy; ++cy) {
+    for (int cx = min_cx; cx <= max_cx; ++cx) {
+      for (int idx : cells_[cy * kGridCols + cx]) {
+        const cv::KeyPoint& kp = keypoints_un[idx];
+        if (check_levels) {
+          if (kp.octave < min_level) continue;
+          if (max_level >= 0 && kp.octave > max_level) continue;
+        }
+        if (std::abs(kp.pt.x - x) < r && std::abs(kp.pt.y - y) < r) out.push_back(idx);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Frame::Frame(EntityId id_in, int64_t timestamp_ns_in, std::vector<cv::KeyPoint> keypoints_in,
+             cv::Mat descriptors_in, const PinholeCamera& camera_in,
+             std::shared_ptr<const ScalePyramid> pyramid_in, const ImageBounds& bounds_in)
+    : id(id_in),
+      timestamp_ns(timestamp_ns_in),
+      camera(camera_in),
+      pyramid(std::move(pyramid_in)),
+      bounds(bounds_in),
+      keypoints(std::move(keypoints_in)),
+      descriptors(std::move(descriptors_in)) {
+  keypoints_un = keypoints;
+  if (camera.HasDistortion()) {
+    for (auto& kp : keypoints_un) {
+      const Eigen::Vector2d u = camera.Undistort({kp.pt.x, kp.pt.y});
+      kp.pt = cv::Point2f(static_cast<float>(u.x()), static_cast<float>(u.y()));
+    }
+  }
+  map_points.assign(keypoints.size(), nullptr);
+  outlier.assign(keypoints.size(), false);
+  flow_only.assign(keypoints.size(), false);
+  grid.Build(keypoints_un, bounds);
+}
+
+int Frame::AddFlowOnlyKeypoint(const cv::Point2f& uv_measured, const cv::Mat& descriptor_row, int octave,
+                               float angle) {
+  cv::KeyPoint kp(uv_measured, 31.f * static_cast<float>(pyramid->scale[octave]), angle, 0.f, octave);
+  keypoints.push_back(kp);
+  const Eigen::Vector2d u = camera.Undistort({uv_measured.x, uv_measured.y});
+  kp.pt = cv::Point2f(static_cast<float>(u.x()), static_cast<float>(u.y()));
+  keypoints_un.push_back(kp);
+  if (descriptors.empty()) {
+    descriptors = descriptor_row.clone();
+  } else {
+    descriptors.push_back(descriptor_row);
+  }
+  map_points.push_back(nullptr);
+  outlier.push_back(false);
+  flow_only.push_back(true);
+  const int index = N() - 1;
+  grid.Add(index, kp.pt);
+  return index;
+}
+
+int Frame::NumTrackedPoints() const {
+  int n = 0;
+  for (int i = 0; i < N(); ++i) n += (map_points[i] && !outlier[i]) ? 1 : 0;
+  return n;
+}
+
+}  // namespace abslam

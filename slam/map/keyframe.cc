@@ -1,0 +1,199 @@
+#include "slam/map/keyframe.h"
+
+#include <algorithm>
+
+#include "slam/map/map.h"
+
+namespace abslam {
+
+KeyFrame::KeyFrame(EntityId id, const Frame& frame, Map* map)
+    : camera(frame.camera),
+      pyramid(frame.pyramid),
+      bounds(frame.bounds),
+      keypoints(frame.keypoints),
+      keypoints_un(frame.keypoints_un),
+      descriptors(frame.descriptors.clone()),
+      grid(frame.grid),
+      id_(id),
+      frame_id_(frame.id),
+      timestamp_ns_(frame.timestamp_ns),
+      map_(map),
+      map_points_(frame.map_points) {
+  SetPose(frame.cam_from_world.value_or(Rigid3d()));
+}
+
+void KeyFrame::SetPose(const Rigid3d& cam_from_world) {
+  cam_from_world_ = cam_from_world;
+  world_from_cam_ = cam_from_world.Inverse();
+}
+
+void KeyFrame::EraseMapPointMatch(MapPoint* point) {
+  const int index = point->IndexIn(this);
+  if (index >= 0 && map_points_[index] == point) map_points_[index] = nullptr;
+}
+
+int KeyFrame::TrackedMapPoints(int min_obs) const {
+  int n = 0;
+  for (MapPoint* p : map_points_) {
+    if (p && !p->bad() && p->NumObservations() >= min_obs) ++n;
+  }
+  return n;
+}
+
+void KeyFrame::AddConnection(KeyFrame* kf, int weight) {
+  auto it = connected_weights_.find(kf);
+  if (it != connected_weights_.end() && it->second == weight) return;
+  connected_weights_[kf] = weight;
+  UpdateBestCovisibles();
+}
+
+void KeyFrame::EraseConnection(KeyFrame* kf) {
+  if (connected_weights_.erase(kf)) UpdateBestCovisibles();
+}
+
+void KeyFrame::UpdateBestCovisibles() {
+  std::vector<std::pair<int, KeyFrame*>> pairs;
+  pairs.reserve(connected_weights_.size());
+  for (auto& [kf, w] : connected_weights_) pairs.emplace_back(w, kf);
+  // Highest weight first; equal weights by ascending id (deterministic).
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  ordered_connected_.clear();
+  ordered_weights_.clear();
+  for (auto& [w, kf] : pairs) {
+    ordered_connected_.push_back(kf);
+    ordered_weights_.push_back(w);
+  }
+}
+
+void KeyFrame::UpdateConnections() {
+  std::map<KeyFrame*, int, ById> counter;
+  for (MapPoint* p : map_points_) {
+    if (!p || p->bad()) continue;
+    for (auto& [kf, index] : p->observations()) {
+      if (kf == this || kf->bad()) continue;
+      counter[kf]++;
+    }
+  }
+  if (counter.empty()) return;
+  int max_weight = 0;
+  KeyFrame* best = nullptr;
+  std::vector<std::pair<int, KeyFrame*>> pairs;
+  constexpr int kMinWeight = 15;  // reference/orbslam3.md section 5.1
+  for (auto& [kf, w] : counter) {
+    if (w > max_weight) {
+      max_weight = w;
+      best = kf;
+    }
+    if (w >= kMinWeight) {
+      pairs.emplace_back(w, kf);
+      kf->AddConnection(this, w);
+    }
+  }
+  if (pairs.empty()) {
+    pairs.emplace_back(max_weight, best);
+    best->AddConnection(this, max_weight);
+  }
+  // Drop stale edges to keyframes no longer sharing enough points.
+  for (auto& [kf, w] : std::map<KeyFrame*, int, ById>(connected_weights_)) {
+    bool kept = false;
+    for (auto& pr : pairs) kept = kept || pr.second == kf;
+    if (!kept) {
+      kf->EraseConnection(this);
+      connected_weights_.erase(kf);
+    }
+  }
+  for (auto& [w, kf] : pairs) connected_weights_[kf] = w;
+  UpdateBestCovisibles();
+  if (first_connection_ && map_->origin() != this) {
+    ChangeParent(ordered_connected_.front());
+    first_connection_ = false;
+  }
+}
+
+std::vector<KeyFrame*> KeyFrame::GetBestCovisibles(int n) const {
+  const int count = std::min<int>(n, ordered_connected_.size());
+  return {ordered_connected_.begin(), ordered_connected_.begin() + count};
+}
+
+std::vector<KeyFrame*> KeyFrame::GetCovisiblesByWeight(int min_weight) const {
+  std::vector<KeyFrame*> out;
+  for (size_t i = 0; i < ordered_connected_.size() && ordered_weights_[i] >= min_weight; ++i) {
+    out.push_back(ordered_connected_[i]);
+  }
+  return out;
+}
+
+int KeyFrame::Weight(KeyFrame* kf) const {
+  auto it = connected_weights_.find(kf);
+  return it == connected_weights_.end() ? 0 : it->second;
+}
+
+void KeyFrame::ChangeParent(KeyFrame* parent) {
+  if (parent == this) return;
+  if (parent_) parent_->EraseChild(this);
+  parent_ = parent;
+  if (parent_) parent_->children_.insert(this);
+}
+
+void KeyFrame::SetBadFlag() {
+  if (bad_ || map_->origin() == this) return;
+  for (auto& [kf, w] : connected_weights_) kf->EraseConnection(this);
+  for (size_t i = 0; i < map_points_.size(); ++i) {
+    MapPoint* p = map_points_[i];
+    if (p && !p->bad()) p->EraseObservation(this);
+    map_points_[i] = nullptr;
+  }
+  connected_weights_.clear();
+  ordered_connected_.clear();
+  ordered_weights_.clear();
+
+  // Re-attach children to the best-connected candidate parent (reference/orbslam3.md).
+  std::set<KeyFrame*, ById> candidates;
+  if (parent_) candidates.insert(parent_);
+  while (!children_.empty()) {
+    int best_w = -1;
+    KeyFrame* best_child = nullptr;
+    KeyFrame* best_parent = nullptr;
+    for (KeyFrame* child : children_) {
+      if (child->bad()) continue;
+      for (KeyFrame* cand : child->GetCovisibles()) {
+        if (candidates.count(cand) == 0) continue;
+        const int w = child->Weight(cand);
+        if (w > best_w) {
+          best_w = w;
+          best_child = child;
+          best_parent = cand;
+        }
+      }
+    }
+    if (best_child == nullptr) break;
+    best_child->ChangeParent(best_parent);
+    candidates.insert(best_child);
+    children_.erase(best_child);
+  }
+  for (KeyFrame* child : std::set<KeyFrame*, ById>(children_)) child->ChangeParent(parent_);
+  children_.clear();
+  if (parent_) {
+    parent_->EraseChild(this);
+    cam_from_parent_ = cam_from_world_ * parent_->world_from_cam();
+  }
+  bad_ = true;
+  map_->EraseKeyFrame(this);
+}
+
+double KeyFrame::ComputeSceneMedianDepth(int q) const {
+  std::vector<double> depths;
+  depths.reserve(map_points_.size());
+  const Eigen::Vector3d r2 = cam_from_world_.RotationMatrix().row(2).transpose();
+  const double t2 = cam_from_world_.translation.z();
+  for (MapPoint* p : map_points_) {
+    if (p && !p->bad()) depths.push_back(r2.dot(p->position()) + t2);
+  }
+  if (depths.empty()) return -1.0;
+  const size_t k = (depths.size() - 1) / q;
+  std::nth_element(depths.begin(), depths.begin() + k, depths.end());
+  return depths[k];
+}
+
+}  // namespace abslam

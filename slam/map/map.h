@@ -1,0 +1,80 @@
+// The Map owns its keyframes and map points (stable ids, allocation never moves or frees an
+// entity while the map lives) and the Atlas owns the maps of a run. Positions are in the map's
+// world frame (first keyframe = identity), in the arbitrary monocular scale set at init.
+//
+// Lock policy (single writer):
+// - Every read or write of a map's entities happens with that map's mutex() held. No other
+//   lock guards map data; there are no static mutexes. Lock order: at most one map mutex at a
+//   time; the mapping queue's own mutex is never held while taking a map mutex.
+// - The mapping stage is the only writer of structure and geometry: observations,
+//   covisibility, spanning tree, poses, positions, bad flags, point creation and fusion.
+// - Tracking reads, and writes only: the per-point visible/found counters, the tracking
+//   scratch fields (track_*), allocating a new keyframe with CreateKeyFrame (not yet connected
+//   to anything; mapping connects it), and the initial two-keyframe map, which it builds
+//   while the map is empty and before mapping has seen it.
+// - Mapping releases the mutex while Ceres solves a copied problem, then writes back under it.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <set>
+#include <vector>
+
+#include "slam/map/keyframe.h"
+#include "slam/map/map_point.h"
+
+namespace abslam {
+
+class Map {
+ public:
+  explicit Map(int id) : id_(id) {}
+  Map(const Map&) = delete;
+  Map& operator=(const Map&) = delete;
+
+  int id() const { return id_; }
+  std::mutex& mutex() const { return mutex_; }
+
+  KeyFrame* CreateKeyFrame(const Frame& frame);
+  MapPoint* CreateMapPoint(const Eigen::Vector3d& p_in_world, KeyFrame* reference_kf);
+  // Remove from the active sets (the objects stay allocated; pointers held elsewhere stay valid).
+  void EraseKeyFrame(KeyFrame* kf) { keyframes_.erase(kf); }
+  void EraseMapPoint(MapPoint* point) { points_.erase(point); }
+
+  std::vector<KeyFrame*> KeyFrames() const { return {keyframes_.begin(), keyframes_.end()}; }
+  std::vector<MapPoint*> MapPoints() const { return {points_.begin(), points_.end()}; }
+  int NumKeyFrames() const { return static_cast<int>(keyframes_.size()); }
+  int NumMapPoints() const { return static_cast<int>(points_.size()); }
+  KeyFrame* origin() const { return origin_; }
+  EntityId max_kf_id() const { return next_kf_id_ - 1; }
+
+  // A discarded map (reset before it grew, reference/orbslam3.md section 3b) never provides the
+  // trajectory.
+  bool discarded() const { return discarded_; }
+  void SetDiscarded() { discarded_ = true; }
+
+ private:
+  int id_;
+  mutable std::mutex mutex_;
+  std::vector<std::unique_ptr<KeyFrame>> kf_storage_;
+  std::vector<std::unique_ptr<MapPoint>> point_storage_;
+  std::set<KeyFrame*, ById> keyframes_;
+  std::set<MapPoint*, ById> points_;
+  EntityId next_kf_id_ = 1, next_point_id_ = 1;
+  KeyFrame* origin_ = nullptr;
+  bool discarded_ = false;
+};
+
+// All maps of a run; the last one is active. Owned by the system; tracking creates new maps.
+class Atlas {
+ public:
+  Map* active() const { return maps_.empty() ? nullptr : maps_.back().get(); }
+  Map* CreateMap();
+  const std::vector<std::unique_ptr<Map>>& maps() const { return maps_; }
+  // The non-discarded map with the most keyframes (ties: the earlier map), or nullptr.
+  Map* LargestMap() const;
+
+ private:
+  std::vector<std::unique_ptr<Map>> maps_;
+};
+
+}  // namespace abslam
