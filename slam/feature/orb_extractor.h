@@ -4,8 +4,8 @@
 // Keypoint coordinates are level-0 pixels of the input image (distorted, as measured).
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
 
 namespace abslam {
@@ -24,21 +24,26 @@ class OrbExtractor {
   explicit OrbExtractor(const OrbExtractorOptions& options);
 
   // grey: CV_8UC1. keypoints: pt in level-0 pixels, octave = level, angle in degrees [0,360),
-  // size = 31 * scale(level), response = FAST score. descriptors: N x 32 CV_8U, row i for keypoint i.
+  // size = 31 * scale(level), response = FAST score. descriptors: N x 32 CV_8U, row i for keypoint
+  // i.
   void Extract(const cv::Mat& grey, std::vector<cv::KeyPoint>* keypoints, cv::Mat* descriptors);
 
   const OrbExtractorOptions& options() const { return options_; }
-  const std::vector<float>& ScaleFactors() const { return scale_factors_; }      // 1.2^level
-  const std::vector<float>& LevelSigma2() const { return level_sigma2_; }        // scale^2
+  const std::vector<float>& ScaleFactors() const { return scale_factors_; }  // 1.2^level
+  const std::vector<float>& LevelSigma2() const { return level_sigma2_; }    // scale^2
   const std::vector<float>& InvLevelSigma2() const { return inv_level_sigma2_; }
+  const std::vector<int>& FeaturesPerLevel() const { return features_per_level_; }  // targets
   // Pyramid of the last extracted image (level 0 = the input).
   const std::vector<cv::Mat>& Pyramid() const { return pyramid_; }
 
  private:
+  void BuildPyramid(const cv::Mat& grey);
+
   OrbExtractorOptions options_;
   std::vector<float> scale_factors_, level_sigma2_, inv_level_sigma2_;
   std::vector<int> features_per_level_;
-  std::vector<cv::Mat> pyramid_;
+  std::vector<cv::Mat> pyramid_;  // new buffers every frame; level 0 shares the input's data
+  cv::Mat blurred_padded_;        // scratch: one blurred level with a border for the pattern
 };
 
 // Hamming distance between two 32-byte descriptors.
