@@ -20,6 +20,14 @@ struct TwoViewOptions {
   double min_parallax_deg = 1.0;
   int min_triangulated = 50;
   double homography_ratio = 0.5;  // RH above this selects H
+  // Not in ORB-SLAM3: re-fit the selected model by least squares on its RANSAC inliers (twice,
+  // kept only when the score rises) before decomposing. Measured on synthetic 0.5 px noise: rotation
+  // error 0.1-0.5 deg -> ~0.05 deg, and fewer refusals by the 0.9 * inliers rule. false = ORB-SLAM3.
+  bool refine_on_inliers = true;
+  // Not in ORB-SLAM3: when the selected model's reconstruction is refused, try the other one.
+  // On exactly planar synthetic scenes with noise RH is ~0.40-0.48 (F fits a plane as well as H
+  // does), so the 0.5 rule picks F, which then fails; this lets H rescue it. false = ORB-SLAM3.
+  bool fallback_to_other_model = false;
   void Check() const;
 };
 
