@@ -41,8 +41,8 @@ void ComputeRpe(const Trajectory& gt, const std::vector<Rigid3d>& est_aligned,
   r.rpe_trans = ComputeStats(r.rpe_trans_errors_m);
   r.rpe_rot_deg = ComputeStats(r.rpe_rot_errors_deg);
   if (r.rpe_pairs.empty()) {
-    spdlog::warn("RPE: no pose pairs {} {} apart on the estimate; RPE is undefined",
-                 options.delta, options.delta_unit == DeltaUnit::kFrames ? "frames" : "m");
+    spdlog::warn("RPE: no pose pairs {} {} apart on the estimate; RPE is undefined", options.delta,
+                 options.delta_unit == DeltaUnit::kFrames ? "frames" : "m");
   }
 }
 
@@ -69,8 +69,9 @@ void EvalOptions::Check() const {
             "--delta with --delta-unit f must be a whole number of frames >= 1, got " +
                 std::to_string(delta));
   } else {
-    Require(std::isfinite(delta) && delta > 0.0,
-            "--delta with --delta-unit m must be a positive distance, got " + std::to_string(delta));
+    Require(
+        std::isfinite(delta) && delta > 0.0,
+        "--delta with --delta-unit m must be a positive distance, got " + std::to_string(delta));
   }
   Require(min_pairs >= 1, "min_pairs must be at least 1");
 }
@@ -80,8 +81,8 @@ EvalResult EvaluateTrajectories(const Trajectory& gt, const Trajectory& est,
   options.Check();
   RequireNotEmpty(gt, "ground-truth");
   RequireNotEmpty(est, "estimated");
-  const Association assoc = AssociateByTimestamp(gt.timestamps_s, est.timestamps_s,
-                                                 options.max_diff_s);
+  const Association assoc =
+      AssociateByTimestamp(gt.timestamps_s, est.timestamps_s, options.max_diff_s);
   Require(assoc.size() > 0, "no overlapping timestamps: no pose of " + est.name + " (" +
                                 Range(est) + ") is within --max-diff " +
                                 Number(options.max_diff_s) + " s of a pose of " + gt.name + " (" +
@@ -113,8 +114,9 @@ EvalResult EvaluateTrajectories(const Trajectory& gt, const Trajectory& est,
     r.gt_from_est = u.target_from_source;
     r.alignment_degenerate = u.degenerate;
     if (u.degenerate) {
-      spdlog::warn("alignment: the matched positions are (nearly) collinear; the rotation about "
-                   "that line is not determined (evo refuses this input)");
+      spdlog::warn(
+          "alignment: the matched positions are (nearly) collinear; the rotation about "
+          "that line is not determined (evo refuses this input)");
     }
   }
   r.scale = r.gt_from_est.scale;

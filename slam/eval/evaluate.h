@@ -28,18 +28,18 @@ struct EvalResult {
   size_t n_gt = 0, n_est = 0, n_pairs = 0;
   double completion = 0.0;  // n_pairs / n_gt
   AlignMode align = AlignMode::kSim3;
-  double scale = 1.0;          // scale applied to the estimate (1 unless sim3)
-  double path_length_m = 0.0;  // of the whole ground truth
-  ErrorStats ate;              // metres, position error after alignment
-  double ate_pct = 0.0;        // 100 * ate.rmse / path_length_m (0 when the path is 0)
-  ErrorStats rpe_trans;        // metres per pair, not divided by delta
-  ErrorStats rpe_rot_deg;      // degrees per pair
-  Sim3d gt_from_est;           // the alignment applied to the estimate
+  double scale = 1.0;                 // scale applied to the estimate (1 unless sim3)
+  double path_length_m = 0.0;         // of the whole ground truth
+  ErrorStats ate;                     // metres, position error after alignment
+  double ate_pct = 0.0;               // 100 * ate.rmse / path_length_m (0 when the path is 0)
+  ErrorStats rpe_trans;               // metres per pair, not divided by delta
+  ErrorStats rpe_rot_deg;             // degrees per pair
+  Sim3d gt_from_est;                  // the alignment applied to the estimate
   bool alignment_degenerate = false;  // see UmeyamaResult::degenerate (evo would refuse)
 
   // Per matched pair k, in evo's order.
   std::vector<size_t> pair_gt_index, pair_est_index;
-  std::vector<double> pair_timestamp_s;  // ground-truth stamp
+  std::vector<double> pair_timestamp_s;                              // ground-truth stamp
   std::vector<Eigen::Vector3d> pair_gt_position, pair_est_position;  // estimate aligned
   std::vector<double> ate_errors_m;
   // RPE pairs (indices into the matched pairs) and their errors.

@@ -43,8 +43,9 @@ std::vector<std::pair<size_t, size_t>> SelectRpePairs(const std::vector<Rigid3d>
     const size_t step = static_cast<size_t>(delta);
     for (size_t i = 0; i < world_from_est.size(); i += step) ids.push_back(i);
   } else {
-    Require(delta > 0.0 && std::isfinite(delta),
-            "--delta with --delta-unit m must be a positive distance, got " + std::to_string(delta));
+    Require(
+        delta > 0.0 && std::isfinite(delta),
+        "--delta with --delta-unit m must be a positive distance, got " + std::to_string(delta));
     double path = 0.0;
     for (size_t i = 0; i < world_from_est.size(); ++i) {
       if (i > 0) {

@@ -143,9 +143,9 @@ Trajectory ReadTumTrajectory(const std::filesystem::path& path) {
 double PathLength(const Trajectory& trajectory) {
   double length = 0.0;
   for (size_t i = 1; i < trajectory.size(); ++i) {
-    length += (trajectory.world_from_cam[i].translation -
-               trajectory.world_from_cam[i - 1].translation)
-                  .norm();
+    length +=
+        (trajectory.world_from_cam[i].translation - trajectory.world_from_cam[i - 1].translation)
+            .norm();
   }
   return length;
 }

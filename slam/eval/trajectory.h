@@ -14,8 +14,8 @@ namespace abslam::eval {
 
 // Poses sorted by time, timestamps strictly increasing.
 struct Trajectory {
-  std::string name;                    // file path or label, used in messages
-  std::vector<double> timestamps_s;    // seconds, strictly increasing
+  std::string name;                     // file path or label, used in messages
+  std::vector<double> timestamps_s;     // seconds, strictly increasing
   std::vector<Rigid3d> world_from_cam;  // same length as timestamps_s
 
   size_t size() const { return timestamps_s.size(); }

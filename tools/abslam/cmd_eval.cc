@@ -58,7 +58,8 @@ Command AddEval(CLI::App& parent) {
       ->capture_default_str();
   cmd.app->add_option("--delta", args->delta, "RPE pair spacing, in --delta-unit")
       ->capture_default_str();
-  cmd.app->add_option("--delta-unit", args->delta_unit, "RPE spacing unit: f (frames) or m (metres)")
+  cmd.app
+      ->add_option("--delta-unit", args->delta_unit, "RPE spacing unit: f (frames) or m (metres)")
       ->capture_default_str();
   cmd.app->add_option("--max-diff", args->max_diff_s, "association window in seconds")
       ->capture_default_str();

@@ -62,8 +62,12 @@ void WriteEvalPlot(const eval::Trajectory& gt, const eval::EvalResult& r,
     gt_line.x.push_back(axes.axis1.dot(p.translation));
     gt_line.y.push_back(axes.axis2.dot(p.translation));
   }
-  Series est_line{std::string("estimate (") + eval::AlignModeName(r.align) + "-aligned)", {}, {},
-                  SeriesStyle::kLine, PaletteColor(0), 1.6};
+  Series est_line{std::string("estimate (") + eval::AlignModeName(r.align) + "-aligned)",
+                  {},
+                  {},
+                  SeriesStyle::kLine,
+                  PaletteColor(0),
+                  1.6};
   Series ate_line{"ATE per frame", {}, {}, SeriesStyle::kLine, PaletteColor(0), 1.4};
   for (size_t k = 0; k < r.pair_est_position.size(); ++k) {
     if (k > 0 && r.pair_gt_index[k] > r.pair_gt_index[k - 1] + 1) {  // gap: do not bridge it

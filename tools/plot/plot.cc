@@ -201,7 +201,8 @@ void DrawLegend(cairo_t* cr, const Panel& p, const Box& box, double font) {
   for (size_t i : items) text_w = std::max(text_w, TextWidth(cr, p.series[i].label));
   const double row = font * 1.35, sample = 26.0, pad = 6.0;
   const double w = pad * 3 + sample + text_w, h = pad * 2 + row * items.size();
-  const bool right = p.legend == LegendPosition::kTopRight || p.legend == LegendPosition::kBottomRight;
+  const bool right =
+      p.legend == LegendPosition::kTopRight || p.legend == LegendPosition::kBottomRight;
   const bool top = p.legend == LegendPosition::kTopRight || p.legend == LegendPosition::kTopLeft;
   const double x0 = right ? box.x + box.w - w - 8 : box.x + 8;
   const double y0 = top ? box.y + 8 : box.y + box.h - h - 8;
@@ -335,11 +336,11 @@ void DrawPanel(cairo_t* cr, const Panel& p, const Box& cell, double font) {
 }  // namespace
 
 Color PaletteColor(int index) {
-  static const Color kPalette[] = {
-      {0.122, 0.467, 0.706, 1}, {1.000, 0.498, 0.055, 1}, {0.173, 0.627, 0.173, 1},
-      {0.839, 0.153, 0.157, 1}, {0.580, 0.404, 0.741, 1}, {0.549, 0.337, 0.294, 1},
-      {0.890, 0.467, 0.761, 1}, {0.498, 0.498, 0.498, 1}, {0.737, 0.741, 0.133, 1},
-      {0.090, 0.745, 0.812, 1}};
+  static const Color kPalette[] = {{0.122, 0.467, 0.706, 1}, {1.000, 0.498, 0.055, 1},
+                                   {0.173, 0.627, 0.173, 1}, {0.839, 0.153, 0.157, 1},
+                                   {0.580, 0.404, 0.741, 1}, {0.549, 0.337, 0.294, 1},
+                                   {0.890, 0.467, 0.761, 1}, {0.498, 0.498, 0.498, 1},
+                                   {0.737, 0.741, 0.133, 1}, {0.090, 0.745, 0.812, 1}};
   const int n = static_cast<int>(sizeof(kPalette) / sizeof(kPalette[0]));
   return kPalette[((index % n) + n) % n];
 }
@@ -348,14 +349,14 @@ void Figure::Check() const {
   Require(width_px >= 100 && height_px >= 100 && width_px <= 20000 && height_px <= 20000,
           "plot: figure size must be within 100..20000 px");
   Require(rows >= 1 && cols >= 1, "plot: rows and cols must be >= 1");
-  Require(panels.size() <= static_cast<size_t>(rows * cols),
-          "plot: more panels than rows * cols");
+  Require(panels.size() <= static_cast<size_t>(rows * cols), "plot: more panels than rows * cols");
   Require(col_weights.empty() || col_weights.size() == static_cast<size_t>(cols),
           "plot: col_weights needs one weight per column");
   for (double w : col_weights) Require(w > 0.0, "plot: col_weights must be positive");
   for (const Panel& p : panels) {
     for (const Series& s : p.series) {
-      Require(s.x.size() == s.y.size(), "plot: series '" + s.label + "' has x and y of different length");
+      Require(s.x.size() == s.y.size(),
+              "plot: series '" + s.label + "' has x and y of different length");
     }
   }
   Require(font_size > 4.0, "plot: font_size must be > 4 px");
@@ -429,8 +430,8 @@ void WritePng(const Figure& figure, const std::filesystem::path& path) {
   cairo_surface_flush(surface.get());
   WriteAtomicWith(path, [&](const std::filesystem::path& tmp) {
     const cairo_status_t st = cairo_surface_write_to_png(surface.get(), tmp.c_str());
-    Require(st == CAIRO_STATUS_SUCCESS, path.string() + ": cannot write PNG (" +
-                                            cairo_status_to_string(st) + ")");
+    Require(st == CAIRO_STATUS_SUCCESS,
+            path.string() + ": cannot write PNG (" + cairo_status_to_string(st) + ")");
   });
 }
 

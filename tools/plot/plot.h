@@ -21,7 +21,7 @@ enum class SeriesStyle { kLine, kScatter, kLineAndMarkers };
 enum class Marker { kCircle, kSquare, kCross, kPlus, kTriangle };
 
 struct Series {
-  std::string label;  // shown in the legend; empty = not listed
+  std::string label;         // shown in the legend; empty = not listed
   std::vector<double> x, y;  // same length; non-finite values break a line (gap) or are skipped
   SeriesStyle style = SeriesStyle::kLine;
   std::optional<Color> color;  // unset = palette colour by series index in its panel
@@ -58,7 +58,7 @@ struct Panel {
 struct Figure {
   std::string title;  // above all panels; empty = none
   int width_px = 1200, height_px = 600;
-  int rows = 1, cols = 1;  // panels fill the grid row-major
+  int rows = 1, cols = 1;           // panels fill the grid row-major
   std::vector<double> col_weights;  // relative column widths; empty = equal
   std::vector<Panel> panels;
   double font_size = 13.0;  // base text size in pixels; titles are larger
