@@ -1,1 +1,4 @@
-# Module sim_scenario: sources are added by its owner.
+# Scenario schema, strict YAML parsing, defaults, resolved output (SPEC.md section 2).
+abslam_module(NAME sim_scenario
+  SOURCES scenario.cc
+  DEPS Eigen3::Eigen yaml-cpp slam_util)

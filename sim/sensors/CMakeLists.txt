@@ -1,1 +1,4 @@
-# Module sim_sensors: sources are added by its owner.
+# Camera sampling at mid-exposure, IMU synthesis, ground truth.
+abslam_module(NAME sim_sensors
+  SOURCES sensors.cc
+  DEPS Eigen3::Eigen sim_physics sim_road sim_scenario slam_geometry slam_util)

@@ -1,0 +1,406 @@
+// Strict scenario parsing: every mapping is checked against its list of keys, every scalar
+// against its type and range, and each message names the key path and what was expected.
+#include "sim/scenario/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "slam/util/error.h"
+
+namespace abslam::sim {
+namespace {
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// Reads typed values out of one YAML mapping, remembering the key path for messages.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, std::string source,
+            std::vector<std::string> allowed)
+      : node_(node), path_(std::move(path)), source_(std::move(source)) {
+    if (!node_.IsMap()) Fail(path_.empty() ? "the document" : path_, "a mapping of keys");
+    std::set<std::string> allowed_set(allowed.begin(), allowed.end());
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.Scalar();
+      if (!allowed_set.count(key)) {
+        throw InputError(source_ + ":" + Line(kv.first) + ": unknown key '" + Key(key) +
+                         "' (expected one of: " + Join(allowed) + ")");
+      }
+    }
+  }
+
+  std::string Key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool Has(const std::string& key) const { return bool(node_[key]); }
+  YAML::Node Get(const std::string& key) const { return node_[key]; }
+  const std::string& source() const { return source_; }
+
+  double Double(const std::string& key, double value, double lo, double hi, bool lo_open = false) {
+    if (!Has(key)) return value;
+    const YAML::Node n = node_[key];
+    double v = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
+      Fail(Key(key), "a number", n);
+    }
+    if (v < lo || v > hi || (lo_open && v == lo)) Fail(Key(key), RangeText(lo, hi, lo_open), n);
+    return v;
+  }
+
+  int64_t Int(const std::string& key, int64_t value, int64_t lo, int64_t hi) {
+    if (!Has(key)) return value;
+    const YAML::Node n = node_[key];
+    int64_t v = 0;
+    if (!n.IsScalar() || !YAML::convert<int64_t>::decode(n, v)) Fail(Key(key), "an integer", n);
+    if (v < lo || v > hi) {
+      Fail(Key(key), "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", n);
+    }
+    return v;
+  }
+
+  bool Bool(const std::string& key, bool value) {
+    if (!Has(key)) return value;
+    const YAML::Node n = node_[key];
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) Fail(Key(key), "true or false", n);
+    return v;
+  }
+
+  std::string Choice(const std::string& key, const std::string& value,
+                     const std::vector<std::string>& choices) {
+    if (!Has(key)) return value;
+    const YAML::Node n = node_[key];
+    if (!n.IsScalar()) Fail(Key(key), "one of: " + Join(choices), n);
+    for (const auto& c : choices) {
+      if (n.Scalar() == c) return c;
+    }
+    Fail(Key(key), "one of: " + Join(choices), n);
+    return value;
+  }
+
+  std::string Pattern(const std::string& key, const std::string& value, const std::string& regex,
+                      const std::string& expected) {
+    if (!Has(key)) return value;
+    const YAML::Node n = node_[key];
+    if (!n.IsScalar() || !std::regex_match(n.Scalar(), std::regex(regex))) {
+      Fail(Key(key), expected, n);
+    }
+    return n.Scalar();
+  }
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& expected,
+                         const YAML::Node& n = YAML::Node()) const {
+    std::string got;
+    if (n.IsDefined() && n.IsScalar()) got = " (got '" + n.Scalar() + "')";
+    if (n.IsDefined() && n.IsSequence()) got = " (got a list)";
+    if (n.IsDefined() && n.IsMap()) got = " (got a mapping)";
+    const std::string where = n.IsDefined() ? source_ + ":" + Line(n) : source_;
+    throw InputError(where + ": " + key + ": expected " + expected + got);
+  }
+
+  static std::string Line(const YAML::Node& n) {
+    return n.Mark().line >= 0 ? std::to_string(n.Mark().line + 1) : std::string("?");
+  }
+
+ private:
+  static std::string RangeText(double lo, double hi, bool lo_open) {
+    std::ostringstream os;
+    os << "a number in " << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
+    return os.str();
+  }
+  YAML::Node node_;
+  std::string path_;
+  std::string source_;
+};
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::vector<Eigen::Vector2d> ParseRoute(const YAML::Node& n, const MapReader& road) {
+  const std::string key = road.Key("route");
+  if (!n.IsSequence()) road.Fail(key, "a list of [x, y] waypoints in metres", n);
+  if (n.size() < 2) road.Fail(key, "at least 2 waypoints [x, y] (got " + std::to_string(n.size()) + ")", n);
+  std::vector<Eigen::Vector2d> route;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string ki = key + "[" + std::to_string(i) + "]";
+    const YAML::Node p = n[i];
+    double x = 0, y = 0;
+    if (!p.IsSequence() || p.size() != 2 || !p[0].IsScalar() || !p[1].IsScalar() ||
+        !YAML::convert<double>::decode(p[0], x) || !YAML::convert<double>::decode(p[1], y) ||
+        !std::isfinite(x) || !std::isfinite(y) || std::abs(x) > 1e5 || std::abs(y) > 1e5) {
+      road.Fail(ki, "a waypoint [x, y] of two numbers within +-100000 m", p);
+    }
+    Eigen::Vector2d q(x, y);
+    if (!route.empty() && (q - route.back()).norm() < 0.5) {
+      road.Fail(ki, "a waypoint at least 0.5 m from the previous one", p);
+    }
+    route.push_back(q);
+  }
+  return route;
+}
+
+std::vector<BumpSpec> ParseBumps(const YAML::Node& n, const MapReader& road) {
+  const std::string key = road.Key("bumps");
+  std::vector<BumpSpec> bumps;
+  if (n.IsNull()) return bumps;
+  if (!n.IsSequence()) road.Fail(key, "a list of {at_m, height_m, length_m}", n);
+  for (size_t i = 0; i < n.size(); ++i) {
+    MapReader b(n[i], key + "[" + std::to_string(i) + "]", road.source(),
+                {"at_m", "height_m", "length_m"});
+    BumpSpec bump;
+    if (!b.Has("at_m")) b.Fail(b.Key("at_m"), "a distance along the route in metres (required)", n[i]);
+    bump.at_m = b.Double("at_m", bump.at_m, 0.0, 1e6);
+    bump.height_m = b.Double("height_m", bump.height_m, 0.0, 0.5);
+    bump.length_m = b.Double("length_m", bump.length_m, 0.05, 30.0);
+    bumps.push_back(bump);
+  }
+  return bumps;
+}
+
+void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera* c) {
+  MapReader r(n, "camera", source,
+              {"width", "height", "hfov_deg", "fps", "mount", "exposure_ms", "noise_sigma",
+               "rolling_shutter_ms"});
+  c->width = int(r.Int("width", c->width, 16, 8192));
+  c->height = int(r.Int("height", c->height, 16, 8192));
+  c->hfov_deg = r.Double("hfov_deg", c->hfov_deg, 1.0, 170.0);
+  c->fps = int(r.Int("fps", c->fps, 1, 240));
+  if (r.Has("mount")) {
+    MapReader m(r.Get("mount"), "camera.mount", source, {"forward_m", "up_m", "pitch_deg"});
+    c->mount.forward_m = m.Double("forward_m", c->mount.forward_m, -10.0, 10.0);
+    c->mount.up_m = m.Double("up_m", c->mount.up_m, 0.05, 10.0);
+    c->mount.pitch_deg = m.Double("pitch_deg", c->mount.pitch_deg, -89.0, 89.0);
+  }
+  c->exposure_ms = r.Double("exposure_ms", c->exposure_ms, 0.0, 1000.0);
+  if (c->exposure_ms >= 1000.0 / c->fps) {
+    r.Fail("camera.exposure_ms", "a shutter time shorter than the frame period " +
+                                     std::to_string(1000.0 / c->fps) + " ms",
+           r.Get("exposure_ms"));
+  }
+  c->noise_sigma = r.Double("noise_sigma", c->noise_sigma, 0.0, 100.0);
+  c->rolling_shutter_ms = r.Double("rolling_shutter_ms", c->rolling_shutter_ms, 0.0, 1000.0 / c->fps);
+}
+
+void ParseRoad(const YAML::Node& n, const std::string& source, ScenarioRoad* road) {
+  MapReader r(n, "road", source, {"route", "width_m", "roughness", "bumps"});
+  if (r.Has("route")) road->route = ParseRoute(r.Get("route"), r);
+  road->width_m = r.Double("width_m", road->width_m, 1.0, 50.0);
+  if (r.Has("roughness")) {
+    MapReader g(r.Get("roughness"), "road.roughness", source, {"amplitude_m", "wavelength_m"});
+    road->roughness_amplitude_m = g.Double("amplitude_m", road->roughness_amplitude_m, 0.0, 0.3);
+    road->roughness_wavelength_m = g.Double("wavelength_m", road->roughness_wavelength_m, 0.2, 100.0);
+  }
+  if (r.Has("bumps")) road->bumps = ParseBumps(r.Get("bumps"), r);
+  const double length = PolylineLength(road->route);
+  for (size_t i = 0; i < road->bumps.size(); ++i) {
+    const BumpSpec& b = road->bumps[i];
+    if (b.at_m - b.length_m / 2 < 0.0 || b.at_m + b.length_m / 2 > length) {
+      std::ostringstream os;
+      os << "a bump lying on the route, 0 <= at_m -+ length_m/2 <= " << length
+         << " m (the route length); got at_m " << b.at_m;
+      r.Fail("road.bumps[" + std::to_string(i) + "].at_m", os.str());
+    }
+  }
+}
+
+void ParseImu(const YAML::Node& n, const std::string& source, ScenarioImu* imu) {
+  MapReader r(n, "imu", source,
+              {"rate_hz", "noise", "gyro_noise_density", "gyro_random_walk", "accel_noise_density",
+               "accel_random_walk"});
+  imu->rate_hz = int(r.Int("rate_hz", imu->rate_hz, 10, 2000));
+  imu->noise = r.Bool("noise", imu->noise);
+  imu->gyro_noise_density = r.Double("gyro_noise_density", imu->gyro_noise_density, 0.0, 1.0);
+  imu->gyro_random_walk = r.Double("gyro_random_walk", imu->gyro_random_walk, 0.0, 1.0);
+  imu->accel_noise_density = r.Double("accel_noise_density", imu->accel_noise_density, 0.0, 10.0);
+  imu->accel_random_walk = r.Double("accel_random_walk", imu->accel_random_walk, 0.0, 10.0);
+}
+
+Scenario ParseRoot(const YAML::Node& root, const std::string& source) {
+  MapReader r(root, "", source,
+              {"name", "seed", "duration_s", "scene", "vehicle", "camera", "road", "shake",
+               "conditions", "imu"});
+  Scenario s;
+  if (!r.Has("name")) r.Fail("name", "a scenario name matching [a-z0-9-]+ (required)");
+  s.name = r.Pattern("name", s.name, "[a-z0-9-]+", "a name matching [a-z0-9-]+");
+  s.seed = uint64_t(r.Int("seed", 0, 0, std::numeric_limits<int64_t>::max()));
+  s.duration_s = r.Double("duration_s", s.duration_s, 0.0, 3600.0, true);
+  s.scene = r.Pattern("scene", s.scene, "[A-Za-z0-9_-]+", "a folder name under scenes/ ([A-Za-z0-9_-]+)");
+  if (r.Has("vehicle")) {
+    MapReader v(r.Get("vehicle"), "vehicle", source, {"preset", "speed_mps"});
+    s.vehicle_preset = v.Choice("preset", s.vehicle_preset, {"car", "robot"});
+    s.speed_mps = v.Double("speed_mps", s.speed_mps, 0.0, 40.0, true);
+  }
+  if (r.Has("camera")) ParseCamera(r.Get("camera"), source, &s.camera);
+  if (r.Has("road")) ParseRoad(r.Get("road"), source, &s.road);
+  if (r.Has("shake")) {
+    MapReader k(r.Get("shake"), "shake", source, {"scale", "mount_vibration"});
+    s.shake.scale = k.Double("scale", s.shake.scale, 0.0, 100.0);
+    if (k.Has("mount_vibration")) {
+      MapReader m(k.Get("mount_vibration"), "shake.mount_vibration", source,
+                  {"amplitude_deg", "freq_hz"});
+      s.shake.vibration_amplitude_deg = m.Double("amplitude_deg", 0.0, 0.0, 20.0);
+      s.shake.vibration_freq_hz = m.Double("freq_hz", s.shake.vibration_freq_hz, 0.5, 100.0);
+    }
+  }
+  if (r.Has("conditions")) {
+    MapReader c(r.Get("conditions"), "conditions", source, {"time", "weather"});
+    s.time_of_day = c.Choice("time", s.time_of_day, {"day", "night"});
+    s.weather = c.Choice("weather", s.weather, {"clear", "rain", "snow"});
+  }
+  if (r.Has("imu")) ParseImu(r.Get("imu"), source, &s.imu);
+  return s;
+}
+
+void Emit(YAML::Emitter& e, const std::string& key, double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  e << YAML::Key << key << YAML::Value << os.str();
+}
+
+}  // namespace
+
+double PolylineLength(const std::vector<Eigen::Vector2d>& route) {
+  double length = 0.0;
+  for (size_t i = 1; i < route.size(); ++i) length += (route[i] - route[i - 1]).norm();
+  return length;
+}
+
+void Scenario::Check() const {
+  auto fail = [](const std::string& key, const std::string& what) {
+    throw InputError("scenario: " + key + ": expected " + what);
+  };
+  if (!std::regex_match(name, std::regex("[a-z0-9-]+"))) fail("name", "a name matching [a-z0-9-]+");
+  if (!(duration_s > 0.0 && duration_s <= 3600.0)) fail("duration_s", "a number in (0, 3600]");
+  if (!(shake.scale >= 0.0 && shake.scale <= 100.0)) fail("shake.scale", "a number in [0, 100]");
+  if (!(speed_mps > 0.0 && speed_mps <= 40.0)) fail("vehicle.speed_mps", "a number in (0, 40]");
+  if (road.route.size() < 2) fail("road.route", "at least 2 waypoints");
+  if (camera.fps < 1 || camera.fps > 240) fail("camera.fps", "an integer in [1, 240]");
+  if (camera.exposure_ms < 0.0 || camera.exposure_ms >= 1000.0 / camera.fps) {
+    fail("camera.exposure_ms", "a shutter time in [0, frame period)");
+  }
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw InputError(source + ": empty scenario file (expected a mapping with at least 'name')");
+  Scenario s = ParseRoot(root, source);
+  s.Check();
+  return s;
+}
+
+Scenario LoadScenario(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path)) {
+    throw InputError(path.string() + ": cannot open the scenario file (expected a readable YAML file)");
+  }
+  std::ostringstream os;
+  os << in.rdbuf();
+  return ParseScenario(os.str(), path.string());
+}
+
+void ApplyOverrides(const ScenarioOverrides& overrides, Scenario* scenario) {
+  if (overrides.shake_scale) {
+    if (!(*overrides.shake_scale >= 0.0 && *overrides.shake_scale <= 100.0)) {
+      throw InputError("--shake: expected a number in [0, 100]");
+    }
+    scenario->shake.scale = *overrides.shake_scale;
+  }
+  if (overrides.seed) scenario->seed = *overrides.seed;
+  if (overrides.duration_s) {
+    if (!(*overrides.duration_s > 0.0 && *overrides.duration_s <= 3600.0)) {
+      throw InputError("--duration: expected a number of seconds in (0, 3600]");
+    }
+    scenario->duration_s = *overrides.duration_s;
+  }
+  scenario->Check();
+}
+
+std::string ScenarioToYaml(const Scenario& s) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+  Emit(e, "duration_s", s.duration_s);
+  e << YAML::Key << "scene" << YAML::Value << s.scene;
+  e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "preset" << YAML::Value << s.vehicle_preset;
+  Emit(e, "speed_mps", s.speed_mps);
+  e << YAML::EndMap;
+  const ScenarioCamera& c = s.camera;
+  e << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "width" << YAML::Value << c.width;
+  e << YAML::Key << "height" << YAML::Value << c.height;
+  Emit(e, "hfov_deg", c.hfov_deg);
+  e << YAML::Key << "fps" << YAML::Value << c.fps;
+  e << YAML::Key << "mount" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Emit(e, "forward_m", c.mount.forward_m);
+  Emit(e, "up_m", c.mount.up_m);
+  Emit(e, "pitch_deg", c.mount.pitch_deg);
+  e << YAML::EndMap;
+  Emit(e, "exposure_ms", c.exposure_ms);
+  Emit(e, "noise_sigma", c.noise_sigma);
+  Emit(e, "rolling_shutter_ms", c.rolling_shutter_ms);
+  e << YAML::EndMap;
+  e << YAML::Key << "road" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "route" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const auto& p : s.road.route) {
+    std::ostringstream x, y;
+    x.precision(17);
+    y.precision(17);
+    x << p.x();
+    y << p.y();
+    e << YAML::Flow << YAML::BeginSeq << x.str() << y.str() << YAML::EndSeq;
+  }
+  e << YAML::EndSeq;
+  Emit(e, "width_m", s.road.width_m);
+  e << YAML::Key << "roughness" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Emit(e, "amplitude_m", s.road.roughness_amplitude_m);
+  Emit(e, "wavelength_m", s.road.roughness_wavelength_m);
+  e << YAML::EndMap;
+  e << YAML::Key << "bumps" << YAML::Value << YAML::BeginSeq;
+  for (const auto& b : s.road.bumps) {
+    e << YAML::Flow << YAML::BeginMap;
+    Emit(e, "at_m", b.at_m);
+    Emit(e, "height_m", b.height_m);
+    Emit(e, "length_m", b.length_m);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::EndMap;
+  e << YAML::Key << "shake" << YAML::Value << YAML::BeginMap;
+  Emit(e, "scale", s.shake.scale);
+  e << YAML::Key << "mount_vibration" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Emit(e, "amplitude_deg", s.shake.vibration_amplitude_deg);
+  Emit(e, "freq_hz", s.shake.vibration_freq_hz);
+  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::Key << "conditions" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "time" << YAML::Value << s.time_of_day;
+  e << YAML::Key << "weather" << YAML::Value << s.weather;
+  e << YAML::EndMap;
+  e << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "rate_hz" << YAML::Value << s.imu.rate_hz;
+  e << YAML::Key << "noise" << YAML::Value << YAML::TrueFalseBool << s.imu.noise;
+  Emit(e, "gyro_noise_density", s.imu.gyro_noise_density);
+  Emit(e, "gyro_random_walk", s.imu.gyro_random_walk);
+  Emit(e, "accel_noise_density", s.imu.accel_noise_density);
+  Emit(e, "accel_random_walk", s.imu.accel_random_walk);
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace abslam::sim

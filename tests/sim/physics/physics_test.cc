@@ -1,0 +1,100 @@
+// Physics: a 10 cm bump at 8 m/s swings the ground-truth camera pitch by >= 1 deg, the same
+// drive on a smooth road by < 0.1 deg; the car's static ride height matches its preset.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/physics/vehicle_sim.h"
+#include "sim/road/road.h"
+#include "sim/scenario/scenario.h"
+
+namespace abslam::sim {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+double CameraPitchDeg(const Rigid3d& world_from_cam) {
+  const Eigen::Vector3d forward = world_from_cam.RotationMatrix().col(2);
+  return std::asin(std::clamp(forward.z(), -1.0, 1.0)) * kRadToDeg;
+}
+
+struct Drive {
+  double pitch_swing_deg = 0.0;
+  double min_speed = 1e9, max_speed = 0.0;
+  double max_lateral_m = 0.0;
+};
+
+Drive DriveOver(const std::vector<BumpSpec>& bumps, double speed, const std::string& preset = "car") {
+  Scenario s;
+  s.name = "t";
+  s.speed_mps = speed;
+  s.vehicle_preset = preset;
+  s.road.route = {{0, 0}, {100, 0}};
+  s.road.bumps = bumps;
+  const Road road({{0, 0}, {100, 0}}, RoadOptionsFromScenario(s));
+  VehicleSim sim(road, VehicleSimOptionsFromScenario(s, 1.0 / 600.0));
+  sim.Start();
+  Drive d;
+  double lo = 1e9, hi = -1e9;
+  while (sim.state().s_m < 80.0) {
+    const SubstepState& st = sim.Step();
+    const double p = CameraPitchDeg(st.world_from_cam);
+    lo = std::min(lo, p);
+    hi = std::max(hi, p);
+    d.min_speed = std::min(d.min_speed, st.speed_mps);
+    d.max_speed = std::max(d.max_speed, st.speed_mps);
+    d.max_lateral_m = std::max(d.max_lateral_m, std::abs(st.world_from_body.translation.y()));
+    if (st.t_s > 30.0) break;
+  }
+  d.pitch_swing_deg = hi - lo;
+  return d;
+}
+
+TEST(Physics, BumpSwingsCameraPitchSmoothRoadDoesNot) {
+  const Drive bump = DriveOver({BumpSpec{40.0, 0.10, 0.5}}, 8.0);
+  const Drive smooth = DriveOver({}, 8.0);
+  std::printf("pitch swing: bump %.3f deg, smooth %.4f deg; speed %.2f..%.2f m/s\n", bump.pitch_swing_deg,
+              smooth.pitch_swing_deg, bump.min_speed, bump.max_speed);
+  EXPECT_GE(bump.pitch_swing_deg, 1.0);
+  EXPECT_LT(smooth.pitch_swing_deg, 0.1);
+  EXPECT_GT(bump.min_speed, 6.5);  // the driver holds speed over the bump
+  EXPECT_LT(bump.max_lateral_m, 0.05);
+}
+
+TEST(Physics, CarPresetNumbers) {
+  const VehiclePreset car = CarPreset();
+  EXPECT_NEAR(car.mass_kg, 1300.0, 1e-9);
+  EXPECT_NEAR(car.wheelbase_m(), 2.7, 1e-9);
+  const double k = car.StiffnessPerMass();
+  EXPECT_NEAR(std::sqrt(4 * k) / (2 * 3.14159265358979323846), 1.3, 1e-9);
+  EXPECT_NEAR(4 * car.DampingPerMass() / (2 * std::sqrt(4 * k)), 0.3, 1e-9);
+  // Peak suspension load over a 10 cm bump stays well under the force limit: spring alone at
+  // full travel is k m travel per wheel.
+  EXPECT_GT(car.max_suspension_force_n, 3.0 * k * car.mass_kg * car.suspension_travel_m);
+}
+
+TEST(Physics, RobotShakesMoreOnRoughGround) {
+  Scenario s;
+  s.name = "t";
+  s.speed_mps = 1.5;
+  s.vehicle_preset = "robot";
+  s.road.bumps.clear();
+  s.road.roughness_amplitude_m = 0.01;
+  s.road.roughness_wavelength_m = 1.0;
+  s.camera.mount.up_m = 0.4;
+  const Road road({{0, 0}, {60, 0}}, RoadOptionsFromScenario(s));
+  VehicleSim sim(road, VehicleSimOptionsFromScenario(s, 1.0 / 600.0));
+  sim.Start();
+  double lo = 1e9, hi = -1e9;
+  while (sim.state().s_m < 20.0 && sim.state().t_s < 30.0) {
+    const double p = CameraPitchDeg(sim.Step().world_from_cam);
+    lo = std::min(lo, p);
+    hi = std::max(hi, p);
+  }
+  std::printf("robot pitch swing on 1 cm roughness: %.3f deg\n", hi - lo);
+  EXPECT_GT(hi - lo, 1.0);
+}
+
+}  // namespace
+}  // namespace abslam::sim
