@@ -1,17 +1,53 @@
-// abslam stress: placeholder until its issue lands; it refuses to run rather than pretend.
-#include <cstdio>
+// abslam stress: sweep the shake amplitude of one scenario (or, for a recorded sequence
+// folder, the degrees of `abslam shake`) per mode; breakdown amplitude per mode and curves.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <thread>
 
 #include "tools/abslam/command.h"
+#include "tools/suite/suite.h"
 
 namespace abslam::cli {
 
 Command AddStress(CLI::App& parent) {
+  auto o = std::make_shared<suite::StressOptions>();
   Command cmd;
-  cmd.app = parent.add_subcommand("stress", "(not built yet)");
-  cmd.app->allow_extras();
-  cmd.run = [] {
-    std::fprintf(stderr, "abslam stress: not available in this build yet\n");
-    return 2;
+  cmd.app = parent.add_subcommand(
+      "stress", "sweep shake amplitudes per mode: completion, ATE, RPE and the breakdown amplitude");
+  CLI::App* app = cmd.app;
+  o->runner.parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o->runner.report_dir = "out/stress";
+  app->add_option("input", o->input, "SCENARIO.yaml, or a recorded sequence folder with groundtruth.txt")
+      ->required();
+  app->add_option("--amplitudes", o->amplitudes, "shake.scale values (degrees for a sequence folder)")
+      ->capture_default_str();
+  app->add_option("--modes", o->modes, "comma-separated SLAM modes")->capture_default_str();
+  app->add_option("--seeds", o->seeds, "sequence folder: vibration seeds per amplitude")->capture_default_str();
+  app->add_option("--exposure-ms", o->exposure_ms, "sequence folder: exposure blur of the shaken copy")
+      ->capture_default_str();
+  app->add_option("--duration", o->duration_s, "scenario: cut to this many seconds");
+  app->add_option("-j,--jobs", o->runner.parallel, "jobs at once (default: number of cores)");
+  app->add_option("--report", o->runner.report_dir, "report folder")->capture_default_str();
+  app->add_option("--cache", o->runner.cache_dir, "cache folder for sequences")->capture_default_str();
+  app->add_option("--timeout", o->runner.job_timeout_s, "time limit per job step in seconds")
+      ->capture_default_str();
+  app->add_flag("--resume", o->runner.resume, "keep the results of jobs that completed before");
+  app->add_option("--abslam", o->runner.abslam_exe, "program whose subcommands are called")->group("");
+  cmd.run = [o] {
+    if (o->runner.abslam_exe == "/proc/self/exe") {
+      std::error_code ec;
+      const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+      if (!ec) o->runner.abslam_exe = p.string();
+    }
+    std::ifstream in("/proc/self/cmdline", std::ios::binary);
+    std::string line((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (char& c : line) {
+      if (c == '\0') c = ' ';
+    }
+    o->command_line = line;
+    return suite::RunStress(*o);
   };
   return cmd;
 }

@@ -1,17 +1,84 @@
-// abslam suite: placeholder until its issue lands; it refuses to run rather than pretend.
-#include <cstdio>
+// abslam suite / abslam suite merge: generate -> run --deterministic -> eval for every
+// scenario x mode, baseline comparison and the report (SPEC.md sections 1 and 6).
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <thread>
 
 #include "tools/abslam/command.h"
+#include "tools/suite/suite.h"
 
 namespace abslam::cli {
+namespace {
+
+std::string SelfExe() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("/proc/self/exe") : p.string();
+}
+
+std::string Joined(int argc_hint) {
+  (void)argc_hint;
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (char& c : all) {
+    if (c == '\0') c = ' ';
+  }
+  while (!all.empty() && all.back() == ' ') all.pop_back();
+  return all;
+}
+
+void AddRunnerFlags(CLI::App* app, suite::RunnerOptions* r) {
+  app->add_option("-j,--jobs", r->parallel, "jobs at once (default: number of cores)");
+  app->add_option("--report", r->report_dir, "report folder (results.json, report.md, index.html)")
+      ->capture_default_str();
+  app->add_option("--cache", r->cache_dir, "cache folder for generated / shaken sequences")
+      ->capture_default_str();
+  app->add_option("--timeout", r->job_timeout_s, "time limit per job step in seconds; a job over it is killed")
+      ->capture_default_str();
+  app->add_flag("--resume", r->resume, "keep the results of jobs that completed in an earlier run");
+  app->add_option("--abslam", r->abslam_exe, "program whose generate/run/eval/shake are called")
+      ->group("");  // hidden: tests substitute stand-ins
+}
+
+}  // namespace
 
 Command AddSuite(CLI::App& parent) {
+  auto opts = std::make_shared<suite::SuiteOptions>();
+  auto merge = std::make_shared<suite::MergeOptions>();
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
   Command cmd;
-  cmd.app = parent.add_subcommand("suite", "(not built yet)");
-  cmd.app->allow_extras();
-  cmd.run = [] {
-    std::fprintf(stderr, "abslam suite: not available in this build yet\n");
-    return 2;
+  cmd.app = parent.add_subcommand(
+      "suite", "generate -> run -> eval for every scenario x mode, compare with the baseline, write the report");
+  CLI::App* app = cmd.app;
+  opts->runner.parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  app->add_option("scenarios", opts->inputs, "scenario files or folders (default: scenarios/)");
+  app->add_option("--modes", opts->modes, "comma-separated SLAM modes")->capture_default_str();
+  app->add_option("--baseline", opts->baseline, "baseline file (default: scenarios/baseline.json if present)");
+  app->add_flag("--update-baseline", opts->update_baseline, "rewrite the baseline from these results");
+  app->add_option("--shard", opts->shard, "run only share K of N of the jobs, e.g. 2/4");
+  app->add_option("--duration", opts->duration_s, "cut every scenario to this many seconds (generate --duration)");
+  app->add_flag("--keep-going", opts->keep_going, "run the valid scenarios when some fail validation (exit 2)");
+  AddRunnerFlags(app, &opts->runner);
+
+  CLI::App* m = app->add_subcommand("merge", "combine shard reports into one report");
+  m->add_option("shard_reports", *merge_dirs, "shard report folders")->required();
+  m->add_option("--report", merge->report_dir, "merged report folder")->capture_default_str();
+  m->add_option("--baseline", merge->baseline, "re-compare the merged results with this baseline");
+
+  cmd.run = [opts, merge, merge_dirs, m] {
+    const std::string line = Joined(0);
+    if (m->parsed()) {
+      for (const auto& d : *merge_dirs) merge->shard_dirs.emplace_back(d);
+      merge->command_line = line;
+      return suite::MergeReports(*merge);
+    }
+    if (opts->runner.abslam_exe == "/proc/self/exe") opts->runner.abslam_exe = SelfExe();
+    opts->command_line = line;
+    return suite::RunSuite(*opts);
   };
   return cmd;
 }

@@ -1,0 +1,86 @@
+// The suite's job model: inputs (scenario files or recorded sequence folders), the jobs
+// (input x mode [x amplitude x seed]), the content-hash cache key of each job's sequence, and the
+// deterministic shard share. No I/O beyond reading the inputs.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace abslam::suite {
+
+// One scenario YAML, or a recorded sequence folder with ground truth (stress / shake).
+struct SuiteInput {
+  std::filesystem::path path;
+  std::string name;          // scenario `name`, or the folder name for a sequence
+  bool is_sequence = false;  // true: a recorded folder, shaken with `abslam shake`
+  std::string content;       // scenario text; for a sequence, a fingerprint of its index files
+};
+
+struct Job {
+  int index = 0;  // position in the full, unsharded job list
+  SuiteInput input;
+  std::string mode;                  // "orb" | "ab"
+  std::optional<double> amplitude;   // stress: shake.scale, or degrees for a sequence
+  std::optional<int> seed;           // stress on a sequence: vibration seed
+  std::optional<double> duration_s;  // generate --duration
+  double exposure_ms = 10.0;         // shake --exposure-ms (sequences only)
+
+  // Folder-safe unique id, e.g. "bumpy-day__ab" or "kitti-07__a2__s1__orb".
+  std::string Id() const;
+  // Id of the sequence this job runs on (shared by the modes of one input/amplitude/seed).
+  std::string SequenceId() const;
+  // Hash of the input content, the generate/shake overrides and the abslam version string.
+  std::string CacheKey() const;
+};
+
+// Version string folded into every cache key ("abslam 0.1.0").
+std::string AbslamVersion();
+
+// 128-bit content hash as 32 hex digits (two independent FNV-1a 64 lanes). Not cryptographic:
+// it only keys a local cache.
+std::string ContentHash(const std::string& data);
+
+// Parses "orb,ab". Throws InputError naming the unknown mode; an empty list is an error too.
+std::vector<std::string> ParseModes(const std::string& text);
+
+// Parses "0,0.5,1,2,4" (non-negative, strictly increasing after sorting duplicates away).
+std::vector<double> ParseAmplitudes(const std::string& text);
+
+struct Shard {
+  int k = 1, n = 1;  // 1 <= k <= n
+  bool Contains(int job_index, int job_count) const;
+};
+// Parses "K/N". Throws InputError ("--shard 3/2: expected K/N with 1 <= K <= N").
+Shard ParseShard(const std::string& text);
+
+// Reads a scenario file: YAML that parses, with a `name` matching [a-z0-9-]+. Throws
+// InputError naming the file (and the key) when it does not. Full schema validation is
+// generate's; its exit 2 then fails the job with the message in the log.
+SuiteInput LoadScenario(const std::filesystem::path& path);
+
+// A recorded sequence folder for stress/shake: must hold groundtruth.txt. Throws InputError.
+SuiteInput LoadSequenceInput(const std::filesystem::path& dir);
+
+// True when `dir` looks like a recorded sequence (image_0/, mav0/, or rgb.txt) and not a
+// folder of scenario files.
+bool IsSequenceFolder(const std::filesystem::path& dir);
+
+struct InputProblem {
+  std::filesystem::path path;
+  std::string message;
+};
+
+// Expands files and folders (a folder contributes its *.yaml / *.yml, sorted by name) into
+// scenarios. Bad scenarios go to `problems` (message names the file); duplicate names too.
+std::vector<SuiteInput> CollectScenarios(const std::vector<std::string>& paths,
+                                         std::vector<InputProblem>* problems);
+
+// input-major, mode-minor: index i = input * modes + mode.
+std::vector<Job> MakeSuiteJobs(const std::vector<SuiteInput>& inputs,
+                               const std::vector<std::string>& modes,
+                               std::optional<double> duration_s);
+
+}  // namespace abslam::suite

@@ -1,0 +1,452 @@
+#include "tools/suite/report.h"
+
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "slam/util/atomic_file.h"
+#include "tools/suite/job.h"
+#include "tools/suite/process.h"
+
+namespace abslam::suite {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double Value(const Record& r, const char* key, const char* sub = nullptr) {
+  if (!r.contains(key)) return std::nan("");
+  const json* v = &r[key];
+  if (sub) {
+    if (!v->is_object() || !v->contains(sub)) return std::nan("");
+    v = &(*v)[sub];
+  }
+  return v->is_number() ? v->get<double>() : std::nan("");
+}
+
+std::string Fmt(double v, int precision = 3) {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", precision, v);
+  return buf;
+}
+
+std::string Html(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string ModeLabel(const std::string& mode) {
+  return mode == "ab" ? "ORB-SLAM3AB (ab)" : mode == "orb" ? "ORB-SLAM3 (orb)" : mode;
+}
+
+bool Failed(const Record& r) { return r.value("status", "") == "failed"; }
+
+// Rows (scenario) -> mode -> record, in first-appearance order; stress runs are left out.
+struct Table {
+  std::vector<std::string> rows;
+  std::map<std::string, std::map<std::string, const Record*>> cells;
+};
+
+Table SummaryTable(const std::vector<Record>& records) {
+  Table t;
+  for (const auto& r : records) {
+    if (!r.contains("scenario") || r.contains("amplitude")) continue;
+    const std::string s = r["scenario"];
+    if (!t.cells.count(s)) t.rows.push_back(s);
+    t.cells[s][r.value("mode", "")] = &r;
+  }
+  return t;
+}
+
+struct Counts {
+  int pass = 0, regression = 0, failed = 0;
+};
+
+Counts Count(const std::vector<Record>& records) {
+  Counts c;
+  for (const auto& r : records) {
+    const std::string s = r.value("status", "");
+    if (s == "pass") ++c.pass;
+    if (s == "regression") ++c.regression;
+    if (s == "failed") ++c.failed;
+  }
+  return c;
+}
+
+std::string MachineLine(const json& m) {
+  std::ostringstream s;
+  s << m.value("host", "?") << ", " << m.value("cpu", "?") << ", " << m.value("cores", 0)
+    << " cores, " << m.value("os", "?");
+  return s.str();
+}
+
+// ---------------------------------------------------------------- markdown
+std::string Markdown(const std::vector<Record>& records, const ReportInfo& info) {
+  std::ostringstream md;
+  const Counts c = Count(records);
+  md << "# " << info.title << "\n\n";
+  md << "- commit: `" << info.commit << "`\n- machine: " << MachineLine(info.machine) << "\n";
+  md << "- wall time: " << Fmt(info.wall_s, 1) << " s\n";
+  if (!info.command_line.empty()) md << "- command: `" << info.command_line << "`\n";
+  md << "- baseline: " << (info.baseline_path.empty() ? "none" : "`" + info.baseline_path + "`") << "\n";
+  md << "- runs: " << records.size() << " (" << c.pass << " pass, " << c.regression << " regression, "
+     << c.failed << " failed)\n\n";
+  for (const auto& p : info.problems) md << "> **bad input skipped:** " << p << "\n\n";
+  if (info.kind == "stress" && info.stress.is_object()) {
+    md << "## Stress: completion and ATE against amplitude\n\n";
+    md << "Amplitude unit: " << info.stress.value("unit", "") << ". Breakdown = smallest amplitude with "
+       << "completion < 0.9 or ATE > 3 % of the path.\n\n";
+    for (const auto& [mode, b] : info.stress["breakdown"].items()) {
+      md << "- **" << ModeLabel(mode) << "** breakdown amplitude: "
+         << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3)) << "\n";
+    }
+    md << "\n| amplitude |";
+    for (const auto& m : info.modes) md << " " << m << " completion | " << m << " runs ok | " << m << " ATE % | " << m << " RPE m |";
+    md << "\n|---|";
+    for (size_t i = 0; i < info.modes.size(); ++i) md << "---|---|---|---|";
+    md << "\n";
+    for (const auto& row : info.stress["rows"]) {
+      md << "| " << Fmt(row["amplitude"].get<double>(), 2) << " |";
+      for (const auto& m : info.modes) {
+        const json& cell = row["modes"].contains(m) ? row["modes"][m] : json::object();
+        md << " " << Fmt(cell.value("completion", std::nan("")), 3) << " | " << cell.value("runs_ok", 0) << "/"
+           << cell.value("runs", 0) << " | " << Fmt(cell.value("ate_pct", std::nan("")), 3) << " | "
+           << Fmt(cell.value("rpe", std::nan("")), 4) << " |";
+      }
+      md << "\n";
+    }
+    md << "\n![stress curves](stress.svg)\n\n";
+  } else {
+    md << "## Summary (ATE and RPE rmse in metres; x = failed run)\n\n| scenario |";
+    for (const auto& m : info.modes) md << " " << ModeLabel(m) << " ATE | RPE |";
+    md << "\n|---|";
+    for (size_t i = 0; i < info.modes.size(); ++i) md << "---:|---:|";
+    md << "\n";
+    const Table t = SummaryTable(records);
+    for (const auto& s : t.rows) {
+      md << "| `" << s << "` |";
+      for (const auto& m : info.modes) {
+        auto it = t.cells.at(s).find(m);
+        if (it == t.cells.at(s).end()) {
+          md << " | |";
+        } else if (Failed(*it->second)) {
+          md << " x | x |";
+        } else {
+          const bool reg = IsRegression(*it->second);
+          const std::string w = reg ? "**" : "";
+          md << " " << w << Fmt(Value(*it->second, "ate", "rmse")) << w << (reg ? " ⚠" : "") << " | " << w
+             << Fmt(Value(*it->second, "rpe_trans", "rmse")) << w << " |";
+        }
+      }
+      md << "\n";
+    }
+    md << "\n";
+  }
+  md << "## Regressions\n\n";
+  int n_reg = 0;
+  for (const auto& r : records) {
+    if (!IsRegression(r)) continue;
+    ++n_reg;
+    md << "- ⚠ **" << r.value("job_id", "") << "**:";
+    for (const auto& reason : r["regression_reasons"]) md << " " << reason.get<std::string>() << ";";
+    md << " log `" << r.value("log", "") << "`\n";
+  }
+  if (n_reg == 0) md << "None.\n";
+  md << "\n## Failed runs\n\n";
+  int n_failed = 0;
+  for (const auto& r : records) {
+    if (!Failed(r)) continue;
+    ++n_failed;
+    md << "- x **" << r.value("job_id", "") << "**: "
+       << r.value("error", "completion " + Fmt(Value(r, "completion"))) << "; log `" << r.value("log", "")
+       << "`\n";
+  }
+  if (n_failed == 0) md << "None.\n";
+  md << "\n## All runs\n\n| run | status | completion | ATE m | ATE % | RPE m | RPE deg | frames | "
+        "track ms median | track ms p95 | fps | wall s |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& r : records) {
+    md << "| `" << r.value("job_id", "") << "` | " << r.value("status", "") << " | "
+       << Fmt(Value(r, "completion")) << " | " << Fmt(Value(r, "ate", "rmse")) << " | "
+       << Fmt(Value(r, "ate_pct")) << " | " << Fmt(Value(r, "rpe_trans", "rmse"), 4) << " | "
+       << Fmt(Value(r, "rpe_rot_deg", "rmse"), 3) << " | " << Fmt(Value(r, "frames"), 0) << " | "
+       << Fmt(Value(r, "track_ms_median"), 2) << " | " << Fmt(Value(r, "track_ms_p95"), 2) << " | "
+       << Fmt(Value(r, "fps"), 1) << " | " << Fmt(Value(r, "wall_s"), 1) << " |\n";
+  }
+  md << "\n## Trajectories\n\n";
+  for (const auto& r : records) {
+    if (!r.contains("plot")) continue;
+    md << "### " << r.value("job_id", "") << "\n\n![" << r.value("job_id", "") << "](" << r.value("plot", "")
+       << ")\n\n";
+  }
+  return md.str();
+}
+
+// ---------------------------------------------------------------- HTML
+const char* kCss = R"(body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;margin:24px;color:#222;max-width:1400px}
+h1{font-size:24px;margin-bottom:4px}h2{font-size:19px;border-bottom:1px solid #ccc;padding-bottom:3px;margin-top:28px}
+table{border-collapse:collapse;font-size:13px;margin:8px 0}th,td{border:1px solid #bbb;padding:4px 8px}
+th{background:#eef1f5}td.n{text-align:right;font-variant-numeric:tabular-nums}
+td.x{text-align:center;color:#a00;font-weight:bold}tr.reg td,td.reg{background:#ffd8d8;font-weight:bold}
+.pass{color:#176b17;font-weight:bold}.failed{color:#a00;font-weight:bold}.regression{color:#c00;font-weight:bold}
+.meta{font-size:13px;color:#444;line-height:1.6}.warn{background:#fff3cd;border:1px solid #e0c060;padding:6px 10px;margin:6px 0}
+.plots{display:flex;flex-wrap:wrap;gap:12px}.plots figure{margin:0;border:1px solid #ddd;padding:6px}
+.plots img{width:440px;height:auto}figcaption{font-size:12px;text-align:center}code{font-size:12px})";
+
+std::string StatusSpan(const std::string& s) { return "<span class=\"" + s + "\">" + s + "</span>"; }
+
+std::string HtmlStress(const ReportInfo& info) {
+  std::ostringstream h;
+  h << "<h2>Stress: completion and ATE against amplitude</h2><p class=\"meta\">Amplitude unit: "
+    << Html(info.stress.value("unit", "")) << ". Breakdown = smallest amplitude with completion &lt; 0.9 "
+    << "or ATE &gt; 3 % of the path.</p><ul>";
+  for (const auto& [mode, b] : info.stress["breakdown"].items()) {
+    h << "<li><b>" << Html(ModeLabel(mode)) << "</b> breakdown amplitude: "
+      << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3)) << "</li>";
+  }
+  h << "</ul><table><tr><th rowspan=2>amplitude</th>";
+  for (const auto& m : info.modes) h << "<th colspan=4>" << Html(ModeLabel(m)) << "</th>";
+  h << "</tr><tr>";
+  for (size_t i = 0; i < info.modes.size(); ++i) h << "<th>completion</th><th>runs ok</th><th>ATE %</th><th>RPE m</th>";
+  h << "</tr>";
+  for (const auto& row : info.stress["rows"]) {
+    h << "<tr><td class=n>" << Fmt(row["amplitude"].get<double>(), 2) << "</td>";
+    for (const auto& m : info.modes) {
+      const json& cell = row["modes"].contains(m) ? row["modes"][m] : json::object();
+      const bool broken = cell.value("broken", false);
+      const std::string cls = broken ? "n reg" : "n";
+      h << "<td class=\"" << cls << "\">" << Fmt(cell.value("completion", std::nan("")), 3) << "</td><td class=\""
+        << cls << "\">" << cell.value("runs_ok", 0) << "/" << cell.value("runs", 0) << "</td><td class=\"" << cls
+        << "\">" << Fmt(cell.value("ate_pct", std::nan("")), 3) << "</td><td class=\"" << cls << "\">"
+        << Fmt(cell.value("rpe", std::nan("")), 4) << "</td>";
+    }
+    h << "</tr>";
+  }
+  h << "</table>" << info.stress_plot_svg;
+  return h.str();
+}
+
+std::string HtmlSummary(const std::vector<Record>& records, const ReportInfo& info) {
+  std::ostringstream h;
+  h << "<h2>Summary</h2><p class=\"meta\">ATE and RPE (translation) rmse in metres, Sim(3)-aligned. "
+    << "x = failed run (completion &lt; 0.9 or crash). Red = regression against the baseline. Bold = best.</p>";
+  h << "<table><tr><th rowspan=2>scenario</th>";
+  for (const auto& m : info.modes) h << "<th colspan=2>" << Html(ModeLabel(m)) << "</th>";
+  h << "</tr><tr>";
+  for (size_t i = 0; i < info.modes.size(); ++i) h << "<th>ATE</th><th>RPE</th>";
+  h << "</tr>";
+  const Table t = SummaryTable(records);
+  for (const auto& s : t.rows) {
+    const auto& row = t.cells.at(s);
+    double best_ate = INFINITY, best_rpe = INFINITY;
+    for (const auto& [m, r] : row) {
+      if (Failed(*r)) continue;
+      best_ate = std::min(best_ate, Value(*r, "ate", "rmse"));
+      best_rpe = std::min(best_rpe, Value(*r, "rpe_trans", "rmse"));
+    }
+    h << "<tr><td><code>" << Html(s) << "</code></td>";
+    for (const auto& m : info.modes) {
+      auto it = row.find(m);
+      if (it == row.end()) {
+        h << "<td></td><td></td>";
+      } else if (Failed(*it->second)) {
+        h << "<td class=x>x</td><td class=x>x</td>";
+      } else {
+        const std::string cls = IsRegression(*it->second) ? "n reg" : "n";
+        const double ate = Value(*it->second, "ate", "rmse"), rpe = Value(*it->second, "rpe_trans", "rmse");
+        const bool several = row.size() > 1;
+        auto cell = [&](double v, bool best) {
+          return "<td class=\"" + cls + "\">" + (best ? "<b>" + Fmt(v) + "</b>" : Fmt(v)) + "</td>";
+        };
+        h << cell(ate, several && ate == best_ate) << cell(rpe, several && rpe == best_rpe);
+      }
+    }
+    h << "</tr>";
+  }
+  h << "</table>";
+  return h.str();
+}
+
+std::string HtmlRuns(const std::vector<Record>& records) {
+  std::ostringstream h;
+  h << "<h2>Regressions</h2>";
+  int n = 0;
+  for (const auto& r : records) {
+    if (!IsRegression(r)) continue;
+    ++n;
+    h << "<div class=warn>&#9888; <b>" << Html(r.value("job_id", "")) << "</b>: ";
+    for (const auto& reason : r["regression_reasons"]) h << Html(reason.get<std::string>()) << "; ";
+    h << "log <a href=\"" << Html(r.value("log", "")) << "\">" << Html(r.value("log", "")) << "</a></div>";
+  }
+  if (n == 0) h << "<p>None.</p>";
+  h << "<h2>All runs</h2><table><tr><th>run</th><th>status</th><th>completion</th><th>ATE m</th><th>ATE %</th>"
+       "<th>RPE m</th><th>RPE deg</th><th>frames</th><th>track ms median</th><th>track ms p95</th><th>fps</th>"
+       "<th>wall s</th><th>note</th></tr>";
+  for (const auto& r : records) {
+    const std::string status = r.value("status", "");
+    h << "<tr" << (IsRegression(r) ? " class=reg" : "") << "><td><code>" << Html(r.value("job_id", ""))
+      << "</code></td><td>" << StatusSpan(status) << "</td>";
+    for (const auto& [v, p] : std::vector<std::pair<double, int>>{
+             {Value(r, "completion"), 3}, {Value(r, "ate", "rmse"), 3}, {Value(r, "ate_pct"), 3},
+             {Value(r, "rpe_trans", "rmse"), 4}, {Value(r, "rpe_rot_deg", "rmse"), 3}, {Value(r, "frames"), 0},
+             {Value(r, "track_ms_median"), 2}, {Value(r, "track_ms_p95"), 2}, {Value(r, "fps"), 1},
+             {Value(r, "wall_s"), 1}}) {
+      h << "<td class=n>" << Fmt(v, p) << "</td>";
+    }
+    h << "<td>" << Html(r.value("error", r.value("note", ""))) << " <a href=\"" << Html(r.value("log", ""))
+      << "\">log</a></td></tr>";
+  }
+  h << "</table>";
+  return h.str();
+}
+
+std::string HtmlPlots(const fs::path& dir, const std::vector<Record>& records) {
+  std::ostringstream h;
+  h << "<h2>Trajectories</h2><div class=plots>";
+  int n = 0;
+  for (const auto& r : records) {
+    if (!r.contains("plot")) continue;
+    const std::string b64 = Base64File(dir / r.value("plot", ""));
+    if (b64.empty()) continue;
+    ++n;
+    h << "<figure><img alt=\"" << Html(r.value("job_id", "")) << "\" src=\"data:image/png;base64," << b64
+      << "\"><figcaption>" << Html(r.value("job_id", "")) << " — " << StatusSpan(r.value("status", ""))
+      << "</figcaption></figure>";
+  }
+  if (n == 0) h << "<p>No trajectory plots.</p>";
+  h << "</div>";
+  return h.str();
+}
+
+std::string HtmlPage(const fs::path& dir, const std::vector<Record>& records, const ReportInfo& info) {
+  std::ostringstream h;
+  const Counts c = Count(records);
+  h << "<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>" << Html(info.title)
+    << "</title><style>" << kCss << "</style></head><body><h1>" << Html(info.title) << "</h1>";
+  h << "<div class=meta>commit <code>" << Html(info.commit) << "</code><br>machine " << Html(MachineLine(info.machine))
+    << "<br>wall time " << Fmt(info.wall_s, 1) << " s";
+  if (!info.command_line.empty()) h << "<br>command <code>" << Html(info.command_line) << "</code>";
+  h << "<br>baseline " << (info.baseline_path.empty() ? "none" : "<code>" + Html(info.baseline_path) + "</code>");
+  h << "<br>runs " << records.size() << ": " << StatusSpan("pass") << " " << c.pass << ", "
+    << StatusSpan("regression") << " " << c.regression << ", " << StatusSpan("failed") << " " << c.failed
+    << "</div>";
+  for (const auto& p : info.problems) h << "<div class=warn>bad input skipped: " << Html(p) << "</div>";
+  if (info.kind == "stress" && info.stress.is_object()) {
+    h << HtmlStress(info);
+  } else {
+    h << HtmlSummary(records, info);
+  }
+  h << HtmlRuns(records) << HtmlPlots(dir, records) << "</body></html>\n";
+  return h.str();
+}
+
+}  // namespace
+
+std::string Base64File(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < data.size(); i += 3) {
+    const uint32_t v = (uint8_t(data[i]) << 16) | (uint8_t(data[i + 1]) << 8) | uint8_t(data[i + 2]);
+    for (int s = 18; s >= 0; s -= 6) out += kAlphabet[(v >> s) & 63];
+  }
+  if (i < data.size()) {
+    uint32_t v = uint8_t(data[i]) << 16;
+    if (i + 1 < data.size()) v |= uint8_t(data[i + 1]) << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < data.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+json MachineInfo() {
+  json m;
+  char host[256] = {0};
+  ::gethostname(host, sizeof(host) - 1);
+  m["host"] = host;
+  std::string cpu = "unknown";
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  m["cpu"] = cpu;
+  m["cores"] = std::thread::hardware_concurrency();
+  utsname u{};
+  if (::uname(&u) == 0) m["os"] = std::string(u.sysname) + " " + u.release + " " + u.machine;
+  std::string os_name;
+  std::ifstream osr("/etc/os-release");
+  for (std::string line; std::getline(osr, line);) {
+    if (line.rfind("PRETTY_NAME=", 0) == 0) os_name = line.substr(12);
+  }
+  if (!os_name.empty()) {
+    if (os_name.front() == '"') os_name = os_name.substr(1, os_name.size() - 2);
+    m["os"] = os_name + ", " + m.value("os", "");
+  }
+  m["compiler"] = "g++ " __VERSION__;
+  m["abslam"] = AbslamVersion();
+  return m;
+}
+
+std::string GitCommit(const fs::path& where) {
+  fs::path dir = where;
+  std::string head = CaptureOutput({"git", "-C", dir.string(), "rev-parse", "HEAD"});
+#ifdef ABSLAM_SOURCE_TREE
+  if (head.empty()) {  // run outside the work tree: the tree this binary was built from
+    dir = ABSLAM_SOURCE_TREE;
+    head = CaptureOutput({"git", "-C", dir.string(), "rev-parse", "HEAD"});
+  }
+#endif
+  if (head.empty()) return "unknown";
+  const std::string dirty =
+      CaptureOutput({"git", "-C", dir.string(), "status", "--porcelain", "--untracked-files=no"});
+  return dirty.empty() ? head : head + "-dirty";
+}
+
+void WriteReport(const fs::path& dir, const std::vector<Record>& records, const ReportInfo& info) {
+  fs::create_directories(dir);
+  json root;
+  root["results"] = records;
+  root["kind"] = info.kind;
+  root["commit"] = info.commit;
+  root["machine"] = info.machine;
+  root["wall_s"] = info.wall_s;
+  root["modes"] = info.modes;
+  if (!info.command_line.empty()) root["command"] = info.command_line;
+  if (!info.baseline_path.empty()) root["baseline"] = info.baseline_path;
+  json regressions = json::array();
+  for (const auto& r : records) {
+    if (IsRegression(r)) regressions.push_back(r.value("job_id", ""));
+  }
+  root["regressions"] = regressions;
+  if (!info.problems.empty()) root["bad_inputs"] = info.problems;
+  if (info.stress.is_object()) root["stress"] = info.stress;
+  WriteFileAtomic(dir / "results.json", root.dump(2) + "\n");
+  if (!info.stress_plot_svg.empty()) WriteFileAtomic(dir / "stress.svg", info.stress_plot_svg + "\n");
+  WriteFileAtomic(dir / "report.md", Markdown(records, info));
+  WriteFileAtomic(dir / "index.html", HtmlPage(dir, records, info));
+}
+
+}  // namespace abslam::suite

@@ -1,0 +1,47 @@
+// Report writers for suite, stress and merge: REPORT/results.json (SPEC.md section 6),
+// REPORT/report.md and a self-contained REPORT/index.html (inline CSS, images embedded as
+// base64, no network). Figures: ATE/RPE in metres, ATE % of path length, times in ms and s.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tools/suite/results.h"
+
+namespace abslam::suite {
+
+struct StressCurve;  // stress.h
+
+struct ReportInfo {
+  std::string kind = "suite";  // "suite" | "stress"
+  std::string title = "abslam suite";
+  std::vector<std::string> modes = {"orb", "ab"};
+  double wall_s = 0.0;
+  std::string commit;          // git rev-parse HEAD, or "unknown"
+  nlohmann::json machine;      // MachineInfo()
+  std::string command_line;
+  std::vector<std::string> problems;  // inputs that failed validation (skipped with --keep-going)
+  std::string baseline_path;          // empty = none compared
+  nlohmann::json stress;              // stress summary (stress.h StressSummaryJson), or null
+  std::string stress_plot_svg;        // inline SVG of the stress curves
+};
+
+// Host name, CPU model, cores, OS, compiler and abslam version.
+nlohmann::json MachineInfo();
+
+// `git rev-parse HEAD` (with "-dirty" when the tree has changes) in `dir`; "unknown" otherwise.
+std::string GitCommit(const std::filesystem::path& dir);
+
+// Writes results.json, report.md and index.html into `dir`, each atomically. Per-job files
+// referenced by records (plot, log) are relative to `dir`.
+void WriteReport(const std::filesystem::path& dir, const std::vector<Record>& records,
+                 const ReportInfo& info);
+
+// Base64 of a file's bytes (for inline images); empty when unreadable.
+std::string Base64File(const std::filesystem::path& path);
+
+}  // namespace abslam::suite

@@ -1,0 +1,261 @@
+#include "tools/suite/results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "slam/util/atomic_file.h"
+#include "slam/util/error.h"
+
+namespace abslam::suite {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  std::string header;
+  if (!std::getline(in, header)) return std::nullopt;
+  std::vector<std::string> cols;
+  {
+    std::stringstream ss(header);
+    std::string c;
+    while (std::getline(ss, c, ',')) {
+      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+      cols.push_back(c);
+    }
+  }
+  const auto ms_it = std::find(cols.begin(), cols.end(), "track_ms");
+  const auto state_it = std::find(cols.begin(), cols.end(), "state");
+  if (ms_it == cols.end()) return std::nullopt;
+  const size_t ms_col = static_cast<size_t>(ms_it - cols.begin());
+  const size_t state_col = static_cast<size_t>(state_it - cols.begin());
+  TrackStats stats;
+  std::vector<double> ms;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line == "\r") continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (cells.size() <= ms_col) return std::nullopt;
+    ++stats.frames;
+    ms.push_back(std::strtod(cells[ms_col].c_str(), nullptr));
+    if (state_col < cells.size() &&
+        (cells[state_col] == "ok" || cells[state_col] == "relocalized")) {
+      ++stats.tracked;
+    }
+  }
+  stats.track_ms_median = Percentile(ms, 50);
+  stats.track_ms_p95 = Percentile(ms, 95);
+  return stats;
+}
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double pos = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (values[hi] - values[lo]) * (pos - static_cast<double>(lo));
+}
+
+namespace {
+
+// Strict JSON access: each helper names the key path on error.
+struct Strict {
+  std::string file;
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw InputError(file + ": " + key + ": " + what);
+  }
+  void OnlyKeys(const json& obj, const std::string& path, const std::vector<std::string>& allowed) const {
+    if (!obj.is_object()) Fail(path.empty() ? "(top level)" : path, "expected an object");
+    for (const auto& [k, v] : obj.items()) {
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+        Fail(path.empty() ? k : path + "." + k, "unknown key");
+      }
+    }
+  }
+  double Number(const json& obj, const std::string& path, const std::string& key) const {
+    const std::string full = path.empty() ? key : path + "." + key;
+    if (!obj.contains(key)) Fail(full, "required key missing");
+    if (!obj[key].is_number()) Fail(full, "expected a number");
+    return obj[key].get<double>();
+  }
+  std::string String(const json& obj, const std::string& path, const std::string& key) const {
+    const std::string full = path + "." + key;
+    if (!obj.contains(key)) Fail(full, "required key missing");
+    if (!obj[key].is_string()) Fail(full, "expected a string");
+    return obj[key].get<std::string>();
+  }
+  Tolerance ParseTolerance(const json& obj, const std::string& path) const {
+    OnlyKeys(obj, path, {"completion_abs", "ate_pct_rel", "ate_pct_abs", "rpe_rel", "rpe_abs"});
+    Tolerance t;
+    auto opt = [&](const char* key, double* out) {
+      if (obj.contains(key)) *out = Number(obj, path, key);
+      if (*out < 0) Fail(path + "." + key, "must be >= 0");
+    };
+    opt("completion_abs", &t.completion_abs);
+    opt("ate_pct_rel", &t.ate_pct_rel);
+    opt("ate_pct_abs", &t.ate_pct_abs);
+    opt("rpe_rel", &t.rpe_rel);
+    opt("rpe_abs", &t.rpe_abs);
+    return t;
+  }
+};
+
+json ToleranceJson(const Tolerance& t) {
+  return {{"completion_abs", t.completion_abs}, {"ate_pct_rel", t.ate_pct_rel},
+          {"ate_pct_abs", t.ate_pct_abs},       {"rpe_rel", t.rpe_rel},
+          {"rpe_abs", t.rpe_abs}};
+}
+
+double Get(const Record& r, const char* key, const char* sub = nullptr) {
+  const json* v = r.contains(key) ? &r[key] : nullptr;
+  if (v && sub) v = v->is_object() && v->contains(sub) ? &(*v)[sub] : nullptr;
+  return v && v->is_number() ? v->get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+const BaselineEntry* Baseline::Find(const std::string& scenario, const std::string& mode) const {
+  for (const auto& e : entries) {
+    if (e.scenario == scenario && e.mode == mode) return &e;
+  }
+  return nullptr;
+}
+
+Baseline LoadBaseline(const fs::path& path) {
+  const Strict s{path.string()};
+  json root;
+  try {
+    root = json::parse(ReadFileToString(path));
+  } catch (const json::parse_error& e) {
+    throw InputError(path.string() + ": not valid JSON: " + e.what());
+  }
+  s.OnlyKeys(root, "", {"abslam_baseline", "default_tolerance", "runs"});
+  if (!root.contains("abslam_baseline") || root["abslam_baseline"] != 1) {
+    s.Fail("abslam_baseline", "expected 1 (format version)");
+  }
+  Baseline b;
+  if (root.contains("default_tolerance")) {
+    b.default_tolerance = s.ParseTolerance(root["default_tolerance"], "default_tolerance");
+  }
+  if (!root.contains("runs") || !root["runs"].is_array()) s.Fail("runs", "expected an array");
+  for (size_t i = 0; i < root["runs"].size(); ++i) {
+    const json& r = root["runs"][i];
+    const std::string p = "runs[" + std::to_string(i) + "]";
+    s.OnlyKeys(r, p, {"scenario", "mode", "completion", "ate_pct", "rpe", "tolerance"});
+    BaselineEntry e;
+    e.scenario = s.String(r, p, "scenario");
+    e.mode = s.String(r, p, "mode");
+    if (e.mode != "orb" && e.mode != "ab") s.Fail(p + ".mode", "expected orb or ab");
+    e.completion = s.Number(r, p, "completion");
+    e.ate_pct = s.Number(r, p, "ate_pct");
+    e.rpe = s.Number(r, p, "rpe");
+    if (r.contains("tolerance")) e.tolerance = s.ParseTolerance(r["tolerance"], p + ".tolerance");
+    if (b.Find(e.scenario, e.mode)) s.Fail(p, "duplicate entry for " + e.scenario + "/" + e.mode);
+    b.entries.push_back(e);
+  }
+  return b;
+}
+
+std::string BaselineToJson(const Baseline& b) {
+  json runs = json::array();
+  std::vector<BaselineEntry> sorted = b.entries;
+  std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) {
+    return std::tie(x.scenario, x.mode) < std::tie(y.scenario, y.mode);
+  });
+  auto round6 = [](double v) { return std::round(v * 1e6) / 1e6; };
+  for (const auto& e : sorted) {
+    json r = {{"scenario", e.scenario},
+              {"mode", e.mode},
+              {"completion", round6(e.completion)},
+              {"ate_pct", round6(e.ate_pct)},
+              {"rpe", round6(e.rpe)}};
+    if (e.tolerance) r["tolerance"] = ToleranceJson(*e.tolerance);
+    runs.push_back(r);
+  }
+  json root = {{"abslam_baseline", 1},
+               {"default_tolerance", ToleranceJson(b.default_tolerance)},
+               {"runs", runs}};
+  return root.dump(2) + "\n";
+}
+
+void UpdateBaseline(const std::vector<Record>& records, Baseline* baseline) {
+  for (const auto& r : records) {
+    if (r.contains("amplitude") || !r.contains("scenario") || !r.contains("mode")) continue;
+    BaselineEntry e;
+    e.scenario = r["scenario"].get<std::string>();
+    e.mode = r["mode"].get<std::string>();
+    e.completion = Get(r, "completion");
+    if (!std::isfinite(e.completion)) e.completion = 0.0;
+    e.ate_pct = Get(r, "ate_pct");
+    e.rpe = Get(r, "rpe_trans", "rmse");
+    // A failed run has no meaningful error figures: store large ones so the next pass is no regression.
+    if (!std::isfinite(e.ate_pct)) e.ate_pct = 1e6;
+    if (!std::isfinite(e.rpe)) e.rpe = 1e6;
+    bool replaced = false;
+    for (auto& old : baseline->entries) {
+      if (old.scenario == e.scenario && old.mode == e.mode) {
+        e.tolerance = old.tolerance;
+        old = e;
+        replaced = true;
+      }
+    }
+    if (!replaced) baseline->entries.push_back(e);
+  }
+}
+
+void AssignStatus(const Baseline* baseline, Record* record) {
+  Record& r = *record;
+  const double completion = Get(r, "completion");
+  const bool errored = r.contains("error");
+  const bool failed = errored || !std::isfinite(completion) || completion < kMinCompletion;
+  r["status"] = failed ? "failed" : "pass";
+  r.erase("regression_reasons");
+  r.erase("regressed");
+  r.erase("baseline");
+  if (!baseline || r.contains("amplitude")) return;
+  const BaselineEntry* e = baseline->Find(r.value("scenario", ""), r.value("mode", ""));
+  if (!e) return;
+  const Tolerance tol = e->tolerance.value_or(baseline->default_tolerance);
+  r["baseline"] = {{"completion", e->completion}, {"ate_pct", e->ate_pct}, {"rpe", e->rpe}};
+  std::vector<std::string> reasons;
+  char buf[200];
+  const double c = std::isfinite(completion) ? completion : 0.0;
+  if (c < e->completion - tol.completion_abs) {
+    std::snprintf(buf, sizeof(buf), "completion %.3f < baseline %.3f - %.3f", c, e->completion,
+                  tol.completion_abs);
+    reasons.push_back(buf);
+  }
+  const bool base_completed = e->completion >= kMinCompletion;
+  if (!failed) {
+    const double ate = Get(r, "ate_pct");
+    const double ate_max = e->ate_pct * (1 + tol.ate_pct_rel) + tol.ate_pct_abs;
+    if (!(ate <= ate_max)) {
+      std::snprintf(buf, sizeof(buf), "ATE %.3f %% > %.3f %% (baseline %.3f %%)", ate, ate_max, e->ate_pct);
+      reasons.push_back(buf);
+    }
+    const double rpe = Get(r, "rpe_trans", "rmse");
+    const double rpe_max = e->rpe * (1 + tol.rpe_rel) + tol.rpe_abs;
+    if (!(rpe <= rpe_max)) {
+      std::snprintf(buf, sizeof(buf), "RPE %.4f m > %.4f m (baseline %.4f m)", rpe, rpe_max, e->rpe);
+      reasons.push_back(buf);
+    }
+  } else if (base_completed && reasons.empty()) {
+    reasons.push_back("failed (" + r.value("error", std::string("completion below 0.9")) +
+                      "), baseline completed");
+  }
+  if (reasons.empty()) return;
+  r["regression_reasons"] = reasons;
+  r["regressed"] = true;
+  if (!failed) r["status"] = "regression";
+}
+
+bool IsRegression(const Record& record) { return record.value("regressed", false); }
+
+}  // namespace abslam::suite

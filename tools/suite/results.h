@@ -1,0 +1,69 @@
+// Suite result records (SPEC.md section 6) and the committed baseline (scenarios/baseline.json):
+// reading run's STATS.csv and eval's JSON into one record per job, status rules, and the
+// regression comparison. Records are nlohmann::json objects; metric units as in SPEC.md 5.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace abslam::suite {
+
+using Record = nlohmann::json;
+
+// A run is `failed` below this completion (SPEC.md section 6).
+constexpr double kMinCompletion = 0.9;
+
+struct TrackStats {
+  int frames = 0;            // rows of STATS.csv = input frames
+  double track_ms_median = 0.0;
+  double track_ms_p95 = 0.0;
+  int tracked = 0;           // rows with state ok or relocalized
+};
+
+// Reads run's STATS.csv (header with a `track_ms` column). Empty when missing or malformed.
+std::optional<TrackStats> ReadStatsCsv(const std::filesystem::path& path);
+
+// Linear-interpolated percentile, p in [0, 100]; NaN for an empty list.
+double Percentile(std::vector<double> values, double p);
+
+struct Tolerance {
+  double completion_abs = 0.02;  // completion may drop by this much
+  double ate_pct_rel = 0.25;     // ATE % may grow by this fraction ...
+  double ate_pct_abs = 0.05;     // ... plus this many percent points
+  double rpe_rel = 0.25;         // RPE (translation rmse) may grow by this fraction ...
+  double rpe_abs = 0.002;        // ... plus this many metres
+};
+
+struct BaselineEntry {
+  std::string scenario, mode;
+  double completion = 0.0, ate_pct = 0.0, rpe = 0.0;  // rpe = rpe_trans.rmse
+  std::optional<Tolerance> tolerance;                 // overrides the file's default
+};
+
+struct Baseline {
+  Tolerance default_tolerance;
+  std::vector<BaselineEntry> entries;
+  const BaselineEntry* Find(const std::string& scenario, const std::string& mode) const;
+};
+
+// Strict reader: a parse error or an unknown/mistyped key throws InputError naming the file and
+// the key path (e.g. "baseline.json: runs[2].ate_pct: expected a number").
+Baseline LoadBaseline(const std::filesystem::path& path);
+std::string BaselineToJson(const Baseline& baseline);
+
+// Replaces or adds the entries of the given (non-stress) records; keeps the others.
+void UpdateBaseline(const std::vector<Record>& records, Baseline* baseline);
+
+// Sets record["status"] (pass | regression | failed) and, against a baseline entry,
+// record["baseline"] and record["regression_reasons"]. A failed run whose baseline completed is
+// listed as a regression too (record["regressed"] = true), with status failed.
+void AssignStatus(const Baseline* baseline, Record* record);
+
+// True when the record counts as a regression for the exit code.
+bool IsRegression(const Record& record);
+
+}  // namespace abslam::suite

@@ -1,0 +1,189 @@
+#include "tools/suite/stress.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace abslam::suite {
+using nlohmann::json;
+
+std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<double>& amplitudes,
+                                const std::vector<std::string>& modes, int seeds,
+                                std::optional<double> duration_s, double exposure_ms) {
+  std::vector<Job> jobs;
+  const int n_seeds = input.is_sequence ? std::max(1, seeds) : 1;
+  for (double a : amplitudes) {
+    for (int s = 0; s < n_seeds; ++s) {
+      for (const auto& m : modes) {
+        Job j;
+        j.index = static_cast<int>(jobs.size());
+        j.input = input;
+        j.mode = m;
+        j.amplitude = a;
+        if (input.is_sequence) j.seed = s;
+        j.duration_s = duration_s;
+        j.exposure_ms = exposure_ms;
+        jobs.push_back(std::move(j));
+      }
+    }
+  }
+  return jobs;
+}
+
+namespace {
+double Median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double Num(const json& r, const char* key, const char* sub = nullptr) {
+  if (!r.contains(key)) return std::nan("");
+  const json* v = &r[key];
+  if (sub) {
+    if (!v->is_object() || !v->contains(sub)) return std::nan("");
+    v = &(*v)[sub];
+  }
+  return v->is_number() ? v->get<double>() : std::nan("");
+}
+json NumOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+}  // namespace
+
+json SummarizeStress(const std::vector<Record>& records, const std::vector<double>& amplitudes,
+                     const std::vector<std::string>& modes, const std::string& unit) {
+  json summary = {{"unit", unit}, {"rows", json::array()}, {"breakdown", json::object()}};
+  for (const auto& m : modes) summary["breakdown"][m] = nullptr;
+  for (double a : amplitudes) {
+    json row = {{"amplitude", a}, {"modes", json::object()}};
+    for (const auto& m : modes) {
+      std::vector<double> completion, ate, rpe;
+      int runs = 0, ok = 0;
+      for (const auto& r : records) {
+        if (r.value("mode", "") != m || !r.contains("amplitude") || r["amplitude"].get<double>() != a) continue;
+        ++runs;
+        const double c = std::isfinite(Num(r, "completion")) ? Num(r, "completion") : 0.0;
+        completion.push_back(c);
+        const double e = r.value("status", "") == "failed" ? std::nan("") : Num(r, "ate_pct");
+        ate.push_back(e);
+        rpe.push_back(r.value("status", "") == "failed" ? std::nan("") : Num(r, "rpe_trans", "rmse"));
+        if (c >= kMinCompletion && std::isfinite(e) && e <= kBreakdownAtePct) ++ok;
+      }
+      double mean_c = 0;
+      for (double c : completion) mean_c += c;
+      mean_c = runs ? mean_c / runs : std::nan("");
+      const double ate_med = Median(ate);
+      // A mode breaks at an amplitude where the runs do not all hold (mean completion < 0.9 or
+      // median ATE beyond 3 % of the path, failed runs counting as unbounded error).
+      const bool broken = runs > 0 && (mean_c < kMinCompletion || ok * 2 < runs ||
+                                       !(ate_med <= kBreakdownAtePct));
+      row["modes"][m] = {{"completion", NumOrNull(mean_c)}, {"runs", runs},       {"runs_ok", ok},
+                         {"ate_pct", NumOrNull(ate_med)},  {"rpe", NumOrNull(Median(rpe))},
+                         {"broken", broken}};
+      if (broken && summary["breakdown"][m].is_null()) summary["breakdown"][m] = a;
+    }
+    summary["rows"].push_back(row);
+  }
+  const json& b = summary["breakdown"];
+  if (b.contains("orb") && b.contains("ab")) {
+    if (b["orb"].is_number() && b["ab"].is_number() && b["orb"].get<double>() > 0) {
+      summary["ab_over_orb"] = b["ab"].get<double>() / b["orb"].get<double>();
+    } else {
+      summary["ab_over_orb"] = nullptr;
+    }
+  }
+  return summary;
+}
+
+namespace {
+
+const char* kModeColor[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+
+std::string F(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f", v);
+  return buf;
+}
+
+std::string Tick(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", std::round(v * 1000) / 1000);
+  return buf;
+}
+
+// One panel at (x0, y0) of size w x h; values as [mode][amplitude index].
+void Panel(std::ostringstream& s, double x0, double y0, double w, double h, const std::string& title,
+           const std::vector<double>& xs, const std::vector<std::vector<double>>& ys, double y_max,
+           const std::vector<std::string>& modes, double ref, const std::string& ref_label,
+           const std::string& x_label) {
+  const double x_lo = xs.front(), x_hi = xs.back() > xs.front() ? xs.back() : xs.front() + 1;
+  auto px = [&](double x) { return x0 + (x - x_lo) / (x_hi - x_lo) * w; };
+  auto py = [&](double y) { return y0 + h - std::clamp(y / y_max, 0.0, 1.05) * h; };
+  s << "<text x='" << F(x0 + w / 2) << "' y='" << F(y0 - 12) << "' text-anchor='middle' font-size='15'>"
+    << title << "</text>";
+  s << "<rect x='" << F(x0) << "' y='" << F(y0) << "' width='" << F(w) << "' height='" << F(h)
+    << "' fill='none' stroke='#444'/>";
+  for (int i = 0; i <= 4; ++i) {
+    const double v = y_max * i / 4;
+    s << "<line x1='" << F(x0) << "' x2='" << F(x0 + w) << "' y1='" << F(py(v)) << "' y2='" << F(py(v))
+      << "' stroke='#ddd'/><text x='" << F(x0 - 6) << "' y='" << F(py(v) + 4)
+      << "' text-anchor='end' font-size='11'>" << Tick(v) << "</text>";
+  }
+  for (double x : xs) {
+    s << "<line x1='" << F(px(x)) << "' x2='" << F(px(x)) << "' y1='" << F(y0) << "' y2='" << F(y0 + h)
+      << "' stroke='#eee'/><text x='" << F(px(x)) << "' y='" << F(y0 + h + 15)
+      << "' text-anchor='middle' font-size='11'>" << Tick(x) << "</text>";
+  }
+  s << "<text x='" << F(x0 + w / 2) << "' y='" << F(y0 + h + 32) << "' text-anchor='middle' font-size='12'>"
+    << x_label << "</text>";
+  s << "<line x1='" << F(x0) << "' x2='" << F(x0 + w) << "' y1='" << F(py(ref)) << "' y2='" << F(py(ref))
+    << "' stroke='#888' stroke-dasharray='5,4'/><text x='" << F(x0 + w - 4) << "' y='" << F(py(ref) - 4)
+    << "' text-anchor='end' font-size='11' fill='#666'>" << ref_label << "</text>";
+  for (size_t m = 0; m < modes.size(); ++m) {
+    const char* color = kModeColor[m % 4];
+    std::string path;
+    for (size_t i = 0; i < xs.size(); ++i) {
+      const double y = ys[m][i];
+      if (!std::isfinite(y)) continue;
+      path += (path.empty() ? "M" : " L") + F(px(xs[i])) + "," + F(py(y));
+      s << "<circle cx='" << F(px(xs[i])) << "' cy='" << F(py(y)) << "' r='3.5' fill='" << color << "'/>";
+    }
+    if (!path.empty()) s << "<path d='" << path << "' fill='none' stroke='" << color << "' stroke-width='2'/>";
+    s << "<line x1='" << F(x0 + 12) << "' x2='" << F(x0 + 36) << "' y1='" << F(y0 + 16 + 16 * m) << "' y2='"
+      << F(y0 + 16 + 16 * m) << "' stroke='" << color << "' stroke-width='2'/><text x='" << F(x0 + 42)
+      << "' y='" << F(y0 + 20 + 16 * m) << "' font-size='12'>" << modes[m] << "</text>";
+  }
+}
+
+}  // namespace
+
+std::string StressSvg(const json& summary, const std::vector<std::string>& modes) {
+  std::vector<double> xs;
+  std::vector<std::vector<double>> completion(modes.size()), ate(modes.size());
+  double ate_max = kBreakdownAtePct * 1.5;
+  for (const auto& row : summary["rows"]) {
+    xs.push_back(row["amplitude"].get<double>());
+    for (size_t m = 0; m < modes.size(); ++m) {
+      const json& cell = row["modes"].contains(modes[m]) ? row["modes"][modes[m]] : json::object();
+      const json c = cell.value("completion", json(nullptr));
+      const json a = cell.value("ate_pct", json(nullptr));
+      completion[m].push_back(c.is_number() ? c.get<double>() : std::nan(""));
+      ate[m].push_back(a.is_number() ? a.get<double>() : std::nan(""));
+      if (a.is_number()) ate_max = std::max(ate_max, std::min(a.get<double>() * 1.1, 20.0));
+    }
+  }
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='960' height='360' viewBox='0 0 960 360' "
+       "font-family='DejaVu Sans,Arial,sans-serif'><rect width='960' height='360' fill='white'/>";
+  if (!xs.empty()) {
+    const std::string unit = summary.value("unit", "");
+    Panel(s, 60, 40, 380, 260, "completion", xs, completion, 1.0, modes, kMinCompletion, "0.9",
+          "amplitude (" + unit + ")");
+    Panel(s, 540, 40, 380, 260, "ATE % of path (failed runs absent)", xs, ate, ate_max, modes,
+          kBreakdownAtePct, "3 %", "amplitude (" + unit + ")");
+  }
+  s << "</svg>";
+  return s.str();
+}
+
+}  // namespace abslam::suite

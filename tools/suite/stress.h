@@ -1,0 +1,31 @@
+// Stress sweep summary: per amplitude and mode, the completion, the share of runs that hold
+// (completion >= 0.9 and ATE <= 3 % of the path), median ATE % and RPE, the breakdown amplitude
+// of each mode, and an SVG of completion and ATE against amplitude (one curve per mode).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "tools/suite/job.h"
+#include "tools/suite/results.h"
+
+namespace abslam::suite {
+
+constexpr double kBreakdownAtePct = 3.0;
+
+// Jobs: amplitudes x seeds x modes for one input (seeds only for recorded sequences).
+std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<double>& amplitudes,
+                                const std::vector<std::string>& modes, int seeds,
+                                std::optional<double> duration_s, double exposure_ms);
+
+// {"unit": ..., "rows": [{"amplitude": a, "modes": {"orb": {"completion", "runs", "runs_ok",
+//  "ate_pct", "rpe", "broken"}}}], "breakdown": {"orb": a | null}, "ab_over_orb": ratio | null}
+nlohmann::json SummarizeStress(const std::vector<Record>& records, const std::vector<double>& amplitudes,
+                               const std::vector<std::string>& modes, const std::string& unit);
+
+// Two panels (completion, ATE %) against amplitude, one polyline per mode, inline-ready SVG.
+std::string StressSvg(const nlohmann::json& summary, const std::vector<std::string>& modes);
+
+}  // namespace abslam::suite

@@ -1,0 +1,55 @@
+// The three workflows behind `abslam suite`, `abslam suite merge` and `abslam stress`:
+// collect inputs, build jobs, run them (runner.h), compare with the baseline, write the report.
+// Each returns the exit code (0 ok, 1 regression or crashed job) and throws InputError (exit 2)
+// on bad input.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tools/suite/runner.h"
+
+namespace abslam::suite {
+
+struct SuiteOptions {
+  std::vector<std::string> inputs;    // scenario files or folders; empty = {"scenarios"}
+  std::string modes = "orb,ab";
+  RunnerOptions runner;
+  std::string baseline;               // empty = scenarios/baseline.json when it exists
+  bool update_baseline = false;
+  bool keep_going = false;            // run the valid scenarios when some fail validation
+  std::optional<double> duration_s;   // generate --duration (short suites)
+  std::string shard;                  // "K/N"; empty = all jobs
+  std::string command_line;           // echoed in the report
+  std::filesystem::path source_dir = ".";  // for the commit id
+};
+
+int RunSuite(const SuiteOptions& options);
+
+struct MergeOptions {
+  std::vector<std::filesystem::path> shard_dirs;
+  std::filesystem::path report_dir = "out/suite";
+  std::string baseline;  // non-empty: re-compare the merged records with this baseline
+  std::string command_line;
+  std::filesystem::path source_dir = ".";
+};
+
+int MergeReports(const MergeOptions& options);
+
+struct StressOptions {
+  std::string input;  // scenario YAML or recorded sequence folder with groundtruth.txt
+  std::string amplitudes = "0,0.5,1,2,4";
+  std::string modes = "orb,ab";
+  int seeds = 1;  // recorded sequences: vibration seeds 0..seeds-1 per amplitude
+  double exposure_ms = 10.0;
+  std::optional<double> duration_s;
+  RunnerOptions runner;
+  std::string command_line;
+  std::filesystem::path source_dir = ".";
+};
+
+int RunStress(const StressOptions& options);
+
+}  // namespace abslam::suite
