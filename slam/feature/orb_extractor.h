@@ -24,8 +24,8 @@ class OrbExtractor {
   explicit OrbExtractor(const OrbExtractorOptions& options);
 
   // grey: CV_8UC1. keypoints: pt in level-0 pixels, octave = level, angle in degrees [0,360),
-  // size = 31 * scale(level), response = FAST score. descriptors: N x 32 CV_8U, row i for keypoint
-  // i.
+  // size = 31 * scale(level), response = FAST score. descriptors: N x 32 CV_8U, row i for
+  // keypoint i. Keypoints are ordered by level.
   void Extract(const cv::Mat& grey, std::vector<cv::KeyPoint>* keypoints, cv::Mat* descriptors);
 
   const OrbExtractorOptions& options() const { return options_; }

@@ -3,9 +3,9 @@
 // (image_0/, times.txt, calib.txt with P0). Images are loaded lazily, one at a time.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,8 +24,8 @@ struct Sequence {
   std::string layout;  // "euroc" (also this project's folders), "tum", "kitti"
   PinholeCamera camera;
   double fps = 30.0;
-  bool rgb = false;  // colour order of 3-channel images (Camera.RGB)
-  std::vector<SequenceFrame> frames;              // strictly increasing timestamps
+  bool rgb = false;                   // colour order of 3-channel images (Camera.RGB)
+  std::vector<SequenceFrame> frames;  // strictly increasing timestamps
   std::optional<std::filesystem::path> groundtruth_tum;  // TUM-format GT when the folder has one
 };
 

@@ -14,6 +14,8 @@
 
 namespace abslam {
 
+struct Sequence;
+
 struct SettingsValue {
   enum class Type { kInt, kReal, kString } type = Type::kInt;
   int int_value = 0;
@@ -33,6 +35,9 @@ struct Settings {
 
   // Fills the present extractor fields into `options`.
   void ApplyTo(OrbExtractorOptions* options) const;
+  // Overrides the sequence's camera (keeping its image size when the file has none), fps and
+  // colour order with the values present in the file (`--settings`).
+  void ApplyTo(Sequence* sequence) const;
 };
 
 // Throws InputError naming the file and key (e.g. "ORBextractor.nFeatures: expected an integer").

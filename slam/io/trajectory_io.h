@@ -19,6 +19,10 @@ struct StampedPose {
 // Written atomically; timestamps in seconds with 9 decimals, pose with 9 decimals.
 void WriteTumTrajectory(const std::filesystem::path& path, const std::vector<StampedPose>& poses);
 
+// Reads a TUM trajectory ('#' comments allowed); timestamps parsed exactly to nanoseconds.
+// Throws InputError naming the file and line on a malformed line.
+std::vector<StampedPose> ReadTumTrajectory(const std::filesystem::path& path);
+
 // One row per input frame. Column order is SPEC.md section 4, then map_id and any extras.
 struct FrameStats {
   int64_t timestamp_ns = 0;
@@ -29,6 +33,8 @@ struct FrameStats {
   int map_id = 0;
 };
 
+// Header: SPEC.md section 4 columns then map_id; timestamp in seconds (9 decimals), track_ms with
+// 3 decimals. Written atomically.
 void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows);
 
 }  // namespace abslam

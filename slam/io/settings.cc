@@ -1,0 +1,223 @@
+#include "slam/io/settings.h"
+
+#include <spdlog/spdlog.h>
+
+#include <opencv2/core.hpp>
+#include <set>
+
+#include "slam/io/sequence.h"
+#include "slam/util/error.h"
+
+namespace abslam {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool StartsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// Typed access to the top-level keys of one settings file; errors name the file and the key.
+class KeyReader {
+ public:
+  KeyReader(const fs::path& path, const cv::FileNode& root) : path_(path.string()), root_(root) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw InputError(path_ + ": " + key + ": " + what);
+  }
+  bool Has(const std::string& key) const { return !root_[key].empty() && !root_[key].isNone(); }
+
+  // ORB-SLAM3 aborts when an integer key holds a real (or the reverse): so do we.
+  std::optional<int> Int(const std::string& key) const {
+    const cv::FileNode node = root_[key];
+    if (node.empty() || node.isNone()) return std::nullopt;
+    if (!node.isInt()) Fail(key, "expected an integer");
+    return static_cast<int>(node);
+  }
+  std::optional<double> StrictReal(const std::string& key) const {
+    const cv::FileNode node = root_[key];
+    if (node.empty() || node.isNone()) return std::nullopt;
+    if (!node.isReal()) Fail(key, "expected a real number (e.g. 1.2)");
+    return static_cast<double>(node);
+  }
+  // Intrinsics and distortion: a real, or an integer (exact; ORB-SLAM3 itself would refuse it).
+  std::optional<double> Real(const std::string& key) const {
+    const cv::FileNode node = root_[key];
+    if (node.empty() || node.isNone()) return std::nullopt;
+    if (node.isInt()) {
+      spdlog::warn("{}: {}: integer where ORB-SLAM3 expects a real (write {}.0)", path_, key,
+                   static_cast<int>(node));
+      return static_cast<double>(static_cast<int>(node));
+    }
+    if (!node.isReal()) Fail(key, "expected a real number");
+    return static_cast<double>(node);
+  }
+  double RequiredReal(const std::string& key) const {
+    const std::optional<double> value = Real(key);
+    if (!value) Fail(key, "missing (required with the other camera keys)");
+    return *value;
+  }
+  std::optional<std::string> String(const std::string& key) const {
+    const cv::FileNode node = root_[key];
+    if (node.empty() || node.isNone()) return std::nullopt;
+    if (!node.isString()) Fail(key, "expected a string");
+    return static_cast<std::string>(node);
+  }
+
+ private:
+  std::string path_;
+  cv::FileNode root_;
+};
+
+// Camera{1}.fx/fy/cx/cy, distortion and size. `prefix` is "Camera1." (v1.0) or "Camera." (legacy).
+std::optional<PinholeCamera> ReadCamera(const KeyReader& keys, const std::string& prefix,
+                                        bool legacy) {
+  const char* intrinsics[] = {"fx", "fy", "cx", "cy"};
+  bool any = false;
+  for (const char* k : intrinsics) any = any || keys.Has(prefix + k);
+  if (!any) return std::nullopt;
+  PinholeCamera camera;
+  camera.fx = keys.RequiredReal(prefix + "fx");
+  camera.fy = keys.RequiredReal(prefix + "fy");
+  camera.cx = keys.RequiredReal(prefix + "cx");
+  camera.cy = keys.RequiredReal(prefix + "cy");
+  if (camera.fx <= 0) keys.Fail(prefix + "fx", "must be > 0");
+  if (camera.fy <= 0) keys.Fail(prefix + "fy", "must be > 0");
+  // Legacy files always carry k1 k2 p1 p2; v1.0 files carry them when the lens is distorted.
+  if (legacy || keys.Has(prefix + "k1")) {
+    camera.dist[0] = keys.RequiredReal(prefix + "k1");
+    camera.dist[1] = keys.RequiredReal(prefix + "k2");
+    camera.dist[2] = keys.RequiredReal(prefix + "p1");
+    camera.dist[3] = keys.RequiredReal(prefix + "p2");
+    camera.dist[4] = keys.Real(prefix + "k3").value_or(0.0);
+  }
+  const std::optional<int> width = keys.Int("Camera.width");
+  const std::optional<int> height = keys.Int("Camera.height");
+  if (width && *width <= 0) keys.Fail("Camera.width", "must be > 0");
+  if (height && *height <= 0) keys.Fail("Camera.height", "must be > 0");
+  camera.width = width.value_or(0);
+  camera.height = height.value_or(0);
+  return camera;
+}
+
+void ReadExtractor(const KeyReader& keys, const cv::FileNode& root, Settings* settings) {
+  static const std::set<std::string> kKnown = {"ORBextractor.nFeatures", "ORBextractor.scaleFactor",
+                                               "ORBextractor.nLevels", "ORBextractor.iniThFAST",
+                                               "ORBextractor.minThFAST"};
+  for (const cv::FileNode& node : root) {
+    const std::string name = node.name();
+    if (StartsWith(name, "ORBextractor.") && !kKnown.count(name)) {
+      keys.Fail(name, "unknown key (known: nFeatures, scaleFactor, nLevels, iniThFAST, minThFAST)");
+    }
+  }
+  settings->n_features = keys.Int("ORBextractor.nFeatures");
+  settings->scale_factor = keys.StrictReal("ORBextractor.scaleFactor");
+  settings->n_levels = keys.Int("ORBextractor.nLevels");
+  settings->ini_th_fast = keys.Int("ORBextractor.iniThFAST");
+  settings->min_th_fast = keys.Int("ORBextractor.minThFAST");
+}
+
+void ReadProjectKeys(const KeyReader& keys, const cv::FileNode& root, Settings* settings) {
+  for (const cv::FileNode& node : root) {
+    const std::string name = node.name();
+    if (!StartsWith(name, "Flow.") && !StartsWith(name, "Tracking.")) continue;
+    SettingsValue value;
+    if (node.isInt()) {
+      value.type = SettingsValue::Type::kInt;
+      value.int_value = static_cast<int>(node);
+      value.real_value = value.int_value;
+    } else if (node.isReal()) {
+      value.type = SettingsValue::Type::kReal;
+      value.real_value = static_cast<double>(node);
+    } else if (node.isString()) {
+      value.type = SettingsValue::Type::kString;
+      value.string_value = static_cast<std::string>(node);
+    } else {
+      keys.Fail(name, "expected a number or a string");
+    }
+    settings->project_keys[name] = value;
+  }
+}
+
+Settings ReadSettings(const fs::path& path, const cv::FileNode& root) {
+  const KeyReader keys(path, root);
+  Settings settings;
+  const std::optional<std::string> version =
+      keys.Has("File.version") ? keys.String("File.version") : std::nullopt;
+  if (version && *version != "1.0") keys.Fail("File.version", "expected \"1.0\"");
+  const bool legacy = !version;
+  if (const auto type = keys.String("Camera.type")) {
+    if (*type != "PinHole" && *type != "Rectified") {
+      keys.Fail("Camera.type", "\"" + *type + "\" is not supported (expected \"PinHole\")");
+    }
+  }
+  for (const char* k : {"Camera.newWidth", "Camera.newHeight"}) {
+    if (keys.Has(k)) keys.Fail(k, "image resizing is not supported; remove the key");
+  }
+  settings.camera = ReadCamera(keys, legacy ? "Camera." : "Camera1.", legacy);
+  // Camera.fps: an integer in ORB-SLAM3 v1.0; ORB-SLAM2-era files write 30.0, so both pass.
+  if (keys.Has("Camera.fps")) {
+    const cv::FileNode node = root["Camera.fps"];
+    if (!node.isInt() && !node.isReal()) keys.Fail("Camera.fps", "expected a number");
+    const double fps = static_cast<double>(node);
+    if (fps > 0) settings.fps = fps;  // 0 means "unknown" in legacy files
+  }
+  if (const auto rgb = keys.Int("Camera.RGB")) {
+    if (*rgb != 0 && *rgb != 1) keys.Fail("Camera.RGB", "expected 0 (BGR) or 1 (RGB)");
+    settings.rgb = *rgb == 1;
+  }
+  ReadExtractor(keys, root, &settings);
+  ReadProjectKeys(keys, root, &settings);
+  OrbExtractorOptions options;
+  settings.ApplyTo(&options);
+  try {
+    options.Check();
+  } catch (const InputError& e) {
+    throw InputError(path.string() + ": " + e.what());
+  }
+  return settings;
+}
+
+}  // namespace
+
+void Settings::ApplyTo(OrbExtractorOptions* options) const {
+  if (n_features) options->n_features = *n_features;
+  if (scale_factor) options->scale_factor = *scale_factor;
+  if (n_levels) options->n_levels = *n_levels;
+  if (ini_th_fast) options->ini_th_fast = *ini_th_fast;
+  if (min_th_fast) options->min_th_fast = *min_th_fast;
+}
+
+void Settings::ApplyTo(Sequence* sequence) const {
+  if (camera) {
+    PinholeCamera merged = *camera;
+    if (merged.width <= 0 || merged.height <= 0) {
+      merged.width = sequence->camera.width;
+      merged.height = sequence->camera.height;
+    }
+    sequence->camera = merged;
+  }
+  if (fps) sequence->fps = *fps;
+  if (rgb) sequence->rgb = *rgb;
+}
+
+Settings LoadSettings(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError("'" + path.string() + "': no such settings file");
+  }
+  cv::FileStorage storage;
+  try {
+    storage.open(path.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+  } catch (const cv::Exception& e) {
+    throw InputError(path.string() + ": malformed YAML (" + e.err + ")");
+  }
+  if (!storage.isOpened()) throw InputError(path.string() + ": cannot be read as YAML");
+  try {
+    return ReadSettings(path, storage.root());
+  } catch (const cv::Exception& e) {
+    throw InputError(path.string() + ": malformed YAML (" + e.err + ")");
+  }
+}
+
+}  // namespace abslam

@@ -1,0 +1,77 @@
+#include "slam/io/trajectory_io.h"
+
+#include <cstdio>
+#include <string>
+
+#include "slam/io/text_util.h"
+#include "slam/util/atomic_file.h"
+#include "slam/util/error.h"
+
+namespace abslam {
+
+namespace {
+std::string Fixed9(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.9f", v);
+  // "-0.000000000" and "0.000000000" are the same number: write one spelling.
+  if (std::string(buffer) == "-0.000000000") return "0.000000000";
+  return buffer;
+}
+}  // namespace
+
+void WriteTumTrajectory(const std::filesystem::path& path, const std::vector<StampedPose>& poses) {
+  std::string out;
+  out.reserve(poses.size() * 120);
+  for (const StampedPose& pose : poses) {
+    const Eigen::Quaterniond q = pose.world_from_cam.rotation.normalized();
+    const Eigen::Vector3d& t = pose.world_from_cam.translation;
+    out += FormatSeconds(pose.timestamp_ns);
+    for (double v : {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}) {
+      out += ' ';
+      out += Fixed9(v);
+    }
+    out += '\n';
+  }
+  WriteFileAtomic(path, out);
+}
+
+std::vector<StampedPose> ReadTumTrajectory(const std::filesystem::path& path) {
+  std::vector<StampedPose> poses;
+  for (const NumberedLine& line : ReadLines(path)) {
+    const std::string text = Trim(line.text);
+    if (text.empty() || text[0] == '#') continue;
+    const std::vector<std::string> f = SplitWhitespace(text);
+    const std::string where = path.string() + ":" + std::to_string(line.number);
+    if (f.size() != 8) throw InputError(where + ": expected 8 fields 't tx ty tz qx qy qz qw'");
+    const std::optional<int64_t> ns = ParseSecondsToNs(f[0]);
+    double v[7];
+    for (int i = 0; i < 7; ++i) {
+      const std::optional<double> x = ParseDouble(f[i + 1]);
+      if (!x) throw InputError(where + ": '" + f[i + 1] + "' is not a number");
+      v[i] = *x;
+    }
+    if (!ns) throw InputError(where + ": '" + f[0] + "' is not a time in seconds");
+    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+    if (q.norm() < 1e-6) throw InputError(where + ": zero quaternion");
+    poses.push_back({*ns, Rigid3d(q, Eigen::Vector3d(v[0], v[1], v[2]))});
+  }
+  return poses;
+}
+
+void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows) {
+  std::string out =
+      "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,map_points,"
+      "keyframes,track_ms,map_id\n";
+  out.reserve(out.size() + rows.size() * 80);
+  char buffer[256];
+  for (const FrameStats& r : rows) {
+    std::snprintf(buffer, sizeof(buffer), "%s,%s,%d,%d,%d,%d,%d,%d,%d,%.3f,%d\n",
+                  FormatSeconds(r.timestamp_ns).c_str(), r.state.c_str(), r.n_features,
+                  r.n_orb_matches, r.n_flow_matches, r.n_inliers, r.flow_budget, r.map_points,
+                  r.keyframes, r.track_ms, r.map_id);
+    out += buffer;
+  }
+  WriteFileAtomic(path, out);
+}
+
+}  // namespace abslam

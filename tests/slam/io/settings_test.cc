@@ -1,0 +1,205 @@
+#include "slam/io/settings.h"
+
+#include <gtest/gtest.h>
+
+#include "io_test_util.h"
+#include "slam/io/sequence.h"
+#include "slam/util/error.h"
+
+namespace abslam {
+namespace {
+using namespace testing_io;
+
+const char* kV1 = R"(%YAML:1.0
+File.version: "1.0"
+Camera.type: "PinHole"
+Camera1.fx: 458.654
+Camera1.fy: 457.296
+Camera1.cx: 367.215
+Camera1.cy: 248.375
+Camera1.k1: -0.28340811
+Camera1.k2: 0.07395907
+Camera1.p1: 0.00019359
+Camera1.p2: 1.76187114e-05
+Camera.width: 752
+Camera.height: 480
+Camera.fps: 20
+Camera.RGB: 1
+ORBextractor.nFeatures: 1500
+ORBextractor.scaleFactor: 1.3
+ORBextractor.nLevels: 6
+ORBextractor.iniThFAST: 22
+ORBextractor.minThFAST: 8
+Viewer.KeyFrameSize: 0.05
+System.thFarPoints: 20.0
+Flow.budget: 500
+Flow.mode: "ab"
+Tracking.minInliers: 12.5
+)";
+
+const char* kLegacy = R"(%YAML:1.0
+Camera.fx: 517.306408
+Camera.fy: 516.469215
+Camera.cx: 318.643040
+Camera.cy: 255.313989
+Camera.k1: 0.262383
+Camera.k2: -0.953104
+Camera.p1: -0.005358
+Camera.p2: 0.002628
+Camera.k3: 1.163314
+Camera.width: 640
+Camera.height: 480
+Camera.fps: 30.0
+Camera.RGB: 1
+ORBextractor.nFeatures: 1000
+ORBextractor.scaleFactor: 1.2
+ORBextractor.nLevels: 8
+ORBextractor.iniThFAST: 20
+ORBextractor.minThFAST: 7
+)";
+
+fs::path Write(const std::string& name, const std::string& text) {
+  const fs::path dir = FreshDir("settings");
+  WriteText(dir / name, text);
+  return dir / name;
+}
+
+TEST(Settings, Version1) {
+  const Settings s = LoadSettings(Write("v1.yaml", kV1));
+  ASSERT_TRUE(s.camera);
+  EXPECT_EQ(s.camera->fx, 458.654);
+  EXPECT_EQ(s.camera->fy, 457.296);
+  EXPECT_EQ(s.camera->cx, 367.215);
+  EXPECT_EQ(s.camera->cy, 248.375);
+  EXPECT_EQ(s.camera->dist[0], -0.28340811);
+  EXPECT_EQ(s.camera->dist[1], 0.07395907);
+  EXPECT_EQ(s.camera->dist[2], 0.00019359);
+  EXPECT_EQ(s.camera->dist[3], 1.76187114e-05);
+  EXPECT_EQ(s.camera->dist[4], 0.0);
+  EXPECT_EQ(s.camera->width, 752);
+  EXPECT_EQ(s.camera->height, 480);
+  EXPECT_EQ(s.fps, 20.0);
+  EXPECT_EQ(s.rgb, true);
+  EXPECT_EQ(s.n_features, 1500);
+  EXPECT_EQ(s.scale_factor, 1.3);
+  EXPECT_EQ(s.n_levels, 6);
+  EXPECT_EQ(s.ini_th_fast, 22);
+  EXPECT_EQ(s.min_th_fast, 8);
+  ASSERT_EQ(s.project_keys.size(), 3u);
+  EXPECT_EQ(s.project_keys.at("Flow.budget").type, SettingsValue::Type::kInt);
+  EXPECT_EQ(s.project_keys.at("Flow.budget").int_value, 500);
+  EXPECT_EQ(s.project_keys.at("Flow.mode").type, SettingsValue::Type::kString);
+  EXPECT_EQ(s.project_keys.at("Flow.mode").string_value, "ab");
+  EXPECT_EQ(s.project_keys.at("Tracking.minInliers").type, SettingsValue::Type::kReal);
+  EXPECT_EQ(s.project_keys.at("Tracking.minInliers").real_value, 12.5);
+
+  OrbExtractorOptions options;
+  options.n_features = 1;
+  s.ApplyTo(&options);
+  EXPECT_EQ(options.n_features, 1500);
+  EXPECT_EQ(options.scale_factor, 1.3);
+  EXPECT_EQ(options.n_levels, 6);
+  EXPECT_EQ(options.ini_th_fast, 22);
+  EXPECT_EQ(options.min_th_fast, 8);
+}
+
+TEST(Settings, LegacyKeys) {
+  const Settings s = LoadSettings(Write("legacy.yaml", kLegacy));
+  ASSERT_TRUE(s.camera);
+  EXPECT_EQ(s.camera->fx, 517.306408);
+  EXPECT_EQ(s.camera->cy, 255.313989);
+  EXPECT_EQ(s.camera->dist[0], 0.262383);
+  EXPECT_EQ(s.camera->dist[3], 0.002628);
+  EXPECT_EQ(s.camera->dist[4], 1.163314);
+  EXPECT_EQ(s.camera->width, 640);
+  EXPECT_EQ(s.fps, 30.0);
+  EXPECT_EQ(s.n_features, 1000);
+  EXPECT_TRUE(s.project_keys.empty());
+}
+
+TEST(Settings, LegacyRequiresDistortion) {
+  std::string text = kLegacy;
+  text.erase(text.find("Camera.p1"), std::string("Camera.p1: -0.005358\n").size());
+  const fs::path path = Write("legacy.yaml", text);
+  const std::string error = ErrorOf([&] { LoadSettings(path); });
+  EXPECT_EQ(error, path.string() + ": Camera.p1: missing (required with the other camera keys)");
+}
+
+TEST(Settings, WrongTypesAreErrors) {
+  std::string text = kV1;
+  text.replace(text.find("1500"), 4, "1500.0");
+  fs::path path = Write("v1.yaml", text);
+  EXPECT_EQ(ErrorOf([&] { LoadSettings(path); }),
+            path.string() + ": ORBextractor.nFeatures: expected an integer");
+
+  text = kV1;
+  text.replace(text.find("scaleFactor: 1.3"), 16, "scaleFactor: 2");
+  path = Write("v1.yaml", text);
+  EXPECT_EQ(ErrorOf([&] { LoadSettings(path); }),
+            path.string() + ": ORBextractor.scaleFactor: expected a real number (e.g. 1.2)");
+
+  text = kV1;
+  text.replace(text.find("Camera.width: 752"), 17, "Camera.width: 752.5");
+  path = Write("v1.yaml", text);
+  EXPECT_EQ(ErrorOf([&] { LoadSettings(path); }),
+            path.string() + ": Camera.width: expected an integer");
+
+  text = kV1;
+  text.replace(text.find("Camera1.fx: 458.654"), 19, "Camera1.fx: \"big\"");
+  path = Write("v1.yaml", text);
+  EXPECT_EQ(ErrorOf([&] { LoadSettings(path); }),
+            path.string() + ": Camera1.fx: expected a real number");
+}
+
+TEST(Settings, RangesUnknownExtractorKeysAndVersion) {
+  std::string text = kV1;
+  text.replace(text.find("nLevels: 6"), 10, "nLevels: 0");
+  fs::path path = Write("v1.yaml", text);
+  std::string error = ErrorOf([&] { LoadSettings(path); });
+  EXPECT_NE(error.find(path.string() + ": ORB extractor: n_levels"), std::string::npos) << error;
+
+  path = Write("v1.yaml", std::string(kV1) + "ORBextractor.nFeature: 10\n");
+  error = ErrorOf([&] { LoadSettings(path); });
+  EXPECT_NE(error.find("ORBextractor.nFeature: unknown key"), std::string::npos) << error;
+
+  text = kV1;
+  text.replace(text.find("\"1.0\""), 5, "\"2.0\"");
+  path = Write("v1.yaml", text);
+  EXPECT_EQ(ErrorOf([&] { LoadSettings(path); }),
+            path.string() + ": File.version: expected \"1.0\"");
+
+  text = kV1;
+  text.replace(text.find("\"PinHole\""), 9, "\"KannalaBrandt8\"");
+  path = Write("v1.yaml", text);
+  EXPECT_NE(ErrorOf([&] { LoadSettings(path); }).find("Camera.type"), std::string::npos);
+}
+
+TEST(Settings, MalformedOrMissingFileNamesIt) {
+  const fs::path path = Write("broken.yaml", "%YAML:1.0\nCamera1.fx: [1, 2\nfoo: : :\n");
+  const std::string error = ErrorOf([&] { LoadSettings(path); });
+  EXPECT_NE(error.find(path.string()), std::string::npos) << error;
+  EXPECT_THROW(LoadSettings(path), InputError);
+  const std::string missing = ErrorOf([&] { LoadSettings(path.parent_path() / "nope.yaml"); });
+  EXPECT_NE(missing.find("nope.yaml"), std::string::npos);
+}
+
+TEST(Settings, OnlyExtractorKeysLeaveTheCameraAlone) {
+  const Settings s = LoadSettings(Write("orb.yaml", "%YAML:1.0\nORBextractor.nFeatures: 2000\n"));
+  EXPECT_FALSE(s.camera);
+  EXPECT_FALSE(s.fps);
+  Sequence seq;
+  seq.camera.fx = 100;
+  seq.camera.width = 320;
+  seq.camera.height = 240;
+  s.ApplyTo(&seq);
+  EXPECT_EQ(seq.camera.fx, 100);
+  const Settings v1 = LoadSettings(Write("v1.yaml", kV1));
+  v1.ApplyTo(&seq);
+  EXPECT_EQ(seq.camera.fx, 458.654);
+  EXPECT_EQ(seq.camera.width, 752);
+  EXPECT_EQ(seq.fps, 20.0);
+  EXPECT_TRUE(seq.rgb);
+}
+
+}  // namespace
+}  // namespace abslam
