@@ -1,1 +1,14 @@
-# Module sim_render: sources are added by its owner.
+# sim_render: OSMesa off-screen renderer, scene loading (assimp), lighting, weather, blur, noise.
+# Link only OSMesa for GL (never libGL / OpenGL::GL: reference/sim.md 2.3).
+abslam_module(NAME sim_render
+  SOURCES
+    appearance.cc
+    contact_sheet.cc
+    gl_context.cc
+    gl_renderer.cc
+    procedural.cc
+    scene_loader.cc
+    scene_renderer.cc
+    synthetic_road.cc
+  DEPS PkgConfig::OSMESA assimp::assimp yaml-cpp ${OpenCV_LIBS} Eigen3::Eigen slam_geometry
+       slam_util spdlog::spdlog)

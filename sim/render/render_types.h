@@ -21,6 +21,11 @@ struct Material {
   Eigen::Vector3f base_color{1.f, 1.f, 1.f};  // linear, multiplies the texture
   Eigen::Vector3f emissive{0.f, 0.f, 0.f};    // linear radiance added unlit (lamps, windows at night)
   float specular = 0.0f;                      // 0 = matte; wet roads use ~0.5
+  Eigen::Vector2f uv_scale{1.f, 1.f};  // texture coordinate = mesh uv * uv_scale
+  float snow_cover = 1.0f;             // how much snow settles on up-facing parts (0 = none)
+  float wet_response = 1.0f;           // how much rain darkens it and makes it shine (0 = none)
+  bool double_sided = true;            // lit from both sides (thin walls, signs, leaves)
+  bool alpha_test = false;             // texels with alpha < 0.5 are holes (leaves, fences)
 };
 
 struct Mesh {

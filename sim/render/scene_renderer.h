@@ -45,6 +45,10 @@ struct RendererOptions {
   double noise_sigma = 1.0;             // additive Gaussian, grey levels
   uint64_t seed = 0;
   bool grey = true;                     // write 8-bit grey (else 8-bit BGR)
+  double fps = 30.0;                    // frame_index / fps = time of falling rain and snow
+  bool shot_noise = true;               // signal-dependent noise (grows with night-time gain)
+  bool vignetting = true;               // darker image corners
+  SceneGeometry extra_geometry;         // added to the scene as is (test markers, props)
   void Check() const;
 };
 
@@ -66,11 +70,16 @@ class SceneRenderer {
   cv::Mat RenderDepth(const Rigid3d& world_from_cam);
 
   const RendererOptions& options() const { return options_; }
+  // Gain applied to the last exposure (auto exposure at night).
+  float last_gain() const { return last_gain_; }
+  // Linear radiance of an exposure before gain and noise, CV_32FC3 RGB (tests).
+  cv::Mat RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
 
  private:
   struct Impl;
   RendererOptions options_;
   std::unique_ptr<Impl> impl_;
+  float last_gain_ = 1.0f;
 };
 
 }  // namespace abslam::sim

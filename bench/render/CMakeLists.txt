@@ -1,0 +1,2 @@
+add_executable(render_preview render_preview.cc)
+target_link_libraries(render_preview PRIVATE sim_render)

@@ -1,0 +1,657 @@
+#include "sim/render/gl_renderer.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "sim/render/gl_context.h"
+#include "sim/render/gl_shaders.h"
+
+namespace abslam::sim {
+namespace {
+
+constexpr double kNearM = 0.05;
+constexpr double kFarM = 1500.0;
+constexpr int kMaxPointLights = 8;
+constexpr int kAeDownsample = 8;
+
+GLuint Compile(GLenum type, const std::string& source) {
+  GLuint shader = glCreateShader(type);
+  const char* src = source.c_str();
+  glShaderSource(shader, 1, &src, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+    throw std::runtime_error(std::string("render: shader compile failed: ") + log);
+  }
+  return shader;
+}
+
+GLuint Link(const std::string& vs, const std::string& fs) {
+  GLuint program = glCreateProgram();
+  GLuint v = Compile(GL_VERTEX_SHADER, vs);
+  GLuint f = Compile(GL_FRAGMENT_SHADER, fs);
+  glAttachShader(program, v);
+  glAttachShader(program, f);
+  glLinkProgram(program);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetProgramInfoLog(program, sizeof(log), nullptr, log);
+    throw std::runtime_error(std::string("render: program link failed: ") + log);
+  }
+  return program;
+}
+
+// Uniform locations looked up once per program.
+class Uniforms {
+ public:
+  Uniforms() = default;
+  explicit Uniforms(GLuint program) : program_(program) {}
+  GLint operator[](const char* name) {
+    auto it = cache_.find(name);
+    if (it != cache_.end()) return it->second;
+    GLint loc = glGetUniformLocation(program_, name);
+    cache_.emplace(name, loc);
+    return loc;
+  }
+
+ private:
+  GLuint program_ = 0;
+  std::map<std::string, GLint> cache_;
+};
+
+void SetVec3(GLint loc, const Eigen::Vector3f& v) { glUniform3f(loc, v.x(), v.y(), v.z()); }
+
+Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
+
+constexpr float kCellM = 32.f;
+
+struct Batch {
+  int material = 0;
+  int64_t cell = 0;
+  GLsizei first_index = 0;  // in indices
+  GLsizei count = 0;
+  Eigen::Vector3f lo, hi;  // bounding box, world
+};
+
+// True when the box is (at least partly) inside the view frustum and within max_dist_m.
+bool BoxVisible(const Eigen::Matrix4f& clip_from_world, const Eigen::Vector3f& lo,
+                const Eigen::Vector3f& hi, const Eigen::Vector3f& cam_pos, float max_dist_m) {
+  const Eigen::Vector3f nearest = cam_pos.cwiseMax(lo).cwiseMin(hi);
+  if ((nearest - cam_pos).squaredNorm() > max_dist_m * max_dist_m) return false;
+  // Outside when all 8 corners are beyond one clip plane.
+  int out[6] = {0, 0, 0, 0, 0, 0};
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector4f p(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
+                            k & 4 ? hi.z() : lo.z(), 1.f);
+    const Eigen::Vector4f c = clip_from_world * p;
+    out[0] += c.x() < -c.w();
+    out[1] += c.x() > c.w();
+    out[2] += c.y() < -c.w();
+    out[3] += c.y() > c.w();
+    out[4] += c.z() < -c.w();
+    out[5] += c.z() > c.w();
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (out[i] == 8) return false;
+  }
+  return true;
+}
+
+struct ColorTarget {
+  GLuint fbo = 0, tex = 0, depth_rb = 0;
+};
+
+ColorTarget MakeTarget(int w, int h, GLenum internal_format, GLenum format, GLenum type,
+                       bool with_depth) {
+  ColorTarget t;
+  glGenTextures(1, &t.tex);
+  glBindTexture(GL_TEXTURE_2D, t.tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, internal_format, w, h, 0, format, type, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glGenFramebuffers(1, &t.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.tex, 0);
+  if (with_depth) {
+    glGenRenderbuffers(1, &t.depth_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, t.depth_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth_rb);
+  }
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("render: framebuffer incomplete");
+  }
+  return t;
+}
+
+}  // namespace
+
+Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m, double far_m) {
+  const double w = camera.width, h = camera.height;
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  p(0, 0) = 2.0 * camera.fx / w;
+  p(0, 2) = 2.0 * (camera.cx + 0.5) / w - 1.0;
+  p(1, 1) = 2.0 * camera.fy / h;
+  p(1, 2) = 2.0 * (camera.cy + 0.5) / h - 1.0;
+  p(2, 2) = (far_m + near_m) / (far_m - near_m);
+  p(2, 3) = -2.0 * far_m * near_m / (far_m - near_m);
+  p(3, 2) = 1.0;
+  return p;
+}
+
+struct GlRenderer::Impl {
+  PinholeCamera camera;
+  OffscreenContext context;
+  int w, h;
+  GLuint vao = 0, vbo = 0, ibo = 0, empty_vao = 0;
+  GLuint particle_vao = 0, particle_vbo = 0;
+  GLsizei particle_vertices = 0;
+  GLuint scene_program = 0, alpha_program = 0, sky_program = 0, accum_program = 0;
+  GLuint resolve_program = 0, depth_program = 0, particle_program = 0;
+  Uniforms scene_u, alpha_u, sky_u, accum_u, resolve_u, depth_u, particle_u;
+  ColorTarget scene_target, accum_target, out_grey, out_rgba, depth_target, ae_target;
+  GLuint last_tex = 0;  // texture holding the last exposure
+  std::vector<Batch> batches;
+  std::vector<Material> materials;
+  std::vector<GLuint> textures;
+  Appearance appearance;
+  std::vector<PointLight> lamps;
+  Eigen::Matrix4d projection;
+  float max_distance_m = 400.f;
+
+  explicit Impl(const PinholeCamera& cam)
+      : camera(cam), context(cam.width, cam.height), w(cam.width), h(cam.height) {
+    projection = ProjectionFromPinhole(camera, kNearM, kFarM);
+    const std::string frag_head = "#version 330 core\n";
+    scene_program = Link(shaders::kSceneVertex, frag_head + shaders::kSceneFragment);
+    alpha_program =
+        Link(shaders::kSceneVertex, frag_head + "#define ALPHA_TEST 1\n" + shaders::kSceneFragment);
+    sky_program = Link(shaders::kFullscreenVertex, shaders::kSkyFragment);
+    accum_program = Link(shaders::kFullscreenVertex, shaders::kAccumulateFragment);
+    resolve_program = Link(shaders::kFullscreenVertex, shaders::kResolveFragment);
+    depth_program = Link(shaders::kSceneVertex, shaders::kDepthFragment);
+    particle_program = Link(shaders::kParticleVertex, shaders::kParticleFragment);
+    scene_u = Uniforms(scene_program);
+    alpha_u = Uniforms(alpha_program);
+    sky_u = Uniforms(sky_program);
+    accum_u = Uniforms(accum_program);
+    resolve_u = Uniforms(resolve_program);
+    depth_u = Uniforms(depth_program);
+    particle_u = Uniforms(particle_program);
+    scene_target = MakeTarget(w, h, GL_RGBA16F, GL_RGBA, GL_FLOAT, true);
+    accum_target = MakeTarget(w, h, GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
+    out_grey = MakeTarget(w, h, GL_R8, GL_RED, GL_UNSIGNED_BYTE, false);
+    out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, false);
+    depth_target = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
+    ae_target = MakeTarget(std::max(1, w / kAeDownsample), std::max(1, h / kAeDownsample),
+                           GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
+    glGenVertexArrays(1, &empty_vao);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glDisable(GL_CULL_FACE);
+  }
+
+  ~Impl() {
+    glDeleteBuffers(1, &vbo);
+    glDeleteBuffers(1, &ibo);
+    glDeleteBuffers(1, &particle_vbo);
+    glDeleteVertexArrays(1, &vao);
+    glDeleteVertexArrays(1, &empty_vao);
+    glDeleteVertexArrays(1, &particle_vao);
+    if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+    for (ColorTarget* t :
+         {&scene_target, &accum_target, &out_grey, &out_rgba, &depth_target, &ae_target}) {
+      glDeleteFramebuffers(1, &t->fbo);
+      glDeleteTextures(1, &t->tex);
+      if (t->depth_rb) glDeleteRenderbuffers(1, &t->depth_rb);
+    }
+    for (GLuint p : {scene_program, alpha_program, sky_program, accum_program, resolve_program,
+                     depth_program, particle_program}) {
+      glDeleteProgram(p);
+    }
+  }
+
+  void UploadTextures(const std::vector<Texture>& texs) {
+    float max_aniso = 1.f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &max_aniso);
+    for (const Texture& t : texs) {
+      GLuint id = 0;
+      glGenTextures(1, &id);
+      glBindTexture(GL_TEXTURE_2D, id);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA,
+                   GL_UNSIGNED_BYTE, t.rgba.data());
+      glGenerateMipmap(GL_TEXTURE_2D);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+      glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, std::min(4.f, max_aniso));
+      textures.push_back(id);
+    }
+  }
+
+  void UploadParticles() {
+    if (appearance.particles == ParticleKind::kNone || appearance.particle_count <= 0) return;
+    std::mt19937 rng(12345u);
+    std::uniform_real_distribution<float> uni(0.f, 1.f);
+    std::vector<float> data;
+    const bool lines = appearance.particles == ParticleKind::kRain;
+    for (int i = 0; i < appearance.particle_count; ++i) {
+      const float x = uni(rng), y = uni(rng), z = uni(rng);
+      for (int e = 0; e < (lines ? 2 : 1); ++e) data.insert(data.end(), {x, y, z, float(e)});
+    }
+    particle_vertices = static_cast<GLsizei>(data.size() / 4);
+    if (particle_vao == 0) {
+      glGenVertexArrays(1, &particle_vao);
+      glGenBuffers(1, &particle_vbo);
+    }
+    glBindVertexArray(particle_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, particle_vbo);
+    glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glBindVertexArray(0);
+  }
+
+  void SetLights(Uniforms& u, const Rigid3d& world_from_cam) {
+    const Lighting& l = appearance.lighting;
+    SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
+    SetVec3(u["u_sun_color"], l.sun_color);
+    SetVec3(u["u_ambient"], l.ambient);
+    SetVec3(u["u_fog_color"], l.fog_color);
+    glUniform1f(u["u_fog_density"], l.fog_density);
+    glUniform1f(u["u_wetness"], appearance.wetness);
+    glUniform1f(u["u_snow"], appearance.snow_cover);
+    const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
+    SetVec3(u["u_cam_pos"], cam_pos);
+    const int num_spots = std::min<int>(2, static_cast<int>(l.spot_lights.size()));
+    glUniform1i(u["u_num_spots"], num_spots);
+    const Eigen::Matrix3f r = world_from_cam.RotationMatrix().cast<float>();
+    for (int i = 0; i < num_spots; ++i) {
+      const SpotLight& s = l.spot_lights[i];
+      const std::string idx = "[" + std::to_string(i) + "]";
+      SetVec3(u[("u_spot_pos" + idx).c_str()], r * s.position_in_cam + cam_pos);
+      SetVec3(u[("u_spot_dir" + idx).c_str()], (r * s.direction_in_cam).normalized());
+      SetVec3(u[("u_spot_color" + idx).c_str()], s.color);
+      glUniform1f(u[("u_spot_cos" + idx).c_str()], s.cos_cutoff);
+      glUniform1f(u[("u_spot_range" + idx).c_str()], s.range_m);
+    }
+    // Nearest lamps.
+    std::vector<std::pair<float, int>> order;
+    for (size_t i = 0; i < lamps.size(); ++i) {
+      order.emplace_back((lamps[i].position - cam_pos).squaredNorm(), static_cast<int>(i));
+    }
+    const int num_points = std::min<int>(kMaxPointLights, static_cast<int>(order.size()));
+    std::partial_sort(order.begin(), order.begin() + num_points, order.end());
+    glUniform1i(u["u_num_points"], num_points);
+    for (int i = 0; i < num_points; ++i) {
+      const PointLight& p = lamps[order[i].second];
+      const std::string idx = "[" + std::to_string(i) + "]";
+      SetVec3(u[("u_point_pos" + idx).c_str()], p.position);
+      SetVec3(u[("u_point_color" + idx).c_str()], p.color);
+      glUniform1f(u[("u_point_range" + idx).c_str()], p.range_m);
+    }
+  }
+
+  void DrawScene(const Rigid3d& world_from_cam, const Eigen::Matrix4f& clip_from_world,
+                 bool depth_only) {
+    const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
+    glBindVertexArray(vao);
+    std::vector<GLsizei> counts;
+    std::vector<const void*> offsets;
+    for (int pass = 0; pass < (depth_only ? 1 : 2); ++pass) {
+      const GLuint program = depth_only ? depth_program : pass == 0 ? scene_program : alpha_program;
+      Uniforms& u = depth_only ? depth_u : pass == 0 ? scene_u : alpha_u;
+      bool used = false;
+      for (size_t i = 0; i < batches.size();) {
+        const int material = batches[i].material;
+        counts.clear();
+        offsets.clear();
+        for (; i < batches.size() && batches[i].material == material; ++i) {
+          const Batch& b = batches[i];
+          if (!BoxVisible(clip_from_world, b.lo, b.hi, cam_pos, max_distance_m)) continue;
+          counts.push_back(b.count);
+          offsets.push_back(reinterpret_cast<const void*>(sizeof(uint32_t) * b.first_index));
+        }
+        const Material& m = materials[material];
+        if (counts.empty() || (!depth_only && m.alpha_test != (pass == 1))) continue;
+        if (!used) {
+          glUseProgram(program);
+          glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
+          if (depth_only) {
+            SetVec3(u["u_cam_pos"], cam_pos);
+            SetVec3(u["u_cam_z"], (world_from_cam.RotationMatrix().col(2)).cast<float>());
+          } else {
+            glUniform1i(u["u_tex"], 0);
+            SetLights(u, world_from_cam);
+          }
+          used = true;
+        }
+        if (!depth_only) {
+          const bool has_tex = m.texture >= 0 && m.texture < static_cast<int>(textures.size());
+          glUniform1i(u["u_has_tex"], has_tex);
+          if (has_tex) glBindTexture(GL_TEXTURE_2D, textures[m.texture]);
+          SetVec3(u["u_base_color"], m.base_color);
+          SetVec3(u["u_emissive"], m.emissive);
+          glUniform1f(u["u_specular"], m.specular);
+          glUniform2f(u["u_uv_scale"], m.uv_scale.x(), m.uv_scale.y());
+          glUniform1f(u["u_mat_snow"], m.snow_cover);
+          glUniform1f(u["u_mat_wet"], m.wet_response);
+          glUniform1i(u["u_double_sided"], m.double_sided);
+        }
+        glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
+                            static_cast<GLsizei>(counts.size()));
+      }
+    }
+  }
+
+  void DrawSky(const Rigid3d& world_from_cam) {
+    const Lighting& l = appearance.lighting;
+    glUseProgram(sky_program);
+    Uniforms& u = sky_u;
+    const Eigen::Matrix3f r = world_from_cam.RotationMatrix().cast<float>();
+    glUniformMatrix3fv(u["u_world_from_cam"], 1, GL_FALSE, r.data());
+    glUniform4f(u["u_intrinsics"], float(camera.fx), float(camera.fy), float(camera.cx),
+                float(camera.cy));
+    SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
+    SetVec3(u["u_sun_color"], l.sun_color);
+    SetVec3(u["u_zenith"], l.sky_zenith);
+    SetVec3(u["u_horizon"], l.sky_horizon);
+    SetVec3(u["u_fog_color"], l.fog_color);
+    glUniform1f(u["u_fog_density"], l.fog_density);
+    glBindVertexArray(empty_vao);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+  }
+
+  void DrawParticles(const Rigid3d& world_from_cam, const Eigen::Matrix4f& clip_from_world,
+                     double time_s) {
+    if (particle_vertices == 0) return;
+    const bool rain = appearance.particles == ParticleKind::kRain;
+    const Lighting& l = appearance.lighting;
+    glUseProgram(particle_program);
+    Uniforms& u = particle_u;
+    glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
+    const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
+    SetVec3(u["u_cam_pos"], cam_pos);
+    SetVec3(u["u_box"], rain ? Eigen::Vector3f(16.f, 16.f, 8.f) : Eigen::Vector3f(24.f, 24.f, 10.f));
+    const float v = appearance.particle_speed_mps;
+    SetVec3(u["u_velocity"], rain ? Eigen::Vector3f(0.4f, 0.2f, -v) : Eigen::Vector3f(0.5f, 0.3f, -v));
+    // Wrap time to keep float precision over long runs (period of the box fall).
+    glUniform1f(u["u_time"], static_cast<float>(std::fmod(time_s, 1000.0)));
+    glUniform1f(u["u_streak_s"], 0.035f);
+    glUniform1f(u["u_point_px"], 0.025f);
+    glUniform1f(u["u_fx"], static_cast<float>(camera.fx));
+    const float base_scale = rain ? 0.9f : 1.0f;
+    SetVec3(u["u_base"], base_scale * (l.ambient + 0.5f * l.sun_color) + 0.05f * l.fog_color);
+    glUniform1f(u["u_alpha"], rain ? 0.35f : 0.9f);
+    const int num_spots = std::min<int>(2, static_cast<int>(l.spot_lights.size()));
+    glUniform1i(u["u_num_spots"], num_spots);
+    const Eigen::Matrix3f r = world_from_cam.RotationMatrix().cast<float>();
+    for (int i = 0; i < num_spots; ++i) {
+      const SpotLight& s = l.spot_lights[i];
+      const std::string idx = "[" + std::to_string(i) + "]";
+      SetVec3(u[("u_spot_pos" + idx).c_str()], r * s.position_in_cam + cam_pos);
+      SetVec3(u[("u_spot_dir" + idx).c_str()], (r * s.direction_in_cam).normalized());
+      SetVec3(u[("u_spot_color" + idx).c_str()], s.color);
+      glUniform1f(u[("u_spot_cos" + idx).c_str()], s.cos_cutoff);
+    }
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(particle_vao);
+    glDrawArrays(rain ? GL_LINES : GL_POINTS, 0, particle_vertices);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
+  void RenderSubframe(const Rigid3d& world_from_cam, double time_s) {
+    const Eigen::Matrix4f clip_from_world =
+        ToFloat(projection * world_from_cam.Inverse().ToMatrix());
+    glBindFramebuffer(GL_FRAMEBUFFER, scene_target.fbo);
+    glViewport(0, 0, w, h);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glActiveTexture(GL_TEXTURE0);
+    DrawScene(world_from_cam, clip_from_world, false);
+    DrawSky(world_from_cam);
+    DrawParticles(world_from_cam, clip_from_world, time_s);
+  }
+};
+
+GlRenderer::GlRenderer(const PinholeCamera& camera) : impl_(std::make_unique<Impl>(camera)) {}
+GlRenderer::~GlRenderer() = default;
+
+void GlRenderer::Upload(const SceneGeometry& scene) {
+  Impl& d = *impl_;
+  d.context.MakeCurrent();
+  d.materials = scene.materials;
+  if (d.materials.empty()) d.materials.emplace_back();
+  d.UploadTextures(scene.textures);
+  // One vertex buffer; triangles grouped by (material, cell of kCellM x kCellM metres) so that
+  // every sub-frame draws one glMultiDrawElements per material over the visible cells only.
+  std::vector<float> vertices;
+  struct Tri {
+    int material;
+    int64_t cell;
+    uint32_t v[3];
+  };
+  std::vector<Tri> tris;
+  for (const Mesh& m : scene.meshes) {
+    const int material = std::clamp(m.material, 0, static_cast<int>(d.materials.size()) - 1);
+    const uint32_t base = static_cast<uint32_t>(vertices.size() / 8);
+    for (size_t v = 0; v < m.positions.size(); ++v) {
+      const Eigen::Vector3f n = v < m.normals.size() ? m.normals[v] : Eigen::Vector3f(0, 0, 1);
+      const Eigen::Vector2f t = v < m.uvs.size() ? m.uvs[v] : Eigen::Vector2f(0, 0);
+      vertices.insert(vertices.end(), {m.positions[v].x(), m.positions[v].y(), m.positions[v].z(),
+                                       n.x(), n.y(), n.z(), t.x(), t.y()});
+    }
+    for (size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+      const Eigen::Vector3f c = (m.positions[m.indices[i]] + m.positions[m.indices[i + 1]] +
+                                 m.positions[m.indices[i + 2]]) / 3.f;
+      const int64_t cx = static_cast<int64_t>(std::floor(c.x() / kCellM));
+      const int64_t cy = static_cast<int64_t>(std::floor(c.y() / kCellM));
+      tris.push_back({material, (cx + (1 << 20)) * (1 << 21) + (cy + (1 << 20)),
+                      {base + m.indices[i], base + m.indices[i + 1], base + m.indices[i + 2]}});
+    }
+  }
+  std::stable_sort(tris.begin(), tris.end(), [](const Tri& a, const Tri& b) {
+    return a.material != b.material ? a.material < b.material : a.cell < b.cell;
+  });
+  std::vector<uint32_t> indices;
+  indices.reserve(tris.size() * 3);
+  d.batches.clear();
+  for (const Tri& t : tris) {
+    if (d.batches.empty() || d.batches.back().material != t.material ||
+        d.batches.back().cell != t.cell) {
+      Batch b;
+      b.material = t.material;
+      b.cell = t.cell;
+      b.first_index = static_cast<GLsizei>(indices.size());
+      b.lo = Eigen::Vector3f::Constant(1e30f);
+      b.hi = Eigen::Vector3f::Constant(-1e30f);
+      d.batches.push_back(b);
+    }
+    Batch& b = d.batches.back();
+    for (uint32_t v : t.v) {
+      indices.push_back(v);
+      const Eigen::Vector3f p(vertices[8 * v], vertices[8 * v + 1], vertices[8 * v + 2]);
+      b.lo = b.lo.cwiseMin(p);
+      b.hi = b.hi.cwiseMax(p);
+    }
+    b.count += 3;
+  }
+  triangle_count_ = static_cast<int>(indices.size() / 3);
+  if (d.vao == 0) {
+    glGenVertexArrays(1, &d.vao);
+    glGenBuffers(1, &d.vbo);
+    glGenBuffers(1, &d.ibo);
+  }
+  glBindVertexArray(d.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, d.vbo);
+  glBufferData(GL_ARRAY_BUFFER, vertices.size() * sizeof(float), vertices.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(uint32_t), indices.data(),
+               GL_STATIC_DRAW);
+  const GLsizei stride = 8 * sizeof(float);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+  glBindVertexArray(0);
+  spdlog::debug("render: uploaded {} triangles in {} batches, {} textures", triangle_count_,
+                d.batches.size(), d.textures.size());
+}
+
+void GlRenderer::SetAppearance(const Appearance& appearance) {
+  impl_->context.MakeCurrent();
+  impl_->appearance = appearance;
+  impl_->UploadParticles();
+}
+
+void GlRenderer::SetLamps(const std::vector<PointLight>& lamps) { impl_->lamps = lamps; }
+
+void GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s) {
+  Impl& d = *impl_;
+  if (world_from_cam.empty()) throw std::invalid_argument("RenderExposure: no sub-frame poses");
+  d.context.MakeCurrent();
+  if (world_from_cam.size() == 1) {
+    d.RenderSubframe(world_from_cam[0], time_s);
+    d.last_tex = d.scene_target.tex;
+    return;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, d.accum_target.fbo);
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT);
+  const float weight = 1.0f / static_cast<float>(world_from_cam.size());
+  for (const Rigid3d& pose : world_from_cam) {
+    d.RenderSubframe(pose, time_s);
+    glBindFramebuffer(GL_FRAMEBUFFER, d.accum_target.fbo);
+    glDisable(GL_DEPTH_TEST);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glUseProgram(d.accum_program);
+    glUniform1f(d.accum_u["u_weight"], weight);
+    glUniform1i(d.accum_u["u_src"], 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, d.scene_target.tex);
+    glBindVertexArray(d.empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_BLEND);
+  }
+  d.last_tex = d.accum_target.tex;
+}
+
+float GlRenderer::MeanLuminance() {
+  Impl& d = *impl_;
+  d.context.MakeCurrent();
+  const int aw = std::max(1, d.w / kAeDownsample), ah = std::max(1, d.h / kAeDownsample);
+  const GLuint src_fbo = d.last_tex == d.accum_target.tex ? d.accum_target.fbo : d.scene_target.fbo;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, src_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.ae_target.fbo);
+  glBlitFramebuffer(0, 0, d.w, d.h, 0, 0, aw, ah, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBindFramebuffer(GL_FRAMEBUFFER, d.ae_target.fbo);
+  std::vector<float> px(static_cast<size_t>(aw) * ah * 4);
+  glReadPixels(0, 0, aw, ah, GL_RGBA, GL_FLOAT, px.data());
+  double sum = 0;
+  for (size_t i = 0; i < px.size(); i += 4) {
+    sum += 0.2126 * px[i] + 0.7152 * px[i + 1] + 0.0722 * px[i + 2];
+  }
+  return static_cast<float>(sum / (static_cast<double>(aw) * ah));
+}
+
+cv::Mat GlRenderer::Resolve(const SensorSettings& s) {
+  Impl& d = *impl_;
+  d.context.MakeCurrent();
+  const ColorTarget& out = s.grey ? d.out_grey : d.out_rgba;
+  glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
+  glViewport(0, 0, d.w, d.h);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glUseProgram(d.resolve_program);
+  Uniforms& u = d.resolve_u;
+  glUniform1i(u["u_src"], 0);
+  glUniform1f(u["u_gain"], s.gain);
+  glUniform1f(u["u_contrast"], s.contrast);
+  glUniform1f(u["u_contrast_mean"], s.contrast_mean);
+  glUniform1f(u["u_vignetting"], s.vignetting);
+  glUniform2f(u["u_center"], float(d.camera.cx), float(d.camera.cy));
+  const double r2 = std::pow(std::max(d.camera.cx, d.w - 1 - d.camera.cx), 2) +
+                    std::pow(std::max(d.camera.cy, d.h - 1 - d.camera.cy), 2);
+  glUniform1f(u["u_corner_r2"], static_cast<float>(r2));
+  glUniform1f(u["u_full_well"], s.full_well_electrons > 0 ? s.full_well_electrons : 1e30f);
+  glUniform1f(u["u_read_sigma"], s.read_sigma);
+  glUniform1ui(u["u_seed"], s.seed);
+  glUniform1i(u["u_grey"], s.grey);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, d.last_tex);
+  glBindVertexArray(d.empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  if (s.grey) {
+    cv::Mat img(d.h, d.w, CV_8UC1);
+    glReadPixels(0, 0, d.w, d.h, GL_RED, GL_UNSIGNED_BYTE, img.data);
+    return img;
+  }
+  cv::Mat img(d.h, d.w, CV_8UC4);
+  glReadPixels(0, 0, d.w, d.h, GL_BGRA, GL_UNSIGNED_BYTE, img.data);
+  cv::Mat bgr(d.h, d.w, CV_8UC3);
+  const int from_to[] = {0, 0, 1, 1, 2, 2};
+  cv::mixChannels(&img, 1, &bgr, 1, from_to, 3);
+  return bgr;
+}
+
+cv::Mat GlRenderer::ReadLinear() {
+  Impl& d = *impl_;
+  d.context.MakeCurrent();
+  const GLuint fbo = d.last_tex == d.accum_target.tex ? d.accum_target.fbo : d.scene_target.fbo;
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  cv::Mat img(d.h, d.w, CV_32FC3);
+  glReadPixels(0, 0, d.w, d.h, GL_RGB, GL_FLOAT, img.data);
+  return img;
+}
+
+cv::Mat GlRenderer::RenderDepth(const Rigid3d& world_from_cam) {
+  Impl& d = *impl_;
+  d.context.MakeCurrent();
+  const Eigen::Matrix4f clip_from_world =
+      ToFloat(d.projection * world_from_cam.Inverse().ToMatrix());
+  glBindFramebuffer(GL_FRAMEBUFFER, d.depth_target.fbo);
+  glViewport(0, 0, d.w, d.h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  d.DrawScene(world_from_cam, clip_from_world, true);
+  cv::Mat depth(d.h, d.w, CV_32F);
+  glReadPixels(0, 0, d.w, d.h, GL_RED, GL_FLOAT, depth.data);
+  return depth;
+}
+
+}  // namespace abslam::sim

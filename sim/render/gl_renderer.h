@@ -1,0 +1,66 @@
+// OpenGL part of the renderer: uploads a SceneGeometry once, renders sub-frames in linear
+// light into float targets, accumulates them (exposure blur) and resolves to 8-bit images with
+// gain, vignetting and sensor noise. Poses are world_from_cam (world z up, camera x right,
+// y down, z forward); pixels follow OpenCV (centre of the top-left pixel at (0, 0)).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "sim/render/appearance.h"
+#include "sim/render/render_types.h"
+#include "slam/geometry/camera.h"
+#include "slam/geometry/rigid3.h"
+
+namespace abslam::sim {
+
+struct SensorSettings {
+  float gain = 1.0f;
+  float contrast = 1.0f;
+  float contrast_mean = 0.18f;  // linear level the contrast pulls towards
+  float vignetting = 0.0f;
+  float full_well_electrons = 0.0f;  // 0 = no shot noise
+  float read_sigma = 0.0f;           // grey levels
+  uint32_t seed = 0;
+  bool grey = true;
+};
+
+// Clip-from-camera matrix for an OpenCV pinhole: window = (u + 0.5, v + 0.5), w = z.
+Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m, double far_m);
+
+class GlRenderer {
+ public:
+  // Creates the OSMesa context at the camera resolution.
+  explicit GlRenderer(const PinholeCamera& camera);
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  // Uploads geometry, materials and textures once (merged by material into one buffer).
+  void Upload(const SceneGeometry& scene);
+  void SetAppearance(const Appearance& appearance);
+  // Street lamps: the renderer uses the few nearest to each sub-frame's camera.
+  void SetLamps(const std::vector<PointLight>& lamps);
+
+  // Renders sub-frames and averages them in linear light (weights sum to 1).
+  void RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s);
+  // Mean linear luminance of the last exposure (from a 1/8 downsample), for auto exposure.
+  float MeanLuminance();
+  // Converts the last exposure to 8 bits (CV_8UC1 grey or CV_8UC3 BGR).
+  cv::Mat Resolve(const SensorSettings& sensor);
+  // Linear radiance of the last exposure, CV_32FC3 RGB (tests, debugging).
+  cv::Mat ReadLinear();
+  // Metric z in the camera frame, CV_32F, 0 where only sky was seen.
+  cv::Mat RenderDepth(const Rigid3d& world_from_cam);
+
+  int triangle_count() const { return triangle_count_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int triangle_count_ = 0;
+};
+
+}  // namespace abslam::sim

@@ -1,0 +1,394 @@
+#include "sim/render/scene_loader.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <set>
+
+#include "slam/util/error.h"
+
+namespace abslam::sim {
+namespace fs = std::filesystem;
+namespace {
+
+// An asset in its own frame: z up, +y = front (faces the road), x along the road.
+struct Asset {
+  SceneGeometry geometry;
+  float half_length_m = 0.f;  // extent along x, for spacing
+};
+
+struct Row {
+  std::vector<std::string> assets;
+  std::string side = "both";    // left | right | both
+  double offset_m = 3.0;        // from the road edge to the asset origin
+  double offset_jitter_m = 0.0;
+  double spacing_m = 10.0;
+  double jitter_m = 0.0;
+  double probability = 1.0;
+  double yaw_jitter_deg = 0.0;
+  double start_m = 0.0;
+  bool face_road = true;        // false: back to the road (e.g. benches facing a lawn)
+};
+
+struct Lamps {
+  bool enabled = false;
+  std::string asset;
+  double spacing_m = 30.0;
+  double offset_m = 1.0;
+  double height_m = 6.0;
+  double head_out_m = 1.2;  // lamp head overhang towards the road
+  Eigen::Vector3f color{60.f, 52.f, 38.f};
+  double range_m = 28.0;
+};
+
+struct Description {
+  std::map<std::string, std::string> assets;
+  std::vector<Row> rows;
+  Lamps lamps;
+};
+
+void CheckKeys(const YAML::Node& node, const std::set<std::string>& allowed,
+               const std::string& where, const fs::path& file) {
+  Require(node.IsMap(), file.string() + ": '" + where + "' must be a map");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    Require(allowed.count(key) > 0, file.string() + ": unknown key '" + where + "." + key + "'");
+  }
+}
+
+template <typename T>
+T Get(const YAML::Node& node, const char* key, T fallback, const std::string& where,
+      const fs::path& file) {
+  if (!node[key]) return fallback;
+  try {
+    return node[key].as<T>();
+  } catch (const YAML::Exception&) {
+    throw InputError(file.string() + ": wrong type for '" + where + "." + key + "'");
+  }
+}
+
+Description ParseDescription(const fs::path& file) {
+  Require(fs::is_regular_file(file), "scene description not found: '" + file.string() + "'");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string() + ": " + e.what());
+  }
+  CheckKeys(root, {"name", "assets", "rows", "lamps"}, "scene", file);
+  Description d;
+  if (root["assets"]) {
+    Require(root["assets"].IsMap(), file.string() + ": 'assets' must map names to files");
+    for (const auto& kv : root["assets"]) {
+      d.assets[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    }
+  }
+  if (root["rows"]) {
+    Require(root["rows"].IsSequence(), file.string() + ": 'rows' must be a list");
+    int i = 0;
+    for (const YAML::Node& n : root["rows"]) {
+      const std::string where = "rows[" + std::to_string(i++) + "]";
+      CheckKeys(n, {"assets", "side", "offset_m", "offset_jitter_m", "spacing_m", "jitter_m",
+                    "probability", "yaw_jitter_deg", "start_m", "face_road"},
+                where, file);
+      Row r;
+      r.assets = Get<std::vector<std::string>>(n, "assets", {}, where, file);
+      r.side = Get<std::string>(n, "side", r.side, where, file);
+      r.offset_m = Get<double>(n, "offset_m", r.offset_m, where, file);
+      r.offset_jitter_m = Get<double>(n, "offset_jitter_m", r.offset_jitter_m, where, file);
+      r.spacing_m = Get<double>(n, "spacing_m", r.spacing_m, where, file);
+      r.jitter_m = Get<double>(n, "jitter_m", r.jitter_m, where, file);
+      r.probability = Get<double>(n, "probability", r.probability, where, file);
+      r.yaw_jitter_deg = Get<double>(n, "yaw_jitter_deg", r.yaw_jitter_deg, where, file);
+      r.start_m = Get<double>(n, "start_m", r.start_m, where, file);
+      r.face_road = Get<bool>(n, "face_road", r.face_road, where, file);
+      Require(!r.assets.empty(), file.string() + ": '" + where + ".assets' is empty");
+      for (const std::string& a : r.assets) {
+        Require(d.assets.count(a) > 0,
+                file.string() + ": '" + where + ".assets' names unknown asset '" + a + "'");
+      }
+      Require(r.side == "left" || r.side == "right" || r.side == "both",
+              file.string() + ": '" + where + ".side' expected left | right | both");
+      Require(r.spacing_m >= 0.5, file.string() + ": '" + where + ".spacing_m' expected >= 0.5");
+      d.rows.push_back(r);
+    }
+  }
+  if (root["lamps"]) {
+    const YAML::Node n = root["lamps"];
+    CheckKeys(n, {"asset", "spacing_m", "offset_m", "height_m", "head_out_m", "color", "range_m"},
+              "lamps", file);
+    Lamps& l = d.lamps;
+    l.enabled = true;
+    l.asset = Get<std::string>(n, "asset", "", "lamps", file);
+    l.spacing_m = Get<double>(n, "spacing_m", l.spacing_m, "lamps", file);
+    l.offset_m = Get<double>(n, "offset_m", l.offset_m, "lamps", file);
+    l.height_m = Get<double>(n, "height_m", l.height_m, "lamps", file);
+    l.head_out_m = Get<double>(n, "head_out_m", l.head_out_m, "lamps", file);
+    l.range_m = Get<double>(n, "range_m", l.range_m, "lamps", file);
+    const auto c = Get<std::vector<float>>(n, "color", {}, "lamps", file);
+    if (!c.empty()) {
+      Require(c.size() == 3, file.string() + ": 'lamps.color' expected [r, g, b]");
+      l.color = {c[0], c[1], c[2]};
+    }
+    Require(l.spacing_m >= 2, file.string() + ": 'lamps.spacing_m' expected >= 2");
+    Require(l.asset.empty() || d.assets.count(l.asset) > 0,
+            file.string() + ": 'lamps.asset' names unknown asset '" + l.asset + "'");
+  }
+  return d;
+}
+
+Texture LoadTexture(const fs::path& path, const fs::path& referenced_by) {
+  Require(fs::is_regular_file(path), "missing texture '" + path.string() + "' (used by '" +
+                                         referenced_by.string() + "')");
+  cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  Require(!img.empty(), "cannot decode texture '" + path.string() + "'");
+  Texture t;
+  t.name = path.string();
+  t.width = img.cols;
+  t.height = img.rows;
+  t.rgba.resize(static_cast<size_t>(img.cols) * img.rows * 4);
+  Require(img.depth() == CV_8U, "texture '" + path.string() + "' must be 8-bit");
+  for (int y = 0; y < img.rows; ++y) {
+    const uint8_t* p = img.ptr<uint8_t>(y);
+    uint8_t* o = t.rgba.data() + static_cast<size_t>(y) * img.cols * 4;
+    const int ch = img.channels();
+    for (int x = 0; x < img.cols; ++x) {
+      if (ch == 1) {
+        o[4 * x] = o[4 * x + 1] = o[4 * x + 2] = p[x];
+        o[4 * x + 3] = 255;
+      } else {
+        o[4 * x + 0] = p[ch * x + 2];
+        o[4 * x + 1] = p[ch * x + 1];
+        o[4 * x + 2] = p[ch * x + 0];
+        o[4 * x + 3] = ch == 4 ? p[ch * x + 3] : 255;
+      }
+    }
+  }
+  return t;
+}
+
+// Material conventions by name: "*window*" glows at night, "*lamp*" glows at night,
+// "*roof*" / "*leaves*" take full snow, "*glass*" / "*paint*" are shiny.
+Material ConvertMaterial(const aiMaterial* am, const fs::path& mesh_file, const Appearance& look,
+                         std::map<std::string, int>& texture_index, SceneGeometry& geometry) {
+  Material m;
+  aiString name;
+  am->Get(AI_MATKEY_NAME, name);
+  const std::string n = name.C_Str();
+  aiColor3D kd(1, 1, 1);
+  if (am->Get(AI_MATKEY_COLOR_DIFFUSE, kd) == AI_SUCCESS) m.base_color = {kd.r, kd.g, kd.b};
+  aiColor3D ke(0, 0, 0);
+  if (am->Get(AI_MATKEY_COLOR_EMISSIVE, ke) == AI_SUCCESS) m.emissive = {ke.r, ke.g, ke.b};
+  aiString tex_path;
+  if (am->GetTexture(aiTextureType_DIFFUSE, 0, &tex_path) == AI_SUCCESS) {
+    const fs::path p = mesh_file.parent_path() / tex_path.C_Str();
+    const std::string key = p.lexically_normal().string();
+    auto it = texture_index.find(key);
+    if (it == texture_index.end()) {
+      geometry.textures.push_back(LoadTexture(p, mesh_file));
+      it = texture_index.emplace(key, static_cast<int>(geometry.textures.size()) - 1).first;
+    }
+    m.texture = it->second;
+    const Texture& t = geometry.textures[m.texture];
+    for (size_t i = 3; i < t.rgba.size(); i += 4) {
+      if (t.rgba[i] < 128) {
+        m.alpha_test = true;
+        break;
+      }
+    }
+  }
+  const auto has = [&](const char* s) { return n.find(s) != std::string::npos; };
+  if (has("window")) {
+    m.emissive = look.night ? Eigen::Vector3f(0.30f, 0.24f, 0.14f) : Eigen::Vector3f::Zero();
+    m.specular = 0.3f;
+  }
+  if (has("lamp")) m.emissive = look.night ? Eigen::Vector3f(6.f, 5.5f, 4.f) : Eigen::Vector3f::Zero();
+  if (has("glass") || has("paint")) m.specular = 0.4f;
+  m.snow_cover = (has("roof") || has("leaves") || has("hedge")) ? 1.0f : 0.8f;
+  m.wet_response = has("glass") ? 0.3f : 0.7f;
+  return m;
+}
+
+Asset LoadAsset(const fs::path& file, const Appearance& look) {
+  Require(fs::is_regular_file(file), "missing mesh '" + file.string() + "'");
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                         aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
+                         aiProcess_FlipUVs);
+  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || scene->mNumMeshes == 0) {
+    throw InputError("broken mesh '" + file.string() + "': " +
+                     (scene == nullptr ? importer.GetErrorString() : "no meshes"));
+  }
+  Asset asset;
+  std::map<std::string, int> texture_index;
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
+    asset.geometry.materials.push_back(
+        ConvertMaterial(scene->mMaterials[i], file, look, texture_index, asset.geometry));
+  }
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    const aiMesh* am = scene->mMeshes[i];
+    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    Mesh m;
+    m.material = static_cast<int>(am->mMaterialIndex);
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      m.positions.emplace_back(p.x, p.y, p.z);
+      asset.half_length_m = std::max(asset.half_length_m, std::abs(p.x));
+      const aiVector3D n = am->mNormals ? am->mNormals[v] : aiVector3D(0, 0, 1);
+      m.normals.emplace_back(n.x, n.y, n.z);
+      const aiVector3D t = am->mTextureCoords[0] ? am->mTextureCoords[0][v] : aiVector3D(0, 0, 0);
+      m.uvs.emplace_back(t.x, t.y);
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      if (am->mFaces[f].mNumIndices != 3) continue;
+      for (int k = 0; k < 3; ++k) m.indices.push_back(am->mFaces[f].mIndices[k]);
+    }
+    asset.geometry.meshes.push_back(std::move(m));
+  }
+  return asset;
+}
+
+// Distance from p to the nearest centreline sample (horizontal).
+double DistanceToRoad(const Eigen::Vector3d& p, const std::vector<CenterlineSample>& c) {
+  double best = 1e30;
+  for (const CenterlineSample& s : c) {
+    best = std::min(best, (p - s.position).head<2>().squaredNorm());
+  }
+  return std::sqrt(best);
+}
+
+// Interpolated centreline sample at arc length s.
+CenterlineSample SampleAt(const std::vector<CenterlineSample>& c, double s) {
+  auto it = std::lower_bound(c.begin(), c.end(), s,
+                             [](const CenterlineSample& a, double v) { return a.s_m < v; });
+  if (it == c.begin()) return c.front();
+  if (it == c.end()) return c.back();
+  const CenterlineSample& b = *it;
+  const CenterlineSample& a = *(it - 1);
+  const double t = (s - a.s_m) / std::max(1e-9, b.s_m - a.s_m);
+  CenterlineSample r;
+  r.s_m = s;
+  r.position = a.position + t * (b.position - a.position);
+  r.tangent = (a.tangent + t * (b.tangent - a.tangent)).normalized();
+  return r;
+}
+
+void AddInstance(const Asset& asset, const Eigen::Matrix3f& r, const Eigen::Vector3f& t,
+                 SceneGeometry& out, std::map<const Asset*, int>& material_base) {
+  auto it = material_base.find(&asset);
+  if (it == material_base.end()) {
+    const int tex_base = static_cast<int>(out.textures.size());
+    const int mat_base = static_cast<int>(out.materials.size());
+    out.textures.insert(out.textures.end(), asset.geometry.textures.begin(),
+                        asset.geometry.textures.end());
+    for (Material m : asset.geometry.materials) {
+      if (m.texture >= 0) m.texture += tex_base;
+      out.materials.push_back(m);
+    }
+    it = material_base.emplace(&asset, mat_base).first;
+  }
+  for (const Mesh& src : asset.geometry.meshes) {
+    Mesh m = src;
+    m.material += it->second;
+    for (auto& p : m.positions) p = r * p + t;
+    for (auto& n : m.normals) n = r * n;
+    out.meshes.push_back(std::move(m));
+  }
+}
+
+}  // namespace
+
+void AppendGeometry(const SceneGeometry& src, SceneGeometry& dst) {
+  const int tex_base = static_cast<int>(dst.textures.size());
+  const int mat_base = static_cast<int>(dst.materials.size());
+  dst.textures.insert(dst.textures.end(), src.textures.begin(), src.textures.end());
+  for (Material m : src.materials) {
+    if (m.texture >= 0) m.texture += tex_base;
+    dst.materials.push_back(m);
+  }
+  for (Mesh m : src.meshes) {
+    m.material += mat_base;
+    dst.meshes.push_back(std::move(m));
+  }
+}
+
+PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& road,
+                              const Appearance& appearance, uint64_t seed) {
+  Require(fs::is_directory(scene_dir), "scene folder not found: '" + scene_dir.string() + "'");
+  const Description desc = ParseDescription(scene_dir / "scene.yaml");
+  std::map<std::string, Asset> assets;
+  for (const auto& [name, file] : desc.assets) assets[name] = LoadAsset(scene_dir / file, appearance);
+  PlacedScene out;
+  if (road.centerline.size() < 2) return out;
+  std::mt19937_64 rng(seed * 0xD1B54A32D192ED03ull + 99);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::map<const Asset*, int> material_base;
+  const double length = road.centerline.back().s_m;
+  const double half_width = road.road_width_m / 2;
+  for (const Row& row : desc.rows) {
+    for (int side_i = 0; side_i < 2; ++side_i) {
+      const double side = side_i == 0 ? 1.0 : -1.0;  // +1 = left of the direction of travel
+      if ((row.side == "left" && side < 0) || (row.side == "right" && side > 0)) continue;
+      for (double s = row.start_m + uni(rng) * row.spacing_m; s < length; s += row.spacing_m) {
+        const double pick = uni(rng), along = (uni(rng) - 0.5) * 2 * row.jitter_m;
+        const double across = (uni(rng) - 0.5) * 2 * row.offset_jitter_m;
+        const double yaw = (uni(rng) - 0.5) * 2 * row.yaw_jitter_deg * M_PI / 180;
+        const size_t which = std::min(row.assets.size() - 1, size_t(uni(rng) * row.assets.size()));
+        if (pick > row.probability) continue;
+        const CenterlineSample c = SampleAt(road.centerline, std::clamp(s + along, 0.0, length));
+        const Eigen::Vector3d left(-c.tangent.y(), c.tangent.x(), 0.0);
+        const double offset = half_width + row.offset_m + across;
+        const Eigen::Vector3d p = c.position + side * offset * left;
+        // Skip where a curve brings another part of the road too close.
+        if (DistanceToRoad(p, road.centerline) < offset - 0.3) continue;
+        const Eigen::Vector3d front = (row.face_road ? -side : side) * left;  // asset +y
+        const Eigen::Vector3d z(0, 0, 1);
+        const Eigen::Vector3d x = front.cross(z);
+        Eigen::Matrix3d r;
+        r << x, front, z;
+        r = r * Eigen::AngleAxisd(yaw, z).toRotationMatrix();
+        AddInstance(assets.at(row.assets[which]), r.cast<float>(), p.cast<float>(), out.geometry,
+                    material_base);
+      }
+    }
+  }
+  if (desc.lamps.enabled) {
+    const Lamps& l = desc.lamps;
+    int k = 0;
+    for (double s = l.spacing_m / 2; s < length; s += l.spacing_m, ++k) {
+      const double side = (k % 2 == 0) ? 1.0 : -1.0;
+      const CenterlineSample c = SampleAt(road.centerline, s);
+      const Eigen::Vector3d left(-c.tangent.y(), c.tangent.x(), 0.0);
+      const double offset = half_width + l.offset_m;
+      const Eigen::Vector3d p = c.position + side * offset * left;
+      if (DistanceToRoad(p, road.centerline) < offset - 0.3) continue;
+      if (!l.asset.empty()) {
+        const Eigen::Vector3d front = -side * left, z(0, 0, 1);
+        Eigen::Matrix3d r;
+        r << front.cross(z), front, z;
+        AddInstance(assets.at(l.asset), r.cast<float>(), p.cast<float>(), out.geometry,
+                    material_base);
+      }
+      PointLight light;
+      light.position = (p - side * l.head_out_m * left + Eigen::Vector3d(0, 0, l.height_m - 0.3))
+                           .cast<float>();
+      light.color = l.color;
+      light.range_m = static_cast<float>(l.range_m);
+      out.lamps.push_back(light);
+    }
+  }
+  spdlog::debug("render: scene '{}' placed {} meshes, {} lamps", scene_dir.string(),
+                out.geometry.meshes.size(), out.lamps.size());
+  return out;
+}
+
+}  // namespace abslam::sim

@@ -1,0 +1,133 @@
+#include "sim/render/scene_renderer.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/render/appearance.h"
+#include "sim/render/gl_renderer.h"
+#include "sim/render/procedural.h"
+#include "sim/render/scene_loader.h"
+#include "slam/util/error.h"
+
+namespace abslam::sim {
+namespace {
+
+uint32_t FrameSeed(uint64_t seed, int64_t frame_index) {
+  uint64_t x = seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(frame_index) * 0xBF58476D1CE4E5B9ull;
+  x ^= x >> 31;
+  x *= 0x94D049BB133111EBull;
+  x ^= x >> 29;
+  return static_cast<uint32_t>(x);
+}
+
+SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
+  SceneGeometry g;
+  g.textures.push_back(TextureFromBgr(
+      MakeRoadSurface(std::max(1, road.lanes), road.road_width_m, kRoadTextureLengthM, seed),
+      "procedural:road"));
+  g.textures.push_back(TextureFromBgr(MakeShoulder(seed), "procedural:shoulder"));
+  g.textures.push_back(TextureFromBgr(MakeGround(seed), "procedural:ground"));
+  g.materials.resize(kNumRoadMaterials);
+  Material& surface = g.materials[kRoadSurface];
+  surface.texture = 0;
+  surface.uv_scale = {1.f, static_cast<float>(1.0 / kRoadTextureLengthM)};
+  surface.snow_cover = 0.55f;  // driven-on: partly cleared
+  surface.specular = 0.02f;
+  Material& shoulder = g.materials[kShoulder];
+  shoulder.texture = 1;
+  shoulder.uv_scale = Eigen::Vector2f::Constant(static_cast<float>(1.0 / kShoulderTileM));
+  shoulder.snow_cover = 0.9f;
+  Material& ground = g.materials[kGround];
+  ground.texture = 2;
+  ground.uv_scale = Eigen::Vector2f::Constant(static_cast<float>(1.0 / kGroundTileM));
+  ground.wet_response = 0.5f;
+  for (const Mesh& m : road.meshes) {
+    Require(m.material >= 0 && m.material < kNumRoadMaterials,
+            "road mesh: material must be a RoadMaterial, got " + std::to_string(m.material));
+    g.meshes.push_back(m);
+  }
+  return g;
+}
+
+}  // namespace
+
+void RendererOptions::Check() const {
+  Require(camera.width > 0 && camera.height > 0 && camera.width <= 8192 && camera.height <= 8192,
+          "camera: width and height must be in 1..8192");
+  Require(camera.fx > 0 && camera.fy > 0, "camera: fx and fy must be positive");
+  Require(time_of_day == "day" || time_of_day == "night",
+          "conditions.time: expected day | night, got '" + time_of_day + "'");
+  Require(weather == "clear" || weather == "rain" || weather == "snow",
+          "conditions.weather: expected clear | rain | snow, got '" + weather + "'");
+  Require(noise_sigma >= 0 && noise_sigma <= 50, "camera.noise_sigma: expected 0..50");
+  Require(fps > 0, "camera.fps: expected > 0");
+  Require(!scene.empty(), "scene: expected a scene name (or 'none')");
+}
+
+struct SceneRenderer::Impl {
+  Appearance appearance;
+  std::unique_ptr<GlRenderer> gl;
+};
+
+SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry& road)
+    : options_(options), impl_(std::make_unique<Impl>()) {
+  options_.Check();
+  Impl& d = *impl_;
+  d.appearance = AppearanceFor(options_.time_of_day, options_.weather, options_.seed);
+  SceneGeometry scene = RoadScene(road, options_.seed);
+  std::vector<PointLight> lamps;
+  if (options_.scene != "none") {
+    PlacedScene placed = LoadAndPlaceScene(options_.scenes_root / options_.scene, road,
+                                           d.appearance, options_.seed);
+    AppendGeometry(placed.geometry, scene);
+    lamps = std::move(placed.lamps);
+  }
+  AppendGeometry(options_.extra_geometry, scene);
+  d.gl = std::make_unique<GlRenderer>(options_.camera);
+  d.gl->Upload(scene);
+  d.gl->SetAppearance(d.appearance);
+  if (d.appearance.street_lamps) d.gl->SetLamps(lamps);
+  spdlog::info("render: scene '{}' ({} / {}), {} triangles, {} textures", options_.scene,
+               options_.time_of_day, options_.weather, d.gl->triangle_count(),
+               scene.textures.size());
+}
+
+SceneRenderer::~SceneRenderer() = default;
+
+cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam_subframes,
+                                      int64_t frame_index) {
+  Require(!world_from_cam_subframes.empty(), "RenderExposure: no sub-frame poses");
+  Impl& d = *impl_;
+  const Appearance& a = d.appearance;
+  d.gl->RenderExposure(world_from_cam_subframes, static_cast<double>(frame_index) / options_.fps);
+  SensorSettings s;
+  s.gain = a.lighting.exposure_gain;
+  if (a.auto_exposure) {
+    const float mean = d.gl->MeanLuminance();
+    s.gain = std::clamp(a.target_mean / std::max(mean, 1e-5f), 1.0f, a.max_gain);
+  }
+  last_gain_ = s.gain;
+  s.contrast = a.contrast;
+  s.contrast_mean = a.target_mean / std::max(s.gain, 1e-3f);
+  s.vignetting = options_.vignetting ? a.vignetting : 0.f;
+  s.full_well_electrons = options_.shot_noise ? a.full_well_electrons : 0.f;
+  s.read_sigma = static_cast<float>(options_.noise_sigma);
+  s.seed = FrameSeed(options_.seed, frame_index);
+  s.grey = options_.grey;
+  return d.gl->Resolve(s);
+}
+
+cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {
+  return impl_->gl->RenderDepth(world_from_cam);
+}
+
+cv::Mat SceneRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes,
+                                    int64_t frame_index) {
+  impl_->gl->RenderExposure(world_from_cam_subframes,
+                            static_cast<double>(frame_index) / options_.fps);
+  return impl_->gl->ReadLinear();
+}
+
+}  // namespace abslam::sim
