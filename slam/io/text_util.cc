@@ -14,11 +14,15 @@ std::optional<int64_t> ParseInt64(const std::string& text) {
   const std::string t = Trim(text);
   if (t.empty()) return std::nullopt;
   size_t i = (t[0] == '-' || t[0] == '+') ? 1 : 0;
-  if (i == t.size() || t.size() - i > 18) return std::nullopt;
+  if (i == t.size()) return std::nullopt;
   int64_t value = 0;
   for (; i < t.size(); ++i) {
     if (!std::isdigit(static_cast<unsigned char>(t[i]))) return std::nullopt;
-    value = value * 10 + (t[i] - '0');
+    // EuRoC stamps have 19 digits: check the int64 range rather than the length.
+    if (__builtin_mul_overflow(value, int64_t{10}, &value) ||
+        __builtin_add_overflow(value, int64_t{t[i] - '0'}, &value)) {
+      return std::nullopt;
+    }
   }
   return t[0] == '-' ? -value : value;
 }
@@ -63,6 +67,7 @@ std::optional<int64_t> ParseSecondsToNs(const std::string& text) {
     }
   }
   if (i != t.size() || n_whole + n_frac == 0) return std::nullopt;
+  if (whole > 9223372035LL) return std::nullopt;  // int64 nanoseconds end at 9223372036.85 s
   for (int k = std::min(n_frac, 9); k < 9; ++k) frac *= 10;
   const int64_t ns = whole * 1000000000LL + frac + (round_up ? 1 : 0);
   return negative ? -ns : ns;

@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <bitset>
 #include <cmath>
+#include <filesystem>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -238,6 +242,38 @@ TEST(OrbExtractor, FlatTinyAndWrongInputs) {
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc;
   EXPECT_THROW(extractor.Extract(cv::Mat(48, 64, CV_8UC3), &kps, &desc), InputError);
+}
+
+// Consecutive frames of the real KITTI clip: ratio-test matches that survive an F-RANSAC.
+// Measured 785 / 382 / 372 inliers at frames 0 / 50 / 100 (OpenCV's ORB descriptors on the
+// same keypoints: 834 / 382 / 291), so the generated pattern is as discriminative.
+TEST(OrbExtractor, RealKittiFramesMatch) {
+  const std::string dir = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160/image_0/";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no real data at " << dir;
+  OrbExtractorOptions options;
+  options.n_features = 2000;
+  OrbExtractor extractor(options);
+  for (int frame : {0, 50, 100}) {
+    const cv::Mat a = cv::imread(dir + cv::format("%06d.png", frame), cv::IMREAD_GRAYSCALE);
+    const cv::Mat b = cv::imread(dir + cv::format("%06d.png", frame + 1), cv::IMREAD_GRAYSCALE);
+    Extraction ea, eb;
+    extractor.Extract(a, &ea.keypoints, &ea.descriptors);
+    extractor.Extract(b, &eb.keypoints, &eb.descriptors);
+    EXPECT_GE(ea.keypoints.size(), 1950u);
+    std::vector<std::vector<cv::DMatch>> knn;
+    cv::BFMatcher(cv::NORM_HAMMING).knnMatch(ea.descriptors, eb.descriptors, knn, 2);
+    std::vector<cv::Point2f> pa, pb;
+    for (const auto& m : knn) {
+      if (m.size() == 2 && m[0].distance < 0.7f * m[1].distance && m[0].distance < 50) {
+        pa.push_back(ea.keypoints[m[0].queryIdx].pt);
+        pb.push_back(eb.keypoints[m[0].trainIdx].pt);
+      }
+    }
+    ASSERT_GE(pa.size(), 8u);
+    cv::Mat inliers;
+    cv::findFundamentalMat(pa, pb, cv::FM_RANSAC, 1.0, 0.999, inliers);
+    EXPECT_GE(cv::countNonZero(inliers), 300) << "frame " << frame;
+  }
 }
 
 TEST(DescriptorDistance, ExactPopcount) {

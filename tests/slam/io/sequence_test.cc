@@ -264,6 +264,17 @@ TEST(OpenSequence, TenThousandFramesAreAnIndexOnly) {
   EXPECT_EQ(seq.frames.back().timestamp_ns, 1000000000LL + 9999 * 50000000LL);
 }
 
+TEST(OpenSequence, EurocNanosecondStampsAreExact) {
+  const fs::path root = EurocFixture("stamps");
+  WriteText(root / "mav0/cam0/data.csv",
+            "#timestamp [ns],filename\n1403636579763555584,1403636579763555584.png\n"
+            "1403636579813555456,1403636579813555456.png\n");
+  const Sequence seq = OpenSequence(root);
+  ASSERT_EQ(seq.frames.size(), 2u);
+  EXPECT_EQ(seq.frames[0].timestamp_ns, 1403636579763555584LL);
+  EXPECT_EQ(seq.frames[1].timestamp_ns, 1403636579813555456LL);
+}
+
 TEST(LoadImage, CorruptOrMissingImagesGiveNothing) {
   const fs::path root = FreshDir("corrupt");
   WritePng(root / "good.png", 32, 32);

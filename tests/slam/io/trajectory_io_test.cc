@@ -22,6 +22,11 @@ TEST(TextUtil, SecondsToNanosecondsExactly) {
   EXPECT_FALSE(ParseSecondsToNs("abc"));
   EXPECT_FALSE(ParseSecondsToNs("1.2.3"));
   EXPECT_FALSE(ParseSecondsToNs(""));
+  EXPECT_FALSE(ParseSecondsToNs("9999999999.0"));                       // beyond int64 nanoseconds
+  EXPECT_EQ(ParseInt64("1403636579763555584"), 1403636579763555584LL);  // EuRoC, 19 digits
+  EXPECT_EQ(ParseInt64("-42"), -42);
+  EXPECT_FALSE(ParseInt64("99999999999999999999"));
+  EXPECT_FALSE(ParseInt64("12a"));
   EXPECT_EQ(FormatSeconds(1305031102175304000LL), "1305031102.175304000");
   EXPECT_EQ(FormatSeconds(-1), "-0.000000001");
   EXPECT_EQ(FormatSeconds(0), "0.000000000");
