@@ -13,7 +13,8 @@ namespace {
 
 using testing_util::TestCamera;
 
-std::vector<PoseObservation> MakePoseObservations(const Rigid3d& cam_from_world, int n, uint64_t seed) {
+std::vector<PoseObservation> MakePoseObservations(const Rigid3d& cam_from_world, int n,
+                                                  uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -32,11 +33,13 @@ std::vector<PoseObservation> MakePoseObservations(const Rigid3d& cam_from_world,
 }
 
 void BM_OptimizePose(benchmark::State& state) {
-  const Rigid3d truth(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.1, 1.0, -0.2).normalized())),
-                      Eigen::Vector3d(0.5, -0.2, 1.0));
+  const Rigid3d truth(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.1, 1.0, -0.2).normalized())),
+      Eigen::Vector3d(0.5, -0.2, 1.0));
   const auto obs = MakePoseObservations(truth, static_cast<int>(state.range(0)), 1);
-  const Rigid3d start(Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY())) * truth.rotation,
-                      truth.translation + Eigen::Vector3d(0.03, -0.02, 0.05));
+  const Rigid3d start(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY())) * truth.rotation,
+      truth.translation + Eigen::Vector3d(0.03, -0.02, 0.05));
   int inliers = 0;
   for (auto _ : state) {
     const PoseOptimizerResult r = OptimizePose(TestCamera(), start, obs);
@@ -49,7 +52,8 @@ BENCHMARK(BM_OptimizePose)->Arg(100)->Arg(300)->Arg(1000)->Unit(benchmark::kMill
 
 // Local-BA shaped problem: poses along a 0.25 m-spaced path, each point seen by 5 consecutive
 // keyframes, the first two keyframes fixed (the "other observers" of ORB-SLAM's local BA).
-BaProblem MakeLocalBa(int num_variable, int num_fixed, int num_points, int obs_per_point, uint64_t seed) {
+BaProblem MakeLocalBa(int num_variable, int num_fixed, int num_points, int obs_per_point,
+                      uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -58,33 +62,40 @@ BaProblem MakeLocalBa(int num_variable, int num_fixed, int num_points, int obs_p
   BaProblem p;
   std::vector<Rigid3d> truth;
   for (int i = 0; i < num_poses; ++i) {
-    const Rigid3d world_from_cam(Eigen::Quaterniond(Eigen::AngleAxisd(0.03 * i, Eigen::Vector3d::UnitY())),
-                                 Eigen::Vector3d(0.25 * i, 0.0, 0.1 * i));
+    const Rigid3d world_from_cam(
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.03 * i, Eigen::Vector3d::UnitY())),
+        Eigen::Vector3d(0.25 * i, 0.0, 0.1 * i));
     truth.push_back(world_from_cam.Inverse());
     p.poses.push_back({truth.back(), i < num_fixed});
   }
   while (static_cast<int>(p.points.size()) < num_points) {
-    const int first = static_cast<int>(rng() % static_cast<uint64_t>(num_poses - obs_per_point + 1));
+    const int first =
+        static_cast<int>(rng() % static_cast<uint64_t>(num_poses - obs_per_point + 1));
     const int mid = first + obs_per_point / 2;
     const Eigen::Vector2d uv(40 + u01(rng) * 560, 40 + u01(rng) * 400);
-    const Eigen::Vector3d p_world = truth[mid].Inverse() * (cam.Unproject(uv) * (5.0 + 15.0 * u01(rng)));
+    const Eigen::Vector3d p_world =
+        truth[mid].Inverse() * (cam.Unproject(uv) * (5.0 + 15.0 * u01(rng)));
     std::vector<BaProblem::Observation> obs;
     for (int k = first; k < first + obs_per_point; ++k) {
       const Eigen::Vector3d pc = truth[k] * p_world;
       if (pc.z() < 0.5 || !cam.InImage(cam.ProjectUnchecked(pc))) break;
       const double scale = std::pow(1.2, static_cast<int>(rng() % 4));
-      obs.push_back({k, static_cast<int>(p.points.size()),
-                     cam.ProjectUnchecked(pc) + 0.7 * scale * Eigen::Vector2d(gauss(rng), gauss(rng)),
-                     1.0 / (scale * scale)});
+      obs.push_back(
+          {k, static_cast<int>(p.points.size()),
+           cam.ProjectUnchecked(pc) + 0.7 * scale * Eigen::Vector2d(gauss(rng), gauss(rng)),
+           1.0 / (scale * scale)});
     }
     if (static_cast<int>(obs.size()) != obs_per_point) continue;
-    p.points.push_back({p_world + 0.05 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)), false});
+    p.points.push_back(
+        {p_world + 0.05 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)), false});
     p.observations.insert(p.observations.end(), obs.begin(), obs.end());
   }
   for (int i = num_fixed; i < num_poses; ++i) {
     auto& T = p.poses[i].cam_from_world;
-    T = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.003, Eigen::Vector3d(1, 1, 0).normalized())) * T.rotation,
-                T.translation + Eigen::Vector3d(0.01, -0.01, 0.02));
+    T = Rigid3d(
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.003, Eigen::Vector3d(1, 1, 0).normalized())) *
+            T.rotation,
+        T.translation + Eigen::Vector3d(0.01, -0.01, 0.02));
   }
   return p;
 }

@@ -45,8 +45,10 @@ void CheckProblem(const BaProblem& problem) {
   const int num_poses = static_cast<int>(problem.poses.size());
   const int num_points = static_cast<int>(problem.points.size());
   for (const auto& obs : problem.observations) {
-    Require(obs.pose >= 0 && obs.pose < num_poses, "BaProblem: observation pose index out of range");
-    Require(obs.point >= 0 && obs.point < num_points, "BaProblem: observation point index out of range");
+    Require(obs.pose >= 0 && obs.pose < num_poses,
+            "BaProblem: observation pose index out of range");
+    Require(obs.point >= 0 && obs.point < num_points,
+            "BaProblem: observation point index out of range");
     Require(obs.inv_sigma2 > 0, "BaProblem: observation inv_sigma2 must be > 0");
   }
 }
@@ -57,7 +59,8 @@ void FillPerObservation(const PinholeCamera& camera, const BaProblem& problem, B
   summary->positive_depth.resize(m);
   for (size_t k = 0; k < m; ++k) {
     const auto& obs = problem.observations[k];
-    const Eigen::Vector3d p_cam = problem.poses[obs.pose].cam_from_world * problem.points[obs.point].p_in_world;
+    const Eigen::Vector3d p_cam =
+        problem.poses[obs.pose].cam_from_world * problem.points[obs.point].p_in_world;
     summary->positive_depth[k] = p_cam.z() > 0;
     if (p_cam.z() == 0.0) {
       summary->chi2[k] = std::numeric_limits<double>::infinity();
@@ -70,7 +73,8 @@ void FillPerObservation(const PinholeCamera& camera, const BaProblem& problem, B
 
 }  // namespace
 
-BaSummary SolveBundleAdjustment(const PinholeCamera& camera, BaProblem* problem, const BaOptions& options) {
+BaSummary SolveBundleAdjustment(const PinholeCamera& camera, BaProblem* problem,
+                                const BaOptions& options) {
   options.Check();
   Require(problem != nullptr, "SolveBundleAdjustment: problem is null");
   CheckProblem(*problem);
@@ -79,7 +83,8 @@ BaSummary SolveBundleAdjustment(const PinholeCamera& camera, BaProblem* problem,
   const int num_points = static_cast<int>(problem->points.size());
 
   std::vector<double> pose_blocks(static_cast<size_t>(num_poses) * kPoseAmbientSize);
-  for (int i = 0; i < num_poses; ++i) PoseToBlock(problem->poses[i].cam_from_world, &pose_blocks[i * kPoseAmbientSize]);
+  for (int i = 0; i < num_poses; ++i)
+    PoseToBlock(problem->poses[i].cam_from_world, &pose_blocks[i * kPoseAmbientSize]);
   std::vector<double> point_blocks(static_cast<size_t>(num_points) * 3);
   for (int j = 0; j < num_points; ++j) {
     Eigen::Map<Eigen::Vector3d> block(&point_blocks[j * 3]);
@@ -94,8 +99,10 @@ BaSummary SolveBundleAdjustment(const PinholeCamera& camera, BaProblem* problem,
   ceres::Problem ceres_problem(problem_options);
   std::vector<bool> pose_used(num_poses, false), point_used(num_points, false);
   for (const auto& obs : problem->observations) {
-    auto* cost = new BaReprojectionCost(camera.fx, camera.fy, camera.cx, camera.cy, obs.uv, std::sqrt(obs.inv_sigma2));
-    ceres_problem.AddResidualBlock(cost, options.robust ? &huber : nullptr, &pose_blocks[obs.pose * kPoseAmbientSize],
+    auto* cost = new BaReprojectionCost(camera.fx, camera.fy, camera.cx, camera.cy, obs.uv,
+                                        std::sqrt(obs.inv_sigma2));
+    ceres_problem.AddResidualBlock(cost, options.robust ? &huber : nullptr,
+                                   &pose_blocks[obs.pose * kPoseAmbientSize],
                                    &point_blocks[obs.point * 3]);
     pose_used[obs.pose] = true;
     point_used[obs.point] = true;
@@ -122,7 +129,8 @@ BaSummary SolveBundleAdjustment(const PinholeCamera& camera, BaProblem* problem,
     ordering->AddElementToGroup(block, 0);
   }
 
-  const bool already_aborted = options.abort != nullptr && options.abort->load(std::memory_order_relaxed);
+  const bool already_aborted =
+      options.abort != nullptr && options.abort->load(std::memory_order_relaxed);
   if (problem->observations.empty() || already_aborted) {
     summary.aborted = already_aborted;
     FillPerObservation(camera, *problem, &summary);
@@ -132,7 +140,8 @@ BaSummary SolveBundleAdjustment(const PinholeCamera& camera, BaProblem* problem,
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  o.linear_solver_type = num_variable_poses <= options.dense_schur_max_poses ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
+  o.linear_solver_type = num_variable_poses <= options.dense_schur_max_poses ? ceres::DENSE_SCHUR
+                                                                             : ceres::SPARSE_SCHUR;
   o.linear_solver_ordering = ordering;
   o.max_num_iterations = options.max_iterations;
   o.num_threads = 1;

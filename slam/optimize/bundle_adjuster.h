@@ -38,7 +38,8 @@ struct BaOptions {
   double huber_delta = 2.447651936;  // sqrt(5.991)
   // Polled between iterations; when it turns true the solve stops early (a new keyframe came).
   const std::atomic<bool>* abort = nullptr;
-  // Reduced camera system solved densely up to this many variable poses, sparse (SuiteSparse) above.
+  // Reduced camera system solved densely up to this many variable poses, sparse (SuiteSparse)
+  // above.
   int dense_schur_max_poses = 60;
   void Check() const;
 };

@@ -50,8 +50,9 @@ PoseOptimizerResult OptimizePose(const PinholeCamera& camera, const Rigid3d& ini
   std::vector<std::unique_ptr<PoseOnlyReprojectionCost>> costs;
   costs.reserve(n);
   for (const auto& obs : observations) {
-    costs.push_back(std::make_unique<PoseOnlyReprojectionCost>(camera.fx, camera.fy, camera.cx, camera.cy,
-                                                               obs.p_in_world, obs.uv, std::sqrt(obs.inv_sigma2)));
+    costs.push_back(std::make_unique<PoseOnlyReprojectionCost>(camera.fx, camera.fy, camera.cx,
+                                                               camera.cy, obs.p_in_world, obs.uv,
+                                                               std::sqrt(obs.inv_sigma2)));
   }
   ceres::HuberLoss huber(options.huber_delta);
   PoseManifold manifold;
@@ -80,7 +81,8 @@ PoseOptimizerResult OptimizePose(const PinholeCamera& camera, const Rigid3d& ini
       ceres::Solve(solver_options, &problem, &summary);
     }
     // Reclassify every observation at the new pose; outliers can come back. A point behind the
-    // camera is an outlier too (g2o's mono edge does not test depth; projection there is meaningless).
+    // camera is an outlier too (g2o's mono edge does not test depth; projection there is
+    // meaningless).
     num_bad = 0;
     const double* params[] = {pose};
     for (int i = 0; i < n; ++i) {

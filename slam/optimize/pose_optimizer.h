@@ -13,8 +13,8 @@ namespace abslam {
 
 struct PoseObservation {
   Eigen::Vector3d p_in_world;
-  Eigen::Vector2d uv;        // undistorted pixel
-  double inv_sigma2 = 1.0;   // 1 / scale(octave)^2
+  Eigen::Vector2d uv;       // undistorted pixel
+  double inv_sigma2 = 1.0;  // 1 / scale(octave)^2
 };
 
 struct PoseOptimizerOptions {

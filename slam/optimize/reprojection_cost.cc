@@ -41,7 +41,8 @@ Eigen::Vector3d QuaternionLog(Eigen::Quaterniond q) {
 }
 
 // d(project(p))/dp for the pinhole model.
-inline Eigen::Matrix<double, 2, 3> ProjectionJacobian(double fx, double fy, const Eigen::Vector3d& p) {
+inline Eigen::Matrix<double, 2, 3> ProjectionJacobian(double fx, double fy,
+                                                      const Eigen::Vector3d& p) {
   const double iz = 1.0 / p.z();
   const double iz2 = iz * iz;
   Eigen::Matrix<double, 2, 3> J;
@@ -62,7 +63,8 @@ inline Eigen::Vector3d SafeDepth(Eigen::Vector3d p) {
 }
 
 // Fills the lifted 2x7 pose Jacobian: [dr/dt, dr/dw, 0].
-inline void FillPoseJacobian(const Eigen::Matrix<double, 2, 3>& Jp, const Eigen::Vector3d& p_cam, double* out) {
+inline void FillPoseJacobian(const Eigen::Matrix<double, 2, 3>& Jp, const Eigen::Vector3d& p_cam,
+                             double* out) {
   Eigen::Map<Eigen::Matrix<double, 2, kPoseAmbientSize, Eigen::RowMajor>> J(out);
   J.leftCols<3>() = Jp;
   J.block<2, 3>(0, 3) = -Jp * Skew(p_cam);
@@ -86,7 +88,8 @@ bool PoseManifold::Plus(const double* x, const double* delta, double* x_plus_del
 }
 
 bool PoseManifold::PlusJacobian(const double* x, double* jacobian) const {
-  Eigen::Map<Eigen::Matrix<double, kPoseAmbientSize, kPoseTangentSize, Eigen::RowMajor>> J(jacobian);
+  Eigen::Map<Eigen::Matrix<double, kPoseAmbientSize, kPoseTangentSize, Eigen::RowMajor>> J(
+      jacobian);
   J.setZero();
   J.topRows<6>().setIdentity();
   return true;
@@ -104,7 +107,8 @@ bool PoseManifold::Minus(const double* y, const double* x, double* y_minus_x) co
 }
 
 bool PoseManifold::MinusJacobian(const double* x, double* jacobian) const {
-  Eigen::Map<Eigen::Matrix<double, kPoseTangentSize, kPoseAmbientSize, Eigen::RowMajor>> J(jacobian);
+  Eigen::Map<Eigen::Matrix<double, kPoseTangentSize, kPoseAmbientSize, Eigen::RowMajor>> J(
+      jacobian);
   J.setZero();
   J.leftCols<6>().setIdentity();
   return true;
@@ -125,7 +129,8 @@ bool PoseOnlyReprojectionCost::Evaluate(double const* const* parameters, double*
   return true;
 }
 
-bool BaReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool BaReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
+                                  double** jacobians) const {
   const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
   const Eigen::Map<const Eigen::Vector3d> t(parameters[0] + 4);
   const Eigen::Map<const Eigen::Vector3d> p_world(parameters[1]);

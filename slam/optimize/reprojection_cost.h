@@ -39,10 +39,18 @@ class PoseManifold : public ceres::Manifold {
 // Residual (project(cam_from_world * X) - uv) * sqrt_info for a fixed point X (pose only).
 class PoseOnlyReprojectionCost : public ceres::SizedCostFunction<2, kPoseAmbientSize> {
  public:
-  PoseOnlyReprojectionCost(double fx, double fy, double cx, double cy, const Eigen::Vector3d& p_in_world,
-                           const Eigen::Vector2d& uv, double sqrt_info)
-      : fx_(fx), fy_(fy), cx_(cx), cy_(cy), p_in_world_(p_in_world), uv_(uv), sqrt_info_(sqrt_info) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  PoseOnlyReprojectionCost(double fx, double fy, double cx, double cy,
+                           const Eigen::Vector3d& p_in_world, const Eigen::Vector2d& uv,
+                           double sqrt_info)
+      : fx_(fx),
+        fy_(fy),
+        cx_(cx),
+        cy_(cy),
+        p_in_world_(p_in_world),
+        uv_(uv),
+        sqrt_info_(sqrt_info) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
  private:
   double fx_, fy_, cx_, cy_;
@@ -54,9 +62,11 @@ class PoseOnlyReprojectionCost : public ceres::SizedCostFunction<2, kPoseAmbient
 // Residual (project(cam_from_world * p_in_world) - uv) * sqrt_info over a pose and a point.
 class BaReprojectionCost : public ceres::SizedCostFunction<2, kPoseAmbientSize, 3> {
  public:
-  BaReprojectionCost(double fx, double fy, double cx, double cy, const Eigen::Vector2d& uv, double sqrt_info)
+  BaReprojectionCost(double fx, double fy, double cx, double cy, const Eigen::Vector2d& uv,
+                     double sqrt_info)
       : fx_(fx), fy_(fy), cx_(cx), cy_(cy), uv_(uv), sqrt_info_(sqrt_info) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
  private:
   double fx_, fy_, cx_, cy_;

@@ -63,8 +63,9 @@ Eigen::Matrix3d ComputeFundamental8Point(const std::vector<Eigen::Vector2d>& p1,
 }
 
 double ScoreHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& H12,
-                       const std::vector<Eigen::Vector2d>& uv1, const std::vector<Eigen::Vector2d>& uv2,
-                       double sigma, std::vector<bool>* inliers) {
+                       const std::vector<Eigen::Vector2d>& uv1,
+                       const std::vector<Eigen::Vector2d>& uv2, double sigma,
+                       std::vector<bool>* inliers) {
   const double th = 5.991;
   const double inv_sigma2 = 1.0 / (sigma * sigma);
   const size_t n = uv1.size();
@@ -93,7 +94,8 @@ double ScoreHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& H12,
 }
 
 double ScoreFundamental(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vector2d>& uv1,
-                        const std::vector<Eigen::Vector2d>& uv2, double sigma, std::vector<bool>* inliers) {
+                        const std::vector<Eigen::Vector2d>& uv2, double sigma,
+                        std::vector<bool>* inliers) {
   const double th = 3.841;
   const double th_score = 5.991;
   const double inv_sigma2 = 1.0 / (sigma * sigma);
@@ -147,7 +149,8 @@ bool DecomposeHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& K,
   const Eigen::Matrix3d U = svd.matrixU();
   const Eigen::Matrix3d V = svd.matrixV();
   const double s = U.determinant() * V.determinant();
-  const double d1 = svd.singularValues()(0), d2 = svd.singularValues()(1), d3 = svd.singularValues()(2);
+  const double d1 = svd.singularValues()(0), d2 = svd.singularValues()(1),
+               d3 = svd.singularValues()(2);
   if (!(d3 > 0) || d1 / d2 < 1.00001 || d2 / d3 < 1.00001) return false;
 
   const double d1s = d1 * d1, d2s = d2 * d2, d3s = d3 * d3;

@@ -27,16 +27,18 @@ Eigen::Matrix3d ComputeFundamental8Point(const std::vector<Eigen::Vector2d>& p1,
 // Symmetric transfer score: per side, chi2 = d^2 / sigma^2; a side with chi2 <= 5.991 adds
 // 5.991 - chi2; a match is an inlier when both sides pass.
 double ScoreHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& H12,
-                       const std::vector<Eigen::Vector2d>& uv1, const std::vector<Eigen::Vector2d>& uv2,
-                       double sigma, std::vector<bool>* inliers);
+                       const std::vector<Eigen::Vector2d>& uv1,
+                       const std::vector<Eigen::Vector2d>& uv2, double sigma,
+                       std::vector<bool>* inliers);
 
 // Point-to-epipolar-line score: per side, chi2 = d^2 / sigma^2; a side with chi2 <= 3.841 adds
 // 5.991 - chi2; a match is an inlier when both sides pass.
 double ScoreFundamental(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vector2d>& uv1,
-                        const std::vector<Eigen::Vector2d>& uv2, double sigma, std::vector<bool>* inliers);
+                        const std::vector<Eigen::Vector2d>& uv2, double sigma,
+                        std::vector<bool>* inliers);
 
-// E = U diag(1,1,0) V^T -> rotations R1 = U W V^T, R2 = U W^T V^T (det +1) and t = U.col(2), |t| = 1.
-// The four hypotheses are (R1, t), (R2, t), (R1, -t), (R2, -t) (cam2_from_cam1).
+// E = U diag(1,1,0) V^T -> rotations R1 = U W V^T, R2 = U W^T V^T (det +1) and t = U.col(2), |t|
+// = 1. The four hypotheses are (R1, t), (R2, t), (R1, -t), (R2, -t) (cam2_from_cam1).
 void DecomposeEssential(const Eigen::Matrix3d& E, Eigen::Matrix3d* R1, Eigen::Matrix3d* R2,
                         Eigen::Vector3d* t);
 

@@ -30,13 +30,14 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 
 Eigen::Quaterniond ExpSo3(const Eigen::Vector3d& w) {
   const double angle = w.norm();
-  if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
+  if (angle < 1e-12)
+    return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle));
 }
 
 // Squared reprojection error, or +inf behind the camera.
-double SquaredError(const Eigen::Matrix3d& K, const Rigid3d& cam_from_world, const Eigen::Vector3d& p_in_world,
-                    const Eigen::Vector2d& uv) {
+double SquaredError(const Eigen::Matrix3d& K, const Rigid3d& cam_from_world,
+                    const Eigen::Vector3d& p_in_world, const Eigen::Vector2d& uv) {
   const Eigen::Vector3d p = cam_from_world * p_in_world;
   if (!(p.z() > 0)) return std::numeric_limits<double>::infinity();
   const Eigen::Vector2d proj(K(0, 0) * p.x() / p.z() + K(0, 2), K(1, 1) * p.y() / p.z() + K(1, 2));
@@ -48,8 +49,9 @@ struct Consensus {
   double cost = 0.0;  // truncated squared error (MSAC), tie breaker
 };
 
-Consensus Evaluate(const Eigen::Matrix3d& K, const Rigid3d& pose, const std::vector<Eigen::Vector3d>& pw,
-                   const std::vector<Eigen::Vector2d>& uv, double th2) {
+Consensus Evaluate(const Eigen::Matrix3d& K, const Rigid3d& pose,
+                   const std::vector<Eigen::Vector3d>& pw, const std::vector<Eigen::Vector2d>& uv,
+                   double th2) {
   Consensus c;
   for (size_t i = 0; i < pw.size(); ++i) {
     const double e2 = SquaredError(K, pose, pw[i], uv[i]);
@@ -65,7 +67,8 @@ Consensus Evaluate(const Eigen::Matrix3d& K, const Rigid3d& pose, const std::vec
 
 // Gauss-Newton on sum of squared reprojection errors with a left perturbation of cam_from_world.
 Rigid3d RefinePose(const Eigen::Matrix3d& K, Rigid3d pose, const std::vector<Eigen::Vector3d>& pw,
-                   const std::vector<Eigen::Vector2d>& uv, const std::vector<int>& subset, int iterations) {
+                   const std::vector<Eigen::Vector2d>& uv, const std::vector<int>& subset,
+                   int iterations) {
   const double fx = K(0, 0), fy = K(1, 1), cx = K(0, 2), cy = K(1, 2);
   for (int it = 0; it < iterations; ++it) {
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
@@ -78,8 +81,8 @@ Rigid3d RefinePose(const Eigen::Matrix3d& K, Rigid3d pose, const std::vector<Eig
       Eigen::Matrix<double, 2, 3> Jp;
       Jp << fx * iz, 0, -fx * p.x() * iz * iz, 0, fy * iz, -fy * p.y() * iz * iz;
       Eigen::Matrix<double, 2, 6> J;
-      J.leftCols<3>() = Jp;                 // d/d translation delta
-      J.rightCols<3>() = -Jp * Skew(p);     // d/d rotation delta (left)
+      J.leftCols<3>() = Jp;              // d/d translation delta
+      J.rightCols<3>() = -Jp * Skew(p);  // d/d rotation delta (left)
       H += J.transpose() * J;
       b += J.transpose() * r;
     }
@@ -94,8 +97,10 @@ Rigid3d RefinePose(const Eigen::Matrix3d& K, Rigid3d pose, const std::vector<Eig
 
 }  // namespace
 
-std::optional<PnpResult> SolvePnpRansac(const Eigen::Matrix3d& K, const std::vector<Eigen::Vector3d>& p_in_world,
-                                        const std::vector<Eigen::Vector2d>& uv, const PnpRansacOptions& options) {
+std::optional<PnpResult> SolvePnpRansac(const Eigen::Matrix3d& K,
+                                        const std::vector<Eigen::Vector3d>& p_in_world,
+                                        const std::vector<Eigen::Vector2d>& uv,
+                                        const PnpRansacOptions& options) {
   options.Check();
   Require(p_in_world.size() == uv.size(), "SolvePnpRansac: p_in_world and uv differ in size");
   const int n = static_cast<int>(uv.size());
@@ -137,7 +142,8 @@ std::optional<PnpResult> SolvePnpRansac(const Eigen::Matrix3d& K, const std::vec
       Eigen::Matrix3d R;
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) R(r, c) = R_cv.at<double>(r, c);
-      const Eigen::Vector3d t(tvecs[s].at<double>(0), tvecs[s].at<double>(1), tvecs[s].at<double>(2));
+      const Eigen::Vector3d t(tvecs[s].at<double>(0), tvecs[s].at<double>(1),
+                              tvecs[s].at<double>(2));
       if (!R.allFinite() || !t.allFinite()) continue;
       const Rigid3d pose(R, t);
       Consensus c = Evaluate(K, pose, p_in_world, uv, th2);
@@ -153,12 +159,14 @@ std::optional<PnpResult> SolvePnpRansac(const Eigen::Matrix3d& K, const std::vec
           needed = it + 1;
         } else {
           const double k = std::log(1.0 - options.confidence) / std::log(p_fail);
-          if (std::isfinite(k)) needed = std::min(options.max_iterations, static_cast<int>(std::ceil(k)));
+          if (std::isfinite(k))
+            needed = std::min(options.max_iterations, static_cast<int>(std::ceil(k)));
         }
       }
     }
   }
-  if (!have_best || static_cast<int>(best.inliers.size()) < std::max(options.min_inliers, 4)) return std::nullopt;
+  if (!have_best || static_cast<int>(best.inliers.size()) < std::max(options.min_inliers, 4))
+    return std::nullopt;
 
   // Refine on the inliers, re-select inliers at the refined pose, refine once more.
   Rigid3d pose = RefinePose(K, best_pose, p_in_world, uv, best.inliers, 10);
@@ -171,7 +179,8 @@ std::optional<PnpResult> SolvePnpRansac(const Eigen::Matrix3d& K, const std::vec
 }
 
 std::optional<Eigen::Vector3d> TriangulateDlt(const Eigen::Matrix<double, 3, 4>& P1,
-                                              const Eigen::Matrix<double, 3, 4>& P2, const Eigen::Vector2d& uv1,
+                                              const Eigen::Matrix<double, 3, 4>& P2,
+                                              const Eigen::Vector2d& uv1,
                                               const Eigen::Vector2d& uv2) {
   Eigen::Matrix4d A;
   A.row(0) = uv1.x() * P1.row(2) - P1.row(0);

@@ -21,7 +21,8 @@ void TwoViewOptions::Check() const {
   Require(ransac_iterations > 0, "TwoViewOptions.ransac_iterations must be > 0");
   Require(min_parallax_deg >= 0, "TwoViewOptions.min_parallax_deg must be >= 0");
   Require(min_triangulated >= 0, "TwoViewOptions.min_triangulated must be >= 0");
-  Require(homography_ratio > 0 && homography_ratio < 1, "TwoViewOptions.homography_ratio must be in (0, 1)");
+  Require(homography_ratio > 0 && homography_ratio < 1,
+          "TwoViewOptions.homography_ratio must be in (0, 1)");
 }
 
 namespace {
@@ -54,9 +55,9 @@ struct ModelFit {
   std::vector<bool> inliers;
 };
 
-ModelFit FindHomography(const std::vector<Eigen::Vector2d>& uv1, const std::vector<Eigen::Vector2d>& uv2,
-                        const NormalizedPoints& n1, const NormalizedPoints& n2, const Sets& sets,
-                        double sigma) {
+ModelFit FindHomography(const std::vector<Eigen::Vector2d>& uv1,
+                        const std::vector<Eigen::Vector2d>& uv2, const NormalizedPoints& n1,
+                        const NormalizedPoints& n2, const Sets& sets, double sigma) {
   ModelFit best;
   best.inliers.assign(uv1.size(), false);
   const Eigen::Matrix3d T2_inv = n2.T.inverse();
@@ -80,9 +81,9 @@ ModelFit FindHomography(const std::vector<Eigen::Vector2d>& uv1, const std::vect
   return best;
 }
 
-ModelFit FindFundamental(const std::vector<Eigen::Vector2d>& uv1, const std::vector<Eigen::Vector2d>& uv2,
-                         const NormalizedPoints& n1, const NormalizedPoints& n2, const Sets& sets,
-                         double sigma) {
+ModelFit FindFundamental(const std::vector<Eigen::Vector2d>& uv1,
+                         const std::vector<Eigen::Vector2d>& uv2, const NormalizedPoints& n1,
+                         const NormalizedPoints& n2, const Sets& sets, double sigma) {
   ModelFit best;
   best.inliers.assign(uv1.size(), false);
   std::vector<Eigen::Vector2d> s1(8), s2(8);
@@ -139,7 +140,8 @@ struct CheckRtResult {
 
 // Triangulates the inliers under the hypothesis cam2_from_cam1 = [R|t] and counts the points
 // in front of both cameras with reprojection error^2 <= th2 in both images.
-CheckRtResult CheckRt(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const std::vector<Eigen::Vector2d>& uv1,
+CheckRtResult CheckRt(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                      const std::vector<Eigen::Vector2d>& uv1,
                       const std::vector<Eigen::Vector2d>& uv2, const std::vector<bool>& inliers,
                       const Eigen::Matrix3d& K, double th2) {
   const size_t n = uv1.size();
@@ -183,7 +185,9 @@ CheckRtResult CheckRt(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const 
   return out;
 }
 
-int CountTrue(const std::vector<bool>& v) { return static_cast<int>(std::count(v.begin(), v.end(), true)); }
+int CountTrue(const std::vector<bool>& v) {
+  return static_cast<int>(std::count(v.begin(), v.end(), true));
+}
 
 TwoViewResult MakeResult(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, CheckRtResult&& check,
                          bool used_homography) {
@@ -199,7 +203,8 @@ TwoViewResult MakeResult(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Che
 
 std::optional<TwoViewResult> ReconstructF(const ModelFit& fit, const Eigen::Matrix3d& K,
                                           const std::vector<Eigen::Vector2d>& uv1,
-                                          const std::vector<Eigen::Vector2d>& uv2, const TwoViewOptions& o) {
+                                          const std::vector<Eigen::Vector2d>& uv2,
+                                          const TwoViewOptions& o) {
   const int n_inliers = CountTrue(fit.inliers);
   const Eigen::Matrix3d E = K.transpose() * fit.M * K;
   Eigen::Matrix3d R1, R2;
@@ -230,7 +235,8 @@ std::optional<TwoViewResult> ReconstructF(const ModelFit& fit, const Eigen::Matr
 
 std::optional<TwoViewResult> ReconstructH(const ModelFit& fit, const Eigen::Matrix3d& K,
                                           const std::vector<Eigen::Vector2d>& uv1,
-                                          const std::vector<Eigen::Vector2d>& uv2, const TwoViewOptions& o) {
+                                          const std::vector<Eigen::Vector2d>& uv2,
+                                          const TwoViewOptions& o) {
   const int n_inliers = CountTrue(fit.inliers);
   std::vector<HomographyMotion> motions;
   if (!DecomposeHomography(fit.M, K, &motions)) return std::nullopt;
@@ -248,8 +254,8 @@ std::optional<TwoViewResult> ReconstructH(const ModelFit& fit, const Eigen::Matr
       second_good = c.num_good;
     }
   }
-  spdlog::debug("two-view H: inliers {} best {} second {} parallax {:.2f}", n_inliers, best_good, second_good,
-                best.parallax_deg);
+  spdlog::debug("two-view H: inliers {} best {} second {} parallax {:.2f}", n_inliers, best_good,
+                second_good, best.parallax_deg);
   if (best_idx < 0) return std::nullopt;
   if (second_good < 0.75 * best_good && best.parallax_deg >= o.min_parallax_deg &&
       best_good > o.min_triangulated && best_good > 0.9 * n_inliers) {
@@ -283,9 +289,10 @@ std::optional<TwoViewResult> ReconstructTwoView(const Eigen::Matrix3d& K,
   for (int attempt = 0; attempt < (options.fallback_to_other_model ? 2 : 1); ++attempt) {
     const bool homography = attempt == 0 ? use_h : !use_h;
     ModelFit& fit = homography ? h : f;
-    if (options.refine_on_inliers) RefineOnInliers(homography, uv1, uv2, n1, n2, options.sigma_px, &fit);
-    std::optional<TwoViewResult> r =
-        homography ? ReconstructH(fit, K, uv1, uv2, options) : ReconstructF(fit, K, uv1, uv2, options);
+    if (options.refine_on_inliers)
+      RefineOnInliers(homography, uv1, uv2, n1, n2, options.sigma_px, &fit);
+    std::optional<TwoViewResult> r = homography ? ReconstructH(fit, K, uv1, uv2, options)
+                                                : ReconstructF(fit, K, uv1, uv2, options);
     if (r) return r;
   }
   return std::nullopt;

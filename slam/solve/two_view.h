@@ -21,8 +21,9 @@ struct TwoViewOptions {
   int min_triangulated = 50;
   double homography_ratio = 0.5;  // RH above this selects H
   // Not in ORB-SLAM3: re-fit the selected model by least squares on its RANSAC inliers (twice,
-  // kept only when the score rises) before decomposing. Measured on synthetic 0.5 px noise: rotation
-  // error 0.1-0.5 deg -> ~0.05 deg, and fewer refusals by the 0.9 * inliers rule. false = ORB-SLAM3.
+  // kept only when the score rises) before decomposing. Measured on synthetic 0.5 px noise:
+  // rotation error 0.1-0.5 deg -> ~0.05 deg, and fewer refusals by the 0.9 * inliers rule. false =
+  // ORB-SLAM3.
   bool refine_on_inliers = true;
   // Not in ORB-SLAM3: when the selected model's reconstruction is refused, try the other one.
   // On exactly planar synthetic scenes with noise RH is ~0.40-0.48 (F fits a plane as well as H
@@ -32,9 +33,9 @@ struct TwoViewOptions {
 };
 
 struct TwoViewResult {
-  Rigid3d cam2_from_cam1;                   // |t| = 1 (arbitrary monocular scale)
-  std::vector<Eigen::Vector3d> p_in_cam1;   // per input match; valid where triangulated[i]
-  std::vector<bool> triangulated;           // per input match
+  Rigid3d cam2_from_cam1;                  // |t| = 1 (arbitrary monocular scale)
+  std::vector<Eigen::Vector3d> p_in_cam1;  // per input match; valid where triangulated[i]
+  std::vector<bool> triangulated;          // per input match
   int num_triangulated = 0;
   double parallax_deg = 0.0;
   bool used_homography = false;

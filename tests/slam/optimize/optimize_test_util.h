@@ -25,7 +25,8 @@ inline PinholeCamera TestCamera() {
 // num_poses cameras along x (0.3 m apart, small rotations), looking down +z at points 4-12 m away.
 // Every point is observed by each camera that sees it inside the image. Noise in pixels.
 inline BaProblem MakeBaScene(int num_poses, int num_points, double noise_px, uint64_t seed,
-                             std::vector<Rigid3d>* true_poses, std::vector<Eigen::Vector3d>* true_points) {
+                             std::vector<Rigid3d>* true_poses,
+                             std::vector<Eigen::Vector3d>* true_points) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -35,7 +36,8 @@ inline BaProblem MakeBaScene(int num_poses, int num_points, double noise_px, uin
   true_points->clear();
   for (int i = 0; i < num_poses; ++i) {
     const Eigen::Vector3d position(0.3 * i, 0.02 * std::sin(i), 0.05 * i);
-    const Eigen::Quaterniond world_q_cam(Eigen::AngleAxisd(0.02 * i, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()));
+    const Eigen::Quaterniond world_q_cam(
+        Eigen::AngleAxisd(0.02 * i, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()));
     const Rigid3d world_from_cam(world_q_cam, position);
     true_poses->push_back(world_from_cam.Inverse());
     problem.poses.push_back({true_poses->back(), false});
@@ -65,7 +67,8 @@ inline BaProblem MakeBaScene(int num_poses, int num_points, double noise_px, uin
 }
 
 // Perturbs the non-fixed poses (rotation ~rot_rad, translation ~trans_m) and points (~point_m).
-inline void Perturb(BaProblem* problem, double rot_rad, double trans_m, double point_m, uint64_t seed) {
+inline void Perturb(BaProblem* problem, double rot_rad, double trans_m, double point_m,
+                    uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   for (auto& pose : problem->poses) {
@@ -73,7 +76,8 @@ inline void Perturb(BaProblem* problem, double rot_rad, double trans_m, double p
     const Eigen::Vector3d w(gauss(rng), gauss(rng), gauss(rng));
     const Eigen::Vector3d t(gauss(rng), gauss(rng), gauss(rng));
     const Eigen::Quaterniond dq(Eigen::AngleAxisd(rot_rad * w.norm(), w.normalized()));
-    pose.cam_from_world = Rigid3d(dq * pose.cam_from_world.rotation, pose.cam_from_world.translation + trans_m * t);
+    pose.cam_from_world =
+        Rigid3d(dq * pose.cam_from_world.rotation, pose.cam_from_world.translation + trans_m * t);
   }
   for (auto& point : problem->points) {
     if (point.fixed) continue;

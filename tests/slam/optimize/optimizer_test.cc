@@ -15,8 +15,8 @@ using testing_util::Perturb;
 using testing_util::TestCamera;
 
 // Observations of one camera of the synthetic scene; `outliers` of them get a wrong pixel.
-std::vector<PoseObservation> PoseScene(const Rigid3d& cam_from_world, int n, double noise_px, int outliers,
-                                       uint64_t seed, std::vector<bool>* is_outlier) {
+std::vector<PoseObservation> PoseScene(const Rigid3d& cam_from_world, int n, double noise_px,
+                                       int outliers, uint64_t seed, std::vector<bool>* is_outlier) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -45,16 +45,20 @@ std::vector<PoseObservation> PoseScene(const Rigid3d& cam_from_world, int n, dou
 }
 
 Rigid3d TruePose() {
-  return Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.1, 1.0, -0.2).normalized())),
-                 Eigen::Vector3d(0.5, -0.2, 1.0));
+  return Rigid3d(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.1, 1.0, -0.2).normalized())),
+      Eigen::Vector3d(0.5, -0.2, 1.0));
 }
 
 Rigid3d PerturbPose(const Rigid3d& T, double rot_rad, const Eigen::Vector3d& dt) {
-  const Eigen::Quaterniond dq(Eigen::AngleAxisd(rot_rad, Eigen::Vector3d(1, 0.5, -0.3).normalized()));
+  const Eigen::Quaterniond dq(
+      Eigen::AngleAxisd(rot_rad, Eigen::Vector3d(1, 0.5, -0.3).normalized()));
   return Rigid3d(dq * T.rotation, T.translation + dt);
 }
 
-double RotErr(const Rigid3d& a, const Rigid3d& b) { return RotationAngle(a.rotation * b.rotation.conjugate()); }
+double RotErr(const Rigid3d& a, const Rigid3d& b) {
+  return RotationAngle(a.rotation * b.rotation.conjugate());
+}
 
 TEST(OptimizePose, RecoversPerturbedPoseExactly) {
   std::vector<bool> is_outlier;
@@ -128,15 +132,18 @@ struct BaErrors {
   double max_rot = 0, max_trans = 0, median_point = 0;
 };
 
-BaErrors Errors(const BaProblem& p, const std::vector<Rigid3d>& poses, const std::vector<Eigen::Vector3d>& points) {
+BaErrors Errors(const BaProblem& p, const std::vector<Rigid3d>& poses,
+                const std::vector<Eigen::Vector3d>& points) {
   BaErrors e;
   for (size_t i = 0; i < poses.size(); ++i) {
     e.max_rot = std::max(e.max_rot, RotErr(p.poses[i].cam_from_world, poses[i]));
-    e.max_trans = std::max(e.max_trans, (p.poses[i].cam_from_world.Inverse().translation -
-                                         poses[i].Inverse().translation).norm());
+    e.max_trans = std::max(
+        e.max_trans,
+        (p.poses[i].cam_from_world.Inverse().translation - poses[i].Inverse().translation).norm());
   }
   std::vector<double> d;
-  for (size_t j = 0; j < points.size(); ++j) d.push_back((p.points[j].p_in_world - points[j]).norm());
+  for (size_t j = 0; j < points.size(); ++j)
+    d.push_back((p.points[j].p_in_world - points[j]).norm());
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   e.median_point = d[d.size() / 2];
   return e;
@@ -244,10 +251,12 @@ TEST(BundleAdjustment, Deterministic) {
   EXPECT_EQ(sa.final_cost, sb.final_cost);
   EXPECT_EQ(sa.chi2, sb.chi2);
   for (size_t i = 0; i < a.poses.size(); ++i) {
-    EXPECT_EQ(a.poses[i].cam_from_world.rotation.coeffs(), b.poses[i].cam_from_world.rotation.coeffs());
+    EXPECT_EQ(a.poses[i].cam_from_world.rotation.coeffs(),
+              b.poses[i].cam_from_world.rotation.coeffs());
     EXPECT_EQ(a.poses[i].cam_from_world.translation, b.poses[i].cam_from_world.translation);
   }
-  for (size_t j = 0; j < a.points.size(); ++j) EXPECT_EQ(a.points[j].p_in_world, b.points[j].p_in_world);
+  for (size_t j = 0; j < a.points.size(); ++j)
+    EXPECT_EQ(a.points[j].p_in_world, b.points[j].p_in_world);
 }
 
 TEST(BundleAdjustment, RejectsBadIndices) {

@@ -12,12 +12,14 @@ using Mat26 = Eigen::Matrix<double, 2, 6>;
 using Mat23 = Eigen::Matrix<double, 2, 3>;
 
 Rigid3d TestPose() {
-  return Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, -0.8, 0.5).normalized())),
-                 Eigen::Vector3d(0.2, -0.1, 0.7));
+  return Rigid3d(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, -0.8, 0.5).normalized())),
+      Eigen::Vector3d(0.2, -0.1, 0.7));
 }
 
 // J_tangent = J_ambient (2x7) * PlusJacobian (7x6).
-Mat26 TangentJacobian(const Eigen::Matrix<double, 2, 7, Eigen::RowMajor>& J_ambient, const double* pose) {
+Mat26 TangentJacobian(const Eigen::Matrix<double, 2, 7, Eigen::RowMajor>& J_ambient,
+                      const double* pose) {
   PoseManifold m;
   Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
   m.PlusJacobian(pose, P.data());
@@ -41,7 +43,9 @@ Mat26 NumericPoseJacobian(const double* pose, Residual residual) {
   return J;
 }
 
-double RelErr(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+double RelErr(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / b.norm();
+}
 
 TEST(ReprojectionCost, PoseOnlyJacobianMatchesCentralDifferences) {
   double pose[7];
@@ -68,7 +72,8 @@ TEST(ReprojectionCost, BaJacobiansMatchCentralDifferences) {
   double pose[7];
   PoseToBlock(TestPose(), pose);
   BaReprojectionCost cost(480, 470, 320.0, 240.0, Eigen::Vector2d(310, 230), 0.7);
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.5, -0.3, 5.0), Eigen::Vector3d(-2.0, 1.5, 3.0)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.5, -0.3, 5.0), Eigen::Vector3d(-2.0, 1.5, 3.0)}) {
     double point[3] = {p.x(), p.y(), p.z()};
     auto residual = [&](const double* x, const double* X) {
       Eigen::Vector2d r;
@@ -82,7 +87,8 @@ TEST(ReprojectionCost, BaJacobiansMatchCentralDifferences) {
     Eigen::Vector2d r;
     const double* params[] = {pose, point};
     ASSERT_TRUE(cost.Evaluate(params, r.data(), jacobians));
-    const Mat26 num_pose = NumericPoseJacobian(pose, [&](const double* x) { return residual(x, point); });
+    const Mat26 num_pose =
+        NumericPoseJacobian(pose, [&](const double* x) { return residual(x, point); });
     EXPECT_LT(RelErr(TangentJacobian(Jpose, pose), num_pose), 1e-6);
     Mat23 num_point;
     const double h = 1e-6;
@@ -95,8 +101,10 @@ TEST(ReprojectionCost, BaJacobiansMatchCentralDifferences) {
     EXPECT_LT(RelErr(Jpoint, num_point), 1e-6);
     // Residual value itself.
     const Eigen::Vector3d pc = TestPose() * p;
-    const Eigen::Vector2d expected = (Eigen::Vector2d(480 * pc.x() / pc.z() + 320, 470 * pc.y() / pc.z() + 240) -
-                                      Eigen::Vector2d(310, 230)) * 0.7;
+    const Eigen::Vector2d expected =
+        (Eigen::Vector2d(480 * pc.x() / pc.z() + 320, 470 * pc.y() / pc.z() + 240) -
+         Eigen::Vector2d(310, 230)) *
+        0.7;
     EXPECT_LT((r - expected).norm(), 1e-9);
   }
 }
@@ -114,7 +122,9 @@ TEST(PoseManifold, PlusMinusRoundTripAndLeftPerturbation) {
   const Rigid3d T = PoseFromBlock(x), Ty = PoseFromBlock(y);
   const Eigen::Quaterniond dq = QuaternionExp(Eigen::Vector3d(delta[3], delta[4], delta[5]));
   EXPECT_LT(RotationAngle(Ty.rotation * (dq * T.rotation).conjugate()), 1e-12);
-  EXPECT_LT((Ty.translation - (dq * T.translation + Eigen::Vector3d(delta[0], delta[1], delta[2]))).norm(), 1e-12);
+  EXPECT_LT((Ty.translation - (dq * T.translation + Eigen::Vector3d(delta[0], delta[1], delta[2])))
+                .norm(),
+            1e-12);
   EXPECT_NEAR(Eigen::Map<const Eigen::Vector4d>(y).norm(), 1.0, 1e-14);
 }
 

@@ -27,8 +27,9 @@ PnpData MakeData(int n, double noise_px, double outlier_ratio, uint64_t seed) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
   PnpData d;
-  d.cam_from_world = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d(0.3, -1, 0.2).normalized())),
-                             Eigen::Vector3d(0.4, -0.2, 1.5));
+  d.cam_from_world = Rigid3d(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d(0.3, -1, 0.2).normalized())),
+      Eigen::Vector3d(0.4, -0.2, 1.5));
   const Rigid3d world_from_cam = d.cam_from_world.Inverse();
   const Eigen::Matrix3d K = TestK();
   for (int i = 0; i < n; ++i) {
@@ -47,7 +48,8 @@ TEST(SolvePnpRansac, ExactWithOutliers) {
   const PnpData d = MakeData(200, 0.0, 0.3, 1);
   const auto r = SolvePnpRansac(TestK(), d.p_in_world, d.uv);
   ASSERT_TRUE(r.has_value());
-  EXPECT_LT(RotationAngle(r->cam_from_world.rotation * d.cam_from_world.rotation.conjugate()), 1e-9);
+  EXPECT_LT(RotationAngle(r->cam_from_world.rotation * d.cam_from_world.rotation.conjugate()),
+            1e-9);
   EXPECT_LT((r->cam_from_world.translation - d.cam_from_world.translation).norm(), 1e-8);
   int true_inliers = 0;
   for (bool o : d.is_outlier) true_inliers += !o;
@@ -62,7 +64,8 @@ TEST(SolvePnpRansac, NoisyWithOutliers) {
   const PnpData d = MakeData(300, 0.7, 0.4, 2);
   const auto r = SolvePnpRansac(TestK(), d.p_in_world, d.uv);
   ASSERT_TRUE(r.has_value());
-  EXPECT_LT(RotationAngle(r->cam_from_world.rotation * d.cam_from_world.rotation.conjugate()), 0.2 * M_PI / 180);
+  EXPECT_LT(RotationAngle(r->cam_from_world.rotation * d.cam_from_world.rotation.conjugate()),
+            0.2 * M_PI / 180);
   EXPECT_LT((r->cam_from_world.translation - d.cam_from_world.translation).norm(), 0.02);
   EXPECT_GT(static_cast<int>(r->inliers.size()), 150);
 }
@@ -89,10 +92,12 @@ TEST(SolvePnpRansac, AllOutliersFails) {
 
 TEST(TriangulateDlt, Exact) {
   const Eigen::Matrix3d K = TestK();
-  const Rigid3d cam1_from_world(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY())),
-                                Eigen::Vector3d(0.1, 0, 0));
-  const Rigid3d cam2_from_world(Eigen::Quaterniond(Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY())),
-                                Eigen::Vector3d(-0.5, 0.1, 0.2));
+  const Rigid3d cam1_from_world(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY())),
+      Eigen::Vector3d(0.1, 0, 0));
+  const Rigid3d cam2_from_world(
+      Eigen::Quaterniond(Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY())),
+      Eigen::Vector3d(-0.5, 0.1, 0.2));
   const Eigen::Matrix<double, 3, 4> P1 = K * cam1_from_world.ToMatrix3x4();
   const Eigen::Matrix<double, 3, 4> P2 = K * cam2_from_world.ToMatrix3x4();
   const Eigen::Vector3d p(0.3, -0.4, 6.0);

@@ -38,8 +38,8 @@ Eigen::Vector2d Project(const Eigen::Matrix3d& K, const Eigen::Vector3d& p) {
 }
 
 // Points in front of camera 1, inside both images. planar: on a tilted plane.
-Scene MakeScene(const Rigid3d& cam2_from_cam1, int n, bool planar, double noise_px, double outlier_ratio,
-                uint64_t seed) {
+Scene MakeScene(const Rigid3d& cam2_from_cam1, int n, bool planar, double noise_px,
+                double outlier_ratio, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -116,7 +116,8 @@ TEST(TwoView, GeneralSceneNoisyWithOutliers) {
   EXPECT_LT(RotErrDeg(r->cam2_from_cam1, truth), 0.1);
   EXPECT_LT(DirErrDeg(r->cam2_from_cam1.translation, truth.translation), 1.0);
   int outliers_triangulated = 0;
-  for (size_t i = 0; i < s.uv1.size(); ++i) outliers_triangulated += s.is_outlier[i] && r->triangulated[i];
+  for (size_t i = 0; i < s.uv1.size(); ++i)
+    outliers_triangulated += s.is_outlier[i] && r->triangulated[i];
   EXPECT_LT(outliers_triangulated, 4);
   EXPECT_GT(r->num_triangulated, 300);
   EXPECT_GT(PointAccuracy(*r, s, truth.translation.norm(), 0.1), 0.9);
@@ -163,8 +164,10 @@ TEST(TwoView, PlanarSceneHomographyPath) {
       }
       ASSERT_TRUE(r.has_value());
       EXPECT_TRUE(r->used_homography);
-      EXPECT_LT(RotErrDeg(r->cam2_from_cam1, truth), noise == 0.0 ? 1e-6 : (noise < 0.7 ? 0.1 : 0.4));
-      EXPECT_LT(DirErrDeg(r->cam2_from_cam1.translation, truth.translation), noise == 0.0 ? 1e-6 : 1.0);
+      EXPECT_LT(RotErrDeg(r->cam2_from_cam1, truth),
+                noise == 0.0 ? 1e-6 : (noise < 0.7 ? 0.1 : 0.4));
+      EXPECT_LT(DirErrDeg(r->cam2_from_cam1.translation, truth.translation),
+                noise == 0.0 ? 1e-6 : 1.0);
       EXPECT_NEAR(r->cam2_from_cam1.translation.norm(), 1.0, 1e-12);
       EXPECT_GT(r->num_triangulated, noise > 0.7 ? 180 : 250);
       EXPECT_GT(PointAccuracy(*r, s, truth.translation.norm(), noise == 0.0 ? 1e-6 : 0.05), 0.9);
@@ -179,7 +182,8 @@ TEST(TwoView, PlanarSceneDefaultIsNeverWrong) {
     const auto r = ReconstructTwoView(TestK(), s.uv1, s.uv2);
     if (r.has_value()) {
       EXPECT_LT(RotErrDeg(r->cam2_from_cam1, truth), noise == 0.0 ? 1e-6 : 0.2);
-      EXPECT_LT(DirErrDeg(r->cam2_from_cam1.translation, truth.translation), noise == 0.0 ? 1e-6 : 1.0);
+      EXPECT_LT(DirErrDeg(r->cam2_from_cam1.translation, truth.translation),
+                noise == 0.0 ? 1e-6 : 1.0);
     }
   }
 }
@@ -190,7 +194,8 @@ TEST(TwoView, WeakParallaxIsRefused) {
   const Scene s = MakeScene(truth, 300, false, 0.3, 0.0, 4);
   EXPECT_FALSE(ReconstructTwoView(TestK(), s.uv1, s.uv2).has_value());
   // Pure rotation: no parallax at all.
-  const Scene rot = MakeScene(Motion(5.0, {0, 1, 0}, Eigen::Vector3d::Zero()), 300, false, 0.3, 0.0, 5);
+  const Scene rot =
+      MakeScene(Motion(5.0, {0, 1, 0}, Eigen::Vector3d::Zero()), 300, false, 0.3, 0.0, 5);
   EXPECT_FALSE(ReconstructTwoView(TestK(), rot.uv1, rot.uv2).has_value());
 }
 
@@ -223,7 +228,8 @@ TEST(Epipolar, HomographyAndFundamentalExact) {
   }
   const Scene general = MakeScene(truth, 50, false, 0.0, 0.0, 9);
   const NormalizedPoints n1 = NormalizePoints(general.uv1), n2 = NormalizePoints(general.uv2);
-  const Eigen::Matrix3d F = n2.T.transpose() * ComputeFundamental8Point(n1.points, n2.points) * n1.T;
+  const Eigen::Matrix3d F =
+      n2.T.transpose() * ComputeFundamental8Point(n1.points, n2.points) * n1.T;
   std::vector<bool> inliers;
   ScoreFundamental(F, general.uv1, general.uv2, 1.0, &inliers);
   EXPECT_EQ(std::count(inliers.begin(), inliers.end(), true), 50);
