@@ -104,6 +104,7 @@ void BM_LocalBundleAdjustment(benchmark::State& state) {
   const BaProblem initial = MakeLocalBa(10, 2, static_cast<int>(state.range(0)), 5, 2);
   BaOptions o;
   o.max_iterations = 10;
+  o.dense_schur_max_poses = static_cast<int>(state.range(1));  // 0: SPARSE_SCHUR
   BaSummary s;
   for (auto _ : state) {
     state.PauseTiming();
@@ -115,7 +116,10 @@ void BM_LocalBundleAdjustment(benchmark::State& state) {
   state.counters["iterations"] = s.iterations;
   state.counters["cost_ratio"] = s.final_cost / s.initial_cost;
 }
-BENCHMARK(BM_LocalBundleAdjustment)->Arg(3000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalBundleAdjustment)
+    ->Args({3000, 60})
+    ->Args({3000, 0})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace abslam

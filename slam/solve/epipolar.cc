@@ -27,35 +27,67 @@ NormalizedPoints NormalizePoints(const std::vector<Eigen::Vector2d>& points) {
   return out;
 }
 
+namespace {
+
+// Smallest right singular vector of A, reshaped row-major into 3x3. Fixed-size A for the
+// minimal RANSAC sets (8 points), dynamic for the least-squares re-fits.
+template <typename MatrixA>
+Eigen::Matrix3d NullVector3x3(const MatrixA& A) {
+  Eigen::JacobiSVD<MatrixA> svd(A, Eigen::ComputeFullV);
+  const Eigen::Matrix<double, 9, 1> h = svd.matrixV().col(8);
+  Eigen::Matrix3d M;
+  M << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  return M;
+}
+
+template <typename MatrixA>
+void FillHomographyRows(const std::vector<Eigen::Vector2d>& p1,
+                        const std::vector<Eigen::Vector2d>& p2, MatrixA* A) {
+  for (int i = 0; i < static_cast<int>(p1.size()); ++i) {
+    const double u1 = p1[i].x(), v1 = p1[i].y(), u2 = p2[i].x(), v2 = p2[i].y();
+    A->row(2 * i) << 0, 0, 0, -u1, -v1, -1, v2 * u1, v2 * v1, v2;
+    A->row(2 * i + 1) << u1, v1, 1, 0, 0, 0, -u2 * u1, -u2 * v1, -u2;
+  }
+}
+
+template <typename MatrixA>
+void FillFundamentalRows(const std::vector<Eigen::Vector2d>& p1,
+                         const std::vector<Eigen::Vector2d>& p2, MatrixA* A) {
+  for (int i = 0; i < static_cast<int>(p1.size()); ++i) {
+    const double u1 = p1[i].x(), v1 = p1[i].y(), u2 = p2[i].x(), v2 = p2[i].y();
+    A->row(i) << u2 * u1, u2 * v1, u2, v2 * u1, v2 * v1, v2, u1, v1, 1;
+  }
+}
+
+}  // namespace
+
 Eigen::Matrix3d ComputeHomographyDlt(const std::vector<Eigen::Vector2d>& p1,
                                      const std::vector<Eigen::Vector2d>& p2) {
   const int n = static_cast<int>(p1.size());
-  Eigen::MatrixXd A(2 * n, 9);
-  for (int i = 0; i < n; ++i) {
-    const double u1 = p1[i].x(), v1 = p1[i].y(), u2 = p2[i].x(), v2 = p2[i].y();
-    A.row(2 * i) << 0, 0, 0, -u1, -v1, -1, v2 * u1, v2 * v1, v2;
-    A.row(2 * i + 1) << u1, v1, 1, 0, 0, 0, -u2 * u1, -u2 * v1, -u2;
+  if (n == 8) {
+    Eigen::Matrix<double, 16, 9> A;
+    FillHomographyRows(p1, p2, &A);
+    return NullVector3x3(A);
   }
   // Full V so that the null vector exists also for the minimal 8-row (4-point) system.
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  const Eigen::Matrix<double, 9, 1> h = svd.matrixV().col(8);
-  Eigen::Matrix3d H;
-  H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
-  return H;
+  Eigen::MatrixXd A(2 * n, 9);
+  FillHomographyRows(p1, p2, &A);
+  return NullVector3x3(A);
 }
 
 Eigen::Matrix3d ComputeFundamental8Point(const std::vector<Eigen::Vector2d>& p1,
                                          const std::vector<Eigen::Vector2d>& p2) {
   const int n = static_cast<int>(p1.size());
-  Eigen::MatrixXd A(n, 9);
-  for (int i = 0; i < n; ++i) {
-    const double u1 = p1[i].x(), v1 = p1[i].y(), u2 = p2[i].x(), v2 = p2[i].y();
-    A.row(i) << u2 * u1, u2 * v1, u2, v2 * u1, v2 * v1, v2, u1, v1, 1;
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  const Eigen::Matrix<double, 9, 1> f = svd.matrixV().col(8);
   Eigen::Matrix3d F_pre;
-  F_pre << f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7), f(8);
+  if (n == 8) {
+    Eigen::Matrix<double, 8, 9> A;
+    FillFundamentalRows(p1, p2, &A);
+    F_pre = NullVector3x3(A);
+  } else {
+    Eigen::MatrixXd A(n, 9);
+    FillFundamentalRows(p1, p2, &A);
+    F_pre = NullVector3x3(A);
+  }
   Eigen::JacobiSVD<Eigen::Matrix3d> svd2(F_pre, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Vector3d w = svd2.singularValues();
   w(2) = 0.0;

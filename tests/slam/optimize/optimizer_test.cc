@@ -107,6 +107,20 @@ TEST(OptimizePose, OutliersCanReturn) {
   EXPECT_LT(RotErr(r.cam_from_world, TruePose()), 1e-8);
 }
 
+TEST(OptimizePose, PointBehindCameraIsAnOutlier) {
+  std::vector<bool> is_outlier;
+  auto obs = PoseScene(TruePose(), 50, 0.0, 0, 6, &is_outlier);
+  const Rigid3d world_from_cam = TruePose().Inverse();
+  // On the optical axis, behind the camera, observed at the principal point.
+  obs[7].p_in_world = world_from_cam * Eigen::Vector3d(0, 0, -4.0);
+  obs[7].uv = Eigen::Vector2d(TestCamera().cx, TestCamera().cy);
+  const PoseOptimizerResult r = OptimizePose(TestCamera(), TruePose(), obs);
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.is_outlier[7]);
+  EXPECT_EQ(r.num_inliers, 49);
+  EXPECT_LT(RotErr(r.cam_from_world, TruePose()), 1e-9);
+}
+
 TEST(OptimizePose, TooFewObservations) {
   std::vector<bool> is_outlier;
   const auto obs = PoseScene(TruePose(), 2, 0.0, 0, 4, &is_outlier);
