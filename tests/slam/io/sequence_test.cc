@@ -89,6 +89,53 @@ TEST(OpenSequence, RootCalibYamlWinsAndGroundTruthIsFound) {
   EXPECT_EQ(OpenSequence(root).camera.fx, 300.0);
 }
 
+// calib.yaml as sim/writer writes it (OpenCV header, IMU matrix, viewer keys).
+TEST(OpenSequence, GeneratorCalibYaml) {
+  const fs::path root = EurocFixture("generator");
+  WriteText(root / "calib.yaml", R"(%YAML:1.0
+---
+# ORB-SLAM3 settings (File.version 1.0) for an abslam generated sequence.
+File.version: "1.0"
+
+Camera.type: "PinHole"
+Camera1.fx: 320.000000000
+Camera1.fy: 320.000000000
+Camera1.cx: 319.500000000
+Camera1.cy: 239.500000000
+
+Camera.width: 640
+Camera.height: 480
+Camera.fps: 30
+Camera.RGB: 0
+
+ORBextractor.nFeatures: 1000
+ORBextractor.scaleFactor: 1.2
+ORBextractor.nLevels: 8
+ORBextractor.iniThFAST: 20
+ORBextractor.minThFAST: 7
+
+IMU.T_b_c1: !!opencv-matrix
+  rows: 4
+  cols: 4
+  dt: f
+  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+IMU.NoiseGyro: 0.00016968
+IMU.Frequency: 200.0
+
+Viewer.KeyFrameSize: 0.05
+Viewer.ViewpointF: 500.0
+)");
+  const Sequence seq = OpenSequence(root);
+  EXPECT_EQ(seq.layout, "euroc");
+  EXPECT_EQ(seq.camera.fx, 320.0);
+  EXPECT_EQ(seq.camera.cx, 319.5);
+  EXPECT_EQ(seq.camera.width, 640);
+  EXPECT_EQ(seq.camera.height, 480);
+  EXPECT_FALSE(seq.camera.HasDistortion());
+  EXPECT_EQ(seq.fps, 30.0);
+  EXPECT_FALSE(seq.rgb);
+}
+
 TEST(OpenSequence, TumLayoutWithCameraTxt) {
   const fs::path root = FreshDir("tum");
   WriteText(root / "rgb.txt",
