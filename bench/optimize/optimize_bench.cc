@@ -53,7 +53,7 @@ BENCHMARK(BM_OptimizePose)->Arg(100)->Arg(300)->Arg(1000)->Unit(benchmark::kMill
 // Local-BA shaped problem: poses along a 0.25 m-spaced path, each point seen by 5 consecutive
 // keyframes, the first two keyframes fixed (the "other observers" of ORB-SLAM's local BA).
 BaProblem MakeLocalBa(int num_variable, int num_fixed, int num_points, int obs_per_point,
-                      uint64_t seed) {
+                      double point_noise_m, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -87,7 +87,7 @@ BaProblem MakeLocalBa(int num_variable, int num_fixed, int num_points, int obs_p
     }
     if (static_cast<int>(obs.size()) != obs_per_point) continue;
     p.points.push_back(
-        {p_world + 0.05 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)), false});
+        {p_world + point_noise_m * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)), false});
     p.observations.insert(p.observations.end(), obs.begin(), obs.end());
   }
   for (int i = num_fixed; i < num_poses; ++i) {
@@ -101,7 +101,9 @@ BaProblem MakeLocalBa(int num_variable, int num_fixed, int num_points, int obs_p
 }
 
 void BM_LocalBundleAdjustment(benchmark::State& state) {
-  const BaProblem initial = MakeLocalBa(10, 2, static_cast<int>(state.range(0)), 5, 2);
+  // Args: points, dense_schur_max_poses (0: SPARSE_SCHUR), initial point noise in cm.
+  const BaProblem initial =
+      MakeLocalBa(10, 2, static_cast<int>(state.range(0)), 5, 0.01 * state.range(2), 2);
   BaOptions o;
   o.max_iterations = 10;
   o.dense_schur_max_poses = static_cast<int>(state.range(1));  // 0: SPARSE_SCHUR
@@ -117,8 +119,9 @@ void BM_LocalBundleAdjustment(benchmark::State& state) {
   state.counters["cost_ratio"] = s.final_cost / s.initial_cost;
 }
 BENCHMARK(BM_LocalBundleAdjustment)
-    ->Args({3000, 60})
-    ->Args({3000, 0})
+    ->Args({3000, 60, 5})
+    ->Args({3000, 0, 5})
+    ->Args({3000, 60, 50})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -50,6 +50,7 @@ PoseOptimizerResult OptimizePose(const PinholeCamera& camera, const Rigid3d& ini
   std::vector<std::unique_ptr<PoseOnlyReprojectionCost>> costs;
   costs.reserve(n);
   for (const auto& obs : observations) {
+    Require(obs.inv_sigma2 > 0, "OptimizePose: inv_sigma2 must be > 0");
     costs.push_back(std::make_unique<PoseOnlyReprojectionCost>(camera.fx, camera.fy, camera.cx,
                                                                camera.cy, obs.p_in_world, obs.uv,
                                                                std::sqrt(obs.inv_sigma2)));
