@@ -55,6 +55,10 @@ void BM_OpenCvOrb(benchmark::State& state, cv::Mat image, int n_features) {
 
 BENCHMARK_CAPTURE(BM_OrbExtractor, vga_1000, VgaFrame(), 1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OrbExtractor, kitti_2000, KittiFrame(), 2000)->Unit(benchmark::kMillisecond);
+// The initialisation extractor runs with 5x the features (ORB-SLAM3 monocular).
+BENCHMARK_CAPTURE(BM_OrbExtractor, vga_5000_init, VgaFrame(), 5000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OrbExtractor, kitti_10000_init, KittiFrame(), 10000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OpenCvOrb, vga_1000, VgaFrame(), 1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OpenCvOrb, kitti_2000, KittiFrame(), 2000)->Unit(benchmark::kMillisecond);
 
