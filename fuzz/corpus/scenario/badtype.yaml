@@ -1,0 +1,4 @@
+name: bad
+road:
+  bumps:
+    - {at_m: 1, height_m: x}

@@ -1,0 +1,25 @@
+%YAML:1.0
+File.version: "1.0"
+Camera.type: "PinHole"
+Camera1.fx: 458.654
+Camera1.fy: 457.296
+Camera1.cx: 367.215
+Camera1.cy: 248.375
+Camera1.k1: -0.28340811
+Camera1.k2: 0.07395907
+Camera1.p1: 0.00019359
+Camera1.p2: 1.76187114e-05
+Camera.width: 752
+Camera.height: 480
+Camera.fps: 20
+Camera.RGB: 1
+ORBextractor.nFeatures: 1500
+ORBextractor.scaleFactor: 1.3
+ORBextractor.nLevels: 6
+ORBextractor.iniThFAST: 22
+ORBextractor.minThFAST: 8
+Viewer.KeyFrameSize: 0.05
+System.thFarPoints: 20.0
+Flow.budget: 500
+Flow.mode: "ab"
+Tracking.minInliers: 12.5
