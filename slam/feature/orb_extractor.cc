@@ -218,18 +218,28 @@ void OrbExtractor::Extract(const cv::Mat& grey, std::vector<cv::KeyPoint>* keypo
     cv::copyMakeBorder(level, blurred, kPad, kPad, kPad, kPad, cv::BORDER_REFLECT_101);
     cv::GaussianBlur(blurred, blurred, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
     const int step = static_cast<int>(blurred.step1());
-    // Exact level-to-input mapping of cv::resize (pixel centres): x0 = (x + 0.5) * W0 / Wl - 0.5.
-    // ORB-SLAM multiplies by 1.2^l instead, which is up to ~1.3 px off at the top level.
-    const float sx = static_cast<float>(grey.cols) / level.cols;
-    const float sy = static_cast<float>(grey.rows) / level.rows;
     for (cv::KeyPoint& kp : per_level[l]) {
       const int x = cvRound(kp.pt.x), y = cvRound(kp.pt.y);
       SteeredBrief(blurred.ptr<uint8_t>(y + kPad) + x + kPad, step, kp.angle,
                    descriptors->ptr<uint8_t>(row++));
-      if (l > 0) kp.pt = cv::Point2f((kp.pt.x + 0.5f) * sx - 0.5f, (kp.pt.y + 0.5f) * sy - 0.5f);
+      if (l > 0) kp.pt = LevelToInput(kp.pt, static_cast<int>(l));
       keypoints->push_back(kp);
     }
   }
+}
+
+cv::Point2f OrbExtractor::LevelToInput(const cv::Point2f& p_in_level, int level) const {
+  if (level <= 0 || level >= static_cast<int>(pyramid_.size())) return p_in_level;
+  const float sx = static_cast<float>(pyramid_[0].cols) / pyramid_[level].cols;
+  const float sy = static_cast<float>(pyramid_[0].rows) / pyramid_[level].rows;
+  return {(p_in_level.x + 0.5f) * sx - 0.5f, (p_in_level.y + 0.5f) * sy - 0.5f};
+}
+
+cv::Point2f OrbExtractor::InputToLevel(const cv::Point2f& p_in_input, int level) const {
+  if (level <= 0 || level >= static_cast<int>(pyramid_.size())) return p_in_input;
+  const float sx = static_cast<float>(pyramid_[level].cols) / pyramid_[0].cols;
+  const float sy = static_cast<float>(pyramid_[level].rows) / pyramid_[0].rows;
+  return {(p_in_input.x + 0.5f) * sx - 0.5f, (p_in_input.y + 0.5f) * sy - 0.5f};
 }
 
 int DescriptorDistance(const uint8_t* a, const uint8_t* b) {

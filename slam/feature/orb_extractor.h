@@ -33,8 +33,14 @@ class OrbExtractor {
   const std::vector<float>& LevelSigma2() const { return level_sigma2_; }    // scale^2
   const std::vector<float>& InvLevelSigma2() const { return inv_level_sigma2_; }
   const std::vector<int>& FeaturesPerLevel() const { return features_per_level_; }  // targets
-  // Pyramid of the last extracted image (level 0 = the input).
+  // Pyramid of the last extracted image (level 0 = the input). Level l is cv::resize'd from
+  // level l-1 to round(size / 1.2^l).
   const std::vector<cv::Mat>& Pyramid() const { return pyramid_; }
+  // Exact pixel-centre mapping between level-0 and level-l pixels of the last pyramid, as
+  // cv::resize samples: x0 = (x_l + 0.5) * W0 / W_l - 0.5 (same for y with heights). Keypoints
+  // are mapped this way (ORB-SLAM multiplies by 1.2^l, up to ~1.3 px off at the top level).
+  cv::Point2f LevelToInput(const cv::Point2f& p_in_level, int level) const;
+  cv::Point2f InputToLevel(const cv::Point2f& p_in_input, int level) const;
 
  private:
   void BuildPyramid(const cv::Mat& grey);

@@ -129,6 +129,16 @@ TEST(OrbExtractor, PyramidSizesAndKeypointFields) {
   for (int l = 0; l < 8; ++l) {
     EXPECT_NEAR(per_level[l], extractor.FeaturesPerLevel()[l], 4) << "level " << l;
   }
+  // Level 7 is 179x134: its pixel (0, 0) covers input pixels [0, 640/179) x [0, 480/134).
+  const cv::Point2f corner = extractor.LevelToInput({-0.5f, -0.5f}, 7);
+  EXPECT_FLOAT_EQ(corner.x, -0.5f);
+  EXPECT_FLOAT_EQ(corner.y, -0.5f);
+  const cv::Point2f p = extractor.LevelToInput({10.0f, 20.0f}, 7);
+  EXPECT_NEAR(p.x, 10.5 * 640.0 / 179.0 - 0.5, 1e-4);
+  EXPECT_NEAR(p.y, 20.5 * 480.0 / 134.0 - 0.5, 1e-4);
+  const cv::Point2f back = extractor.InputToLevel(p, 7);
+  EXPECT_NEAR(back.x, 10.0f, 1e-4);
+  EXPECT_NEAR(back.y, 20.0f, 1e-4);
 }
 
 TEST(OrbExtractor, CountCloseToTarget) {
