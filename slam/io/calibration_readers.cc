@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr double kMaxImageSide = 100000;
+
 std::vector<double> NumberList(const YAML::Node& root, const std::string& key, size_t min_size,
                                size_t max_size, const fs::path& path) {
   const YAML::Node node = root[key];
@@ -24,11 +27,15 @@ std::vector<double> NumberList(const YAML::Node& root, const std::string& key, s
   }
   std::vector<double> values;
   for (const YAML::Node& item : node) {
+    double v = 0;
     try {
-      values.push_back(item.as<double>());
+      v = item.as<double>();
     } catch (const YAML::Exception&) {
       throw InputError(path.string() + ": " + key + ": expected numbers");
     }
+    if (!std::isfinite(v))
+      throw InputError(path.string() + ": " + key + ": expected finite numbers");
+    values.push_back(v);
   }
   return values;
 }
@@ -58,10 +65,21 @@ SensorYaml ReadEurocSensorYaml(const fs::path& path) {
     sensor.camera.cy = k[3];
     if (root["resolution"]) {
       const std::vector<double> size = NumberList(root, "resolution", 2, 2, path);
+      for (double v : size) {
+        if (v < 1 || v > kMaxImageSide || v != std::floor(v)) {
+          throw InputError(path.string() + ": resolution: expected two positive integers");
+        }
+      }
       sensor.camera.width = static_cast<int>(size[0]);
       sensor.camera.height = static_cast<int>(size[1]);
     }
-    if (root["rate_hz"]) sensor.rate_hz = root["rate_hz"].as<double>();
+    if (root["rate_hz"]) {
+      const double rate = root["rate_hz"].as<double>();
+      if (!std::isfinite(rate) || rate <= 0) {
+        throw InputError(path.string() + ": rate_hz: expected a positive number");
+      }
+      sensor.rate_hz = rate;
+    }
     const std::string model =
         root["distortion_model"] ? root["distortion_model"].as<std::string>() : "none";
     if (model == "radial-tangential" || model == "radtan" || model == "plumb_bob") {
@@ -100,7 +118,8 @@ PinholeCamera ReadCameraTxt(const fs::path& path) {
   }
   const std::optional<int64_t> width = rows[1].size() == 2 ? ParseInt64(rows[1][0]) : std::nullopt;
   const std::optional<int64_t> height = rows[1].size() == 2 ? ParseInt64(rows[1][1]) : std::nullopt;
-  if (!width || !height || *width <= 0 || *height <= 0) {
+  if (!width || !height || *width <= 0 || *height <= 0 || *width > kMaxImageSide ||
+      *height > kMaxImageSide) {
     throw InputError(path.string() + ":2: expected 'width height'");
   }
   PinholeCamera camera;
@@ -118,6 +137,9 @@ PinholeCamera ReadCameraTxt(const fs::path& path) {
   }
   if (k.size() == 8) {
     for (int i = 0; i < 4; ++i) camera.dist[i] = k[4 + i];
+  }
+  if (!(camera.fx > 0) || !(camera.fy > 0)) {
+    throw InputError(path.string() + ":1: focal lengths must be > 0");
   }
   return camera;
 }

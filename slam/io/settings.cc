@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <set>
 
@@ -38,7 +39,9 @@ class KeyReader {
     const cv::FileNode node = root_[key];
     if (node.empty() || node.isNone()) return std::nullopt;
     if (!node.isReal()) Fail(key, "expected a real number (e.g. 1.2)");
-    return static_cast<double>(node);
+    const double value = static_cast<double>(node);
+    if (!std::isfinite(value)) Fail(key, "expected a finite number");
+    return value;
   }
   // Intrinsics and distortion: a real, or an integer (exact; ORB-SLAM3 itself would refuse it).
   std::optional<double> Real(const std::string& key) const {
@@ -50,7 +53,9 @@ class KeyReader {
       return static_cast<double>(static_cast<int>(node));
     }
     if (!node.isReal()) Fail(key, "expected a real number");
-    return static_cast<double>(node);
+    const double value = static_cast<double>(node);
+    if (!std::isfinite(value)) Fail(key, "expected a finite number");
+    return value;
   }
   double RequiredReal(const std::string& key) const {
     const std::optional<double> value = Real(key);
@@ -93,8 +98,11 @@ std::optional<PinholeCamera> ReadCamera(const KeyReader& keys, const std::string
   }
   const std::optional<int> width = keys.Int("Camera.width");
   const std::optional<int> height = keys.Int("Camera.height");
-  if (width && *width <= 0) keys.Fail("Camera.width", "must be > 0");
-  if (height && *height <= 0) keys.Fail("Camera.height", "must be > 0");
+  if (width && (*width <= 0 || *width > 100000))
+    keys.Fail("Camera.width", "must be in [1, 100000]");
+  if (height && (*height <= 0 || *height > 100000)) {
+    keys.Fail("Camera.height", "must be in [1, 100000]");
+  }
   camera.width = width.value_or(0);
   camera.height = height.value_or(0);
   return camera;
@@ -160,6 +168,7 @@ Settings ReadSettings(const fs::path& path, const cv::FileNode& root) {
     const cv::FileNode node = root["Camera.fps"];
     if (!node.isInt() && !node.isReal()) keys.Fail("Camera.fps", "expected a number");
     const double fps = static_cast<double>(node);
+    if (!std::isfinite(fps) || fps < 0) keys.Fail("Camera.fps", "expected a number >= 0");
     if (fps > 0) settings.fps = fps;  // 0 means "unknown" in legacy files
   }
   if (const auto rgb = keys.Int("Camera.RGB")) {
