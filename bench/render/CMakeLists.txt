@@ -1,2 +1,5 @@
 add_executable(render_preview render_preview.cc)
 target_link_libraries(render_preview PRIVATE sim_render)
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE sim_render benchmark::benchmark)
+target_compile_definitions(render_bench PRIVATE ABSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <random>
@@ -20,7 +21,9 @@ namespace {
 
 constexpr double kNearM = 0.05;
 constexpr double kFarM = 1500.0;
-constexpr int kMaxPointLights = 8;
+constexpr int kMaxPointLights = 4;
+constexpr int kNoiseWidth = 1024;  // power of two, >= image width for no repeats
+constexpr int kNoiseHeight = 512;
 constexpr int kAeDownsample = 8;
 
 GLuint Compile(GLenum type, const std::string& source) {
@@ -38,10 +41,13 @@ GLuint Compile(GLenum type, const std::string& source) {
   return shader;
 }
 
-GLuint Link(const std::string& vs, const std::string& fs) {
+// Links a program from vertex and fragment bodies, each prefixed with the version, the
+// defines and (for fragments) the sensor functions.
+GLuint Link(const std::string& defines, const char* vs, const char* fs) {
   GLuint program = glCreateProgram();
-  GLuint v = Compile(GL_VERTEX_SHADER, vs);
-  GLuint f = Compile(GL_FRAGMENT_SHADER, fs);
+  const std::string prefix = std::string(shaders::kVersion) + defines + shaders::kTypes;
+  GLuint v = Compile(GL_VERTEX_SHADER, prefix + vs);
+  GLuint f = Compile(GL_FRAGMENT_SHADER, prefix + shaders::kSensor + fs);
   glAttachShader(program, v);
   glAttachShader(program, f);
   glLinkProgram(program);
@@ -157,49 +163,50 @@ Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m
   return p;
 }
 
+struct Program {
+  GLuint id = 0;
+  Uniforms u;
+  void Make(const std::string& defines, const char* vs, const char* fs) {
+    if (id) glDeleteProgram(id);
+    id = Link(defines, vs, fs);
+    u = Uniforms(id);
+  }
+};
+
 struct GlRenderer::Impl {
   PinholeCamera camera;
+  bool grey;
   OffscreenContext context;
   int w, h;
   GLuint vao = 0, vbo = 0, ibo = 0, empty_vao = 0;
-  GLuint particle_vao = 0, particle_vbo = 0;
+  GLuint particle_vao = 0, particle_vbo = 0, noise_tex = 0;
   GLsizei particle_vertices = 0;
-  GLuint scene_program = 0, alpha_program = 0, sky_program = 0, accum_program = 0;
-  GLuint resolve_program = 0, depth_program = 0, particle_program = 0;
-  Uniforms scene_u, alpha_u, sky_u, accum_u, resolve_u, depth_u, particle_u;
+  Program scene[2][2];  // [fused][alpha test]
+  Program sky[2], particle[2];  // [fused]
+  Program accum, resolve, depth;
   ColorTarget scene_target, accum_target, out_grey, out_rgba, depth_target, ae_target;
-  GLuint last_tex = 0;  // texture holding the last exposure
+  GLuint last_tex = 0;  // float texture holding the last linear exposure
   std::vector<Batch> batches;
   std::vector<Material> materials;
   std::vector<GLuint> textures;
   Appearance appearance;
+  bool programs_night = false;
   std::vector<PointLight> lamps;
   Eigen::Matrix4d projection;
   float max_distance_m = 400.f;
+  SensorSettings sensor;
 
-  explicit Impl(const PinholeCamera& cam)
-      : camera(cam), context(cam.width, cam.height), w(cam.width), h(cam.height) {
+  Impl(const PinholeCamera& cam, bool grey_output)
+      : camera(cam), grey(grey_output), context(cam.width, cam.height), w(cam.width), h(cam.height) {
     projection = ProjectionFromPinhole(camera, kNearM, kFarM);
-    const std::string frag_head = "#version 330 core\n";
-    scene_program = Link(shaders::kSceneVertex, frag_head + shaders::kSceneFragment);
-    alpha_program =
-        Link(shaders::kSceneVertex, frag_head + "#define ALPHA_TEST 1\n" + shaders::kSceneFragment);
-    sky_program = Link(shaders::kFullscreenVertex, shaders::kSkyFragment);
-    accum_program = Link(shaders::kFullscreenVertex, shaders::kAccumulateFragment);
-    resolve_program = Link(shaders::kFullscreenVertex, shaders::kResolveFragment);
-    depth_program = Link(shaders::kSceneVertex, shaders::kDepthFragment);
-    particle_program = Link(shaders::kParticleVertex, shaders::kParticleFragment);
-    scene_u = Uniforms(scene_program);
-    alpha_u = Uniforms(alpha_program);
-    sky_u = Uniforms(sky_program);
-    accum_u = Uniforms(accum_program);
-    resolve_u = Uniforms(resolve_program);
-    depth_u = Uniforms(depth_program);
-    particle_u = Uniforms(particle_program);
-    scene_target = MakeTarget(w, h, GL_RGBA16F, GL_RGBA, GL_FLOAT, true);
-    accum_target = MakeTarget(w, h, GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
-    out_grey = MakeTarget(w, h, GL_R8, GL_RED, GL_UNSIGNED_BYTE, false);
-    out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, false);
+    MakePrograms(false);
+    accum.Make(Defines(), shaders::kFullscreenVertex, shaders::kAccumulateFragment);
+    resolve.Make(Defines(), shaders::kFullscreenVertex, shaders::kResolveFragment);
+    depth.Make(Defines(), shaders::kDepthVertex, shaders::kDepthFragment);
+    scene_target = MakeTarget(w, h, grey ? GL_R16F : GL_RGBA16F, GL_RGBA, GL_FLOAT, true);
+    accum_target = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
+    out_grey = MakeTarget(w, h, GL_R8, GL_RED, GL_UNSIGNED_BYTE, true);
+    out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, true);
     depth_target = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
     ae_target = MakeTarget(std::max(1, w / kAeDownsample), std::max(1, h / kAeDownsample),
                            GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
@@ -207,6 +214,53 @@ struct GlRenderer::Impl {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glDisable(GL_CULL_FACE);
+    MakeNoise();
+  }
+
+  std::string Defines() const { return grey ? "#define GREY 1\n" : ""; }
+
+  // Colour uniform: luminance in grey mode, linear RGB otherwise.
+  void SetColor(GLint loc, const Eigen::Vector3f& c) const {
+    if (grey) {
+      glUniform1f(loc, 0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z());
+    } else {
+      glUniform3f(loc, c.x(), c.y(), c.z());
+    }
+  }
+
+  void MakePrograms(bool night) {
+    const std::string lights = Defines() + (night ? "#define PIXEL_LIGHTS 1\n" : "");
+    for (int fused = 0; fused < 2; ++fused) {
+      const std::string f = fused ? "#define FUSED 1\n" : "";
+      for (int alpha = 0; alpha < 2; ++alpha) {
+        const std::string a = alpha ? "#define ALPHA_TEST 1\n" : "";
+        scene[fused][alpha].Make(lights + f + a, shaders::kSceneVertex, shaders::kSceneFragment);
+      }
+      sky[fused].Make(Defines() + f, shaders::kFullscreenVertex, shaders::kSkyFragment);
+      particle[fused].Make(Defines() + f, shaders::kParticleVertex, shaders::kParticleFragment);
+    }
+    programs_night = night;
+  }
+
+  // Standard normal values (own Box-Muller on a fixed mt19937: identical on every build),
+  // stored as 8-bit snorm in units of 1/32 (range +-3.97): 1 MB, cache friendly.
+  void MakeNoise() {
+    std::mt19937 rng(20240607u);
+    std::vector<int8_t> values(static_cast<size_t>(kNoiseWidth) * kNoiseHeight * 2);
+    for (size_t i = 0; i < values.size(); i += 2) {
+      const double u1 = (rng() + 0.5) / 4294967296.0, u2 = (rng() + 0.5) / 4294967296.0;
+      const double r = std::sqrt(-2.0 * std::log(u1));
+      for (int k = 0; k < 2; ++k) {
+        const double g = r * (k == 0 ? std::cos(2 * M_PI * u2) : std::sin(2 * M_PI * u2));
+        values[i + k] = static_cast<int8_t>(std::clamp(std::lround(g * 32.0), -127L, 127L));
+      }
+    }
+    glGenTextures(1, &noise_tex);
+    glBindTexture(GL_TEXTURE_2D, noise_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RG8_SNORM, kNoiseWidth, kNoiseHeight, 0, GL_RG, GL_BYTE,
+                 values.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
 
   ~Impl() {
@@ -216,6 +270,7 @@ struct GlRenderer::Impl {
     glDeleteVertexArrays(1, &vao);
     glDeleteVertexArrays(1, &empty_vao);
     glDeleteVertexArrays(1, &particle_vao);
+    glDeleteTextures(1, &noise_tex);
     if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     for (ColorTarget* t :
          {&scene_target, &accum_target, &out_grey, &out_rgba, &depth_target, &ae_target}) {
@@ -223,39 +278,69 @@ struct GlRenderer::Impl {
       glDeleteTextures(1, &t->tex);
       if (t->depth_rb) glDeleteRenderbuffers(1, &t->depth_rb);
     }
-    for (GLuint p : {scene_program, alpha_program, sky_program, accum_program, resolve_program,
-                     depth_program, particle_program}) {
-      glDeleteProgram(p);
+    for (Program* p : {&scene[0][0], &scene[0][1], &scene[1][0], &scene[1][1], &sky[0], &sky[1],
+                       &particle[0], &particle[1], &accum, &resolve, &depth}) {
+      glDeleteProgram(p->id);
     }
   }
 
+  // Grey textures: sqrt of linear luminance in 8 bits (the shader squares it), plus alpha.
+  static void UploadGreyTexture(const Texture& t) {
+    static const std::array<float, 256> lut = [] {
+      std::array<float, 256> v{};
+      for (int i = 0; i < 256; ++i) {
+        const double c = i / 255.0;
+        v[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+      }
+      return v;
+    }();
+    const size_t n = static_cast<size_t>(t.width) * t.height;
+    bool has_alpha = false;
+    for (size_t i = 0; i < n && !has_alpha; ++i) has_alpha = t.rgba[4 * i + 3] < 255;
+    std::vector<uint8_t> data(n * (has_alpha ? 2 : 1));
+    for (size_t i = 0; i < n; ++i) {
+      const uint8_t* p = &t.rgba[4 * i];
+      const float y = 0.2126f * lut[p[0]] + 0.7152f * lut[p[1]] + 0.0722f * lut[p[2]];
+      const uint8_t v = static_cast<uint8_t>(std::lround(std::sqrt(y) * 255.f));
+      if (has_alpha) {
+        data[2 * i] = v;
+        data[2 * i + 1] = p[3];
+      } else {
+        data[i] = v;
+      }
+    }
+    glTexImage2D(GL_TEXTURE_2D, 0, has_alpha ? GL_RG8 : GL_R8, t.width, t.height, 0,
+                 has_alpha ? GL_RG : GL_RED, GL_UNSIGNED_BYTE, data.data());
+  }
+
   void UploadTextures(const std::vector<Texture>& texs) {
-    float max_aniso = 1.f;
-    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &max_aniso);
     for (const Texture& t : texs) {
       GLuint id = 0;
       glGenTextures(1, &id);
       glBindTexture(GL_TEXTURE_2D, id);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA,
-                   GL_UNSIGNED_BYTE, t.rgba.data());
+      if (grey) {
+        UploadGreyTexture(t);
+      } else {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA,
+                     GL_UNSIGNED_BYTE, t.rgba.data());
+      }
       glGenerateMipmap(GL_TEXTURE_2D);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-      glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, std::min(4.f, max_aniso));
       textures.push_back(id);
     }
   }
 
   void UploadParticles() {
+    particle_vertices = 0;
     if (appearance.particles == ParticleKind::kNone || appearance.particle_count <= 0) return;
     std::mt19937 rng(12345u);
-    std::uniform_real_distribution<float> uni(0.f, 1.f);
     std::vector<float> data;
     const bool lines = appearance.particles == ParticleKind::kRain;
     for (int i = 0; i < appearance.particle_count; ++i) {
-      const float x = uni(rng), y = uni(rng), z = uni(rng);
+      const float x = rng() / 4294967296.f, y = rng() / 4294967296.f, z = rng() / 4294967296.f;
       for (int e = 0; e < (lines ? 2 : 1); ++e) data.insert(data.end(), {x, y, z, float(e)});
     }
     particle_vertices = static_cast<GLsizei>(data.size() / 4);
@@ -271,33 +356,60 @@ struct GlRenderer::Impl {
     glBindVertexArray(0);
   }
 
-  void SetLights(Uniforms& u, const Rigid3d& world_from_cam) {
+  void SetSensor(Uniforms& u) {
+    const SensorSettings& s = sensor;
+    glUniform1f(u["u_gain"], s.gain);
+    glUniform1f(u["u_contrast"], s.contrast);
+    glUniform1f(u["u_contrast_mean"], s.contrast_mean);
+    glUniform1f(u["u_vignetting"], s.vignetting);
+    glUniform2f(u["u_center"], float(camera.cx), float(camera.cy));
+    const double r2 = std::pow(std::max(camera.cx, w - 1 - camera.cx), 2) +
+                      std::pow(std::max(camera.cy, h - 1 - camera.cy), 2);
+    glUniform1f(u["u_corner_r2"], static_cast<float>(r2));
+    glUniform1f(u["u_inv_full_well"], s.full_well_electrons > 0 ? 1.f / s.full_well_electrons : 0.f);
+    glUniform1f(u["u_read_sigma"], s.read_sigma);
+    glUniform2i(u["u_noise_offset"], static_cast<int>(s.seed & (kNoiseWidth - 1)),
+                static_cast<int>((s.seed >> 10) & (kNoiseHeight - 1)));
+    glUniform1i(u["u_noise"], 1);
+  }
+
+  void SetSpots(Uniforms& u, const Rigid3d& world_from_cam, bool with_range) const {
     const Lighting& l = appearance.lighting;
-    SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
-    SetVec3(u["u_sun_color"], l.sun_color);
-    SetVec3(u["u_ambient"], l.ambient);
-    SetVec3(u["u_fog_color"], l.fog_color);
-    glUniform1f(u["u_fog_density"], l.fog_density);
-    glUniform1f(u["u_wetness"], appearance.wetness);
-    glUniform1f(u["u_snow"], appearance.snow_cover);
     const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
-    SetVec3(u["u_cam_pos"], cam_pos);
+    const Eigen::Matrix3f r = world_from_cam.RotationMatrix().cast<float>();
     const int num_spots = std::min<int>(2, static_cast<int>(l.spot_lights.size()));
     glUniform1i(u["u_num_spots"], num_spots);
-    const Eigen::Matrix3f r = world_from_cam.RotationMatrix().cast<float>();
     for (int i = 0; i < num_spots; ++i) {
       const SpotLight& s = l.spot_lights[i];
       const std::string idx = "[" + std::to_string(i) + "]";
       SetVec3(u[("u_spot_pos" + idx).c_str()], r * s.position_in_cam + cam_pos);
       SetVec3(u[("u_spot_dir" + idx).c_str()], (r * s.direction_in_cam).normalized());
-      SetVec3(u[("u_spot_color" + idx).c_str()], s.color);
+      SetColor(u[("u_spot_color" + idx).c_str()], s.color);
       glUniform1f(u[("u_spot_cos" + idx).c_str()], s.cos_cutoff);
-      glUniform1f(u[("u_spot_range" + idx).c_str()], s.range_m);
+      if (with_range) glUniform1f(u[("u_spot_range" + idx).c_str()], s.range_m);
     }
-    // Nearest lamps.
+  }
+
+  void SetLights(Uniforms& u, const Rigid3d& world_from_cam) {
+    const Lighting& l = appearance.lighting;
+    SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
+    SetColor(u["u_sun_color"], l.sun_color);
+    SetColor(u["u_ambient"], l.ambient);
+    SetColor(u["u_fog_color"], l.fog_color);
+    glUniform1f(u["u_fog_density"], l.fog_density);
+    glUniform1f(u["u_wetness"], appearance.wetness);
+    glUniform1f(u["u_snow"], appearance.snow_cover);
+    const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
+    SetVec3(u["u_cam_pos"], cam_pos);
+    if (!programs_night) return;
+    SetSpots(u, world_from_cam, true);
+    // The nearest lamps that lie in front of (or just behind) the camera.
+    const Eigen::Vector3f forward = world_from_cam.RotationMatrix().col(2).cast<float>();
     std::vector<std::pair<float, int>> order;
     for (size_t i = 0; i < lamps.size(); ++i) {
-      order.emplace_back((lamps[i].position - cam_pos).squaredNorm(), static_cast<int>(i));
+      const Eigen::Vector3f d = lamps[i].position - cam_pos;
+      if (d.dot(forward) < -lamps[i].range_m * 0.5f) continue;
+      order.emplace_back(d.squaredNorm(), static_cast<int>(i));
     }
     const int num_points = std::min<int>(kMaxPointLights, static_cast<int>(order.size()));
     std::partial_sort(order.begin(), order.begin() + num_points, order.end());
@@ -306,20 +418,20 @@ struct GlRenderer::Impl {
       const PointLight& p = lamps[order[i].second];
       const std::string idx = "[" + std::to_string(i) + "]";
       SetVec3(u[("u_point_pos" + idx).c_str()], p.position);
-      SetVec3(u[("u_point_color" + idx).c_str()], p.color);
-      glUniform1f(u[("u_point_range" + idx).c_str()], p.range_m);
+      SetColor(u[("u_point_color" + idx).c_str()], p.color);
+      glUniform1f(u[("u_point_inv_range2" + idx).c_str()], 1.f / (p.range_m * p.range_m));
     }
   }
 
   void DrawScene(const Rigid3d& world_from_cam, const Eigen::Matrix4f& clip_from_world,
-                 bool depth_only) {
+                 bool depth_only, bool fused) {
     const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
     glBindVertexArray(vao);
     std::vector<GLsizei> counts;
     std::vector<const void*> offsets;
     for (int pass = 0; pass < (depth_only ? 1 : 2); ++pass) {
-      const GLuint program = depth_only ? depth_program : pass == 0 ? scene_program : alpha_program;
-      Uniforms& u = depth_only ? depth_u : pass == 0 ? scene_u : alpha_u;
+      Program& prog = depth_only ? depth : scene[fused][pass];
+      Uniforms& u = prog.u;
       bool used = false;
       for (size_t i = 0; i < batches.size();) {
         const int material = batches[i].material;
@@ -334,7 +446,7 @@ struct GlRenderer::Impl {
         const Material& m = materials[material];
         if (counts.empty() || (!depth_only && m.alpha_test != (pass == 1))) continue;
         if (!used) {
-          glUseProgram(program);
+          glUseProgram(prog.id);
           glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
           if (depth_only) {
             SetVec3(u["u_cam_pos"], cam_pos);
@@ -342,6 +454,7 @@ struct GlRenderer::Impl {
           } else {
             glUniform1i(u["u_tex"], 0);
             SetLights(u, world_from_cam);
+            if (fused) SetSensor(u);
           }
           used = true;
         }
@@ -349,8 +462,8 @@ struct GlRenderer::Impl {
           const bool has_tex = m.texture >= 0 && m.texture < static_cast<int>(textures.size());
           glUniform1i(u["u_has_tex"], has_tex);
           if (has_tex) glBindTexture(GL_TEXTURE_2D, textures[m.texture]);
-          SetVec3(u["u_base_color"], m.base_color);
-          SetVec3(u["u_emissive"], m.emissive);
+          SetColor(u["u_base_color"], m.base_color);
+          SetColor(u["u_emissive"], m.emissive);
           glUniform1f(u["u_specular"], m.specular);
           glUniform2f(u["u_uv_scale"], m.uv_scale.x(), m.uv_scale.y());
           glUniform1f(u["u_mat_snow"], m.snow_cover);
@@ -363,20 +476,27 @@ struct GlRenderer::Impl {
     }
   }
 
-  void DrawSky(const Rigid3d& world_from_cam) {
-    const Lighting& l = appearance.lighting;
-    glUseProgram(sky_program);
-    Uniforms& u = sky_u;
+  void SetFullscreen(Uniforms& u, const Rigid3d& world_from_cam) {
     const Eigen::Matrix3f r = world_from_cam.RotationMatrix().cast<float>();
     glUniformMatrix3fv(u["u_world_from_cam"], 1, GL_FALSE, r.data());
     glUniform4f(u["u_intrinsics"], float(camera.fx), float(camera.fy), float(camera.cx),
                 float(camera.cy));
+    glUniform2f(u["u_size"], float(w), float(h));
+  }
+
+  void DrawSky(const Rigid3d& world_from_cam, bool fused) {
+    const Lighting& l = appearance.lighting;
+    Program& p = sky[fused];
+    glUseProgram(p.id);
+    Uniforms& u = p.u;
+    SetFullscreen(u, world_from_cam);
     SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
-    SetVec3(u["u_sun_color"], l.sun_color);
-    SetVec3(u["u_zenith"], l.sky_zenith);
-    SetVec3(u["u_horizon"], l.sky_horizon);
-    SetVec3(u["u_fog_color"], l.fog_color);
-    glUniform1f(u["u_fog_density"], l.fog_density);
+    SetColor(u["u_sun_color"], l.sun_color);
+    SetColor(u["u_zenith"], l.sky_zenith);
+    SetColor(u["u_horizon"], l.sky_horizon);
+    SetColor(u["u_fog_color"], l.fog_color);
+    glUniform1f(u["u_haze"], std::clamp(l.fog_density * 35.f, 0.f, 0.9f));
+    if (fused) SetSensor(u);
     glBindVertexArray(empty_vao);
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
@@ -386,37 +506,27 @@ struct GlRenderer::Impl {
   }
 
   void DrawParticles(const Rigid3d& world_from_cam, const Eigen::Matrix4f& clip_from_world,
-                     double time_s) {
+                     double time_s, bool fused) {
     if (particle_vertices == 0) return;
     const bool rain = appearance.particles == ParticleKind::kRain;
     const Lighting& l = appearance.lighting;
-    glUseProgram(particle_program);
-    Uniforms& u = particle_u;
+    Program& p = particle[fused];
+    glUseProgram(p.id);
+    Uniforms& u = p.u;
     glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
-    const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
-    SetVec3(u["u_cam_pos"], cam_pos);
+    SetVec3(u["u_cam_pos"], world_from_cam.translation.cast<float>());
     SetVec3(u["u_box"], rain ? Eigen::Vector3f(16.f, 16.f, 8.f) : Eigen::Vector3f(24.f, 24.f, 10.f));
     const float v = appearance.particle_speed_mps;
     SetVec3(u["u_velocity"], rain ? Eigen::Vector3f(0.4f, 0.2f, -v) : Eigen::Vector3f(0.5f, 0.3f, -v));
-    // Wrap time to keep float precision over long runs (period of the box fall).
+    // Wrapped time keeps float precision over long runs.
     glUniform1f(u["u_time"], static_cast<float>(std::fmod(time_s, 1000.0)));
     glUniform1f(u["u_streak_s"], 0.035f);
     glUniform1f(u["u_point_px"], 0.025f);
     glUniform1f(u["u_fx"], static_cast<float>(camera.fx));
-    const float base_scale = rain ? 0.9f : 1.0f;
-    SetVec3(u["u_base"], base_scale * (l.ambient + 0.5f * l.sun_color) + 0.05f * l.fog_color);
+    SetColor(u["u_base"], (rain ? 0.9f : 1.0f) * (l.ambient + 0.5f * l.sun_color) + 0.05f * l.fog_color);
     glUniform1f(u["u_alpha"], rain ? 0.35f : 0.9f);
-    const int num_spots = std::min<int>(2, static_cast<int>(l.spot_lights.size()));
-    glUniform1i(u["u_num_spots"], num_spots);
-    const Eigen::Matrix3f r = world_from_cam.RotationMatrix().cast<float>();
-    for (int i = 0; i < num_spots; ++i) {
-      const SpotLight& s = l.spot_lights[i];
-      const std::string idx = "[" + std::to_string(i) + "]";
-      SetVec3(u[("u_spot_pos" + idx).c_str()], r * s.position_in_cam + cam_pos);
-      SetVec3(u[("u_spot_dir" + idx).c_str()], (r * s.direction_in_cam).normalized());
-      SetVec3(u[("u_spot_color" + idx).c_str()], s.color);
-      glUniform1f(u[("u_spot_cos" + idx).c_str()], s.cos_cutoff);
-    }
+    SetSpots(u, world_from_cam, false);
+    if (fused) SetSensor(u);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glEnable(GL_PROGRAM_POINT_SIZE);
@@ -427,23 +537,69 @@ struct GlRenderer::Impl {
     glDisable(GL_BLEND);
   }
 
-  void RenderSubframe(const Rigid3d& world_from_cam, double time_s) {
+  // One sub-frame into `target`: linear radiance, or the final sensor value when fused.
+  void RenderSubframe(const Rigid3d& world_from_cam, double time_s, const ColorTarget& target,
+                      bool fused) {
     const Eigen::Matrix4f clip_from_world =
         ToFloat(projection * world_from_cam.Inverse().ToMatrix());
-    glBindFramebuffer(GL_FRAMEBUFFER, scene_target.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, w, h);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glClearColor(0, 0, 0, 1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClear(GL_DEPTH_BUFFER_BIT);  // every pixel is covered by the scene or the sky
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, noise_tex);
     glActiveTexture(GL_TEXTURE0);
-    DrawScene(world_from_cam, clip_from_world, false);
-    DrawSky(world_from_cam);
-    DrawParticles(world_from_cam, clip_from_world, time_s);
+    DrawScene(world_from_cam, clip_from_world, false, fused);
+    DrawSky(world_from_cam, fused);
+    DrawParticles(world_from_cam, clip_from_world, time_s, fused);
+  }
+
+  void RenderLinear(const std::vector<Rigid3d>& poses, double time_s) {
+    if (poses.size() == 1) {
+      RenderSubframe(poses[0], time_s, scene_target, false);
+      last_tex = scene_target.tex;
+      return;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, accum_target.fbo);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    const float weight = 1.0f / static_cast<float>(poses.size());
+    for (const Rigid3d& pose : poses) {
+      RenderSubframe(pose, time_s, scene_target, false);
+      glBindFramebuffer(GL_FRAMEBUFFER, accum_target.fbo);
+      glDisable(GL_DEPTH_TEST);
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_ONE, GL_ONE);
+      glUseProgram(accum.id);
+      glUniform1f(accum.u["u_weight"], weight);
+      glUniform1i(accum.u["u_src"], 0);
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_2D, scene_target.tex);
+      glBindVertexArray(empty_vao);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glDisable(GL_BLEND);
+    }
+    last_tex = accum_target.tex;
+  }
+
+  cv::Mat ReadOutput(bool grey) {
+    if (grey) {
+      cv::Mat img(h, w, CV_8UC1);
+      glReadPixels(0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, img.data);
+      return img;
+    }
+    cv::Mat img(h, w, CV_8UC4);
+    glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, img.data);
+    cv::Mat bgr(h, w, CV_8UC3);
+    const int from_to[] = {0, 0, 1, 1, 2, 2};
+    cv::mixChannels(&img, 1, &bgr, 1, from_to, 3);
+    return bgr;
   }
 };
 
-GlRenderer::GlRenderer(const PinholeCamera& camera) : impl_(std::make_unique<Impl>(camera)) {}
+GlRenderer::GlRenderer(const PinholeCamera& camera, bool grey)
+    : impl_(std::make_unique<Impl>(camera, grey)) {}
 GlRenderer::~GlRenderer() = default;
 
 void GlRenderer::Upload(const SceneGeometry& scene) {
@@ -530,47 +686,56 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
 }
 
 void GlRenderer::SetAppearance(const Appearance& appearance) {
-  impl_->context.MakeCurrent();
-  impl_->appearance = appearance;
-  impl_->UploadParticles();
+  Impl& d = *impl_;
+  d.context.MakeCurrent();
+  d.appearance = appearance;
+  if (appearance.night != d.programs_night) d.MakePrograms(appearance.night);
+  d.UploadParticles();
 }
 
 void GlRenderer::SetLamps(const std::vector<PointLight>& lamps) { impl_->lamps = lamps; }
 
-void GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s) {
+cv::Mat GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s,
+                                   const SensorSettings& sensor) {
   Impl& d = *impl_;
   if (world_from_cam.empty()) throw std::invalid_argument("RenderExposure: no sub-frame poses");
   d.context.MakeCurrent();
+  d.sensor = sensor;
+  const ColorTarget& out = d.grey ? d.out_grey : d.out_rgba;
   if (world_from_cam.size() == 1) {
-    d.RenderSubframe(world_from_cam[0], time_s);
-    d.last_tex = d.scene_target.tex;
-    return;
-  }
-  glBindFramebuffer(GL_FRAMEBUFFER, d.accum_target.fbo);
-  glClearColor(0, 0, 0, 0);
-  glClear(GL_COLOR_BUFFER_BIT);
-  const float weight = 1.0f / static_cast<float>(world_from_cam.size());
-  for (const Rigid3d& pose : world_from_cam) {
-    d.RenderSubframe(pose, time_s);
-    glBindFramebuffer(GL_FRAMEBUFFER, d.accum_target.fbo);
+    // One pass: scene, sky and particles write the final 8-bit value.
+    d.RenderSubframe(world_from_cam[0], time_s, out, true);
+    d.last_tex = 0;
+  } else {
+    d.RenderLinear(world_from_cam, time_s);
+    glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
+    glViewport(0, 0, d.w, d.h);
     glDisable(GL_DEPTH_TEST);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE);
-    glUseProgram(d.accum_program);
-    glUniform1f(d.accum_u["u_weight"], weight);
-    glUniform1i(d.accum_u["u_src"], 0);
+    glDisable(GL_BLEND);
+    glUseProgram(d.resolve.id);
+    glUniform1i(d.resolve.u["u_src"], 0);
+    d.SetSensor(d.resolve.u);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, d.noise_tex);
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, d.scene_target.tex);
+    glBindTexture(GL_TEXTURE_2D, d.last_tex);
     glBindVertexArray(d.empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    glDisable(GL_BLEND);
   }
-  d.last_tex = d.accum_target.tex;
+  return d.ReadOutput(d.grey);
+}
+
+void GlRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s) {
+  Impl& d = *impl_;
+  if (world_from_cam.empty()) throw std::invalid_argument("RenderLinear: no sub-frame poses");
+  d.context.MakeCurrent();
+  d.RenderLinear(world_from_cam, time_s);
 }
 
 float GlRenderer::MeanLuminance() {
   Impl& d = *impl_;
   d.context.MakeCurrent();
+  if (d.last_tex == 0) return 0.f;
   const int aw = std::max(1, d.w / kAeDownsample), ah = std::max(1, d.h / kAeDownsample);
   const GLuint src_fbo = d.last_tex == d.accum_target.tex ? d.accum_target.fbo : d.scene_target.fbo;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, src_fbo);
@@ -581,57 +746,24 @@ float GlRenderer::MeanLuminance() {
   glReadPixels(0, 0, aw, ah, GL_RGBA, GL_FLOAT, px.data());
   double sum = 0;
   for (size_t i = 0; i < px.size(); i += 4) {
-    sum += 0.2126 * px[i] + 0.7152 * px[i + 1] + 0.0722 * px[i + 2];
+    sum += d.grey ? px[i] : 0.2126 * px[i] + 0.7152 * px[i + 1] + 0.0722 * px[i + 2];
   }
   return static_cast<float>(sum / (static_cast<double>(aw) * ah));
-}
-
-cv::Mat GlRenderer::Resolve(const SensorSettings& s) {
-  Impl& d = *impl_;
-  d.context.MakeCurrent();
-  const ColorTarget& out = s.grey ? d.out_grey : d.out_rgba;
-  glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
-  glViewport(0, 0, d.w, d.h);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_BLEND);
-  glUseProgram(d.resolve_program);
-  Uniforms& u = d.resolve_u;
-  glUniform1i(u["u_src"], 0);
-  glUniform1f(u["u_gain"], s.gain);
-  glUniform1f(u["u_contrast"], s.contrast);
-  glUniform1f(u["u_contrast_mean"], s.contrast_mean);
-  glUniform1f(u["u_vignetting"], s.vignetting);
-  glUniform2f(u["u_center"], float(d.camera.cx), float(d.camera.cy));
-  const double r2 = std::pow(std::max(d.camera.cx, d.w - 1 - d.camera.cx), 2) +
-                    std::pow(std::max(d.camera.cy, d.h - 1 - d.camera.cy), 2);
-  glUniform1f(u["u_corner_r2"], static_cast<float>(r2));
-  glUniform1f(u["u_full_well"], s.full_well_electrons > 0 ? s.full_well_electrons : 1e30f);
-  glUniform1f(u["u_read_sigma"], s.read_sigma);
-  glUniform1ui(u["u_seed"], s.seed);
-  glUniform1i(u["u_grey"], s.grey);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, d.last_tex);
-  glBindVertexArray(d.empty_vao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  if (s.grey) {
-    cv::Mat img(d.h, d.w, CV_8UC1);
-    glReadPixels(0, 0, d.w, d.h, GL_RED, GL_UNSIGNED_BYTE, img.data);
-    return img;
-  }
-  cv::Mat img(d.h, d.w, CV_8UC4);
-  glReadPixels(0, 0, d.w, d.h, GL_BGRA, GL_UNSIGNED_BYTE, img.data);
-  cv::Mat bgr(d.h, d.w, CV_8UC3);
-  const int from_to[] = {0, 0, 1, 1, 2, 2};
-  cv::mixChannels(&img, 1, &bgr, 1, from_to, 3);
-  return bgr;
 }
 
 cv::Mat GlRenderer::ReadLinear() {
   Impl& d = *impl_;
   d.context.MakeCurrent();
+  cv::Mat img(d.h, d.w, CV_32FC3, cv::Scalar::all(0));
+  if (d.last_tex == 0) return img;
   const GLuint fbo = d.last_tex == d.accum_target.tex ? d.accum_target.fbo : d.scene_target.fbo;
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  cv::Mat img(d.h, d.w, CV_32FC3);
+  if (d.grey) {
+    cv::Mat y(d.h, d.w, CV_32F);
+    glReadPixels(0, 0, d.w, d.h, GL_RED, GL_FLOAT, y.data);
+    cv::merge(std::vector<cv::Mat>{y, y, y}, img);
+    return img;
+  }
   glReadPixels(0, 0, d.w, d.h, GL_RGB, GL_FLOAT, img.data);
   return img;
 }
@@ -648,7 +780,7 @@ cv::Mat GlRenderer::RenderDepth(const Rigid3d& world_from_cam) {
   glDisable(GL_BLEND);
   glClearColor(0, 0, 0, 0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  d.DrawScene(world_from_cam, clip_from_world, true);
+  d.DrawScene(world_from_cam, clip_from_world, true, false);
   cv::Mat depth(d.h, d.w, CV_32F);
   glReadPixels(0, 0, d.w, d.h, GL_RED, GL_FLOAT, depth.data);
   return depth;

@@ -24,7 +24,6 @@ struct SensorSettings {
   float full_well_electrons = 0.0f;  // 0 = no shot noise
   float read_sigma = 0.0f;           // grey levels
   uint32_t seed = 0;
-  bool grey = true;
 };
 
 // Clip-from-camera matrix for an OpenCV pinhole: window = (u + 0.5, v + 0.5), w = z.
@@ -32,8 +31,9 @@ Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m
 
 class GlRenderer {
  public:
-  // Creates the OSMesa context at the camera resolution.
-  explicit GlRenderer(const PinholeCamera& camera);
+  // Creates the OSMesa context at the camera resolution. grey: 8-bit luminance output and
+  // single-channel shading (about 3x cheaper); else BGR.
+  GlRenderer(const PinholeCamera& camera, bool grey);
   ~GlRenderer();
   GlRenderer(const GlRenderer&) = delete;
   GlRenderer& operator=(const GlRenderer&) = delete;
@@ -44,13 +44,16 @@ class GlRenderer {
   // Street lamps: the renderer uses the few nearest to each sub-frame's camera.
   void SetLamps(const std::vector<PointLight>& lamps);
 
-  // Renders sub-frames and averages them in linear light (weights sum to 1).
-  void RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s);
-  // Mean linear luminance of the last exposure (from a 1/8 downsample), for auto exposure.
+  // One exposure to 8 bits (CV_8UC1 grey or CV_8UC3 BGR). One pose: a single fused pass that
+  // writes sensor values directly. Several: sub-frames averaged in linear light (float
+  // targets), then gain, noise and encoding in a resolve pass. time_s moves rain and snow.
+  cv::Mat RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s,
+                         const SensorSettings& sensor);
+  // The same exposure in linear light only (metering, tests); read it with ReadLinear.
+  void RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s);
+  // Mean linear luminance of the last RenderLinear (from a 1/8 downsample).
   float MeanLuminance();
-  // Converts the last exposure to 8 bits (CV_8UC1 grey or CV_8UC3 BGR).
-  cv::Mat Resolve(const SensorSettings& sensor);
-  // Linear radiance of the last exposure, CV_32FC3 RGB (tests, debugging).
+  // Linear radiance of the last RenderLinear, CV_32FC3 RGB.
   cv::Mat ReadLinear();
   // Metric z in the camera frame, CV_32F, 0 where only sky was seen.
   cv::Mat RenderDepth(const Rigid3d& world_from_cam);

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "sim/render/appearance.h"
@@ -20,6 +21,26 @@ uint32_t FrameSeed(uint64_t seed, int64_t frame_index) {
   x *= 0x94D049BB133111EBull;
   x ^= x >> 29;
   return static_cast<uint32_t>(x);
+}
+
+// Mean linear luminance of an 8-bit sRGB image (every 4th pixel of every 4th row).
+double MeanLinear(const cv::Mat& img) {
+  static const std::array<float, 256> lut = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double c = i / 255.0;
+      t[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return t;
+  }();
+  double sum = 0;
+  int64_t n = 0;
+  const int ch = img.channels();
+  for (int y = 0; y < img.rows; y += 4) {
+    const uint8_t* p = img.ptr<uint8_t>(y);
+    for (int x = 0; x < img.cols; x += 4, ++n) sum += lut[p[x * ch + (ch == 3 ? 1 : 0)]];
+  }
+  return n > 0 ? sum / double(n) : 0.0;
 }
 
 SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
@@ -69,6 +90,7 @@ void RendererOptions::Check() const {
 struct SceneRenderer::Impl {
   Appearance appearance;
   std::unique_ptr<GlRenderer> gl;
+  float ae_gain = -1.f;  // auto exposure state, < 0 before the first frame
 };
 
 SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry& road)
@@ -85,7 +107,7 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
     lamps = std::move(placed.lamps);
   }
   AppendGeometry(options_.extra_geometry, scene);
-  d.gl = std::make_unique<GlRenderer>(options_.camera);
+  d.gl = std::make_unique<GlRenderer>(options_.camera, options_.grey);
   d.gl->Upload(scene);
   d.gl->SetAppearance(d.appearance);
   if (d.appearance.street_lamps) d.gl->SetLamps(lamps);
@@ -101,22 +123,32 @@ cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam
   Require(!world_from_cam_subframes.empty(), "RenderExposure: no sub-frame poses");
   Impl& d = *impl_;
   const Appearance& a = d.appearance;
-  d.gl->RenderExposure(world_from_cam_subframes, static_cast<double>(frame_index) / options_.fps);
+  const double time_s = static_cast<double>(frame_index) / options_.fps;
   SensorSettings s;
   s.gain = a.lighting.exposure_gain;
   if (a.auto_exposure) {
-    const float mean = d.gl->MeanLuminance();
-    s.gain = std::clamp(a.target_mean / std::max(mean, 1e-5f), 1.0f, a.max_gain);
+    // Like a real camera, the gain comes from the frames before; the first frame is metered.
+    if (d.ae_gain <= 0.f) {
+      d.gl->RenderLinear({world_from_cam_subframes[world_from_cam_subframes.size() / 2]}, time_s);
+      d.ae_gain = std::clamp(a.target_mean / std::max(d.gl->MeanLuminance(), 1e-6f), 1.0f, a.max_gain);
+    }
+    s.gain = d.ae_gain;
   }
   last_gain_ = s.gain;
   s.contrast = a.contrast;
-  s.contrast_mean = a.target_mean / std::max(s.gain, 1e-3f);
+  s.contrast_mean = 0.5f * a.target_mean;
   s.vignetting = options_.vignetting ? a.vignetting : 0.f;
   s.full_well_electrons = options_.shot_noise ? a.full_well_electrons : 0.f;
   s.read_sigma = static_cast<float>(options_.noise_sigma);
   s.seed = FrameSeed(options_.seed, frame_index);
-  s.grey = options_.grey;
-  return d.gl->Resolve(s);
+  cv::Mat img = d.gl->RenderExposure(world_from_cam_subframes, time_s, s);
+  if (a.auto_exposure) {
+    const double mean = MeanLinear(img) / s.gain;
+    const float proposed =
+        std::clamp(a.target_mean / std::max(static_cast<float>(mean), 1e-6f), 1.0f, a.max_gain);
+    d.ae_gain = std::sqrt(d.ae_gain * proposed);  // half a step in log gain per frame
+  }
+  return img;
 }
 
 cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {
@@ -125,8 +157,8 @@ cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {
 
 cv::Mat SceneRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes,
                                     int64_t frame_index) {
-  impl_->gl->RenderExposure(world_from_cam_subframes,
-                            static_cast<double>(frame_index) / options_.fps);
+  impl_->gl->RenderLinear(world_from_cam_subframes,
+                          static_cast<double>(frame_index) / options_.fps);
   return impl_->gl->ReadLinear();
 }
 
