@@ -189,8 +189,21 @@ void DrawSeries(cairo_t* cr, const Series& s, const Color& color, const Mapping&
   }
 }
 
-void DrawLegend(cairo_t* cr, const Panel& p, const Box& box, double font) {
+// Number of series points whose pixel position falls inside the box.
+size_t PointsInside(const Panel& p, const Mapping& m, double x0, double y0, double w, double h) {
+  size_t count = 0;
+  for (const Series& s : p.series) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      const double px = m.X(s.x[i]), py = m.Y(s.y[i]);
+      if (px >= x0 && px <= x0 + w && py >= y0 && py <= y0 + h) ++count;
+    }
+  }
+  return count;
+}
+
+void DrawLegend(cairo_t* cr, const Panel& p, const Mapping& m, double font) {
   if (p.legend == LegendPosition::kNone) return;
+  const Box& box = m.box;
   std::vector<size_t> items;
   for (size_t i = 0; i < p.series.size(); ++i) {
     if (!p.series[i].label.empty()) items.push_back(i);
@@ -201,11 +214,28 @@ void DrawLegend(cairo_t* cr, const Panel& p, const Box& box, double font) {
   for (size_t i : items) text_w = std::max(text_w, TextWidth(cr, p.series[i].label));
   const double row = font * 1.35, sample = 26.0, pad = 6.0;
   const double w = pad * 3 + sample + text_w, h = pad * 2 + row * items.size();
-  const bool right =
-      p.legend == LegendPosition::kTopRight || p.legend == LegendPosition::kBottomRight;
-  const bool top = p.legend == LegendPosition::kTopRight || p.legend == LegendPosition::kTopLeft;
-  const double x0 = right ? box.x + box.w - w - 8 : box.x + 8;
-  const double y0 = top ? box.y + 8 : box.y + box.h - h - 8;
+  auto corner = [&](LegendPosition pos, double* x, double* y) {
+    const bool right = pos == LegendPosition::kTopRight || pos == LegendPosition::kBottomRight;
+    const bool top = pos == LegendPosition::kTopRight || pos == LegendPosition::kTopLeft;
+    *x = right ? box.x + box.w - w - 8 : box.x + 8;
+    *y = top ? box.y + 8 : box.y + box.h - h - 8;
+  };
+  LegendPosition pos = p.legend;
+  if (pos == LegendPosition::kBest) {
+    size_t best = std::numeric_limits<size_t>::max();
+    for (LegendPosition c : {LegendPosition::kTopRight, LegendPosition::kTopLeft,
+                             LegendPosition::kBottomRight, LegendPosition::kBottomLeft}) {
+      double x = 0, y = 0;
+      corner(c, &x, &y);
+      const size_t n = PointsInside(p, m, x, y, w, h);
+      if (n < best) {
+        best = n;
+        pos = c;
+      }
+    }
+  }
+  double x0 = 0, y0 = 0;
+  corner(pos, &x0, &y0);
   cairo_rectangle(cr, x0, y0, w, h);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
   cairo_fill_preserve(cr);
@@ -313,7 +343,7 @@ void DrawPanel(cairo_t* cr, const Panel& p, const Box& cell, double font) {
     DrawSeries(cr, p.series[i], SeriesColor(p.series[i], i), m);
   }
   cairo_restore(cr);
-  DrawLegend(cr, p, plot_box, font);
+  DrawLegend(cr, p, m, font);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   if (!p.title.empty()) {
     SetFont(cr, font * 1.1, true);

@@ -40,7 +40,8 @@ struct RefLine {
   bool dashed = true;
 };
 
-enum class LegendPosition { kNone, kTopRight, kTopLeft, kBottomRight, kBottomLeft };
+// kBest: the corner that covers the fewest data points.
+enum class LegendPosition { kNone, kTopRight, kTopLeft, kBottomRight, kBottomLeft, kBest };
 
 struct Panel {
   std::string title;
@@ -52,7 +53,7 @@ struct Panel {
   bool y_from_zero = false;
   bool equal_aspect = false;  // one data unit is the same length on both axes (maps, top views)
   bool grid = true;
-  LegendPosition legend = LegendPosition::kTopRight;
+  LegendPosition legend = LegendPosition::kBest;
 };
 
 struct Figure {
