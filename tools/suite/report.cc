@@ -54,6 +54,10 @@ std::string ModeLabel(const std::string& mode) {
   return mode == "ab" ? "ORB-SLAM3AB (ab)" : mode == "orb" ? "ORB-SLAM3 (orb)" : mode;
 }
 
+double CellNum(const json& cell, const char* key) {
+  return cell.contains(key) && cell[key].is_number() ? cell[key].get<double>() : std::nan("");
+}
+
 bool Failed(const Record& r) { return r.value("status", "") == "failed"; }
 
 // Rows (scenario) -> mode -> record, in first-appearance order; stress runs are left out.
@@ -124,9 +128,9 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
       md << "| " << Fmt(row["amplitude"].get<double>(), 2) << " |";
       for (const auto& m : info.modes) {
         const json& cell = row["modes"].contains(m) ? row["modes"][m] : json::object();
-        md << " " << Fmt(cell.value("completion", std::nan("")), 3) << " | " << cell.value("runs_ok", 0) << "/"
-           << cell.value("runs", 0) << " | " << Fmt(cell.value("ate_pct", std::nan("")), 3) << " | "
-           << Fmt(cell.value("rpe", std::nan("")), 4) << " |";
+        md << " " << Fmt(CellNum(cell, "completion"), 3) << " | " << cell.value("runs_ok", 0) << "/"
+           << cell.value("runs", 0) << " | " << Fmt(CellNum(cell, "ate_pct"), 3) << " | "
+           << Fmt(CellNum(cell, "rpe"), 4) << " |";
       }
       md << "\n";
     }
@@ -229,10 +233,10 @@ std::string HtmlStress(const ReportInfo& info) {
       const json& cell = row["modes"].contains(m) ? row["modes"][m] : json::object();
       const bool broken = cell.value("broken", false);
       const std::string cls = broken ? "n reg" : "n";
-      h << "<td class=\"" << cls << "\">" << Fmt(cell.value("completion", std::nan("")), 3) << "</td><td class=\""
+      h << "<td class=\"" << cls << "\">" << Fmt(CellNum(cell, "completion"), 3) << "</td><td class=\""
         << cls << "\">" << cell.value("runs_ok", 0) << "/" << cell.value("runs", 0) << "</td><td class=\"" << cls
-        << "\">" << Fmt(cell.value("ate_pct", std::nan("")), 3) << "</td><td class=\"" << cls << "\">"
-        << Fmt(cell.value("rpe", std::nan("")), 4) << "</td>";
+        << "\">" << Fmt(CellNum(cell, "ate_pct"), 3) << "</td><td class=\"" << cls << "\">"
+        << Fmt(CellNum(cell, "rpe"), 4) << "</td>";
     }
     h << "</tr>";
   }

@@ -202,8 +202,10 @@ void LogDone(const Record& r, int done, int total) {
   std::string what = r.value("error", "");
   if (what.empty()) {
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "completion %.3f, ATE %.3f %%", r.value("completion", 0.0),
-                  r.value("ate_pct", std::nan("")));
+    auto num = [&](const char* k) {
+      return r.contains(k) && r[k].is_number() ? r[k].get<double>() : std::nan("");
+    };
+    std::snprintf(buf, sizeof(buf), "completion %.3f, ATE %.3f %%", num("completion"), num("ate_pct"));
     what = buf;
   }
   spdlog::info("[{}/{}] {}: {} ({:.1f} s)", done, total, r.value("job_id", ""), what, r.value("wall_s", 0.0));

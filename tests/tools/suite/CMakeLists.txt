@@ -1,0 +1,4 @@
+abslam_test(NAME test_tools_suite
+  SOURCES suite_test.cc
+  DEPS abslam_suite slam_util
+  LABELS unit)

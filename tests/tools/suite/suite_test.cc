@@ -1,0 +1,296 @@
+// tools/suite against a stand-in abslam (fake_abslam.sh): process limits, parsing of modes,
+// shards and baselines, the cache, resume, regressions, shards + merge, stress summary and the
+// report files. Does not depend on the real generate/run/eval.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "slam/util/atomic_file.h"
+#include "slam/util/error.h"
+#include "tools/suite/process.h"
+#include "tools/suite/stress.h"
+#include "tools/suite/suite.h"
+
+namespace abslam::suite {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kFake = std::string(ABSLAM_SOURCE_DIR) + "/tests/tools/suite/fake_abslam.sh";
+
+class SuiteTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("abslam-suite-" + std::to_string(::getpid()) + "-" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "scen");
+    calls_ = root_ / "calls.txt";
+    ::setenv("FAKE_CALLS", calls_.c_str(), 1);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  void Scenario(const std::string& name, const std::string& marker = "") {
+    std::ofstream(root_ / "scen" / (name + ".yaml")) << "name: " << name << "\n# fake: " << marker << "\n";
+  }
+  SuiteOptions Options(const std::string& report = "rep") {
+    SuiteOptions o;
+    o.inputs = {(root_ / "scen").string()};
+    o.runner.abslam_exe = kFake;
+    o.runner.report_dir = root_ / report;
+    o.runner.cache_dir = root_ / "cache";
+    o.runner.parallel = 2;
+    o.runner.job_timeout_s = 3;
+    if (fs::exists(root_ / "baseline.json")) o.baseline = (root_ / "baseline.json").string();
+    o.duration_s = 10;
+    return o;
+  }
+  int Calls(const std::string& what) {
+    std::ifstream in(calls_);
+    int n = 0;
+    for (std::string line; std::getline(in, line);) n += line.rfind(what, 0) == 0;
+    return n;
+  }
+  json Results(const std::string& report = "rep") {
+    return json::parse(ReadFileToString(root_ / report / "results.json"));
+  }
+  json Find(const json& results, const std::string& id) {
+    for (const auto& r : results["results"]) {
+      if (r["job_id"] == id) return r;
+    }
+    return nullptr;
+  }
+  fs::path root_, calls_;
+};
+
+TEST(Process, TimeLimitKillsTheWholeGroupAndCrashesAreReported) {
+  const fs::path log = fs::temp_directory_path() / ("abslam-proc-" + std::to_string(::getpid()) + ".log");
+  fs::remove(log);
+  const ProcessResult hang = RunProcess({"/bin/sh", "-c", "sleep 30 & echo started; sleep 30"}, log, 0.5);
+  EXPECT_TRUE(hang.timed_out);
+  EXPECT_FALSE(hang.Ok());
+  EXPECT_LT(hang.wall_s, 5.0);
+  const ProcessResult crash = RunProcess({"/bin/sh", "-c", "kill -SEGV $$"}, log, 5);
+  EXPECT_EQ(crash.term_signal, 11);
+  const ProcessResult code = RunProcess({"/bin/sh", "-c", "echo to-log; exit 3"}, log, 5);
+  EXPECT_TRUE(code.exited);
+  EXPECT_EQ(code.exit_code, 3);
+  const std::string text = ReadFileToString(log);
+  EXPECT_NE(text.find("started"), std::string::npos);
+  EXPECT_NE(text.find("to-log"), std::string::npos);
+  EXPECT_NE(text.find("timed out"), std::string::npos);
+  EXPECT_EQ(CaptureOutput({"/bin/echo", "hello"}), "hello");
+  fs::remove(log);
+}
+
+TEST(Parsing, ModesShardsAmplitudes) {
+  EXPECT_EQ(ParseModes("orb,ab"), (std::vector<std::string>{"orb", "ab"}));
+  EXPECT_THROW(ParseModes("orb,fast"), InputError);
+  try {
+    ParseModes("orb,fast");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fast"), std::string::npos);
+  }
+  EXPECT_THROW(ParseShard("3/2"), InputError);
+  EXPECT_THROW(ParseShard("0/2"), InputError);
+  EXPECT_THROW(ParseShard("1-2"), InputError);
+  // Shards 1..N partition any job count.
+  for (int n = 1; n <= 5; ++n) {
+    for (int count : {1, 2, 7, 12}) {
+      int total = 0;
+      for (int i = 0; i < count; ++i) {
+        int owners = 0;
+        for (int k = 1; k <= n; ++k) owners += ParseShard(std::to_string(k) + "/" + std::to_string(n)).Contains(i, count);
+        EXPECT_EQ(owners, 1);
+        total += owners;
+      }
+      EXPECT_EQ(total, count);
+    }
+  }
+  EXPECT_EQ(ParseAmplitudes("2,0,1,1"), (std::vector<double>{0, 1, 2}));
+  EXPECT_THROW(ParseAmplitudes("1,-1"), InputError);
+}
+
+TEST(CacheKey, ChangesWithContentOverridesOnly) {
+  Job a;
+  a.input.name = "s";
+  a.input.content = "name: s\n";
+  a.mode = "orb";
+  Job b = a;
+  b.mode = "ab";
+  EXPECT_EQ(a.CacheKey(), b.CacheKey());  // the modes share one sequence
+  b.input.content = "name: s\nseed: 1\n";
+  EXPECT_NE(a.CacheKey(), b.CacheKey());
+  b = a;
+  b.duration_s = 3;
+  EXPECT_NE(a.CacheKey(), b.CacheKey());
+  b = a;
+  b.amplitude = 2;
+  EXPECT_NE(a.CacheKey(), b.CacheKey());
+  EXPECT_NE(a.CacheKey().find(AbslamVersion().empty() ? "" : "s-"), std::string::npos);
+}
+
+TEST_F(SuiteTest, CrashHangAndLossAreFailedWithLogsAndTheOthersGoOn) {
+  Scenario("good", "ate=0.4");
+  Scenario("crashy", "crash");
+  Scenario("hangs", "hang");
+  Scenario("lossy", "lose");
+  EXPECT_EQ(RunSuite(Options()), 1);  // crashed/timed-out jobs make exit 1
+  const json res = Results();
+  ASSERT_EQ(res["results"].size(), 8u);
+  EXPECT_EQ(Find(res, "good__orb")["status"], "pass");
+  EXPECT_EQ(Find(res, "good__ab")["status"], "pass");
+  EXPECT_EQ(Find(res, "crashy__orb")["status"], "pass");
+  EXPECT_EQ(Find(res, "crashy__ab")["status"], "failed");
+  EXPECT_NE(Find(res, "crashy__ab")["error"].get<std::string>().find("signal 11"), std::string::npos);
+  EXPECT_NE(Find(res, "hangs__orb")["error"].get<std::string>().find("timed out"), std::string::npos);
+  EXPECT_EQ(Find(res, "lossy__ab")["status"], "failed");  // completion 0.5 < 0.9
+  EXPECT_NEAR(Find(res, "lossy__ab")["completion"].get<double>(), 0.5, 1e-9);
+  // SPEC section 6 fields, STATS.csv figures (track_ms 10..19 over 10 frames).
+  const json good = Find(res, "good__ab");
+  for (const char* k : {"scenario", "mode", "n_gt", "completion", "ate", "ate_pct", "rpe_trans", "rpe_rot_deg",
+                        "frames", "track_ms_median", "track_ms_p95", "fps", "wall_s", "status"}) {
+    EXPECT_TRUE(good.contains(k)) << k;
+  }
+  EXPECT_EQ(good["frames"], 10);
+  EXPECT_NEAR(good["track_ms_median"].get<double>(), 14.5, 1e-9);
+  EXPECT_NEAR(good["track_ms_p95"].get<double>(), 18.55, 1e-9);
+  EXPECT_TRUE(fs::is_regular_file(root_ / "rep" / Find(res, "hangs__ab")["log"].get<std::string>()));
+  EXPECT_TRUE(fs::is_regular_file(root_ / "rep/jobs/good__ab/result.json"));
+  // One generate per scenario, shared by both modes.
+  EXPECT_EQ(Calls("generate"), 4);
+  const std::string md = ReadFileToString(root_ / "rep/report.md");
+  EXPECT_NE(md.find("| `crashy` | 1.000 | 0.020 | x | x |"), std::string::npos) << md;
+  const std::string html = ReadFileToString(root_ / "rep/index.html");
+  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), std::string::npos);  // nothing fetched from a network
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+}
+
+TEST_F(SuiteTest, CacheSkipsGenerateAndResumeSkipsCompleteJobs) {
+  Scenario("one", "ate=0.4");
+  Scenario("two", "ate=0.2");
+  EXPECT_EQ(RunSuite(Options()), 0);
+  EXPECT_EQ(Calls("generate"), 2);
+  EXPECT_EQ(Calls("run"), 4);
+  EXPECT_EQ(RunSuite(Options()), 0);  // cached sequences: SLAM only
+  EXPECT_EQ(Calls("generate"), 2);
+  EXPECT_EQ(Calls("run"), 8);
+  // A killed suite: one job's result lost; --resume re-runs only that one.
+  fs::remove(root_ / "rep/jobs/two__ab/result.json");
+  SuiteOptions o = Options();
+  o.runner.resume = true;
+  EXPECT_EQ(RunSuite(o), 0);
+  EXPECT_EQ(Calls("run"), 9);
+  EXPECT_EQ(Results()["results"].size(), 4u);
+  // Editing a scenario changes its key: regenerated on the next run.
+  std::ofstream(root_ / "scen/one.yaml", std::ios::app) << "seed: 3\n";
+  EXPECT_EQ(RunSuite(o), 0);
+  EXPECT_EQ(Calls("generate"), 3);
+}
+
+TEST_F(SuiteTest, BaselineRegressionExitsOneAndUpdateRewritesIt) {
+  Scenario("one", "ate=0.4");
+  SuiteOptions o = Options();
+  o.update_baseline = true;
+  o.baseline = (root_ / "baseline.json").string();
+  EXPECT_EQ(RunSuite(o), 0);
+  const Baseline b = LoadBaseline(root_ / "baseline.json");
+  ASSERT_EQ(b.entries.size(), 2u);
+  EXPECT_NEAR(b.Find("one", "ab")->ate_pct, 0.8, 1e-9);
+  EXPECT_EQ(RunSuite(Options()), 0);  // same figures: pass
+  // The scenario gets worse: ATE doubles beyond the tolerance.
+  std::ofstream(root_ / "scen/one.yaml") << "name: one\n# fake: ate=0.8\n";
+  EXPECT_EQ(RunSuite(Options()), 1);
+  const json res = Results();
+  EXPECT_EQ(Find(res, "one__ab")["status"], "regression");
+  EXPECT_EQ(res["regressions"].size(), 2u);
+  EXPECT_NE(ReadFileToString(root_ / "rep/report.md").find("⚠ **one__ab**"), std::string::npos);
+  EXPECT_NE(ReadFileToString(root_ / "rep/index.html").find("class=reg"), std::string::npos);
+}
+
+TEST_F(SuiteTest, BadInputThrowsNamingTheItem) {
+  Scenario("one");
+  std::ofstream(root_ / "scen/broken.yaml") << "name: Not_Valid\n";
+  try {
+    RunSuite(Options());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.yaml"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Calls("generate"), 0);  // nothing ran
+  SuiteOptions o = Options();
+  o.keep_going = true;
+  EXPECT_EQ(RunSuite(o), 2);
+  EXPECT_EQ(Results()["results"].size(), 2u);
+  fs::remove(root_ / "scen/broken.yaml");
+  std::ofstream(root_ / "baseline.json") << "{\"abslam_baseline\": 1, \"runs\": [{\"scenario\": \"one\"}]";
+  EXPECT_THROW(RunSuite(Options()), InputError);
+  std::ofstream(root_ / "baseline.json") << R"({"abslam_baseline": 1, "runs": [{"scenario": "one", "mode": "ab",
+      "completion": 1, "ate_pct": "high", "rpe": 0.1}]})";
+  try {
+    RunSuite(Options());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("runs[0].ate_pct"), std::string::npos) << e.what();
+  }
+  o = Options();
+  o.shard = "3/2";
+  EXPECT_THROW(RunSuite(o), InputError);
+  o = Options();
+  o.modes = "orb,xyz";
+  EXPECT_THROW(RunSuite(o), InputError);
+}
+
+TEST_F(SuiteTest, ShardsMergeIntoTheFullReport) {
+  for (const char* s : {"a", "b", "c"}) Scenario(s, "ate=0.3");
+  for (const char* shard : {"1/2", "2/2"}) {
+    SuiteOptions o = Options(std::string("shard") + shard[0]);
+    o.shard = shard;
+    EXPECT_EQ(RunSuite(o), 0);
+  }
+  const size_t n1 = Results("shard1")["results"].size(), n2 = Results("shard2")["results"].size();
+  EXPECT_EQ(n1 + n2, 6u);
+  EXPECT_EQ(n1, 3u);
+  MergeOptions m;
+  m.shard_dirs = {root_ / "shard2", root_ / "shard1"};
+  m.report_dir = root_ / "merged";
+  EXPECT_EQ(MergeReports(m), 0);
+  const json merged = Results("merged");
+  ASSERT_EQ(merged["results"].size(), 6u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(merged["results"][i]["job_index"], i);
+  EXPECT_TRUE(fs::is_regular_file(root_ / "merged/jobs/c__ab/traj.png"));
+  m.shard_dirs = {root_ / "nothing-here"};
+  EXPECT_THROW(MergeReports(m), InputError);
+}
+
+TEST_F(SuiteTest, StressFindsTheBreakdownAmplitudePerMode) {
+  Scenario("bumpy", "ate=0.4");
+  StressOptions o;
+  o.input = (root_ / "scen/bumpy.yaml").string();
+  o.amplitudes = "0,1,2,4,8";
+  o.runner.abslam_exe = kFake;
+  o.runner.report_dir = root_ / "stress";
+  o.runner.cache_dir = root_ / "cache";
+  o.runner.parallel = 2;
+  EXPECT_EQ(RunStress(o), 0);
+  const json res = Results("stress");
+  std::printf("%s\n", res["stress"].dump().c_str());
+  // The fake loses track at amplitude >= 2 (orb) and >= 8 (ab); ATE % = 0.4 (1 + a) crosses 3 % at a = 6.5.
+  EXPECT_EQ(res["stress"]["breakdown"]["orb"], 2.0);
+  EXPECT_EQ(res["stress"]["breakdown"]["ab"], 8.0);
+  EXPECT_NEAR(res["stress"]["ab_over_orb"].get<double>(), 4.0, 1e-12);
+  EXPECT_EQ(res["results"].size(), 10u);
+  EXPECT_TRUE(res["results"][0].contains("amplitude"));
+  EXPECT_NE(ReadFileToString(root_ / "stress/index.html").find("<svg"), std::string::npos);
+  EXPECT_TRUE(fs::is_regular_file(root_ / "stress/stress.svg"));
+  EXPECT_EQ(Calls("generate"), 5);  // one sequence per amplitude
+}
+
+}  // namespace
+}  // namespace abslam::suite
