@@ -17,3 +17,7 @@ foreach(part ${ABSLAM_TOOL_PARTS})
 endforeach()
 # Binary lands at build/abslam as SPEC.md section 1 fixes.
 set_target_properties(abslam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Asset tool of the renderer (owner: simrender).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/make_scenes/CMakeLists.txt)
+  add_subdirectory(make_scenes)
+endif()

@@ -70,7 +70,7 @@ Appearance AppearanceFor(const std::string& time_of_day, const std::string& weat
     a.headlights = true;
     a.street_lamps = true;
     a.auto_exposure = true;
-    a.target_mean = 0.11f;
+    a.target_mean = 0.045f;
     a.max_gain = 24.f;
     a.full_well_electrons = 8000.f;
     a.vignetting = 0.3f;

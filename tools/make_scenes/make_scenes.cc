@@ -1,0 +1,317 @@
+// Writes the scene assets (OBJ + MTL meshes, PNG textures, scene.yaml) of scenes/town and
+// scenes/campus. Deterministic: running it twice writes identical bytes.
+//   make_scenes <scenes_root>
+#include <opencv2/imgcodecs.hpp>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "slam/util/atomic_file.h"
+#include "slam/util/error.h"
+#include "tools/make_scenes/mesh_writer.h"
+#include "tools/make_scenes/scene_textures.h"
+
+namespace fs = std::filesystem;
+using Eigen::Vector2f;
+using Eigen::Vector3f;
+
+namespace abslam::make_scenes {
+namespace {
+
+void WritePng(const fs::path& path, const cv::Mat& img) {
+  std::vector<uint8_t> bytes;
+  Require(cv::imencode(".png", img, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9}),
+          "cannot encode " + path.string());
+  WriteFileAtomic(path, std::string(bytes.begin(), bytes.end()));
+}
+
+// Front quad at y over [x0, x1] x [z0, z1], texture sub-rectangle [u0, u1] x [v0, v1]. Seen
+// from the road (from +y) +x is on the viewer's left, so u runs from x1 to x0.
+void FrontQuad(MeshWriter& m, int mat, float x0, float x1, float z0, float z1, float y,
+               Vector2f uv_lo = {0, 0}, Vector2f uv_hi = {1, 1}) {
+  m.Quad(mat, {x1, y, z0}, {x0, y, z0}, {x0, y, z1}, {x1, y, z1}, uv_lo, {uv_hi.x(), uv_lo.y()},
+         uv_hi, {uv_lo.x(), uv_hi.y()});
+}
+
+void Building(const fs::path& dir, int k) {
+  const float widths[] = {12.f, 10.f, 14.f, 11.f};
+  const int floors[] = {3, 2, 4, 3};
+  const int columns[] = {4, 3, 5, 4};
+  const float w = widths[k], depth = 9.f;
+  const float h = 3.2f * floors[k] + 4.0f;
+  FacadeLayout layout{floors[k], columns[k], true};
+  WritePng(dir / ("facade_" + std::to_string(k) + ".png"), Facade(layout, 100 + k));
+  MeshWriter m;
+  const int facade = m.AddMaterial({"facade_" + std::to_string(k), "facade_" + std::to_string(k) + ".png"});
+  const int side = m.AddMaterial({"wall", "side_wall.png"});
+  const int roof = m.AddMaterial({"roof", "roof.png"});
+  const int glass = m.AddMaterial({"window_lit", "glass.png"});
+  const int sign = m.AddMaterial({"sign", "signs.png"});
+  const int metal = m.AddMaterial({"metal", "metal.png"});
+  FrontQuad(m, facade, -w / 2, w / 2, 0, h, 0);
+  m.Box(side, {-w / 2, -depth, 0}, {w / 2, -0.02f, h}, 4.f);
+  m.Box(roof, {-w / 2, -depth, h}, {w / 2, 0.1f, h + 0.4f}, 4.f);  // flat roof with parapet
+  // Lit windows at night: the same panes as the texture, a few centimetres in front.
+  const int n = 512;
+  const int ground_h = n / (floors[k] + 1) + 20;
+  const int floor_h = (n - ground_h) / floors[k], col_w = n / columns[k];
+  std::mt19937 rng(200 + k);
+  for (int f = 0; f < floors[k]; ++f) {
+    for (int c = 0; c < columns[k]; ++c) {
+      if (rng() % 5 >= 2) continue;
+      const float px0 = c * col_w + col_w / 5.f, py0 = f * floor_h + floor_h / 4.f;
+      const float px1 = px0 + col_w * 3 / 5.f, py1 = py0 + floor_h / 2.f;
+      const float x0 = w / 2 - px1 / n * w, x1 = w / 2 - px0 / n * w;
+      const float z1 = h * (1 - py0 / n), z0 = h * (1 - py1 / n);
+      const float u = (rng() % 4) * 0.25f;
+      FrontQuad(m, glass, x0, x1, z0, z1, 0.03f, {u, 0}, {u + 0.5f, 1});
+    }
+  }
+  // Shop sign above the ground floor, one of four from the atlas.
+  const float zs = h * (1 - float(n - ground_h) / n) - 0.1f;
+  const float v0 = 1.f - (k % 4 + 1) * 0.25f;
+  FrontQuad(m, sign, -w * 0.35f, w * 0.35f, zs - 0.9f, zs, 0.25f, {0, v0}, {1, v0 + 0.25f});
+  m.Box(metal, {-w * 0.35f, 0.0f, zs - 0.9f}, {w * 0.35f, 0.24f, zs}, 1.f);
+  m.Write(dir, "building_" + std::to_string(k));
+}
+
+void Car(const fs::path& dir, int k) {
+  const Vector3f paints[] = {{0.55f, 0.06f, 0.05f}, {0.08f, 0.15f, 0.45f}, {0.7f, 0.7f, 0.7f},
+                             {0.08f, 0.08f, 0.08f}};
+  MeshWriter m;
+  const int body = m.AddMaterial({"paint", "car_body.png", paints[k]});
+  const int tyre = m.AddMaterial({"tyre", "tyre.png"});
+  const float l = 4.2f, wd = 1.8f;
+  // Body and cabin with atlas UVs: sides from the left half, ends from the right half.
+  auto box = [&](float x0, float x1, float z0, float z1, float y0, float y1, Vector2f side_v,
+                 Vector2f end_v) {
+    const float us = 0.5f;
+    m.Quad(body, {x0, y1, z0}, {x1, y1, z0}, {x1, y1, z1}, {x0, y1, z1}, {0, side_v.x()},
+           {us, side_v.x()}, {us, side_v.y()}, {0, side_v.y()});
+    m.Quad(body, {x1, y0, z0}, {x0, y0, z0}, {x0, y0, z1}, {x1, y0, z1}, {0, side_v.x()},
+           {us, side_v.x()}, {us, side_v.y()}, {0, side_v.y()});
+    m.Quad(body, {x1, y1, z0}, {x1, y0, z0}, {x1, y0, z1}, {x1, y1, z1}, {0.5f, end_v.x()},
+           {1, end_v.x()}, {1, end_v.y()}, {0.5f, end_v.y()});
+    m.Quad(body, {x0, y0, z0}, {x0, y1, z0}, {x0, y1, z1}, {x0, y0, z1}, {0.5f, end_v.x()},
+           {1, end_v.x()}, {1, end_v.y()}, {0.5f, end_v.y()});
+    m.Quad(body, {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}, {0.55f, 0.95f},
+           {0.6f, 0.95f}, {0.6f, 0.97f}, {0.55f, 0.97f});
+  };
+  box(-l / 2, l / 2, 0.3f, 1.0f, -wd / 2, wd / 2, {0.10f, 0.63f}, {0.10f, 0.53f});
+  box(-1.3f, 1.0f, 1.0f, 1.48f, -wd / 2 + 0.1f, wd / 2 - 0.1f, {0.64f, 0.93f}, {0.55f, 0.86f});
+  for (float x : {-1.35f, 1.35f}) {
+    for (float y : {-wd / 2 - 0.02f, wd / 2 - 0.2f}) {
+      m.Cylinder(tyre, {x, y, 0.33f}, 'y', 0.33f, 0.22f, 10, 0.5f);
+      m.Disc(tyre, {x, y < 0 ? y : y + 0.22f, 0.33f}, 'y', 0.33f, 10);  // outer side wall
+    }
+  }
+  m.Write(dir, "car_" + std::to_string(k));
+}
+
+void Tree(const fs::path& dir, int k) {
+  MeshWriter m;
+  const int bark = m.AddMaterial({"bark", "bark.png"});
+  const int leaves = m.AddMaterial({"leaves", "leaves.png", k == 0 ? Vector3f(1, 1, 1) : Vector3f(0.8f, 0.9f, 0.6f)});
+  const float trunk = k == 0 ? 2.6f : 2.0f;
+  m.Cylinder(bark, {0, 0, 0}, 'z', 0.16f, trunk + 0.6f, 8, 1.f);
+  m.Blob(leaves, {0, 0, trunk + 1.5f}, {1.9f, 1.9f, 1.7f}, 0.18f, 300 + k);
+  m.Blob(leaves, {0.6f, -0.4f, trunk + 2.6f}, {1.2f, 1.2f, 1.0f}, 0.2f, 310 + k);
+  m.Write(dir, "tree_" + std::to_string(k));
+}
+
+void SignPole(const fs::path& dir, int k) {
+  MeshWriter m;
+  const int metal = m.AddMaterial({"metal", "metal.png"});
+  const int plate = m.AddMaterial({"sign_plate", "traffic_signs.png"});
+  m.Cylinder(metal, {0, 0, 0}, 'z', 0.04f, 2.7f, 6, 1.f);
+  FrontQuad(m, plate, -0.3f, 0.3f, 2.05f, 2.65f, 0.05f, {k * 0.25f, 0}, {k * 0.25f + 0.25f, 1});
+  m.Write(dir, "sign_pole_" + std::to_string(k));
+}
+
+void Lamp(const fs::path& dir, const std::string& name, float height) {
+  MeshWriter m;
+  const int metal = m.AddMaterial({"metal", "metal.png", {0.5f, 0.55f, 0.6f}});
+  const int head = m.AddMaterial({"lamp", "", {0.9f, 0.9f, 0.85f}});
+  m.Cylinder(metal, {0, 0, 0}, 'z', 0.08f, height, 8, 1.f);
+  m.Box(metal, {-0.05f, 0, height - 0.2f}, {0.05f, 1.3f, height - 0.1f}, 1.f);
+  m.Box(head, {-0.15f, 0.95f, height - 0.35f}, {0.15f, 1.45f, height - 0.2f}, 0.f, true);
+  m.Write(dir, name);
+}
+
+void Bollard(const fs::path& dir) {
+  MeshWriter m;
+  const int metal = m.AddMaterial({"metal", "metal.png", {0.35f, 0.35f, 0.4f}});
+  m.Cylinder(metal, {0, 0, 0}, 'z', 0.1f, 0.9f, 8, 0.5f);
+  m.Box(metal, {-0.12f, -0.12f, 0.9f}, {0.12f, 0.12f, 0.95f}, 0.5f);
+  m.Write(dir, "bollard");
+}
+
+void SharedTextures(const fs::path& dir) {
+  WritePng(dir / "metal.png", Metal(11));
+  WritePng(dir / "bark.png", Bark(12));
+  WritePng(dir / "leaves.png", Leaves(13));
+  WritePng(dir / "side_wall.png", SideWall(14));
+  WritePng(dir / "roof.png", Roof(15));
+  WritePng(dir / "glass.png", Glass(16));
+}
+
+void Town(const fs::path& dir) {
+  fs::create_directories(dir);
+  SharedTextures(dir);
+  WritePng(dir / "signs.png", Signs(21));
+  WritePng(dir / "car_body.png", CarBody(22));
+  WritePng(dir / "tyre.png", Tyre(23));
+  WritePng(dir / "traffic_signs.png", TrafficSigns(24));
+  for (int k = 0; k < 4; ++k) Building(dir, k);
+  for (int k = 0; k < 4; ++k) Car(dir, k);
+  for (int k = 0; k < 2; ++k) Tree(dir, k);
+  for (int k = 0; k < 4; ++k) SignPole(dir, k);
+  Lamp(dir, "lamp", 6.f);
+  Bollard(dir);
+  WriteFileAtomic(dir / "scene.yaml", R"(# Scene "town": a street lined with buildings (facades, windows, doors, shop signs),
+# parked cars, trees, sign poles, bollards and street lamps. Written by tools/make_scenes.
+# Asset frame: z up, +y faces the road, x along the road. Rows are placed on any route from
+# the scenario seed (sim/render/scene_loader.cc); offsets are metres beyond the road edge.
+name: town
+assets:
+  building_0: building_0.obj
+  building_1: building_1.obj
+  building_2: building_2.obj
+  building_3: building_3.obj
+  car_0: car_0.obj
+  car_1: car_1.obj
+  car_2: car_2.obj
+  car_3: car_3.obj
+  tree_0: tree_0.obj
+  tree_1: tree_1.obj
+  sign_0: sign_pole_0.obj
+  sign_1: sign_pole_1.obj
+  sign_2: sign_pole_2.obj
+  sign_3: sign_pole_3.obj
+  lamp: lamp.obj
+  bollard: bollard.obj
+rows:
+  - {assets: [building_0, building_1, building_2, building_3], side: both, offset_m: 5.5, spacing_m: 14.5, probability: 0.95}
+  - {assets: [car_0, car_1, car_2, car_3], side: both, offset_m: 1.4, spacing_m: 8.5, jitter_m: 1.5, probability: 0.5, yaw_jitter_deg: 3}
+  - {assets: [tree_0, tree_1], side: both, offset_m: 3.4, spacing_m: 15, jitter_m: 3, probability: 0.75}
+  - {assets: [sign_0, sign_1, sign_2, sign_3], side: both, offset_m: 0.5, spacing_m: 40, jitter_m: 8, probability: 0.8}
+  - {assets: [bollard], side: both, offset_m: 0.35, spacing_m: 6, jitter_m: 1, probability: 0.35}
+lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.2, color: [60, 52, 38], range_m: 28}
+)");
+}
+
+void Campus(const fs::path& dir) {
+  fs::create_directories(dir);
+  SharedTextures(dir);
+  WritePng(dir / "brick.png", Brick(31));
+  WritePng(dir / "hedge.png", Hedge(32));
+  WritePng(dir / "wood.png", Wood(33));
+  WritePng(dir / "lawn.png", Lawn(34));
+  for (int k = 0; k < 2; ++k) WritePng(dir / ("office_" + std::to_string(k) + ".png"), OfficeFacade(40 + k));
+  {
+    MeshWriter m;
+    const int brick = m.AddMaterial({"brick", "brick.png"});
+    const int coping = m.AddMaterial({"roof", "side_wall.png"});
+    m.Box(brick, {-3.f, -0.3f, 0.f}, {3.f, 0.f, 1.2f}, 2.f);
+    m.Box(coping, {-3.05f, -0.35f, 1.2f}, {3.05f, 0.05f, 1.3f}, 1.f);
+    m.Write(dir, "wall");
+  }
+  {
+    MeshWriter m;
+    const int hedge = m.AddMaterial({"hedge", "hedge.png"});
+    m.Box(hedge, {-2.f, -1.f, 0.f}, {2.f, 0.f, 1.1f}, 2.f);
+    m.Write(dir, "hedge");
+  }
+  {
+    MeshWriter m;
+    const int wood = m.AddMaterial({"wood", "wood.png"});
+    const int metal = m.AddMaterial({"metal", "metal.png", {0.3f, 0.3f, 0.3f}});
+    for (int i = 0; i < 3; ++i) m.Box(wood, {-0.9f, -0.45f + i * 0.15f, 0.43f}, {0.9f, -0.33f + i * 0.15f, 0.47f}, 1.f);
+    for (int i = 0; i < 2; ++i) m.Box(wood, {-0.9f, -0.5f, 0.58f + i * 0.16f}, {0.9f, -0.46f, 0.7f + i * 0.16f}, 1.f);
+    for (float x : {-0.75f, 0.75f}) m.Box(metal, {x - 0.03f, -0.5f, 0.f}, {x + 0.03f, -0.05f, 0.43f}, 0.5f);
+    m.Write(dir, "bench");
+  }
+  {
+    MeshWriter m;
+    const int metal = m.AddMaterial({"metal", "metal.png", {0.6f, 0.6f, 0.65f}});
+    const int tyre = m.AddMaterial({"tyre", "metal.png", {0.05f, 0.05f, 0.05f}});
+    for (int i = 0; i < 5; ++i) {
+      const float x = -1.6f + 0.8f * i;
+      m.Box(metal, {x - 0.02f, -0.4f, 0.f}, {x + 0.02f, -0.36f, 0.8f}, 0.5f);
+      m.Box(metal, {x - 0.02f, 0.36f, 0.f}, {x + 0.02f, 0.4f, 0.8f}, 0.5f);
+      m.Box(metal, {x - 0.02f, -0.4f, 0.8f}, {x + 0.02f, 0.4f, 0.84f}, 0.5f);
+      if (i % 2 == 0) {  // a bike: two wheels and a frame
+        for (float y : {-0.55f, 0.5f}) m.Cylinder(tyre, {x + 0.12f, y, 0.34f}, 'x', 0.33f, 0.04f, 12, 0.5f);
+        m.Box(metal, {x + 0.1f, -0.5f, 0.5f}, {x + 0.16f, 0.5f, 0.55f}, 0.5f);
+      }
+    }
+    m.Write(dir, "bike_rack");
+  }
+  {
+    MeshWriter m;
+    const int lawn = m.AddMaterial({"lawn", "lawn.png"});
+    m.Quad(lawn, {-5.f, -6.f, 0.03f}, {5.f, -6.f, 0.03f}, {5.f, 0.f, 0.03f}, {-5.f, 0.f, 0.03f},
+           {0, 0}, {2.5f, 0}, {2.5f, 1.5f}, {0, 1.5f});
+    m.Write(dir, "lawn");
+  }
+  for (int k = 0; k < 2; ++k) {
+    MeshWriter m;
+    const int front = m.AddMaterial({"office_" + std::to_string(k), "office_" + std::to_string(k) + ".png"});
+    const int side = m.AddMaterial({"wall", "side_wall.png"});
+    const int roof = m.AddMaterial({"roof", "roof.png"});
+    const float w = k == 0 ? 24.f : 18.f, h = k == 0 ? 10.f : 13.f;
+    FrontQuad(m, front, -w / 2, w / 2, 0, h, 0, {0, 0}, {w / 12.f, h / 12.f});
+    m.Box(side, {-w / 2, -14.f, 0}, {w / 2, -0.02f, h}, 4.f);
+    m.Box(roof, {-w / 2, -14.f, h}, {w / 2, 0.1f, h + 0.5f}, 4.f);
+    m.Write(dir, "office_" + std::to_string(k));
+  }
+  for (int k = 0; k < 2; ++k) Tree(dir, k);
+  Lamp(dir, "lamp", 4.5f);
+  WriteFileAtomic(dir / "scene.yaml", R"(# Scene "campus": paths for a ground robot with walls, hedges, benches, lawns, bike racks,
+# trees, lamps and office buildings set back. Written by tools/make_scenes.
+# Asset frame: z up, +y faces the road, x along the road; offsets in metres beyond the edge.
+name: campus
+assets:
+  wall: wall.obj
+  hedge: hedge.obj
+  bench: bench.obj
+  bike_rack: bike_rack.obj
+  lawn: lawn.obj
+  office_0: office_0.obj
+  office_1: office_1.obj
+  tree_0: tree_0.obj
+  tree_1: tree_1.obj
+  lamp: lamp.obj
+rows:
+  - {assets: [lawn], side: both, offset_m: 1.2, spacing_m: 10.2, probability: 0.9}
+  - {assets: [hedge], side: both, offset_m: 0.6, spacing_m: 4.3, probability: 0.55}
+  - {assets: [bench], side: left, offset_m: 2.4, spacing_m: 17, jitter_m: 3, probability: 0.8}
+  - {assets: [bike_rack], side: right, offset_m: 2.6, spacing_m: 23, jitter_m: 4, probability: 0.8}
+  - {assets: [wall], side: both, offset_m: 7.6, spacing_m: 6.2, probability: 0.7}
+  - {assets: [tree_0, tree_1], side: both, offset_m: 5.0, spacing_m: 11, jitter_m: 3, probability: 0.8}
+  - {assets: [office_0, office_1], side: both, offset_m: 13, spacing_m: 28, jitter_m: 2, probability: 0.85}
+lamps: {asset: lamp, spacing_m: 24, offset_m: 0.3, height_m: 4.5, head_out_m: 1.2, color: [40, 36, 30], range_m: 22}
+)");
+}
+
+}  // namespace
+}  // namespace abslam::make_scenes
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    spdlog::error("usage: make_scenes <scenes_root>");
+    return 2;
+  }
+  try {
+    const fs::path root = argv[1];
+    abslam::make_scenes::Town(root / "town");
+    abslam::make_scenes::Campus(root / "campus");
+  } catch (const abslam::InputError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  return 0;
+}
