@@ -282,8 +282,8 @@ const SubstepState& VehicleSim::Step() {
   return state_;
 }
 
-const SubstepState& VehicleSim::Start() {
-  while (step_ < 0) Step();
+const SubstepState& VehicleSim::Start(int64_t until_step) {
+  while (step_ < until_step) Step();
   return state_;
 }
 

@@ -50,8 +50,8 @@ class VehicleSim {
   VehicleSim& operator=(const VehicleSim&) = delete;
 
   // Runs the warm-up (the vehicle starts at cruise speed warmup distance before the route
-  // start) and returns the state at t = 0. Called once, before Step().
-  const SubstepState& Start();
+  // start) up to substep `until_step` (<= 0; 0 = the start of recording) and returns that state.
+  const SubstepState& Start(int64_t until_step = 0);
   // Advances one substep and returns the new state.
   const SubstepState& Step();
   const SubstepState& state() const { return state_; }

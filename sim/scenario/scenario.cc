@@ -184,7 +184,7 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
                                      std::to_string(1000.0 / c->fps) + " ms",
            r.Get("exposure_ms"));
   }
-  c->noise_sigma = r.Double("noise_sigma", c->noise_sigma, 0.0, 100.0);
+  c->noise_sigma = r.Double("noise_sigma", c->noise_sigma, 0.0, 50.0);
   c->rolling_shutter_ms = r.Double("rolling_shutter_ms", c->rolling_shutter_ms, 0.0, 1000.0 / c->fps);
 }
 

@@ -1,18 +1,240 @@
-// abslam generate: placeholder until its issue lands; it refuses to run rather than pretend.
-#include <cstdio>
+// abslam generate SCENARIO.yaml -o SEQ_DIR: scenario -> road -> physics -> sensors -> render ->
+// writer (SPEC.md sections 1-3). Simulation and rendering run on this thread; PNG encoding on
+// the writer's thread behind a bounded queue. SIGINT/SIGTERM remove the partial output.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <random>
+
+#include "sim/physics/vehicle_sim.h"
+#include "sim/road/road.h"
+#include "sim/scenario/scenario.h"
+#include "sim/sensors/sensors.h"
+#include "sim/writer/sequence_writer.h"
+#include "slam/util/error.h"
 #include "tools/abslam/command.h"
+#ifdef ABSLAM_HAVE_SIM_RENDER
+#include "sim/render/scene_renderer.h"
+#endif
 
 namespace abslam::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::atomic<int> g_signal{0};
+extern "C" void OnGenerateSignal(int sig) { g_signal.store(sig); }
+
+struct GenerateArgs {
+  std::string scenario;
+  std::string out;
+  std::optional<double> shake, duration;
+  std::optional<uint64_t> seed;
+  bool quiet = false, force = false, depth = false, placeholder = false;
+  std::string scenes_root;
+};
+
+// Where the images come from: the OSMesa scene renderer, or flat placeholders (tests of the
+// non-visual outputs, builds without sim_render).
+class ImageSource {
+ public:
+  ImageSource(const sim::Scenario& s, const PinholeCamera& camera, const sim::Road& road, const GenerateArgs& args)
+      : camera_(camera) {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (!args.placeholder) {
+      sim::RendererOptions o;
+      o.camera = camera;
+      o.scenes_root = args.scenes_root;
+      o.scene = s.scene;
+      o.time_of_day = s.time_of_day;
+      o.weather = s.weather;
+      o.noise_sigma = s.camera.noise_sigma;
+      o.seed = s.seed;
+      o.grey = true;
+      o.fps = s.camera.fps;
+      renderer_ = std::make_unique<sim::SceneRenderer>(o, road.BuildGeometry());
+    }
+#else
+    (void)s;
+    (void)road;
+    (void)args;
+#endif
+  }
+  bool renders() const { return renderer_ != nullptr; }
+
+  cv::Mat Exposure(const std::vector<Rigid3d>& poses, int64_t index) {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) return renderer_->RenderExposure(poses, index);
+#endif
+    cv::Mat img(camera_.height, camera_.width, CV_8UC1, cv::Scalar(128));
+    img.at<uint8_t>(0, 0) = uint8_t(index & 0xFF);
+    return img;
+  }
+  cv::Mat Depth(const Rigid3d& pose) {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) return renderer_->RenderDepth(pose);
+#endif
+    (void)pose;
+    return cv::Mat(camera_.height, camera_.width, CV_32F, cv::Scalar(0.f));
+  }
+
+ private:
+  PinholeCamera camera_;
+#ifdef ABSLAM_HAVE_SIM_RENDER
+  std::unique_ptr<sim::SceneRenderer> renderer_;
+#else
+  std::unique_ptr<int> renderer_;
+#endif
+};
+
+struct Costs {
+  double physics_s = 0.0, render_s = 0.0;
+};
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void Progress(bool show, int64_t frame, int64_t total, double s_m) {
+  if (!show || (frame % 10 != 0 && frame + 1 != total)) return;
+  const int width = 30;
+  const int filled = total > 0 ? int(width * std::min<int64_t>(frame + 1, total) / total) : 0;
+  std::fprintf(stderr, "\rgenerate [%s%s] frame %lld/%lld  %.0f m", std::string(size_t(filled), '=').c_str(),
+               std::string(size_t(width - filled), ' ').c_str(), (long long)(frame + 1), (long long)total, s_m);
+  std::fflush(stderr);
+}
+
+int RunGenerate(const GenerateArgs& args) {
+  const auto wall0 = Clock::now();
+  sim::Scenario scenario = sim::LoadScenario(args.scenario);
+  sim::ApplyOverrides({args.shake, args.seed, args.duration}, &scenario);
+  const sim::SamplingPlan plan = sim::MakeSamplingPlan(scenario.camera.fps, scenario.imu.rate_hz);
+  const sim::Road road(scenario.road.route, sim::RoadOptionsFromScenario(scenario));
+  const PinholeCamera camera =
+      PinholeCamera::FromHfov(scenario.camera.width, scenario.camera.height, scenario.camera.hfov_deg);
+  if (scenario.camera.rolling_shutter_ms > 0.0) {
+    spdlog::warn("camera.rolling_shutter_ms is stored but not rendered yet (global shutter images)");
+  }
+
+  sim::WriterOptions wopt;
+  wopt.force = args.force;
+  sim::SequenceWriter writer(args.out, wopt);
+  std::signal(SIGINT, OnGenerateSignal);
+  std::signal(SIGTERM, OnGenerateSignal);
+  ImageSource source(scenario, camera, road, args);
+
+  const double h = plan.substep_s();
+  const double exposure_s = scenario.camera.exposure_ms * 1e-3;
+  const int64_t half_exposure_steps = int64_t(std::ceil(0.5 * exposure_s / h)) + 1;
+  sim::VehicleSim vehicle(road, sim::VehicleSimOptionsFromScenario(scenario, h));
+  Costs costs;
+  auto t0 = Clock::now();
+  vehicle.Start(-half_exposure_steps - 1);
+  sim::StateHistory history;
+  sim::ImuSynthesizer imu(plan, sim::ImuNoiseFromScenario(scenario));
+  sim::SequenceMeta meta;
+  history.Push(vehicle.state());
+  costs.physics_s += Since(t0);
+
+  const int64_t max_frames = int64_t(std::floor(scenario.duration_s * scenario.camera.fps + 1e-9)) + 1;
+  const bool show = !args.quiet && ::isatty(2);
+  for (int64_t k = 0; k < max_frames; ++k) {
+    if (g_signal.load()) break;
+    const int64_t mid_step = k * plan.steps_per_frame;
+    t0 = Clock::now();
+    while (history.back().step < mid_step + half_exposure_steps) {
+      const sim::SubstepState& st = vehicle.Step();
+      history.Push(st);
+      imu.Feed(st, &meta.imu, &meta.body_gt);
+    }
+    costs.physics_s += Since(t0);
+    const sim::SubstepState* mid = history.AtStep(mid_step);
+    Require(mid != nullptr, "generate: internal error, no state at the frame time");
+    if (mid->s_m > road.length()) break;  // end of the route
+    sim::CameraSample frame;
+    frame.index = k;
+    frame.timestamp_ns = plan.TimestampNs(mid_step);
+    frame.world_from_cam = mid->world_from_cam;
+    frame.s_m = mid->s_m;
+    for (double t : sim::ExposureTimes(mid->t_s, exposure_s)) {
+      frame.exposure_poses.push_back(t == mid->t_s ? mid->world_from_cam : history.CameraAt(t));
+    }
+    t0 = Clock::now();
+    const cv::Mat image = source.Exposure(frame.exposure_poses, k);
+    cv::Mat depth;
+    if (args.depth) depth = source.Depth(frame.world_from_cam);
+    costs.render_s += Since(t0);
+    writer.AddImage(frame.timestamp_ns, image);
+    if (args.depth) writer.AddDepth(frame.timestamp_ns, depth);
+    meta.frames.push_back(std::move(frame));
+    history.TrimBefore(mid->t_s - 0.5 * exposure_s - 2 * h);
+    Progress(show, k, max_frames, meta.frames.back().s_m);
+  }
+  if (show) std::fprintf(stderr, "\n");
+  if (const int sig = g_signal.load()) {
+    writer.Abort();
+    std::fprintf(stderr, "generate: interrupted by signal %d; the partial output was removed\n", sig);
+    return 128 + sig;
+  }
+  Require(meta.frames.size() >= 2, "road.route: expected a route long enough for at least 2 frames");
+  // IMU and body GT over the frames' time span.
+  const int64_t last_ns = meta.frames.back().timestamp_ns;
+  while (!meta.imu.empty() && meta.imu.back().timestamp_ns > last_ns) meta.imu.pop_back();
+  while (!meta.body_gt.empty() && meta.body_gt.back().timestamp_ns > last_ns) meta.body_gt.pop_back();
+
+  double path_length = 0.0;
+  for (size_t i = 1; i < meta.frames.size(); ++i) {
+    path_length += (meta.frames[i].world_from_cam.translation - meta.frames[i - 1].world_from_cam.translation).norm();
+  }
+  meta.camera = camera;
+  meta.fps = scenario.camera.fps;
+  meta.body_from_cam = vehicle.body_from_cam_nominal();
+  meta.imu_rate_hz = scenario.imu.rate_hz;
+  meta.imu_noise = sim::ImuNoiseFromScenario(scenario);
+  meta.scenario_yaml = sim::ScenarioToYaml(scenario);
+  meta.scenario_name = scenario.name;
+  meta.seed = scenario.seed;
+  meta.physics_hz = plan.physics_hz;
+  meta.path_length_m = path_length;
+  meta.simulated_s = double(last_ns) * 1e-9;
+  meta.has_depth = args.depth;
+  writer.Finish(meta);
+  const double wall = Since(wall0);
+  const double n = double(meta.frames.size());
+  std::printf("generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps "
+              "(per frame: physics %.2f ms, render %.2f ms, encode %.2f ms on the writer thread%s) -> %s\n",
+              meta.frames.size(), path_length, meta.simulated_s, wall, n / wall, 1e3 * costs.physics_s / n,
+              1e3 * costs.render_s / n, 1e3 * writer.encode_seconds() / n,
+              source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+  return 0;
+}
+
+}  // namespace
 
 Command AddGenerate(CLI::App& parent) {
   Command cmd;
-  cmd.app = parent.add_subcommand("generate", "(not built yet)");
-  cmd.app->allow_extras();
-  cmd.run = [] {
-    std::fprintf(stderr, "abslam generate: not available in this build yet\n");
-    return 2;
-  };
+  auto args = std::make_shared<GenerateArgs>();
+#ifdef ABSLAM_DEFAULT_SCENES_ROOT
+  args->scenes_root = ABSLAM_DEFAULT_SCENES_ROOT;
+#endif
+  cmd.app = parent.add_subcommand("generate", "simulate a scenario and write a sequence folder (SPEC.md section 3)");
+  cmd.app->add_option("scenario", args->scenario, "scenario YAML (SPEC.md section 2)")->required();
+  cmd.app->add_option("-o,--output", args->out, "sequence folder to write")->required();
+  cmd.app->add_option("--shake", args->shake, "override shake.scale");
+  cmd.app->add_option("--seed", args->seed, "override seed");
+  cmd.app->add_option("--duration", args->duration, "override duration_s (seconds)");
+  cmd.app->add_flag("--quiet", args->quiet, "no progress bar");
+  cmd.app->add_flag("--force", args->force, "replace an existing output folder");
+  cmd.app->add_flag("--depth", args->depth, "also write metric depth (16-bit PNG, mm) under mav0/depth0");
+  cmd.app->add_option("--scenes", args->scenes_root, "folder holding scenes/<name> (default: the source tree's)");
+  cmd.app->add_flag("--placeholder-images", args->placeholder,
+                    "write flat placeholder images instead of rendering (tests of the non-visual outputs)");
+  cmd.run = [args] { return RunGenerate(*args); };
   return cmd;
 }
 

@@ -1,0 +1,27 @@
+# Default: a car at 10 m/s for 20 s along a gently curving town road over four speed bumps.
+name: default
+seed: 0
+duration_s: 20
+scene: town
+vehicle: {preset: car, speed_mps: 10}
+camera:
+  width: 640
+  height: 480
+  hfov_deg: 90
+  fps: 30
+  mount: {forward_m: 0.5, up_m: 1.6, pitch_deg: -5}
+  exposure_ms: 8
+  noise_sigma: 1.0
+road:
+  route: [[0, 0], [80, 0], [150, 12], [220, 10], [270, -8]]
+  width_m: 7
+  roughness: {amplitude_m: 0.0, wavelength_m: 2.0}
+  bumps:
+    - {at_m: 40, height_m: 0.08, length_m: 0.5}
+    - {at_m: 85, height_m: 0.10, length_m: 0.6}
+    - {at_m: 130, height_m: 0.09, length_m: 0.5}
+    - {at_m: 175, height_m: 0.10, length_m: 0.5}
+shake:
+  scale: 1.0
+  mount_vibration: {amplitude_deg: 0.0, freq_hz: 12}
+conditions: {time: day, weather: clear}
