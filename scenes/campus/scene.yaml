@@ -14,8 +14,8 @@ assets:
   tree_1: tree_1.obj
   lamp: lamp.obj
 rows:
-  - {assets: [lawn], side: both, offset_m: 1.2, spacing_m: 10.2, probability: 0.9}
-  - {assets: [hedge], side: both, offset_m: 0.6, spacing_m: 4.3, probability: 0.55}
+  - {assets: [lawn], side: both, offset_m: 2.2, spacing_m: 10.2, probability: 0.9}
+  - {assets: [hedge], side: both, offset_m: 0.6, spacing_m: 4.3, probability: 0.65}
   - {assets: [bench], side: left, offset_m: 2.4, spacing_m: 17, jitter_m: 3, probability: 0.8}
   - {assets: [bike_rack], side: right, offset_m: 2.6, spacing_m: 23, jitter_m: 4, probability: 0.8}
   - {assets: [wall], side: both, offset_m: 7.6, spacing_m: 6.2, probability: 0.7}

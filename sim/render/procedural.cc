@@ -160,6 +160,18 @@ cv::Mat MakeGround(uint64_t seed) {
       p[x] = cv::Vec3b(uint8_t(c[0]), uint8_t(c[1]), uint8_t(c[2]));
     }
   }
+  // Large clumps and stones first (they survive mipmapping at grazing angles), then small ones.
+  for (int i = 0; i < 260; ++i) {
+    const cv::Point c(rng.uniform(0, n), rng.uniform(0, n));
+    const int shade = rng.uniform(0, 2) ? rng.uniform(35, 70) : -rng.uniform(30, 45);
+    const cv::Vec3b b = img.at<cv::Vec3b>(c);
+    const cv::Size axes(rng.uniform(4, 14), rng.uniform(3, 9));
+    cv::ellipse(img, c, axes, rng.uniform(0, 180), 0, 360,
+                cv::Scalar(cv::saturate_cast<uint8_t>(b[0] + shade),
+                           cv::saturate_cast<uint8_t>(b[1] + shade),
+                           cv::saturate_cast<uint8_t>(b[2] + shade)),
+                cv::FILLED);
+  }
   for (int i = 0; i < 900; ++i) {
     const cv::Point c(rng.uniform(0, n), rng.uniform(0, n));
     const int shade = rng.uniform(-40, 45);

@@ -253,7 +253,8 @@ void Campus(const fs::path& dir) {
   {
     MeshWriter m;
     const int lawn = m.AddMaterial({"lawn", "lawn.png"});
-    m.Quad(lawn, {-5.f, -6.f, 0.03f}, {5.f, -6.f, 0.03f}, {5.f, 0.f, 0.03f}, {-5.f, 0.f, 0.03f},
+    // 14 cm up: above a kerbed shoulder, hardly floating over flat ground.
+    m.Quad(lawn, {-5.f, -6.f, 0.14f}, {5.f, -6.f, 0.14f}, {5.f, 0.f, 0.14f}, {-5.f, 0.f, 0.14f},
            {0, 0}, {2.5f, 0}, {2.5f, 1.5f}, {0, 1.5f});
     m.Write(dir, "lawn");
   }
@@ -286,8 +287,8 @@ assets:
   tree_1: tree_1.obj
   lamp: lamp.obj
 rows:
-  - {assets: [lawn], side: both, offset_m: 1.2, spacing_m: 10.2, probability: 0.9}
-  - {assets: [hedge], side: both, offset_m: 0.6, spacing_m: 4.3, probability: 0.55}
+  - {assets: [lawn], side: both, offset_m: 2.2, spacing_m: 10.2, probability: 0.9}
+  - {assets: [hedge], side: both, offset_m: 0.6, spacing_m: 4.3, probability: 0.65}
   - {assets: [bench], side: left, offset_m: 2.4, spacing_m: 17, jitter_m: 3, probability: 0.8}
   - {assets: [bike_rack], side: right, offset_m: 2.6, spacing_m: 23, jitter_m: 4, probability: 0.8}
   - {assets: [wall], side: both, offset_m: 7.6, spacing_m: 6.2, probability: 0.7}
