@@ -1,1 +1,4 @@
-# Module slam_mapping: sources are added by its owner.
+# slam_mapping: the local mapping stage. Owner: slamcore.
+abslam_module(NAME slam_mapping
+  SOURCES local_mapper.cc local_ba.cc
+  DEPS slam_match slam_optimize slam_solve slam_map slam_geometry slam_util spdlog::spdlog)

@@ -1,18 +1,73 @@
-// abslam run: placeholder until its issue lands; it refuses to run rather than pretend.
-#include <cstdio>
+// abslam run: monocular SLAM over a sequence folder (SPEC.md section 1): writes TRAJ.txt (TUM,
+// frames of the map with the most keyframes) and optionally STATS.csv, prints a summary.
+#include <spdlog/spdlog.h>
 
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "slam/io/sequence.h"
+#include "slam/io/settings.h"
+#include "slam/io/trajectory_io.h"
+#include "slam/system/system.h"
 #include "tools/abslam/command.h"
 
 namespace abslam::cli {
 
+namespace {
+
+struct RunArgs {
+  std::string seq_dir;
+  std::string mode = "ab";
+  std::string traj = "TRAJ.txt";
+  std::string stats;
+  std::string settings;
+  bool deterministic = false;
+  bool quiet = false;
+};
+
+int RunMain(const RunArgs& a) {
+  if (a.quiet) spdlog::set_level(spdlog::level::warn);
+  Sequence seq = OpenSequence(a.seq_dir);
+  std::optional<Settings> settings;
+  if (!a.settings.empty()) {
+    settings = LoadSettings(a.settings);
+    settings->ApplyTo(&seq);
+  }
+  SystemOptions options = MakeSystemOptions(seq, settings ? &*settings : nullptr, a.mode == "ab");
+  options.deterministic = a.deterministic;
+  std::vector<StampedPose> trajectory;
+  std::vector<FrameStats> stats;
+  const RunSummary s = RunSequence(seq, options, &trajectory, &stats);
+  WriteTumTrajectory(a.traj, trajectory);
+  if (!a.stats.empty()) WriteStatsCsv(a.stats, stats);
+  std::printf("frames        %d\n", s.frames);
+  std::printf("tracked       %.1f %%\n", s.frames ? 100.0 * s.tracked / s.frames : 0.0);
+  std::printf("trajectory    %zu poses (map with the most keyframes; %d maps)\n", trajectory.size(), s.maps);
+  std::printf("keyframes     %d\n", s.keyframes);
+  std::printf("map points    %d\n", s.map_points);
+  std::printf("track_ms      median %.2f  p95 %.2f\n", s.track_ms_median, s.track_ms_p95);
+  std::printf("fps           %.1f (wall %.1f s, mode %s%s)\n", s.fps, s.wall_s, a.mode.c_str(),
+              a.deterministic ? ", deterministic" : "");
+  return 0;
+}
+
+}  // namespace
+
 Command AddRun(CLI::App& parent) {
+  auto args = std::make_shared<RunArgs>();
   Command cmd;
-  cmd.app = parent.add_subcommand("run", "(not built yet)");
-  cmd.app->allow_extras();
-  cmd.run = [] {
-    std::fprintf(stderr, "abslam run: not available in this build yet\n");
-    return 2;
-  };
+  cmd.app = parent.add_subcommand("run", "Run the monocular SLAM over a sequence folder");
+  cmd.app->add_option("SEQ_DIR", args->seq_dir, "sequence folder (own/EuRoC, TUM or KITTI layout)")
+      ->required();
+  cmd.app->add_option("--mode", args->mode, "ab (optical flow + ORB, default) or orb (baseline)")
+      ->check(CLI::IsMember({"ab", "orb"}));
+  cmd.app->add_option("-o,--output", args->traj, "trajectory file (TUM), default TRAJ.txt");
+  cmd.app->add_option("--stats", args->stats, "per-frame statistics CSV");
+  cmd.app->add_option("--settings", args->settings, "ORB-SLAM3 settings YAML (v1.0 or legacy)");
+  cmd.app->add_flag("--deterministic", args->deterministic, "mapping in the tracking thread; byte-identical output");
+  cmd.app->add_flag("--quiet", args->quiet, "only warnings and the summary");
+  cmd.run = [args] { return RunMain(*args); };
   return cmd;
 }
 

@@ -1,0 +1,51 @@
+// The local mapping stage of ORB-SLAM3 (reference/orbslam3.md section 5): keyframe insertion
+// with covisibility, recent point culling, new points triangulated with the best covisibles,
+// fusion of duplicates, local bundle adjustment (Ceres via slam/optimize) and keyframe culling.
+// Works in the keyframe's map frame; takes that map's mutex itself (policy: slam/map/map.h).
+#pragma once
+
+#include <atomic>
+#include <mutex>
+#include <vector>
+
+#include "slam/map/map.h"
+
+namespace abslam {
+
+struct MappingOptions {
+  int triangulation_neighbours = 30;  // mono: 30 best covisibles
+  int fuse_neighbours = 30;           // first-level targets of SearchInNeighbors
+  int fuse_second_neighbours = 20;    // covisibles of each target also fused
+  int ba_iterations = 10;             // single optimize(10) of ORB-SLAM3
+  double redundancy = 0.9;            // keyframe culling: >90% points seen by 3+ others
+  int max_culling_checks = 100;
+  void Check() const;
+};
+
+struct MappingStats {
+  int new_points = 0, culled_points = 0, fused = 0, culled_keyframes = 0, ba_outliers = 0;
+};
+
+class LocalMapper {
+ public:
+  explicit LocalMapper(const MappingOptions& options = {});
+
+  // Runs the pipeline for one keyframe created by tracking. abort (may be null) interrupts the
+  // triangulation loop and the bundle adjustment when a new keyframe is waiting.
+  MappingStats ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort = nullptr);
+
+ private:
+  void ProcessNewKeyFrame(KeyFrame* kf);
+  void MapPointCulling(KeyFrame* kf, MappingStats* stats);
+  void CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abort, MappingStats* stats);
+  void SearchInNeighbors(KeyFrame* kf, MappingStats* stats);
+  void LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mutex>* lock,
+                             const std::atomic<bool>* abort, MappingStats* stats);
+  void KeyFrameCulling(KeyFrame* kf, MappingStats* stats);
+
+  MappingOptions options_;
+  Map* recent_map_ = nullptr;
+  std::vector<MapPoint*> recent_points_;
+};
+
+}  // namespace abslam

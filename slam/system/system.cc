@@ -1,0 +1,189 @@
+#include "slam/system/system.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace abslam {
+
+void KeyFrameQueue::Push(KeyFrame* kf) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  not_full_.wait(lock, [&] { return items_.size() < capacity_ || closed_; });
+  items_.push_back(kf);
+  not_empty_.notify_one();
+}
+
+bool KeyFrameQueue::Pop(KeyFrame** kf) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  not_empty_.wait(lock, [&] { return !items_.empty() || closed_; });
+  if (items_.empty()) return false;
+  *kf = items_.front();
+  items_.pop_front();
+  not_full_.notify_one();
+  return true;
+}
+
+void KeyFrameQueue::Close() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  closed_ = true;
+  not_empty_.notify_all();
+  not_full_.notify_all();
+}
+
+bool KeyFrameQueue::Empty() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return items_.empty();
+}
+
+SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera)
+    : options_(options), camera_(camera), mapper_(options.mapping), queue_(options.queue_capacity) {
+  options_.Check();
+  tracker_ = std::make_unique<Tracker>(
+      options_.tracking, camera_, &atlas_, [this] { return MappingIdle(); },
+      [this] { abort_ba_ = true; });
+  if (!options_.deterministic) mapping_thread_ = std::thread([this] { MappingLoop(); });
+}
+
+SlamSystem::~SlamSystem() { Finish(); }
+
+bool SlamSystem::MappingIdle() const {
+  if (options_.deterministic) return true;
+  return !mapping_busy_.load() && queue_.Empty();
+}
+
+void SlamSystem::MappingLoop() {
+  KeyFrame* kf = nullptr;
+  while (queue_.Pop(&kf)) {
+    mapping_busy_ = true;
+    abort_ba_ = false;
+    mapper_.ProcessKeyFrame(kf, &abort_ba_);
+    mapping_busy_ = false;
+  }
+}
+
+void SlamSystem::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  queue_.Close();
+  if (mapping_thread_.joinable()) mapping_thread_.join();
+}
+
+FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns, bool rgb) {
+  TrackOutput out;
+  double track_ms = 0.0;
+  const bool usable = image && !image->empty() && image->cols == camera_.width && image->rows == camera_.height;
+  if (image && !image->empty() && !usable) {
+    spdlog::warn("frame {}: image is {}x{}, calibration says {}x{}: skipped", timestamp_ns, image->cols,
+                 image->rows, camera_.width, camera_.height);
+  }
+  if (usable) {
+    const auto t0 = std::chrono::steady_clock::now();
+    out = tracker_->Track(*image, timestamp_ns, rgb);
+    track_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  } else {
+    out = tracker_->SkipFrame(timestamp_ns);
+  }
+  for (KeyFrame* kf : out.new_keyframes) {
+    if (options_.deterministic) {
+      mapper_.ProcessKeyFrame(kf, nullptr);
+    } else {
+      abort_ba_ = true;
+      queue_.Push(kf);
+    }
+  }
+  FrameStats row;
+  row.timestamp_ns = timestamp_ns;
+  row.state = out.state;
+  row.n_features = out.n_features;
+  row.n_orb_matches = out.n_orb_matches;
+  row.n_flow_matches = out.n_flow_matches;
+  row.n_inliers = out.n_inliers;
+  row.flow_budget = out.flow_budget;
+  row.track_ms = track_ms;
+  if (out.map) {
+    std::lock_guard<std::mutex> lock(out.map->mutex());
+    row.map_points = out.map->NumMapPoints();
+    row.keyframes = out.map->NumKeyFrames();
+    row.map_id = out.map->id();
+  }
+  stats_.push_back(row);
+  return row;
+}
+
+std::vector<StampedPose> SlamSystem::Trajectory() const {
+  std::vector<StampedPose> poses;
+  Map* map = atlas_.LargestMap();
+  if (!map) return poses;
+  std::lock_guard<std::mutex> lock(map->mutex());
+  for (const FrameRecord& r : tracker_->records()) {
+    if (r.map != map || !r.reference_kf) continue;
+    Rigid3d cam_from_kf = r.cam_from_ref;
+    KeyFrame* kf = r.reference_kf;
+    for (int guard = 0; kf && kf->bad() && guard < 100000; ++guard) {
+      cam_from_kf = cam_from_kf * kf->cam_from_parent();
+      kf = kf->parent();
+    }
+    if (!kf) continue;
+    const Rigid3d cam_from_world = cam_from_kf * kf->cam_from_world();
+    poses.push_back({r.timestamp_ns, cam_from_world.Inverse()});
+  }
+  return poses;
+}
+
+int SlamSystem::NumKeyFrames() const {
+  Map* map = atlas_.LargestMap();
+  if (!map) return 0;
+  std::lock_guard<std::mutex> lock(map->mutex());
+  return map->NumKeyFrames();
+}
+
+int SlamSystem::NumMapPoints() const {
+  Map* map = atlas_.LargestMap();
+  if (!map) return 0;
+  std::lock_guard<std::mutex> lock(map->mutex());
+  return map->NumMapPoints();
+}
+
+namespace {
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(pos);
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
+                       std::vector<StampedPose>* trajectory, std::vector<FrameStats>* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SlamSystem system(options, sequence.camera);
+  for (const SequenceFrame& f : sequence.frames) {
+    const std::optional<cv::Mat> image = LoadImage(f);
+    system.ProcessFrame(image, f.timestamp_ns, sequence.rgb);
+  }
+  system.Finish();
+  RunSummary s;
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<double> ms;
+  for (const FrameStats& r : system.stats()) {
+    ++s.frames;
+    if (r.state == "ok" || r.state == "relocalized") ++s.tracked;
+    if (r.track_ms > 0) ms.push_back(r.track_ms);
+  }
+  s.track_ms_median = Percentile(ms, 0.5);
+  s.track_ms_p95 = Percentile(ms, 0.95);
+  s.fps = s.wall_s > 0 ? s.frames / s.wall_s : 0.0;
+  s.keyframes = system.NumKeyFrames();
+  s.map_points = system.NumMapPoints();
+  s.maps = system.NumMaps();
+  if (trajectory) *trajectory = system.Trajectory();
+  if (stats) *stats = system.stats();
+  return s;
+}
+
+}  // namespace abslam

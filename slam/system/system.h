@@ -1,0 +1,104 @@
+// Wires tracking and mapping over one camera (issue 7, SPEC.md sections 1 and 4). Two
+// runners: sequential (deterministic: mapping runs after each keyframe in the tracking
+// thread; same input -> same bytes out) and threaded (mapping on its own thread behind a
+// bounded keyframe queue with condition variables). Poses world_from_cam in the map frame;
+// timestamps ns. Lock policy: slam/map/map.h; the queue's mutex guards only the queue.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "slam/io/sequence.h"
+#include "slam/io/settings.h"
+#include "slam/io/trajectory_io.h"
+#include "slam/mapping/local_mapper.h"
+#include "slam/tracking/tracker.h"
+
+namespace abslam {
+
+struct SystemOptions {
+  TrackingOptions tracking;
+  MappingOptions mapping;
+  bool deterministic = false;
+  int queue_capacity = 4;  // keyframes waiting for mapping (threaded runner)
+  void Check() const;
+};
+
+// Options for a sequence: nFeatures 1000 (2000 for images 1200 px wide or more), fps from the
+// sequence, then the settings file (ORBextractor.*, Camera.fps, Flow.*, Tracking.*, Mapping.*).
+// Unknown or out-of-range project keys throw InputError naming the key.
+SystemOptions MakeSystemOptions(const Sequence& sequence, const Settings* settings, bool ab_mode);
+
+// Bounded FIFO of keyframes between tracking and mapping. Push blocks while full; Pop blocks
+// until an item arrives or the queue is closed. No polling.
+class KeyFrameQueue {
+ public:
+  explicit KeyFrameQueue(size_t capacity) : capacity_(capacity) {}
+  void Push(KeyFrame* kf);
+  bool Pop(KeyFrame** kf);  // false once closed and drained
+  void Close();
+  bool Empty() const;
+
+ private:
+  size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable not_empty_, not_full_;
+  std::deque<KeyFrame*> items_;
+  bool closed_ = false;
+};
+
+class SlamSystem {
+ public:
+  SlamSystem(const SystemOptions& options, const PinholeCamera& camera);
+  ~SlamSystem();
+  SlamSystem(const SlamSystem&) = delete;
+  SlamSystem& operator=(const SlamSystem&) = delete;
+
+  // One input frame; `image` empty = unreadable (skipped, recorded). Returns its stats row.
+  FrameStats ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns, bool rgb = false);
+  // Waits for mapping to finish the queued keyframes and stops the mapping thread.
+  void Finish();
+
+  // Frames of the map with the most keyframes (ORB-SLAM3's EuRoC saver), world = its first keyframe.
+  std::vector<StampedPose> Trajectory() const;
+  const std::vector<FrameStats>& stats() const { return stats_; }
+  int NumKeyFrames() const;  // of the trajectory's map
+  int NumMapPoints() const;
+  int NumMaps() const { return static_cast<int>(atlas_.maps().size()); }
+
+ private:
+  void MappingLoop();
+  bool MappingIdle() const;
+
+  SystemOptions options_;
+  PinholeCamera camera_;
+  Atlas atlas_;
+  LocalMapper mapper_;
+  std::unique_ptr<Tracker> tracker_;
+  std::vector<FrameStats> stats_;
+  // Threaded runner.
+  KeyFrameQueue queue_;
+  std::thread mapping_thread_;
+  std::atomic<bool> abort_ba_{false};
+  std::atomic<bool> mapping_busy_{false};
+  bool finished_ = false;
+};
+
+struct RunSummary {
+  int frames = 0, tracked = 0, keyframes = 0, map_points = 0, maps = 0;
+  double track_ms_median = 0, track_ms_p95 = 0, fps = 0, wall_s = 0;
+};
+
+// Runs the whole sequence (images read lazily, one at a time) and returns the summary.
+// Fills `trajectory` and `stats` when given.
+RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
+                       std::vector<StampedPose>* trajectory, std::vector<FrameStats>* stats);
+
+}  // namespace abslam

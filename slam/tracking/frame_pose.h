@@ -1,0 +1,14 @@
+// Pose-only optimisation of a frame against its matched map points (ORB-SLAM3's
+// PoseOptimization through slam/optimize), used by every tracking step. cam_from_world.
+#pragma once
+
+#include "slam/map/frame.h"
+
+namespace abslam {
+
+// Optimises frame->cam_from_world from the matched map points (undistorted pixels, weight
+// 1/sigma2 of the octave) and sets frame->outlier. Returns the number of inliers (0 when
+// fewer than 3 matches).
+int OptimizeFramePose(Frame* frame);
+
+}  // namespace abslam

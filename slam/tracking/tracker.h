@@ -1,0 +1,140 @@
+// The per-frame tracking stage of ORB-SLAM3 monocular (reference/orbslam3.md section 3) with
+// the ORB-SLAM3AB optical-flow path (issue 5): initialisation, motion model (or flow + ORB
+// fusion in AB mode), reference keyframe, local map, relocalisation, keyframe decision.
+// Poses are cam_from_world in the active map's frame; timestamps in ns; pixels undistorted.
+// Lock policy: map.h. Tracking never includes mapping; new keyframes are handed out in
+// TrackOutput and the system passes them to the mapping stage.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slam/feature/orb_extractor.h"
+#include "slam/map/map.h"
+#include "slam/match/flow_budget.h"
+#include "slam/match/flow_matcher.h"
+
+namespace abslam {
+
+struct TrackingOptions {
+  OrbExtractorOptions extractor;  // nFeatures etc. (settings ORBextractor.*)
+  int init_feature_factor = 5;    // 5x features during initialisation (ORB-SLAM3; ORB-SLAM2 used 2)
+  double fps = 30.0;              // Camera.fps: max frames between keyframes, reloc windows
+  double lost_timeout_s = 3.0;    // RECENTLY_LOST -> LOST after this much time (timestamps)
+  uint64_t seed = 0;              // RANSAC seeds (two-view, PnP)
+  // AB mode (issue 5). flow_enabled = false is --mode orb: the same code with the flow path off.
+  bool flow_enabled = true;
+  FlowOptions flow;
+  FlowBudgetOptions flow_budget;
+  bool flow_rotation_check = true;  // Flow.rotationCheck
+  bool flow_init = true;            // Flow.assistInit: KLT tracks for the two-view matches
+  void Check() const;               // throws InputError naming the key
+};
+
+enum class TrackState { kNotInitialized, kOk, kRecentlyLost, kLost };
+
+// What one frame produced (STATS.csv row fields and the keyframes for mapping).
+struct TrackOutput {
+  std::string state = "init";  // init | ok | lost | relocalized
+  int n_features = 0, n_orb_matches = 0, n_flow_matches = 0, n_inliers = 0, flow_budget = 0;
+  Map* map = nullptr;                  // the map the frame was tracked in (active map)
+  std::vector<KeyFrame*> new_keyframes;  // to be processed by mapping, in order
+};
+
+// Where a frame sits in the map: the trajectory is rebuilt at the end from these, so that it
+// follows the keyframe poses after bundle adjustment (ORB-SLAM3's relative frame poses).
+struct FrameRecord {
+  int64_t timestamp_ns = 0;
+  Map* map = nullptr;
+  KeyFrame* reference_kf = nullptr;  // nullptr = not tracked
+  Rigid3d cam_from_ref;
+};
+
+class Tracker {
+ public:
+  // mapping_idle: true when the mapping stage accepts a keyframe now (ORB-SLAM's
+  // AcceptKeyFrames). interrupt_mapping: asks mapping to abort its bundle adjustment.
+  Tracker(const TrackingOptions& options, const PinholeCamera& camera, Atlas* atlas,
+          std::function<bool()> mapping_idle, std::function<void()> interrupt_mapping);
+  ~Tracker();
+
+  // One input image (grey or colour; rgb as Camera.RGB). Timestamps strictly increasing.
+  TrackOutput Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb = false);
+  // A frame that could not be read: recorded as not tracked; the flow chain is broken.
+  TrackOutput SkipFrame(int64_t timestamp_ns);
+
+  TrackState state() const { return state_; }
+  const std::vector<FrameRecord>& records() const { return records_; }
+
+ private:
+  // tracker.cc
+  void StartNewMapIfLost(int64_t timestamp_ns);
+  Frame MakeFrame(const cv::Mat& grey, int64_t timestamp_ns);
+  void TrackFrame(Frame* frame, TrackOutput* out);
+  bool TrackReferenceKeyFrame(Frame* frame, TrackOutput* out);
+  bool TrackWithMotionModel(Frame* frame, TrackOutput* out);
+  bool TrackLocalMap(Frame* frame, TrackOutput* out);
+  void UpdateLocalKeyFrames(Frame* frame);
+  void UpdateLocalPoints(Frame* frame);
+  void SearchLocalPoints(Frame* frame);
+  bool NeedNewKeyFrame(const Frame& frame) const;
+  KeyFrame* CreateNewKeyFrame(Frame* frame);
+  void UpdateLastFrame();
+  int DiscardOutliers(Frame* frame);
+  void CheckReplacedInLastFrame();
+  void Record(const Frame& frame, bool tracked);
+  // tracker_init.cc
+  void Initialize(Frame* frame, TrackOutput* out);
+  bool CreateInitialMap(Frame* frame, const std::vector<int>& matches12,
+                        const std::vector<Eigen::Vector3d>& p_in_cam1, const std::vector<bool>& triangulated,
+                        const Rigid3d& cam2_from_cam1, TrackOutput* out);
+  int FlowInitMatches(Frame* frame, std::vector<int>* matches12);
+  void ResetInitialization();
+  // tracker_reloc.cc
+  bool Relocalize(Frame* frame, TrackOutput* out);
+  // tracker_flow.cc
+  bool TrackWithFlow(Frame* frame, TrackOutput* out);
+
+  TrackingOptions options_;
+  PinholeCamera camera_;
+  ImageBounds bounds_;
+  std::shared_ptr<const ScalePyramid> pyramid_;
+  Atlas* atlas_;
+  Map* map_ = nullptr;  // active map
+  std::function<bool()> mapping_idle_;
+  std::function<void()> interrupt_mapping_;
+  std::unique_ptr<OrbExtractor> extractor_, init_extractor_;
+  std::unique_ptr<FlowMatcher> flow_;
+  std::unique_ptr<FlowBudget> budget_;
+
+  TrackState state_ = TrackState::kNotInitialized;
+  EntityId next_frame_id_ = 1;
+  std::optional<Frame> last_frame_;
+  Rigid3d last_cam_from_ref_;
+  std::optional<Rigid3d> velocity_;  // cam_cur_from_cam_last
+  KeyFrame* reference_kf_ = nullptr;
+  EntityId last_kf_frame_id_ = 0;
+  EntityId last_reloc_frame_id_ = 0;
+  EntityId init_frame_id_ = 0;  // frame at which the current map was initialised
+  int64_t lost_timestamp_ns_ = 0;
+  int last_inliers_ = 0;
+  std::optional<Eigen::Vector3d> last_known_center_;  // relocalisation searches near it
+
+  std::vector<KeyFrame*> local_keyframes_;
+  std::vector<MapPoint*> local_points_;
+
+  // Initialisation state.
+  std::optional<Frame> init_ref_;
+  size_t init_ref_record_ = 0;
+  std::vector<cv::Point2f> init_prev_matched_;
+  std::vector<cv::Point2f> init_flow_pos_;   // current (measured) position of each reference keypoint
+  std::vector<bool> init_flow_alive_;
+
+  std::vector<FrameRecord> records_;
+};
+
+}  // namespace abslam

@@ -1,0 +1,202 @@
+// The ORB-SLAM3AB flow path (issue 5, paper section II): up to FlowBudget::budget() of the last
+// frame's map-point keypoints, spread over the image and preferring well-observed points, are
+// tracked by KLT (seeded with the motion-model prediction) into the current frame; tracks snap
+// to ORB keypoints (descriptor, octave, angle) or stay flow-only at the tracked position. A
+// rotation check and PnP RANSAC reject outliers; the survivors are fused with the ORB projection
+// matches (one observation per point and per keypoint, the lower reprojection error wins), then
+// pose optimisation runs on the union. Measured pixels for KLT, undistorted for geometry.
+#include <algorithm>
+#include <unordered_map>
+
+#include "slam/match/orb_matcher.h"
+#include "slam/match/rotation_histogram.h"
+#include "slam/solve/pnp.h"
+#include "slam/tracking/frame_pose.h"
+#include "slam/tracking/tracker.h"
+
+namespace abslam {
+
+namespace {
+
+struct FlowPair {
+  int last_index;   // keypoint in the last frame
+  MapPoint* point;
+  int keypoint;     // snapped current keypoint, -1 = flow-only
+  cv::Point2f uv;   // tracked (measured) position
+  Eigen::Vector2d uv_un;  // undistorted position used for geometry
+};
+
+double ReprojError2(const PinholeCamera& cam, const Rigid3d& pose, const MapPoint* p, const Eigen::Vector2d& uv) {
+  const Eigen::Vector3d pc = pose * p->position();
+  if (pc.z() <= 0) return 1e18;
+  return (cam.ProjectUnchecked(pc) - uv).squaredNorm();
+}
+
+}  // namespace
+
+bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
+  UpdateLastFrame();
+  const Frame& last = *last_frame_;
+  const Rigid3d predicted = *velocity_ * *last.cam_from_world;
+  frame->cam_from_world = predicted;
+
+  // 1-2. Candidates and spread selection.
+  std::vector<int> cand_index;
+  std::vector<cv::Point2f> cand_uv;
+  std::vector<float> cand_score;
+  for (int i = 0; i < last.N(); ++i) {
+    MapPoint* p = last.map_points[i];
+    if (!p || last.outlier[i] || p->bad()) continue;
+    cand_index.push_back(i);
+    cand_uv.push_back(last.keypoints[i].pt);
+    cand_score.push_back(static_cast<float>(p->NumObservations()) + 0.01f * std::min(p->n_found(), 1000));
+  }
+  const int n_available = static_cast<int>(cand_index.size());
+  const std::vector<int> chosen = SelectSpreadPoints(cand_uv, cand_score, cv::Size(camera_.width, camera_.height),
+                                                     budget_->budget());
+  // 3. KLT seeded with the motion-model prediction.
+  std::vector<FlowQuery> queries;
+  std::vector<int> query_last;
+  for (int c : chosen) {
+    const int i = cand_index[c];
+    FlowQuery q{last.keypoints[i].pt, last.keypoints[i].pt};
+    const Eigen::Vector3d pc = predicted * last.map_points[i]->position();
+    if (pc.z() > 0) {
+      const Eigen::Vector2d uv = camera_.Distort(camera_.ProjectUnchecked(pc));
+      if (camera_.InImage(uv)) q.uv_predicted = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
+    queries.push_back(q);
+    query_last.push_back(i);
+  }
+  const std::vector<FlowMatch> tracks = flow_->Track(queries, frame->keypoints);
+
+  // 4. Snapped or flow-only; one track per current keypoint (the closer snap wins).
+  std::vector<FlowPair> pairs;
+  std::unordered_map<int, size_t> by_keypoint;
+  for (const FlowMatch& m : tracks) {
+    const int li = query_last[m.query];
+    FlowPair fp{li, last.map_points[li], m.keypoint, m.uv_cur, {}};
+    if (m.keypoint >= 0) {
+      const cv::Point2f& k = frame->keypoints_un[m.keypoint].pt;
+      fp.uv_un = Eigen::Vector2d(k.x, k.y);
+      auto it = by_keypoint.find(m.keypoint);
+      if (it != by_keypoint.end()) {
+        const cv::Point2f& kd = frame->keypoints[m.keypoint].pt;
+        const double d_new = cv::norm(m.uv_cur - kd), d_old = cv::norm(pairs[it->second].uv - kd);
+        if (d_new >= d_old) continue;
+        pairs[it->second].keypoint = -2;  // dropped
+      }
+      by_keypoint[m.keypoint] = pairs.size();
+    } else {
+      fp.uv_un = camera_.Undistort({m.uv_cur.x, m.uv_cur.y});
+    }
+    pairs.push_back(fp);
+  }
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(), [](const FlowPair& p) { return p.keypoint == -2; }),
+              pairs.end());
+  // 5a. Rotation consistency on the snapped pairs.
+  if (options_.flow_rotation_check) {
+    std::vector<float> diffs;
+    std::vector<size_t> ids;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      if (pairs[k].keypoint < 0) continue;
+      diffs.push_back(last.keypoints[pairs[k].last_index].angle - frame->keypoints[pairs[k].keypoint].angle);
+      ids.push_back(k);
+    }
+    const std::vector<bool> keep = RotationConsistency(diffs, kHistoLength, false);
+    std::vector<bool> drop(pairs.size(), false);
+    for (size_t k = 0; k < ids.size(); ++k) drop[ids[k]] = !keep[k];
+    std::vector<FlowPair> kept;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      if (!drop[k]) kept.push_back(pairs[k]);
+    }
+    pairs.swap(kept);
+  }
+  // 5b. Geometric outlier rejection: PnP RANSAC on the 2D-3D pairs.
+  std::optional<Rigid3d> flow_pose;
+  if (pairs.size() >= 6) {
+    std::vector<Eigen::Vector3d> p3;
+    std::vector<Eigen::Vector2d> p2;
+    for (const FlowPair& fp : pairs) {
+      p3.push_back(fp.point->position());
+      p2.push_back(fp.uv_un);
+    }
+    PnpRansacOptions pnp;
+    pnp.seed = options_.seed;
+    const std::optional<PnpResult> sol = SolvePnpRansac(camera_.K(), p3, p2, pnp);
+    if (sol) {
+      flow_pose = sol->cam_from_world;
+      std::vector<FlowPair> inl;
+      for (int k : sol->inliers) inl.push_back(pairs[k]);
+      pairs.swap(inl);
+    } else {
+      pairs.clear();
+    }
+  } else {
+    pairs.clear();
+  }
+  // 6. ORB projection matches, from the flow pose when there is one.
+  const Rigid3d ref_pose = flow_pose.value_or(predicted);
+  frame->cam_from_world = ref_pose;
+  std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);
+  const OrbMatcher matcher(0.9, true);
+  int n_orb = matcher.SearchByProjection(frame, last, 15.0);
+  if (n_orb < 20 && !flow_pose) {
+    std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);
+    n_orb = matcher.SearchByProjection(frame, last, 30.0);
+  }
+  // Fusion: one keypoint per point, one point per keypoint; disagreement -> lower error wins.
+  std::unordered_map<const MapPoint*, int> point_at;
+  for (int i = 0; i < frame->N(); ++i) {
+    if (frame->map_points[i]) point_at[frame->map_points[i]] = i;
+  }
+  auto error_at = [&](const MapPoint* p, int idx) {
+    const cv::Point2f& k = frame->keypoints_un[idx].pt;
+    return ReprojError2(camera_, ref_pose, p, {k.x, k.y});
+  };
+  int n_flow = 0;
+  for (const FlowPair& fp : pairs) {
+    auto it = point_at.find(fp.point);
+    if (it != point_at.end() && it->second == fp.keypoint) {
+      ++n_flow;  // both paths agree
+      continue;
+    }
+    const double e_flow = ReprojError2(camera_, ref_pose, fp.point, fp.uv_un);
+    if (it != point_at.end()) {
+      if (error_at(fp.point, it->second) <= e_flow) continue;  // the ORB match is better
+      frame->map_points[it->second] = nullptr;
+      point_at.erase(it);
+    }
+    int idx = fp.keypoint;
+    if (idx >= 0) {
+      MapPoint* other = frame->map_points[idx];
+      if (other) {
+        if (error_at(other, idx) <= e_flow) continue;
+        point_at.erase(other);
+      }
+    } else {
+      idx = frame->AddFlowOnlyKeypoint(fp.uv, last.descriptors.row(fp.last_index),
+                                       last.keypoints[fp.last_index].octave,
+                                       last.keypoints[fp.last_index].angle);
+    }
+    frame->map_points[idx] = fp.point;
+    frame->outlier[idx] = false;
+    point_at[fp.point] = idx;
+    ++n_flow;
+  }
+  out->n_orb_matches = n_orb;
+  out->n_flow_matches = n_flow;
+  int total = 0;
+  for (MapPoint* p : frame->map_points) total += p ? 1 : 0;
+  bool ok = false;
+  int n_good = 0;
+  if (total >= 20) {
+    OptimizeFramePose(frame);
+    n_good = DiscardOutliers(frame);
+    ok = n_good >= 10;
+  }
+  budget_->Update(n_good, std::max(1, n_available));
+  return ok;
+}
+
+}  // namespace abslam

@@ -1,0 +1,1 @@
+abslam_test(NAME test_slam_kitti SOURCES kitti_run_test.cc DEPS slam_system slam_eval LABELS scenario)

@@ -1,0 +1,92 @@
+// Scenario tests on the real KITTI 07 clip (160 frames, 1226x370, 90.6 m): the full SLAM in
+// the deterministic runner, both modes, ATE with sim3 alignment against groundtruth.txt, and
+// two runs byte-identical.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "slam/eval/evaluate.h"
+#include "slam/io/sequence.h"
+#include "slam/system/system.h"
+
+namespace abslam {
+namespace {
+
+const std::filesystem::path kClip = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
+
+struct RunResult {
+  RunSummary summary;
+  std::vector<StampedPose> trajectory;
+  std::vector<FrameStats> stats;
+};
+
+RunResult RunClip(bool ab_mode) {
+  const Sequence seq = OpenSequence(kClip);
+  SystemOptions options = MakeSystemOptions(seq, nullptr, ab_mode);
+  options.deterministic = true;
+  RunResult r;
+  r.summary = RunSequence(seq, options, &r.trajectory, &r.stats);
+  return r;
+}
+
+eval::EvalResult Evaluate(const std::vector<StampedPose>& trajectory) {
+  const eval::Trajectory gt = eval::ReadTumTrajectory(kClip / "groundtruth.txt");
+  eval::Trajectory est;
+  est.name = "estimate";
+  for (const auto& p : trajectory) est.Add(p.timestamp_ns * 1e-9, p.world_from_cam);
+  return eval::EvaluateTrajectories(gt, est);
+}
+
+// Everything of a STATS row but the wall-clock timing, which no run can reproduce.
+std::string StatsWithoutTiming(const std::vector<FrameStats>& rows) {
+  std::ostringstream s;
+  for (const auto& r : rows) {
+    s << r.timestamp_ns << ',' << r.state << ',' << r.n_features << ',' << r.n_orb_matches << ','
+      << r.n_flow_matches << ',' << r.n_inliers << ',' << r.flow_budget << ',' << r.map_points << ','
+      << r.keyframes << ',' << r.map_id << '\n';
+  }
+  return s.str();
+}
+
+std::string TrajectoryText(const std::vector<StampedPose>& poses) {
+  std::ostringstream s;
+  s.precision(17);
+  for (const auto& p : poses) {
+    const auto& q = p.world_from_cam.rotation;
+    const auto& t = p.world_from_cam.translation;
+    s << p.timestamp_ns << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y()
+      << ' ' << q.z() << ' ' << q.w() << '\n';
+  }
+  return s.str();
+}
+
+class KittiClip : public ::testing::TestWithParam<bool> {};
+
+TEST_P(KittiClip, CompletesWithAteUnderOnePercent) {
+  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  const RunResult r = RunClip(GetParam());
+  const eval::EvalResult e = Evaluate(r.trajectory);
+  RecordProperty("completion", std::to_string(e.completion));
+  RecordProperty("ate_pct", std::to_string(e.ate_pct));
+  std::printf("mode %s: completion %.3f ATE %.3f m (%.3f %%), keyframes %d, track_ms median %.1f\n",
+              GetParam() ? "ab" : "orb", e.completion, e.ate.rmse, e.ate_pct, r.summary.keyframes,
+              r.summary.track_ms_median);
+  EXPECT_GE(e.completion, 0.95);
+  EXPECT_LE(e.ate_pct, 1.0);
+}
+
+TEST_P(KittiClip, TwoDeterministicRunsAreIdentical) {
+  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  const RunResult a = RunClip(GetParam());
+  const RunResult b = RunClip(GetParam());
+  ASSERT_FALSE(a.trajectory.empty());
+  EXPECT_EQ(TrajectoryText(a.trajectory), TrajectoryText(b.trajectory));
+  EXPECT_EQ(StatsWithoutTiming(a.stats), StatsWithoutTiming(b.stats));
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, KittiClip, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "ab" : "orb"; });
+
+}  // namespace
+}  // namespace abslam
