@@ -29,6 +29,16 @@ Eigen::Vector3d SignFixed(const Eigen::Vector3d& v) {
 
 }  // namespace
 
+std::string DirectionName(const Eigen::Vector3d& v) {
+  static const char* kNames[] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(v[k]) >= 0.985) return std::string(v[k] > 0 ? "+" : "-") + kNames[k];
+  }
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "(%.2f, %.2f, %.2f)", v.x(), v.y(), v.z());
+  return buf;
+}
+
 TopDownAxes ChooseTopDownAxes(const eval::Trajectory& gt) {
   TopDownAxes axes;
   if (gt.size() >= 2) {
@@ -42,12 +52,23 @@ TopDownAxes ChooseTopDownAxes(const eval::Trajectory& gt) {
     }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     if (eig.info() == Eigen::Success && eig.eigenvalues()[2] > 0.0) {
+      // The normal of the plane is the least-spread direction. Its sign decides whether we look
+      // from above or below: +z is up in z-up worlds (SPEC section 3), -y in camera-style
+      // worlds (y down, as KITTI and ORB-SLAM maps). Otherwise keep the solver's sign.
+      Eigen::Vector3d up = eig.eigenvectors().col(0);
+      if (std::abs(up.z()) >= std::abs(up.y()) && std::abs(up.z()) > 0.7) {
+        up *= up.z() < 0 ? -1.0 : 1.0;
+      } else if (std::abs(up.y()) > 0.7) {
+        up *= up.y() > 0 ? -1.0 : 1.0;
+      }
       axes.axis1 = SignFixed(eig.eigenvectors().col(2));
-      axes.axis2 = SignFixed(eig.eigenvectors().col(1));
+      axes.axis2 = up.cross(axes.axis1).normalized();  // right-handed: the view is from `up`
+      axes.up = up;
     }
   }
   axes.label1 = AxisLabel(axes.axis1);
   axes.label2 = AxisLabel(axes.axis2);
+  axes.view_from = DirectionName(axes.up);
   return axes;
 }
 
@@ -57,18 +78,20 @@ void WriteEvalPlot(const eval::Trajectory& gt, const eval::EvalResult& r,
   const TopDownAxes axes = ChooseTopDownAxes(gt);
   const double t0 = gt.empty() ? 0.0 : gt.timestamps_s.front();
 
-  Series gt_line{"ground truth", {}, {}, SeriesStyle::kLine, Color{0.1, 0.1, 0.1, 1.0}, 2.0};
+  Series gt_line = LineSeries("ground truth", {}, {});
+  gt_line.color = Color{0.1, 0.1, 0.1, 1.0};
+  gt_line.line_width = 2.0;
   for (const Rigid3d& p : gt.world_from_cam) {
     gt_line.x.push_back(axes.axis1.dot(p.translation));
     gt_line.y.push_back(axes.axis2.dot(p.translation));
   }
-  Series est_line{std::string("estimate (") + eval::AlignModeName(r.align) + "-aligned)",
-                  {},
-                  {},
-                  SeriesStyle::kLine,
-                  PaletteColor(0),
-                  1.6};
-  Series ate_line{"ATE per frame", {}, {}, SeriesStyle::kLine, PaletteColor(0), 1.4};
+  Series est_line =
+      LineSeries(std::string("estimate (") + eval::AlignModeName(r.align) + "-aligned)", {}, {});
+  est_line.color = PaletteColor(0);
+  est_line.line_width = 1.6;
+  Series ate_line = LineSeries("ATE per frame", {}, {});
+  ate_line.color = PaletteColor(0);
+  ate_line.line_width = 1.4;
   for (size_t k = 0; k < r.pair_est_position.size(); ++k) {
     if (k > 0 && r.pair_gt_index[k] > r.pair_gt_index[k - 1] + 1) {  // gap: do not bridge it
       est_line.x.push_back(nan);
@@ -83,8 +106,8 @@ void WriteEvalPlot(const eval::Trajectory& gt, const eval::EvalResult& r,
   }
   const std::string lost_label =
       "tracking lost (" + std::to_string(r.unmatched_gt_index.size()) + " GT poses unmatched)";
-  Series lost_xy{lost_label, {}, {}, SeriesStyle::kScatter, Color{0.85, 0.1, 0.1, 1.0}, 1.5};
-  lost_xy.marker = Marker::kCross;
+  Series lost_xy = ScatterSeries(lost_label, {}, {}, Marker::kCross);
+  lost_xy.color = Color{0.85, 0.1, 0.1, 1.0};
   lost_xy.marker_size = 4.0;
   Series lost_t = lost_xy;
   for (size_t g : r.unmatched_gt_index) {
@@ -93,7 +116,8 @@ void WriteEvalPlot(const eval::Trajectory& gt, const eval::EvalResult& r,
     lost_t.x.push_back(gt.timestamps_s[g] - t0);
     lost_t.y.push_back(0.0);
   }
-  Series start{"start", {}, {}, SeriesStyle::kScatter, PaletteColor(2), 1.0};
+  Series start = ScatterSeries("start", {}, {});
+  start.color = PaletteColor(2);
   start.marker_size = 5.0;
   if (!gt_line.x.empty()) {
     start.x.push_back(gt_line.x.front());
@@ -115,7 +139,7 @@ void WriteEvalPlot(const eval::Trajectory& gt, const eval::EvalResult& r,
   fig.title = title;
 
   Panel top;
-  top.title = "Top-down view (plane of largest GT extent)";
+  top.title = "Top-down view (plane of largest GT extent, seen from " + axes.view_from + ")";
   top.x_label = axes.label1;
   top.y_label = axes.label2;
   top.equal_aspect = true;
@@ -133,7 +157,10 @@ void WriteEvalPlot(const eval::Trajectory& gt, const eval::EvalResult& r,
   if (!lost_t.x.empty()) ate.series.push_back(lost_t);
   char rmse_label[64];
   std::snprintf(rmse_label, sizeof(rmse_label), "rmse %.4g m", r.ate.rmse);
-  ate.ref_lines.push_back(RefLine{true, r.ate.rmse, rmse_label, Color{0.4, 0.4, 0.4, 1.0}, true});
+  RefLine rmse_line;
+  rmse_line.value = r.ate.rmse;
+  rmse_line.label = rmse_label;
+  ate.ref_lines.push_back(rmse_line);
   fig.panels.push_back(ate);
   WritePng(fig, path);
 }

@@ -12,12 +12,14 @@
 
 namespace abslam::plot {
 
-// The two dominant horizontal axes of a trajectory (principal components of its positions,
-// largest extent first), each signed so that its largest component is positive, and labels
-// such as "x [m]" or "(0.71, 0.00, 0.71) [m]".
+// The two dominant axes of a trajectory (principal components of its positions): axis1 the
+// largest extent, signed so its largest component is positive; axis2 = up x axis1, so the view
+// is from `up` and not mirrored. `up` is the plane normal, +z in z-up worlds and -y in
+// camera-style (y down) worlds. Labels such as "x [m]", "-x [m]" or "along (0.71, 0, 0.71) [m]".
 struct TopDownAxes {
   Eigen::Vector3d axis1 = Eigen::Vector3d::UnitX(), axis2 = Eigen::Vector3d::UnitY();
-  std::string label1, label2;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  std::string label1, label2, view_from;  // view_from e.g. "+z"
 };
 TopDownAxes ChooseTopDownAxes(const eval::Trajectory& gt);
 

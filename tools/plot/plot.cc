@@ -201,41 +201,57 @@ size_t PointsInside(const Panel& p, const Mapping& m, double x0, double y0, doub
   return count;
 }
 
-void DrawLegend(cairo_t* cr, const Panel& p, const Mapping& m, double font) {
-  if (p.legend == LegendPosition::kNone) return;
-  const Box& box = m.box;
-  std::vector<size_t> items;
+// Where the legend goes: its box and how many data points it hides.
+struct LegendLayout {
+  std::vector<size_t> items;  // series with a label
+  double x0 = 0, y0 = 0, w = 0, h = 0, row = 0, sample = 26.0, pad = 6.0;
+  size_t covered = 0;
+};
+
+LegendLayout LayoutLegend(cairo_t* cr, const Panel& p, const Mapping& m, double font) {
+  LegendLayout l;
+  if (p.legend == LegendPosition::kNone) return l;
   for (size_t i = 0; i < p.series.size(); ++i) {
-    if (!p.series[i].label.empty()) items.push_back(i);
+    if (!p.series[i].label.empty()) l.items.push_back(i);
   }
-  if (items.empty()) return;
+  if (l.items.empty()) return l;
   SetFont(cr, font * 0.9);
   double text_w = 0.0;
-  for (size_t i : items) text_w = std::max(text_w, TextWidth(cr, p.series[i].label));
-  const double row = font * 1.35, sample = 26.0, pad = 6.0;
-  const double w = pad * 3 + sample + text_w, h = pad * 2 + row * items.size();
-  auto corner = [&](LegendPosition pos, double* x, double* y) {
+  for (size_t i : l.items) text_w = std::max(text_w, TextWidth(cr, p.series[i].label));
+  l.row = font * 1.35;
+  l.w = l.pad * 3 + l.sample + text_w;
+  l.h = l.pad * 2 + l.row * l.items.size();
+  const Box& box = m.box;
+  auto place = [&](LegendPosition pos) {
     const bool right = pos == LegendPosition::kTopRight || pos == LegendPosition::kBottomRight;
     const bool top = pos == LegendPosition::kTopRight || pos == LegendPosition::kTopLeft;
-    *x = right ? box.x + box.w - w - 8 : box.x + 8;
-    *y = top ? box.y + 8 : box.y + box.h - h - 8;
+    l.x0 = right ? box.x + box.w - l.w - 8 : box.x + 8;
+    l.y0 = top ? box.y + 8 : box.y + box.h - l.h - 8;
+    l.covered = PointsInside(p, m, l.x0, l.y0, l.w, l.h);
   };
-  LegendPosition pos = p.legend;
-  if (pos == LegendPosition::kBest) {
-    size_t best = std::numeric_limits<size_t>::max();
-    for (LegendPosition c : {LegendPosition::kTopRight, LegendPosition::kTopLeft,
-                             LegendPosition::kBottomRight, LegendPosition::kBottomLeft}) {
-      double x = 0, y = 0;
-      corner(c, &x, &y);
-      const size_t n = PointsInside(p, m, x, y, w, h);
-      if (n < best) {
-        best = n;
-        pos = c;
-      }
+  if (p.legend != LegendPosition::kBest) {
+    place(p.legend);
+    return l;
+  }
+  LegendPosition best = LegendPosition::kTopRight;
+  size_t best_covered = std::numeric_limits<size_t>::max();
+  for (LegendPosition c : {LegendPosition::kTopRight, LegendPosition::kTopLeft,
+                           LegendPosition::kBottomRight, LegendPosition::kBottomLeft}) {
+    place(c);
+    if (l.covered < best_covered) {
+      best_covered = l.covered;
+      best = c;
     }
   }
-  double x0 = 0, y0 = 0;
-  corner(pos, &x0, &y0);
+  place(best);
+  return l;
+}
+
+void DrawLegend(cairo_t* cr, const Panel& p, const LegendLayout& l, double font) {
+  if (l.items.empty()) return;
+  const std::vector<size_t>& items = l.items;
+  const double x0 = l.x0, y0 = l.y0, w = l.w, h = l.h, row = l.row, sample = l.sample, pad = l.pad;
+  SetFont(cr, font * 0.9);
   cairo_rectangle(cr, x0, y0, w, h);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
   cairo_fill_preserve(cr);
@@ -309,7 +325,14 @@ void DrawPanel(cairo_t* cr, const Panel& p, const Box& cell, double font) {
   const Box plot_box{cell.x + font * 5.6, cell.y + top, cell.w - font * 5.6 - font * 1.2,
                      cell.h - top - font * 3.8};
   if (plot_box.w < 10 || plot_box.h < 10) return;
-  const Mapping m = ComputeMapping(p, plot_box);
+  Mapping m = ComputeMapping(p, plot_box);
+  LegendLayout legend = LayoutLegend(cr, p, m, font);
+  if (legend.covered > 0 && p.legend == LegendPosition::kBest && !p.y_max && !p.equal_aspect &&
+      legend.h + 24 < plot_box.h / 2) {
+    // Make headroom above the data for the legend.
+    m.y.hi = m.y.lo + (m.y.hi - m.y.lo) * plot_box.h / (plot_box.h - legend.h - 16);
+    legend = LayoutLegend(cr, p, m, font);
+  }
   DrawAxes(cr, p, m, font);
   cairo_save(cr);
   cairo_rectangle(cr, plot_box.x, plot_box.y, plot_box.w, plot_box.h);
@@ -343,7 +366,7 @@ void DrawPanel(cairo_t* cr, const Panel& p, const Box& cell, double font) {
     DrawSeries(cr, p.series[i], SeriesColor(p.series[i], i), m);
   }
   cairo_restore(cr);
-  DrawLegend(cr, p, m, font);
+  DrawLegend(cr, p, legend, font);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   if (!p.title.empty()) {
     SetFont(cr, font * 1.1, true);
@@ -364,6 +387,22 @@ void DrawPanel(cairo_t* cr, const Panel& p, const Box& cell, double font) {
 }
 
 }  // namespace
+
+Series LineSeries(std::string label, std::vector<double> x, std::vector<double> y) {
+  Series s;
+  s.label = std::move(label);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  return s;
+}
+
+Series ScatterSeries(std::string label, std::vector<double> x, std::vector<double> y,
+                     Marker marker) {
+  Series s = LineSeries(std::move(label), std::move(x), std::move(y));
+  s.style = SeriesStyle::kScatter;
+  s.marker = marker;
+  return s;
+}
 
 Color PaletteColor(int index) {
   static const Color kPalette[] = {{0.122, 0.467, 0.706, 1}, {1.000, 0.498, 0.055, 1},

@@ -31,6 +31,11 @@ struct Series {
   double marker_size = 3.0;  // half-width in pixels
 };
 
+// Shorthands that avoid long aggregate initialisers.
+Series LineSeries(std::string label, std::vector<double> x, std::vector<double> y);
+Series ScatterSeries(std::string label, std::vector<double> x, std::vector<double> y,
+                     Marker marker = Marker::kCircle);
+
 // A horizontal (y = value) or vertical (x = value) reference line, e.g. a threshold.
 struct RefLine {
   bool horizontal = true;

@@ -65,8 +65,9 @@ TEST(WritePng, MultiPanelFigure) {
   a.title = "sine";
   a.x_label = "t [s]";
   a.y_label = "v";
-  Series s{"sin", {}, {}};
-  Series c{"cos", {}, {}, SeriesStyle::kLineAndMarkers};
+  Series s = LineSeries("sin", {}, {});
+  Series c = LineSeries("cos", {}, {});
+  c.style = SeriesStyle::kLineAndMarkers;
   for (int i = 0; i < 50; ++i) {
     s.x.push_back(0.1 * i);
     s.y.push_back(std::sin(0.1 * i));
@@ -74,11 +75,14 @@ TEST(WritePng, MultiPanelFigure) {
     c.y.push_back(i == 25 ? NAN : std::cos(0.1 * i));  // gap
   }
   a.series = {s, c};
-  a.ref_lines.push_back(RefLine{true, 0.5, "threshold"});
+  RefLine threshold;
+  threshold.value = 0.5;
+  threshold.label = "threshold";
+  a.ref_lines.push_back(threshold);
   Panel b;
   b.equal_aspect = true;
   b.legend = LegendPosition::kBottomLeft;
-  b.series.push_back(Series{"pts", {0, 1, 2}, {0, 1, 0}, SeriesStyle::kScatter});
+  b.series.push_back(ScatterSeries("pts", {0, 1, 2}, {0, 1, 0}));
   fig.panels = {a, b};
   const auto path = std::filesystem::path(::testing::TempDir()) / "plot_test_multi.png";
   WritePng(fig, path);
@@ -96,24 +100,38 @@ TEST(WritePng, InvalidFigureAndUnwritablePathThrow) {
   fig.panels.resize(2);
   EXPECT_THROW(WritePng(fig, "/tmp/never.png"), InputError);
   fig.panels.resize(1);
-  fig.panels[0].series.push_back(Series{"bad", {1, 2}, {1}});
+  fig.panels[0].series.push_back(LineSeries("bad", {1, 2}, {1}));
   EXPECT_THROW(fig.Check(), InputError);
   fig.panels[0].series.clear();
   EXPECT_THROW(WritePng(fig, "/nonexistent_dir_xyz/a.png"), InputError);
 }
 
-TEST(TopDownAxes, PicksThePlaneOfLargestExtent) {
-  // Camera-style world: motion in x (lateral, small) and z (forward, large), y nearly constant.
+TEST(TopDownAxes, CameraStyleWorldSeenFromMinusY) {
+  // Camera-style world: motion in x (lateral, small) and z (forward, large), y (down) nearly
+  // constant. Seen from above (-y): z to the right, and x (the right-hand side) pointing down.
   eval::Trajectory gt;
   for (int i = 0; i < 100; ++i) {
     gt.Add(i, Rigid3d(Eigen::Quaterniond::Identity(),
                       Eigen::Vector3d(5.0 * std::sin(0.05 * i), 0.01 * (i % 3), -1.0 * i)));
   }
   const TopDownAxes axes = ChooseTopDownAxes(gt);
-  EXPECT_GT(std::abs(axes.axis1.z()), 0.99);
-  EXPECT_GT(std::abs(axes.axis2.x()), 0.99);
-  EXPECT_EQ(axes.label1, "z [m]");  // signed so the largest component is positive
-  EXPECT_EQ(axes.label2, "x [m]");
+  EXPECT_GT(axes.axis1.z(), 0.99);
+  EXPECT_LT(axes.axis2.x(), -0.99);
+  EXPECT_EQ(axes.label1, "z [m]");
+  EXPECT_EQ(axes.label2, "-x [m]");
+  EXPECT_EQ(axes.view_from, "-y");
+}
+
+TEST(TopDownAxes, ZUpWorldSeenFromPlusZ) {
+  eval::Trajectory gt;
+  for (int i = 0; i < 100; ++i) {
+    gt.Add(i, Rigid3d(Eigen::Quaterniond::Identity(),
+                      Eigen::Vector3d(2.0 * i, 10.0 * std::sin(0.05 * i), 0.02 * (i % 2))));
+  }
+  const TopDownAxes axes = ChooseTopDownAxes(gt);
+  EXPECT_EQ(axes.label1, "x [m]");
+  EXPECT_EQ(axes.label2, "y [m]");
+  EXPECT_EQ(axes.view_from, "+z");
 }
 
 }  // namespace
