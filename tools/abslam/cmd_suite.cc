@@ -58,6 +58,7 @@ Command AddSuite(CLI::App& parent) {
   app->add_option("scenarios", opts->inputs, "scenario files or folders (default: scenarios/)");
   app->add_option("--modes", opts->modes, "comma-separated SLAM modes")->capture_default_str();
   app->add_option("--baseline", opts->baseline, "baseline file (default: scenarios/baseline.json if present)");
+  app->add_flag("--no-baseline", opts->no_baseline, "compare with no baseline (short or partial runs)");
   app->add_flag("--update-baseline", opts->update_baseline, "rewrite the baseline from these results");
   app->add_option("--shard", opts->shard, "run only share K of N of the jobs, e.g. 2/4");
   app->add_option("--duration", opts->duration_s, "cut every scenario to this many seconds (generate --duration)");

@@ -56,8 +56,9 @@ int RunSuite(const SuiteOptions& o) {
   if (o.duration_s) Require(*o.duration_s > 0, "--duration: expected a positive number of seconds");
   o.runner.Check();
   // Baseline: an explicit file must exist (unless it is being created) and parse.
-  std::string baseline_path = o.baseline;
-  if (baseline_path.empty() && fs::is_regular_file("scenarios/baseline.json")) {
+  Require(!(o.no_baseline && o.update_baseline), "--no-baseline and --update-baseline exclude each other");
+  std::string baseline_path = o.no_baseline ? "" : o.baseline;
+  if (!o.no_baseline && baseline_path.empty() && fs::is_regular_file("scenarios/baseline.json")) {
     baseline_path = "scenarios/baseline.json";
   }
   std::optional<Baseline> baseline;

@@ -19,6 +19,7 @@ struct SuiteOptions {
   RunnerOptions runner;
   std::string baseline;               // empty = scenarios/baseline.json when it exists
   bool update_baseline = false;
+  bool no_baseline = false;           // compare with nothing (e.g. cut --duration runs)
   bool keep_going = false;            // run the valid scenarios when some fail validation
   std::optional<double> duration_s;   // generate --duration (short suites)
   std::string shard;                  // "K/N"; empty = all jobs

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Exit codes and messages of `abslam suite`, `suite merge`, `stress` and `shake` on bad input
+# (SPEC.md section 1: 2 naming the item), and a small end-to-end run through the real binary
+# with the stand-in subcommands. Usage: cli_exit_codes.sh ABSLAM FAKE_ABSLAM
+set -u
+ABSLAM=$1; FAKE=$2
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+fail=0
+expect() {  # expect CODE PATTERN -- command...
+  local code=$1 pattern=$2; shift 3
+  "$@" > "$T/out" 2>&1; local rc=$?
+  if [[ $rc -ne $code ]] || ! grep -q -- "$pattern" "$T/out"; then
+    echo "FAIL: '$*' gave exit $rc (want $code) and output:"; cat "$T/out"; echo "(wanted /$pattern/)"; fail=1
+  else
+    echo "ok: exit $code, /$pattern/: $*"
+  fi
+}
+mkdir -p "$T/scen"
+printf 'name: good\n# fake: ate=0.4\n' > "$T/scen/good.yaml"
+printf 'name: Bad Name\n' > "$T/bad.yaml"
+printf '{"abslam_baseline": 1, "runs": [' > "$T/broken.json"
+common=(--abslam "$FAKE" --cache "$T/cache" -j 2 --duration 5)
+expect 2 "3/2" -- "$ABSLAM" suite "$T/scen" --shard 3/2 "${common[@]}" --report "$T/r"
+expect 2 "unknown mode 'fast'" -- "$ABSLAM" suite "$T/scen" --modes orb,fast "${common[@]}" --report "$T/r"
+expect 2 "broken.json" -- "$ABSLAM" suite "$T/scen" --baseline "$T/broken.json" "${common[@]}" --report "$T/r"
+expect 2 "bad.yaml" -- "$ABSLAM" suite "$T/scen" "$T/bad.yaml" "${common[@]}" --report "$T/r"
+[[ -e "$T/r/results.json" ]] && { echo "FAIL: a bad scenario without --keep-going still ran"; fail=1; }
+expect 2 "bad.yaml" -- "$ABSLAM" suite "$T/scen" "$T/bad.yaml" --keep-going "${common[@]}" --report "$T/r"
+[[ -e "$T/r/results.json" ]] || { echo "FAIL: --keep-going did not run the valid scenarios"; fail=1; }
+expect 2 "nothing.yaml" -- "$ABSLAM" suite "$T/nothing.yaml" "${common[@]}" --report "$T/r"
+expect 2 "results.json" -- "$ABSLAM" suite merge "$T/nowhere" --report "$T/m"
+expect 2 "amplitudes" -- "$ABSLAM" stress "$T/scen/good.yaml" --amplitudes 1,x "${common[@]}" --report "$T/s"
+expect 2 "not a sequence folder" -- "$ABSLAM" shake "$T/scen" -o "$T/shaken" --amp-deg 1
+expect 2 "amp-deg" -- "$ABSLAM" shake "$T/scen" -o "$T/shaken"
+# A good run: update the baseline, pass against it, shards 1/2 + 2/2 merged.
+expect 0 "baseline rewritten" -- "$ABSLAM" suite "$T/scen" --baseline "$T/base.json" --update-baseline "${common[@]}" --report "$T/r0"
+expect 0 "report:" -- "$ABSLAM" suite "$T/scen" --baseline "$T/base.json" "${common[@]}" --report "$T/r1"
+printf 'name: good\n# fake: ate=0.9\n' > "$T/scen/good.yaml"
+expect 1 "regression" -- "$ABSLAM" suite "$T/scen" --baseline "$T/base.json" "${common[@]}" --report "$T/r2"
+expect 0 "report:" -- "$ABSLAM" suite "$T/scen" --shard 1/2 "${common[@]}" --report "$T/s1"
+expect 0 "report:" -- "$ABSLAM" suite "$T/scen" --shard 2/2 "${common[@]}" --report "$T/s2"
+expect 0 "merged 2 result" -- "$ABSLAM" suite merge "$T/s1" "$T/s2" --report "$T/m"
+exit $fail
