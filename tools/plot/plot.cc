@@ -12,6 +12,10 @@
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 
+// Fontconfig (used by cairo's text) keeps process-lifetime caches that LeakSanitizer reports;
+// they are not leaks of this program. Only read when built with -fsanitize=address.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+
 namespace abslam::plot {
 namespace {
 

@@ -169,6 +169,35 @@ TEST(Evaluate, Sim3ScaleOnHandCase) {
   EXPECT_GT(EvaluateTrajectories(Line(g, "gt"), Line(e, "est"), se3).ate.rmse, 1.0);
 }
 
+TEST(Evaluate, Sim3HandComputedStretchedSquare) {
+  // GT (+-1, 0), (0, +-1); estimate stretched to (+-2, 0). Umeyama by hand: cov = diag(1, .5, 0),
+  // sigma_x^2 = 2.5, R = I, t = 0, c = 1.5 / 2.5 = 0.6 (applied to the estimate). Aligned
+  // estimate (+-1.2, 0), (0, +-.6): errors .2, .2, .4, .4.
+  const Trajectory gt = Line({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}}, "gt");
+  const Trajectory est = Line({{2, 0, 0}, {-2, 0, 0}, {0, 1, 0}, {0, -1, 0}}, "est");
+  const EvalResult r = EvaluateTrajectories(gt, est);
+  EXPECT_NEAR(r.scale, 0.6, 1e-15);
+  EXPECT_NEAR(r.ate.rmse, std::sqrt(0.1), 1e-15);
+  EXPECT_NEAR(r.ate.mean, 0.3, 1e-15);
+  EXPECT_NEAR(r.ate.median, 0.3, 1e-15);
+  EXPECT_NEAR(r.ate.std, 0.1, 1e-15);
+  EXPECT_NEAR(r.ate.min, 0.2, 1e-15);
+  EXPECT_NEAR(r.ate.max, 0.4, 1e-15);
+  // RPE on the aligned estimate: steps (-2.4, 0), (1.2, .6), (0, -1.2) against (-2, 0), (1, 1),
+  // (0, -2): errors .4, sqrt(.2), .8.
+  ASSERT_EQ(r.rpe_trans_errors_m.size(), 3u);
+  EXPECT_NEAR(r.rpe_trans_errors_m[0], 0.4, 1e-15);
+  EXPECT_NEAR(r.rpe_trans_errors_m[1], std::sqrt(0.2), 1e-15);
+  EXPECT_NEAR(r.rpe_trans_errors_m[2], 0.8, 1e-15);
+  EXPECT_NEAR(r.rpe_trans.rmse, std::sqrt((0.16 + 0.2 + 0.64) / 3.0), 1e-15);
+  // se3: c = 1, nothing moves: errors 1, 1, 0, 0.
+  EvalOptions se3;
+  se3.align = AlignMode::kSe3;
+  const EvalResult s = EvaluateTrajectories(gt, est, se3);
+  EXPECT_NEAR(s.ate.rmse, std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(s.scale, 1.0);
+}
+
 TEST(Evaluate, RpeInMetresOnAlignedEstimate) {
   // GT every 0.5 m along x; estimate at half scale. With sim3 the aligned estimate steps are
   // 0.5 m, so delta 1 m selects indices 2, 4, 6; with no alignment steps are 0.25 m: 4 only... 8.
