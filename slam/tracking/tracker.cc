@@ -96,6 +96,20 @@ TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb)
   const cv::Mat grey = ToGrey(image, rgb);
   Frame frame = MakeFrame(grey, timestamp_ns);
   if (flow_) flow_->PushFrame(grey);
+  return TrackPrepared(&frame);
+}
+
+TrackOutput Tracker::TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors,
+                                    int64_t timestamp_ns) {
+  StartNewMapIfLost(timestamp_ns);
+  if (flow_) flow_->ResetPrevious();
+  Frame frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors), camera_, pyramid_,
+              bounds_);
+  return TrackPrepared(&frame);
+}
+
+TrackOutput Tracker::TrackPrepared(Frame* frame_ptr) {
+  Frame& frame = *frame_ptr;
   TrackOutput out;
   out.n_features = frame.N();
   if (budget_) out.flow_budget = budget_->budget();

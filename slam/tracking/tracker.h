@@ -64,6 +64,9 @@ class Tracker {
 
   // One input image (grey or colour; rgb as Camera.RGB). Timestamps strictly increasing.
   TrackOutput Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb = false);
+  // A prepared frame: keypoints (measured pixels) and descriptors from any source, e.g. a
+  // simulator's ground-truth correspondences. The flow path is unavailable for such frames.
+  TrackOutput TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors, int64_t timestamp_ns);
   // A frame that could not be read: recorded as not tracked; the flow chain is broken.
   TrackOutput SkipFrame(int64_t timestamp_ns);
 
@@ -74,6 +77,7 @@ class Tracker {
   // tracker.cc
   void StartNewMapIfLost(int64_t timestamp_ns);
   Frame MakeFrame(const cv::Mat& grey, int64_t timestamp_ns);
+  TrackOutput TrackPrepared(Frame* frame);
   void TrackFrame(Frame* frame, TrackOutput* out);
   bool TrackReferenceKeyFrame(Frame* frame, TrackOutput* out);
   bool TrackWithMotionModel(Frame* frame, TrackOutput* out);
