@@ -25,6 +25,7 @@ constexpr int kMaxPointLights = 4;
 constexpr int kNoiseWidth = 1024;  // power of two, >= image width for no repeats
 constexpr int kNoiseHeight = 512;
 constexpr int kAeDownsample = 8;
+constexpr int kMaxGather = 16;  // sub-frames the reprojection blur traces
 
 GLuint Compile(GLenum type, const std::string& source) {
   GLuint shader = glCreateShader(type);
@@ -120,11 +121,12 @@ bool BoxVisible(const Eigen::Matrix4f& clip_from_world, const Eigen::Vector3f& l
 }
 
 struct ColorTarget {
-  GLuint fbo = 0, tex = 0, depth_rb = 0;
+  GLuint fbo = 0, tex = 0, depth_rb = 0, depth_tex = 0;
 };
 
+// Colour texture + optional depth (renderbuffer, or a sampleable texture with depth_texture).
 ColorTarget MakeTarget(int w, int h, GLenum internal_format, GLenum format, GLenum type,
-                       bool with_depth) {
+                       bool with_depth, bool depth_texture = false) {
   ColorTarget t;
   glGenTextures(1, &t.tex);
   glBindTexture(GL_TEXTURE_2D, t.tex);
@@ -136,7 +138,15 @@ ColorTarget MakeTarget(int w, int h, GLenum internal_format, GLenum format, GLen
   glGenFramebuffers(1, &t.fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.tex, 0);
-  if (with_depth) {
+  if (with_depth && depth_texture) {
+    glGenTextures(1, &t.depth_tex);
+    glBindTexture(GL_TEXTURE_2D, t.depth_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, w, h, 0, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT,
+                 nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, t.depth_tex, 0);
+  } else if (with_depth) {
     glGenRenderbuffers(1, &t.depth_rb);
     glBindRenderbuffer(GL_RENDERBUFFER, t.depth_rb);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
@@ -184,6 +194,7 @@ struct GlRenderer::Impl {
   Program scene[2][2];  // [fused][alpha test]
   Program sky[2], particle[2];  // [fused]
   Program accum, resolve, depth;
+  std::map<int, Program> gather;  // by sub-frame count, compiled on first use
   ColorTarget scene_target, accum_target, out_grey, out_rgba, depth_target, ae_target;
   GLuint last_tex = 0;  // float texture holding the last linear exposure
   std::vector<Batch> batches;
@@ -203,7 +214,10 @@ struct GlRenderer::Impl {
     accum.Make(Defines(), shaders::kFullscreenVertex, shaders::kAccumulateFragment);
     resolve.Make(Defines(), shaders::kFullscreenVertex, shaders::kResolveFragment);
     depth.Make(Defines(), shaders::kDepthVertex, shaders::kDepthFragment);
-    scene_target = MakeTarget(w, h, grey ? GL_R16F : GL_RGBA16F, GL_RGBA, GL_FLOAT, true);
+    scene_target = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA16F, GL_RGBA, GL_FLOAT, true, true);
+    glBindTexture(GL_TEXTURE_2D, scene_target.tex);  // bilinear taps for the reprojection blur
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     accum_target = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
     out_grey = MakeTarget(w, h, GL_R8, GL_RED, GL_UNSIGNED_BYTE, true);
     out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, true);
@@ -277,11 +291,13 @@ struct GlRenderer::Impl {
       glDeleteFramebuffers(1, &t->fbo);
       glDeleteTextures(1, &t->tex);
       if (t->depth_rb) glDeleteRenderbuffers(1, &t->depth_rb);
+      if (t->depth_tex) glDeleteTextures(1, &t->depth_tex);
     }
     for (Program* p : {&scene[0][0], &scene[0][1], &scene[1][0], &scene[1][1], &sky[0], &sky[1],
                        &particle[0], &particle[1], &accum, &resolve, &depth}) {
       glDeleteProgram(p->id);
     }
+    for (auto& [count, p] : gather) glDeleteProgram(p.id);
   }
 
   // Grey textures: sqrt of linear luminance in 8 bits (the shader squares it), plus alpha.
@@ -325,7 +341,7 @@ struct GlRenderer::Impl {
                      GL_UNSIGNED_BYTE, t.rgba.data());
       }
       glGenerateMipmap(GL_TEXTURE_2D);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
@@ -583,6 +599,58 @@ struct GlRenderer::Impl {
     last_tex = accum_target.tex;
   }
 
+  // Renders the middle pose once, then gathers every sub-frame from it (kGatherFragment).
+  void Reproject(const std::vector<Rigid3d>& poses, double time_s, const ColorTarget& out) {
+    const Rigid3d& mid = poses[poses.size() / 2];
+    RenderSubframe(mid, time_s, scene_target, false);
+    last_tex = scene_target.tex;
+    glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
+    glViewport(0, 0, w, h);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    const int count = std::min<int>(kMaxGather, static_cast<int>(poses.size()));
+    Program& prog = gather[count];
+    if (prog.id == 0) {
+      prog.Make(Defines() + "#define FUSED 1\n#define GATHER_COUNT " + std::to_string(count) + "\n",
+                shaders::kFullscreenVertex, shaders::kGatherFragment);
+    }
+    glUseProgram(prog.id);
+    Uniforms& u = prog.u;
+    const Rigid3d mid_from_world = mid.Inverse();
+    const size_t n = poses.size();
+    for (int e = 0; e < 2; ++e) {
+      const Rigid3d mid_from_sub = mid_from_world * poses[e == 0 ? 0 : n - 1];
+      const Eigen::Matrix3f r = mid_from_sub.RotationMatrix().cast<float>();
+      const std::string idx = "[" + std::to_string(e) + "]";
+      glUniformMatrix3fv(u[("u_rot" + idx).c_str()], 1, GL_FALSE, r.data());
+      SetVec3(u[("u_trans" + idx).c_str()], mid_from_sub.translation.cast<float>());
+    }
+    // Sub-frame parameters in [0, 1]; the rendered pose sits at tm.
+    const double tm = double(n / 2) / double(n - 1);
+    for (int k = 0; k < count; ++k) {
+      const double t = count == 1 ? tm : double(k) / double(count - 1);
+      const double l0 = (t - tm) * (t - 1.0) / tm;              // / ((0 - tm) (0 - 1))
+      const double l1 = t * (t - 1.0) / (tm * (tm - 1.0));
+      const double l2 = t * (t - tm) / (1.0 - tm);
+      glUniform3f(u[("u_basis[" + std::to_string(k) + "]").c_str()], float(l0), float(l1), float(l2));
+    }
+    glUniform4f(u["u_intrinsics"], float(camera.fx), float(camera.fy), float(camera.cx),
+                float(camera.cy));
+    glUniform2f(u["u_size"], float(w), float(h));
+    glUniform2f(u["u_near_far"], float(kNearM), float(kFarM));
+    glUniform1i(u["u_src"], 0);
+    glUniform1i(u["u_depth"], 2);
+    SetSensor(u);
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D, scene_target.depth_tex);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, noise_tex);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, scene_target.tex);
+    glBindVertexArray(empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
   cv::Mat ReadOutput(bool grey) {
     if (grey) {
       cv::Mat img(h, w, CV_8UC1);
@@ -635,8 +703,18 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
                       {base + m.indices[i], base + m.indices[i + 1], base + m.indices[i + 2]}});
     }
   }
-  std::stable_sort(tris.begin(), tris.end(), [](const Tri& a, const Tri& b) {
-    return a.material != b.material ? a.material < b.material : a.cell < b.cell;
+  // Material order: by draw_order, then index, so that the ground is drawn after what hides it.
+  std::vector<int> rank(d.materials.size());
+  {
+    std::vector<int> order(d.materials.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return d.materials[a].draw_order < d.materials[b].draw_order;
+    });
+    for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
+  }
+  std::stable_sort(tris.begin(), tris.end(), [&](const Tri& a, const Tri& b) {
+    return a.material != b.material ? rank[a.material] < rank[b.material] : a.cell < b.cell;
   });
   std::vector<uint32_t> indices;
   indices.reserve(tris.size() * 3);
@@ -696,7 +774,7 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
 void GlRenderer::SetLamps(const std::vector<PointLight>& lamps) { impl_->lamps = lamps; }
 
 cv::Mat GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s,
-                                   const SensorSettings& sensor) {
+                                   const SensorSettings& sensor, bool reproject) {
   Impl& d = *impl_;
   if (world_from_cam.empty()) throw std::invalid_argument("RenderExposure: no sub-frame poses");
   d.context.MakeCurrent();
@@ -706,6 +784,8 @@ cv::Mat GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, d
     // One pass: scene, sky and particles write the final 8-bit value.
     d.RenderSubframe(world_from_cam[0], time_s, out, true);
     d.last_tex = 0;
+  } else if (reproject) {
+    d.Reproject(world_from_cam, time_s, out);
   } else {
     d.RenderLinear(world_from_cam, time_s);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);

@@ -45,10 +45,12 @@ class GlRenderer {
   void SetLamps(const std::vector<PointLight>& lamps);
 
   // One exposure to 8 bits (CV_8UC1 grey or CV_8UC3 BGR). One pose: a single fused pass that
-  // writes sensor values directly. Several: sub-frames averaged in linear light (float
-  // targets), then gain, noise and encoding in a resolve pass. time_s moves rain and snow.
+  // writes sensor values directly. Several: every sub-frame rendered and averaged in linear
+  // light (float targets), then gain, noise and encoding in a resolve pass; or, with
+  // reproject, the middle pose rendered once and each sub-frame traced back into it through
+  // its depth (up to 16 sub-frames, ~5x cheaper). time_s moves rain and snow.
   cv::Mat RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s,
-                         const SensorSettings& sensor);
+                         const SensorSettings& sensor, bool reproject = false);
   // The same exposure in linear light only (metering, tests); read it with ReadLinear.
   void RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s);
   // Mean linear luminance of the last RenderLinear (from a 1/8 downsample).

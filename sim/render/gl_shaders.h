@@ -43,9 +43,12 @@ uniform float u_read_sigma;  // grey levels
 uniform ivec2 u_noise_offset;
 uniform sampler2D u_noise;   // 1024 x 512 x 2 standard normal values / 32 (snorm8)
 
+// sRGB encoding; above the linear toe a three-square-root fit (within 0.6 grey levels of the
+// exact 1.055 x^(1/2.4) - 0.055) is used: pow() is the single most expensive op on llvmpipe.
 float Srgb(float x) {
   x = clamp(x, 0.0, 1.0);
-  return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055;
+  float s1 = sqrt(x), s2 = sqrt(s1), s3 = sqrt(s2);
+  return x <= 0.0031308 ? 12.92 * x : 0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3;
 }
 float Encode(float x, float n_shot, float n_read) {
   x = max(x, 0.0);
@@ -252,6 +255,49 @@ in vec3 v_ray;
 uniform sampler2D u_src;
 out vec4 o_color;
 void main() { o_color = SensorOut(FETCHC(texelFetch(u_src, ivec2(gl_FragCoord.xy), 0))); }
+)";
+
+// Exposure blur by reprojection: every sub-frame pixel is traced back into one rendered frame
+// with that frame's depth (exact camera motion, approximate at occlusion edges), averaged in
+// linear light and encoded. mid_from_sub maps sub-frame camera points into the rendered one.
+inline constexpr const char* kGatherFragment = R"(
+in vec3 v_ray;
+uniform sampler2D u_src;    // rendered frame, linear
+uniform sampler2D u_depth;  // its depth buffer, [0, 1]
+uniform mat3 u_rot[2];      // first and last sub-frame: rendered_from_sub
+uniform vec3 u_trans[2];
+// Each pixel's image path over the exposure is the quadratic through its positions in the
+// first, rendered and last sub-frames; u_basis[k] are the Lagrange weights of sub-frame k.
+uniform vec3 u_basis[GATHER_COUNT];  // GATHER_COUNT is a compile-time constant
+uniform vec4 u_intrinsics;  // fx, fy, cx, cy
+uniform vec2 u_size;
+uniform vec2 u_near_far;
+out vec4 o_color;
+vec2 Project(vec3 p, vec2 fallback) {
+  return p.z > 0.01 ? vec2(u_intrinsics.x * p.x / p.z + u_intrinsics.z,
+                           u_intrinsics.y * p.y / p.z + u_intrinsics.w) : fallback;
+}
+void main() {
+  vec2 uv = gl_FragCoord.xy - 0.5;
+  vec3 ray = vec3((uv.x - u_intrinsics.z) / u_intrinsics.x, (uv.y - u_intrinsics.w) / u_intrinsics.y, 1.0);
+  float d = texelFetch(u_depth, ivec2(gl_FragCoord.xy), 0).r;
+  float n = u_near_far.x, f = u_near_far.y;
+  float z = 2.0 * n * f / ((f + n) - (2.0 * d - 1.0) * (f - n));
+  bool sky = d >= 1.0;
+  vec3 p = sky ? ray : z * ray;
+  float w = sky ? 0.0 : 1.0;
+  // Window coordinates (pixel centre + 0.5); nearest taps: bilinear ones would add blur.
+  vec2 q0 = Project(u_rot[0] * p + w * u_trans[0], uv) + 0.5;
+  vec2 q2 = Project(u_rot[1] * p + w * u_trans[1], uv) + 0.5;
+  vec2 q1 = uv + 0.5;
+  ivec2 hi = ivec2(u_size) - 1;
+  C sum = C(0.0);
+  for (int k = 0; k < GATHER_COUNT; ++k) {
+    vec3 b = u_basis[k];
+    sum += FETCHC(texelFetch(u_src, clamp(ivec2(b.x * q0 + b.y * q1 + b.z * q2), ivec2(0), hi), 0));
+  }
+  o_color = OUTPUT(sum * (1.0 / float(GATHER_COUNT)));
+}
 )";
 
 // Falling rain (lines) or snow (points) in a box that travels with the camera.

@@ -26,6 +26,7 @@ struct Material {
   float wet_response = 1.0f;           // how much rain darkens it and makes it shine (0 = none)
   bool double_sided = true;            // lit from both sides (thin walls, signs, leaves)
   bool alpha_test = false;             // texels with alpha < 0.5 are holes (leaves, fences)
+  int draw_order = 0;  // lower first; large, often hidden surfaces (ground) last for early depth
 };
 
 struct Mesh {

@@ -43,6 +43,37 @@ double MeanLinear(const cv::Mat& img) {
   return n > 0 ? sum / double(n) : 0.0;
 }
 
+// Largest image displacement (pixels) between two poses of points 2 m in front of the first
+// camera, over a 3 x 3 grid of pixels: a bound on the blur length of nearby ground.
+double ImageMotionPx(const PinholeCamera& cam, const Rigid3d& a, const Rigid3d& b) {
+  const Rigid3d b_from_a = b.Inverse() * a;
+  double worst = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector2d uv(cam.width * (0.1 + 0.4 * i), cam.height * (0.1 + 0.4 * j));
+      const Eigen::Vector3d p_in_b = b_from_a * (2.0 * cam.Unproject(uv));
+      if (p_in_b.z() < 0.1) return 1e9;
+      worst = std::max(worst, (cam.ProjectUnchecked(p_in_b) - uv).norm());
+    }
+  }
+  return worst;
+}
+
+// Evenly thinned poses so that consecutive ones are at most max_step_px apart in the image.
+std::vector<Rigid3d> AdaptSubframes(const std::vector<Rigid3d>& poses, const PinholeCamera& cam,
+                                    double max_step_px) {
+  const size_t n = poses.size();
+  if (n <= 2 || max_step_px <= 0) return poses;
+  const double motion = ImageMotionPx(cam, poses.front(), poses.back());
+  const size_t k = std::clamp<size_t>(static_cast<size_t>(std::ceil(motion / max_step_px)) + 1, 1, n);
+  if (k >= n) return poses;
+  std::vector<Rigid3d> out;
+  for (size_t i = 0; i < k; ++i) {
+    out.push_back(poses[static_cast<size_t>(std::lround((i + 0.5) * n / k - 0.5))]);
+  }
+  return out;
+}
+
 SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
   SceneGeometry g;
   g.textures.push_back(TextureFromBgr(
@@ -56,14 +87,17 @@ SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
   surface.uv_scale = {1.f, static_cast<float>(1.0 / kRoadTextureLengthM)};
   surface.snow_cover = 0.55f;  // driven-on: partly cleared
   surface.specular = 0.02f;
+  surface.draw_order = 1;
   Material& shoulder = g.materials[kShoulder];
   shoulder.texture = 1;
   shoulder.uv_scale = Eigen::Vector2f::Constant(static_cast<float>(1.0 / kShoulderTileM));
   shoulder.snow_cover = 0.9f;
+  shoulder.draw_order = 1;
   Material& ground = g.materials[kGround];
   ground.texture = 2;
   ground.uv_scale = Eigen::Vector2f::Constant(static_cast<float>(1.0 / kGroundTileM));
   ground.wet_response = 0.5f;
+  ground.draw_order = 2;
   for (const Mesh& m : road.meshes) {
     Require(m.material >= 0 && m.material < kNumRoadMaterials,
             "road mesh: material must be a RoadMaterial, got " + std::to_string(m.material));
@@ -84,6 +118,9 @@ void RendererOptions::Check() const {
           "conditions.weather: expected clear | rain | snow, got '" + weather + "'");
   Require(noise_sigma >= 0 && noise_sigma <= 50, "camera.noise_sigma: expected 0..50");
   Require(fps > 0, "camera.fps: expected > 0");
+  Require(max_subframe_step_px >= 0, "max_subframe_step_px: expected >= 0");
+  Require(blur == "render" || blur == "reproject",
+          "blur: expected render | reproject, got '" + blur + "'");
   Require(!scene.empty(), "scene: expected a scene name (or 'none')");
 }
 
@@ -141,7 +178,10 @@ cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam
   s.full_well_electrons = options_.shot_noise ? a.full_well_electrons : 0.f;
   s.read_sigma = static_cast<float>(options_.noise_sigma);
   s.seed = FrameSeed(options_.seed, frame_index);
-  cv::Mat img = d.gl->RenderExposure(world_from_cam_subframes, time_s, s);
+  const std::vector<Rigid3d> poses =
+      AdaptSubframes(world_from_cam_subframes, options_.camera, options_.max_subframe_step_px);
+  last_subframes_ = static_cast<int>(poses.size());
+  cv::Mat img = d.gl->RenderExposure(poses, time_s, s, options_.blur == "reproject");
   if (a.auto_exposure) {
     const double mean = MeanLinear(img) / s.gain;
     const float proposed =

@@ -49,6 +49,15 @@ struct RendererOptions {
   bool shot_noise = true;               // signal-dependent noise (grows with night-time gain)
   bool vignetting = true;               // darker image corners
   SceneGeometry extra_geometry;         // added to the scene as is (test markers, props)
+  // Exposure blur adapts the number of rendered sub-frames to the image-space motion: the
+  // given poses are thinned (evenly) until consecutive ones move the image by at most this
+  // many pixels (measured at 2 m depth over the image). 0 = always render every pose.
+  double max_subframe_step_px = 1.5;
+  // Exposure blur method: "render" draws every sub-frame (exact, occlusions included);
+  // "reproject" draws the middle sub-frame once and traces the others back into it through
+  // its depth (exact camera motion, approximate only at depth edges; about 4x faster, within
+  // ~1 grey level of "render" on average: tests/sim/render/appearance_test.cc).
+  std::string blur = "reproject";
   void Check() const;
 };
 
@@ -72,6 +81,8 @@ class SceneRenderer {
   const RendererOptions& options() const { return options_; }
   // Gain applied to the last exposure (auto exposure at night).
   float last_gain() const { return last_gain_; }
+  // Sub-frames actually rendered for the last exposure (see max_subframe_step_px).
+  int last_subframes() const { return last_subframes_; }
   // Linear radiance of an exposure before gain and noise, CV_32FC3 RGB (tests).
   cv::Mat RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
 
@@ -80,6 +91,7 @@ class SceneRenderer {
   RendererOptions options_;
   std::unique_ptr<Impl> impl_;
   float last_gain_ = 1.0f;
+  int last_subframes_ = 0;
 };
 
 }  // namespace abslam::sim

@@ -87,10 +87,11 @@ std::vector<Rigid3d> ExposurePoses(const Rigid3d& mid, double exposure_ms, int s
   return poses;
 }
 
-TEST(Exposure, BlurGrowsWithExposure) {
+void ExpectBlurGrowsWithExposure(const std::string& blur) {
   RendererOptions o = testing::Options("town");
   o.noise_sigma = 0.0;
   o.shot_noise = false;
+  o.blur = blur;
   const RoadGeometry road = TestRoute();
   SceneRenderer renderer(o, road);
   const Rigid3d mid = PoseAlong(road, 40.0);
@@ -98,9 +99,31 @@ TEST(Exposure, BlurGrowsWithExposure) {
   for (double exposure_ms : {0.0, 4.0, 8.0, 16.0}) {
     const cv::Mat img = renderer.RenderExposure(ExposurePoses(mid, exposure_ms, 16), 7);
     const double energy = GradientEnergy(img);
-    EXPECT_LT(energy, previous) << "exposure " << exposure_ms << " ms";
+    EXPECT_LT(energy, 0.97 * previous) << blur << ": exposure " << exposure_ms << " ms";
     previous = energy;
   }
+}
+
+TEST(Exposure, BlurGrowsWithExposureRendered) { ExpectBlurGrowsWithExposure("render"); }
+TEST(Exposure, BlurGrowsWithExposureReprojected) { ExpectBlurGrowsWithExposure("reproject"); }
+
+// The fast reprojection blur stays close to rendering every sub-frame.
+TEST(Exposure, ReprojectionMatchesRenderedBlur) {
+  const RoadGeometry road = TestRoute();
+  cv::Mat img[2];
+  for (int k = 0; k < 2; ++k) {
+    RendererOptions o = testing::Options("town");
+    o.noise_sigma = 0.0;
+    o.shot_noise = false;
+    o.blur = k == 0 ? "render" : "reproject";
+    SceneRenderer renderer(o, road);
+    img[k] = renderer.RenderExposure(ExposurePoses(PoseAlong(road, 40.0), 8.0, 8), 7);
+  }
+  cv::Mat diff;
+  cv::absdiff(img[0], img[1], diff);
+  EXPECT_LT(cv::mean(diff)[0], 2.0);
+  const double e0 = GradientEnergy(img[0]), e1 = GradientEnergy(img[1]);
+  EXPECT_NEAR(e1 / e0, 1.0, 0.1) << "rendered " << e0 << " reprojected " << e1;
 }
 
 TEST(Conditions, NightIsDarkerAndNoisierThanDay) {
