@@ -113,32 +113,50 @@ void Pad(Range& r, double fraction) {
 }
 
 // Maps data to pixels inside the plot box.
+// With log_y the y range is kept in log10 units and non-positive values map to NaN.
 struct Mapping {
   Box box;
   Range x, y;
+  bool log_y = false;
+  double TY(double v) const {
+    if (!log_y) return v;
+    return v > 0.0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
+  }
   double X(double v) const { return box.x + (v - x.lo) / (x.hi - x.lo) * box.w; }
-  double Y(double v) const { return box.y + box.h - (v - y.lo) / (y.hi - y.lo) * box.h; }
+  double Y(double v) const { return box.y + box.h - (TY(v) - y.lo) / (y.hi - y.lo) * box.h; }
 };
+
+bool Drawable(const Mapping& m, double x, double y) {
+  return std::isfinite(x) && std::isfinite(y) && std::isfinite(m.TY(y));
+}
 
 Mapping ComputeMapping(const Panel& p, const Box& plot_box) {
   Mapping m;
   m.box = plot_box;
+  m.log_y = p.log_y;
   for (const Series& s : p.series) {
     for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      if (!Drawable(m, s.x[i], s.y[i])) continue;
       m.x.Add(s.x[i]);
-      m.y.Add(s.y[i]);
+      m.y.Add(m.TY(s.y[i]));
     }
   }
-  for (const RefLine& l : p.ref_lines) (l.horizontal ? m.y : m.x).Add(l.value);
-  if (p.y_from_zero) m.y.Add(0.0);
+  for (const RefLine& l : p.ref_lines) {
+    if (l.horizontal) {
+      m.y.Add(m.TY(l.value));
+    } else {
+      m.x.Add(l.value);
+    }
+  }
+  const bool from_zero = p.y_from_zero && !p.log_y;
+  if (from_zero) m.y.Add(0.0);
   Pad(m.x, 0.03);
   Pad(m.y, 0.05);
-  if (p.y_from_zero && m.y.lo < 0.0 && m.y.lo + 0.05 * (m.y.hi - m.y.lo) >= 0.0) m.y.lo = 0.0;
+  if (from_zero && m.y.lo < 0.0 && m.y.lo + 0.05 * (m.y.hi - m.y.lo) >= 0.0) m.y.lo = 0.0;
   if (p.x_min) m.x.lo = *p.x_min;
   if (p.x_max) m.x.hi = *p.x_max;
-  if (p.y_min) m.y.lo = *p.y_min;
-  if (p.y_max) m.y.hi = *p.y_max;
+  if (p.y_min && std::isfinite(m.TY(*p.y_min))) m.y.lo = m.TY(*p.y_min);
+  if (p.y_max && std::isfinite(m.TY(*p.y_max))) m.y.hi = m.TY(*p.y_max);
   if (!(m.x.hi > m.x.lo)) m.x.hi = m.x.lo + 1.0;
   if (!(m.y.hi > m.y.lo)) m.y.hi = m.y.lo + 1.0;
   if (p.equal_aspect) {
@@ -170,7 +188,7 @@ void DrawSeries(cairo_t* cr, const Series& s, const Color& color, const Mapping&
   if (s.style != SeriesStyle::kScatter) {
     bool pen_down = false;
     for (size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+      if (!Drawable(m, s.x[i], s.y[i])) {
         pen_down = false;
         continue;
       }
@@ -187,7 +205,7 @@ void DrawSeries(cairo_t* cr, const Series& s, const Color& color, const Mapping&
   if (s.style != SeriesStyle::kLine) {
     cairo_set_line_width(cr, std::max(1.0, 0.6 * s.line_width));
     for (size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      if (!Drawable(m, s.x[i], s.y[i])) continue;
       DrawMarker(cr, s.marker, m.X(s.x[i]), m.Y(s.y[i]), s.marker_size);
     }
   }
@@ -287,10 +305,29 @@ void DrawLegend(cairo_t* cr, const Panel& p, const LegendLayout& l, double font)
   }
 }
 
+// Tick values for a log axis whose range is [lo, hi] in log10 units: decades, plus 2 and 5
+// multiples when fewer than three decades are visible.
+std::vector<double> LogTicks(double lo, double hi) {
+  std::vector<double> ticks;
+  if (!std::isfinite(lo) || !std::isfinite(hi) || hi <= lo) return ticks;
+  const bool dense = hi - lo < 3.0;
+  for (int k = static_cast<int>(std::floor(lo)); k <= static_cast<int>(std::ceil(hi)); ++k) {
+    for (double mult : {1.0, 2.0, 5.0}) {
+      if (mult != 1.0 && !dense) continue;
+      const double v = mult * std::pow(10.0, k);
+      const double lv = std::log10(v);
+      if (lv >= lo - 1e-12 && lv <= hi + 1e-12) ticks.push_back(v);
+    }
+  }
+  return ticks;
+}
+
 void DrawAxes(cairo_t* cr, const Panel& p, const Mapping& m, double font) {
   const Box& b = m.box;
   const std::vector<double> xt = NiceTicks(m.x.lo, m.x.hi, std::max(3, static_cast<int>(b.w / 90)));
-  const std::vector<double> yt = NiceTicks(m.y.lo, m.y.hi, std::max(3, static_cast<int>(b.h / 60)));
+  const std::vector<double> yt =
+      m.log_y ? LogTicks(m.y.lo, m.y.hi)
+              : NiceTicks(m.y.lo, m.y.hi, std::max(3, static_cast<int>(b.h / 60)));
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
   const double ystep = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
   cairo_set_line_width(cr, 1.0);
@@ -318,7 +355,7 @@ void DrawAxes(cairo_t* cr, const Panel& p, const Mapping& m, double font) {
     cairo_move_to(cr, b.x - 5, std::round(m.Y(v)) + 0.5);
     cairo_line_to(cr, b.x, std::round(m.Y(v)) + 0.5);
     cairo_stroke(cr);
-    DrawText(cr, FormatTick(v, ystep), b.x - 8, m.Y(v), 1.0, 0.5);
+    DrawText(cr, FormatTick(v, m.log_y ? v : ystep), b.x - 8, m.Y(v), 1.0, 0.5);
   }
   cairo_rectangle(cr, b.x + 0.5, b.y + 0.5, b.w, b.h);
   cairo_stroke(cr);

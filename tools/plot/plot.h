@@ -57,6 +57,7 @@ struct Panel {
   std::optional<double> x_min, x_max, y_min, y_max;
   bool y_from_zero = false;
   bool equal_aspect = false;  // one data unit is the same length on both axes (maps, top views)
+  bool log_y = false;         // logarithmic y axis; values <= 0 are not drawn
   bool grid = true;
   LegendPosition legend = LegendPosition::kBest;
 };

@@ -93,6 +93,35 @@ TEST(WritePng, MultiPanelFigure) {
   EXPECT_LT(png.non_white, 0.5);
 }
 
+TEST(WritePng, LogAxisStressCurve) {
+  // A stress-style curve: ATE against amplitude, log y, a vertical breakdown line.
+  Figure fig;
+  fig.title = "ATE against shake amplitude";
+  fig.width_px = 800;
+  fig.height_px = 500;
+  Panel p;
+  p.x_label = "shake amplitude";
+  p.y_label = "ATE rmse [m]";
+  p.log_y = true;
+  Series orb = LineSeries("orb", {0, 0.5, 1, 2, 4}, {0.05, 0.07, 0.3, 4.0, 0.0});  // 0: not drawn
+  orb.style = SeriesStyle::kLineAndMarkers;
+  Series ab = LineSeries("ab", {0, 0.5, 1, 2, 4}, {0.04, 0.05, 0.06, 0.2, 1.5});
+  ab.style = SeriesStyle::kLineAndMarkers;
+  ab.marker = Marker::kSquare;
+  p.series = {orb, ab};
+  RefLine breakdown;
+  breakdown.horizontal = false;
+  breakdown.value = 1.5;
+  breakdown.label = "orb breakdown";
+  p.ref_lines.push_back(breakdown);
+  fig.panels = {p};
+  const auto path = std::filesystem::path(::testing::TempDir()) / "plot_test_log.png";
+  WritePng(fig, path);
+  const Png png = Load(path);
+  EXPECT_EQ(png.width, 800);
+  EXPECT_GT(png.non_white, 0.01);
+}
+
 TEST(WritePng, InvalidFigureAndUnwritablePathThrow) {
   Figure fig;
   fig.rows = 1;
