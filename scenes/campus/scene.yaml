@@ -21,4 +21,4 @@ rows:
   - {assets: [wall], side: both, offset_m: 7.6, spacing_m: 6.2, probability: 0.7}
   - {assets: [tree_0, tree_1], side: both, offset_m: 5.0, spacing_m: 11, jitter_m: 3, probability: 0.8}
   - {assets: [office_0, office_1], side: both, offset_m: 13, spacing_m: 28, jitter_m: 2, probability: 0.85}
-lamps: {asset: lamp, spacing_m: 24, offset_m: 0.3, height_m: 4.5, head_out_m: 1.2, color: [40, 36, 30], range_m: 22}
+lamps: {asset: lamp, spacing_m: 24, offset_m: 0.3, height_m: 4.5, head_out_m: 1.2, color: [12, 11, 9], range_m: 20}

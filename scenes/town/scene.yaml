@@ -26,4 +26,4 @@ rows:
   - {assets: [tree_0, tree_1], side: both, offset_m: 3.4, spacing_m: 15, jitter_m: 3, probability: 0.75}
   - {assets: [sign_0, sign_1, sign_2, sign_3], side: both, offset_m: 0.5, spacing_m: 40, jitter_m: 8, probability: 0.8}
   - {assets: [bollard], side: both, offset_m: 0.35, spacing_m: 6, jitter_m: 1, probability: 0.35}
-lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.2, color: [60, 52, 38], range_m: 28}
+lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.2, color: [16, 14, 10], range_m: 25}

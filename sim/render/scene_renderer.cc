@@ -167,7 +167,7 @@ cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam
     // Like a real camera, the gain comes from the frames before; the first frame is metered.
     if (d.ae_gain <= 0.f) {
       d.gl->RenderLinear({world_from_cam_subframes[world_from_cam_subframes.size() / 2]}, time_s);
-      d.ae_gain = std::clamp(a.target_mean / std::max(d.gl->MeanLuminance(), 1e-6f), 1.0f, a.max_gain);
+      d.ae_gain = std::clamp(a.target_mean / std::max(d.gl->MeanLuminance(), 1e-6f), 0.5f, a.max_gain);
     }
     s.gain = d.ae_gain;
   }
@@ -185,7 +185,7 @@ cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam
   if (a.auto_exposure) {
     const double mean = MeanLinear(img) / s.gain;
     const float proposed =
-        std::clamp(a.target_mean / std::max(static_cast<float>(mean), 1e-6f), 1.0f, a.max_gain);
+        std::clamp(a.target_mean / std::max(static_cast<float>(mean), 1e-6f), 0.5f, a.max_gain);
     d.ae_gain = std::sqrt(d.ae_gain * proposed);  // half a step in log gain per frame
   }
   return img;

@@ -199,7 +199,7 @@ rows:
   - {assets: [tree_0, tree_1], side: both, offset_m: 3.4, spacing_m: 15, jitter_m: 3, probability: 0.75}
   - {assets: [sign_0, sign_1, sign_2, sign_3], side: both, offset_m: 0.5, spacing_m: 40, jitter_m: 8, probability: 0.8}
   - {assets: [bollard], side: both, offset_m: 0.35, spacing_m: 6, jitter_m: 1, probability: 0.35}
-lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.2, color: [60, 52, 38], range_m: 28}
+lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.2, color: [16, 14, 10], range_m: 25}
 )");
 }
 
@@ -294,7 +294,7 @@ rows:
   - {assets: [wall], side: both, offset_m: 7.6, spacing_m: 6.2, probability: 0.7}
   - {assets: [tree_0, tree_1], side: both, offset_m: 5.0, spacing_m: 11, jitter_m: 3, probability: 0.8}
   - {assets: [office_0, office_1], side: both, offset_m: 13, spacing_m: 28, jitter_m: 2, probability: 0.85}
-lamps: {asset: lamp, spacing_m: 24, offset_m: 0.3, height_m: 4.5, head_out_m: 1.2, color: [40, 36, 30], range_m: 22}
+lamps: {asset: lamp, spacing_m: 24, offset_m: 0.3, height_m: 4.5, head_out_m: 1.2, color: [12, 11, 9], range_m: 20}
 )");
 }
 
