@@ -123,7 +123,7 @@ int MergeReports(const MergeOptions& o) {
     json root;
     try {
       root = json::parse(ReadFileToString(file));
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e4002
       throw InputError(file.string() + ": not valid JSON: " + e.what());
     }
     if (!root.is_object() || !root.contains("results") || !root["results"].is_array()) {
