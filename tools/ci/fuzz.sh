@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan+UBSan, -DABSLAM_FUZZ=ON) in build-fuzz and runs each
 # for ABSLAM_FUZZ_SECONDS (default 20) from its committed seed corpus fuzz/corpus/<target>/ plus
-# fuzz/regressions/<target>/. New inputs go to a scratch corpus, never into the repo. A crash,
-# leak, timeout or sanitizer report fails; the reproducer is printed: copy it into
+# fuzz/regressions/<target>/, with the dictionary fuzz/dict/<target>.dict. New inputs go to a
+# scratch corpus, never into the repo. A crash, leak, timeout or sanitizer report fails; the
+# reproducer is printed: copy it into fuzz/open/<target>/ until the reader is fixed, then into
 # fuzz/regressions/<target>/ so that test_fuzz_replay keeps it fixed.
 # Usage: tools/ci/fuzz.sh [target ...]   (default: every target)
 set -euo pipefail
@@ -30,8 +31,10 @@ for t in "${TARGETS[@]}"; do
   mkdir -p "$work/corpus" "$work/artifacts"
   seeds=("fuzz/corpus/$t")
   [[ -d "fuzz/regressions/$t" ]] && seeds+=("fuzz/regressions/$t")
+  dict=()
+  [[ -f "fuzz/dict/$t.dict" ]] && dict=(-dict="fuzz/dict/$t.dict")
   start=$SECONDS
-  if "$BUILD_DIR/fuzz/fuzz_$t" "$work/corpus" "${seeds[@]}" -max_total_time="$SECONDS_EACH" \
+  if "$BUILD_DIR/fuzz/fuzz_$t" "$work/corpus" "${seeds[@]}" "${dict[@]}" -max_total_time="$SECONDS_EACH" \
       -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=16384 -print_final_stats=1 \
       -artifact_prefix="$work/artifacts/" >"$work/log.txt" 2>&1; then
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt")
@@ -40,8 +43,9 @@ for t in "${TARGETS[@]}"; do
     status=1
     echo "fuzz: $t FAILED after $((SECONDS - start)) s; reproducer(s):"
     ls "$work/artifacts/"* 2>/dev/null | sed 's/^/  /'
-    grep -E -m1 -A30 'ERROR: |runtime error|terminate called|==[0-9]+==' "$work/log.txt" | head -40
-    echo "  (copy the reproducer into fuzz/regressions/$t/ and fix the reader)"
+    grep -E 'what\(\)|SUMMARY|runtime error|ERROR: (Address|Leak|libFuzzer)|in abslam::' "$work/log.txt" |
+      head -12 | cut -c1-220 | sed 's/^/  /' 
+    echo "  (copy the reproducer into fuzz/open/$t/, and into fuzz/regressions/$t/ once fixed)"
   fi
 done
 exit $status
