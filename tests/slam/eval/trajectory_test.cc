@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <fstream>
 
 #include "slam/util/error.h"
@@ -83,7 +86,8 @@ TEST(TumReader, MissingFileNamesTheFile) {
 }
 
 TEST(TumReader, ReadsFile) {
-  const std::string path = testing::TempDir() + "/reader_test_traj.txt";
+  const std::string path =
+      testing::TempDir() + "/reader_test_traj_" + std::to_string(getpid()) + ".txt";
   {
     std::ofstream f(path);
     f << "0.5 1 2 3 0 0 0 1\n0.25 0 0 0 0 0 0 1\n";
@@ -93,6 +97,7 @@ TEST(TumReader, ReadsFile) {
   EXPECT_EQ(t.timestamps_s[0], 0.25);
   EXPECT_EQ(t.name, path);
   EXPECT_NEAR(PathLength(t), std::sqrt(14.0), 1e-15);
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <cairo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -84,13 +85,15 @@ TEST(WritePng, MultiPanelFigure) {
   b.legend = LegendPosition::kBottomLeft;
   b.series.push_back(ScatterSeries("pts", {0, 1, 2}, {0, 1, 0}));
   fig.panels = {a, b};
-  const auto path = std::filesystem::path(::testing::TempDir()) / "plot_test_multi.png";
+  const auto path = std::filesystem::path(::testing::TempDir()) /
+                    ("plot_test_multi_" + std::to_string(getpid()) + ".png");
   WritePng(fig, path);
   const Png png = Load(path);
   EXPECT_EQ(png.width, 900);
   EXPECT_EQ(png.height, 700);
   EXPECT_GT(png.non_white, 0.01);
   EXPECT_LT(png.non_white, 0.5);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove(path);
 }
 
 TEST(WritePng, LogAxisStressCurve) {
@@ -115,11 +118,13 @@ TEST(WritePng, LogAxisStressCurve) {
   breakdown.label = "orb breakdown";
   p.ref_lines.push_back(breakdown);
   fig.panels = {p};
-  const auto path = std::filesystem::path(::testing::TempDir()) / "plot_test_log.png";
+  const auto path = std::filesystem::path(::testing::TempDir()) /
+                    ("plot_test_log_" + std::to_string(getpid()) + ".png");
   WritePng(fig, path);
   const Png png = Load(path);
   EXPECT_EQ(png.width, 800);
   EXPECT_GT(png.non_white, 0.01);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove(path);
 }
 
 TEST(WritePng, InvalidFigureAndUnwritablePathThrow) {
