@@ -10,7 +10,7 @@ camera:
 road:
   route: [[0, 0], [100, 0], [180, 10], [260, 8], [310, -5]]
   width_m: 7
-  roughness: {amplitude_m: 0.004, wavelength_m: 3.0}
+  roughness: {amplitude_m: 0.004, wavelength_m: 5.0}
   bumps:
     - {at_m: 30, height_m: 0.10, length_m: 0.6}
     - {at_m: 55, height_m: 0.08, length_m: 0.9}
@@ -23,5 +23,5 @@ road:
     - {at_m: 230, height_m: 0.10, length_m: 0.6}
 shake:
   scale: 1.0
-  mount_vibration: {amplitude_deg: 0.2, freq_hz: 12}
+  mount_vibration: {amplitude_deg: 0.3, freq_hz: 12}
 conditions: {time: day, weather: snow}

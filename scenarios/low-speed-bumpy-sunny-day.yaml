@@ -10,7 +10,7 @@ camera:
   exposure_ms: 8
 road:
   route: [[0, 0], [20, 0], [35, 4], [55, 3]]
-  width_m: 4
+  width_m: 3.5
   roughness: {amplitude_m: 0.015, wavelength_m: 0.8}
   bumps:
     - {at_m: 12, height_m: 0.03, length_m: 0.3}

@@ -1,5 +1,5 @@
 # Paper situation "low speed, bumpy, sunny night": a small ground robot at 1.5 m/s on a
-# continuously rough path (1.5 cm, ~0.8 m wavelength) with a low camera on a vibrating mount.
+# continuously rough path (1.5 cm, ~0.8 m wavelength) with a low camera on a vibrating mount. Night: 16 ms exposure.
 name: low-speed-bumpy-sunny-night
 seed: 0
 duration_s: 20
@@ -7,10 +7,10 @@ scene: campus
 vehicle: {preset: robot, speed_mps: 1.5}
 camera:
   mount: {forward_m: 0.3, up_m: 0.45, pitch_deg: -8}
-  exposure_ms: 8
+  exposure_ms: 16
 road:
   route: [[0, 0], [20, 0], [35, 4], [55, 3]]
-  width_m: 4
+  width_m: 3.5
   roughness: {amplitude_m: 0.015, wavelength_m: 0.8}
   bumps:
     - {at_m: 12, height_m: 0.03, length_m: 0.3}

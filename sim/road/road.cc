@@ -1,5 +1,5 @@
 // Road surface and meshes. Rows (stations along s) are adaptive: 2.5 cm or finer across bumps,
-// lambda/8 where there is roughness, 0.5 m elsewhere; columns follow the roughness wavelength.
+// lambda/6 where there is roughness, 0.5 m elsewhere; columns follow the roughness wavelength.
 #include "sim/road/road.h"
 
 #include <algorithm>
@@ -110,7 +110,7 @@ std::vector<double> Road::RowStations() const {
   std::vector<double> rows;
   const double coarse = 0.5;
   const bool rough = !waves_.empty();
-  const double fine_rough = std::min(coarse, options_.roughness_wavelength_m / 8.0);
+  const double fine_rough = std::min(coarse, options_.roughness_wavelength_m / 6.0);
   // Roughness is resolved finely over the drivable part; the far ends stay coarse.
   const double rough_lo = -15.0, rough_hi = path_.length() + 15.0;
   double s = s0;
@@ -137,7 +137,7 @@ std::vector<double> Road::RowStations() const {
 
 std::vector<double> Road::CarriagewayColumns() const {
   const double w = options_.width_m;
-  const double step = waves_.empty() ? w / 4.0 : std::min(w / 4.0, options_.roughness_wavelength_m / 8.0);
+  const double step = waves_.empty() ? w / 4.0 : std::min(w / 4.0, options_.roughness_wavelength_m / 6.0);
   const int n = std::max(2, int(std::ceil(w / step)));
   std::vector<double> d;
   for (int j = 0; j <= n; ++j) d.push_back(0.5 * w - w * j / n);  // left edge to right edge
