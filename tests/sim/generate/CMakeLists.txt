@@ -1,3 +1,6 @@
 # Runs the abslam binary (built by the tools/ target): bad-input matrix, determinism, SIGINT.
 abslam_test(NAME test_sim_generate SOURCES generate_test.cc DEPS LABELS unit)
 add_dependencies(test_sim_generate abslam)
+# Rendered generation (OSMesa): short, but not a unit test.
+abslam_test(NAME test_sim_generate_render SOURCES generate_render_test.cc DEPS slam_io opencv_core LABELS scenario)
+add_dependencies(test_sim_generate_render abslam)
