@@ -25,12 +25,17 @@ size_t NearestIndex(const std::vector<double>& stamps, double query) {
 }  // namespace
 
 Association AssociateByTimestamp(const std::vector<double>& gt_stamps_s,
-                                 const std::vector<double>& est_stamps_s, double max_diff_s) {
+                                 const std::vector<double>& est_stamps_s, double max_diff_s,
+                                 double est_offset_s) {
   Association association;
   if (gt_stamps_s.empty() || est_stamps_s.empty()) return association;
   const bool est_longer = est_stamps_s.size() > gt_stamps_s.size();
   const std::vector<double>& shorter = est_longer ? gt_stamps_s : est_stamps_s;
-  const std::vector<double>& longer = est_longer ? est_stamps_s : gt_stamps_s;
+  std::vector<double> longer = est_longer ? est_stamps_s : gt_stamps_s;
+  // evo shifts the longer list: by +offset when it is the estimate, by -offset when it is GT.
+  if (est_offset_s != 0.0) {
+    for (double& t : longer) t += est_longer ? est_offset_s : -est_offset_s;
+  }
   for (size_t i = 0; i < shorter.size(); ++i) {
     const size_t j = NearestIndex(longer, shorter[i]);
     if (std::abs(longer[j] - shorter[i]) <= max_diff_s) {

@@ -23,8 +23,10 @@ struct Association {
 // evo's associate_trajectories: walks the shorter list (the estimate when both have the same
 // length); for each stamp takes the nearest stamp of the other list (the earliest on a tie) and
 // keeps the pair when |dt| <= max_diff_s. Not one-to-one. Both lists sorted ascending.
+// `est_offset_s` is added to the estimate's stamps (evo --t_offset), applied as evo does.
 Association AssociateByTimestamp(const std::vector<double>& gt_stamps_s,
-                                 const std::vector<double>& est_stamps_s, double max_diff_s);
+                                 const std::vector<double>& est_stamps_s, double max_diff_s,
+                                 double est_offset_s = 0.0);
 
 enum class AlignMode { kSim3, kSe3, kNone };
 const char* AlignModeName(AlignMode mode);  // "sim3" | "se3" | "none"

@@ -73,6 +73,7 @@ void EvalOptions::Check() const {
         std::isfinite(delta) && delta > 0.0,
         "--delta with --delta-unit m must be a positive distance, got " + std::to_string(delta));
   }
+  Require(std::isfinite(t_offset_s), "--t-offset must be a finite number of seconds");
   Require(min_pairs >= 1, "min_pairs must be at least 1");
 }
 
@@ -81,8 +82,8 @@ EvalResult EvaluateTrajectories(const Trajectory& gt, const Trajectory& est,
   options.Check();
   RequireNotEmpty(gt, "ground-truth");
   RequireNotEmpty(est, "estimated");
-  const Association assoc =
-      AssociateByTimestamp(gt.timestamps_s, est.timestamps_s, options.max_diff_s);
+  const Association assoc = AssociateByTimestamp(gt.timestamps_s, est.timestamps_s,
+                                                 options.max_diff_s, options.t_offset_s);
   Require(assoc.size() > 0, "no overlapping timestamps: no pose of " + est.name + " (" +
                                 Range(est) + ") is within --max-diff " +
                                 Number(options.max_diff_s) + " s of a pose of " + gt.name + " (" +

@@ -20,6 +20,7 @@ struct EvalOptions {
   double delta = 1.0;                  // RPE pair spacing, in delta_unit
   DeltaUnit delta_unit = DeltaUnit::kFrames;
   double max_diff_s = 0.01;  // association window, |dt| <= max_diff_s
+  double t_offset_s = 0.0;   // added to the estimate's timestamps before association
   size_t min_pairs = 3;      // fewer matched pairs is an input error
   void Check() const;        // throws InputError naming the flag
 };

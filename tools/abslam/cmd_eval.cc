@@ -17,6 +17,7 @@ struct EvalArgs {
   double delta = 1.0;
   std::string delta_unit = "f";
   double max_diff_s = 0.01;
+  double t_offset_s = 0.0;
   std::string json_path, plot_path;
 };
 
@@ -30,6 +31,7 @@ int RunEval(const EvalArgs& a) {
   options.delta_unit = a.delta_unit == "f" ? eval::DeltaUnit::kFrames : eval::DeltaUnit::kMetres;
   options.delta = a.delta;
   options.max_diff_s = a.max_diff_s;
+  options.t_offset_s = a.t_offset_s;
   options.Check();
   const eval::Trajectory gt = eval::ReadTumTrajectory(a.gt_path);
   const eval::Trajectory est = eval::ReadTumTrajectory(a.est_path);
@@ -62,6 +64,10 @@ Command AddEval(CLI::App& parent) {
       ->add_option("--delta-unit", args->delta_unit, "RPE spacing unit: f (frames) or m (metres)")
       ->capture_default_str();
   cmd.app->add_option("--max-diff", args->max_diff_s, "association window in seconds")
+      ->capture_default_str();
+  cmd.app
+      ->add_option("--t-offset", args->t_offset_s,
+                   "seconds added to the estimate's timestamps before association (evo --t_offset)")
       ->capture_default_str();
   cmd.app->add_option("--json", args->json_path, "write the results as JSON (SPEC section 5)");
   cmd.app->add_option("--plot", args->plot_path, "write a PNG: top-down view and ATE along time");

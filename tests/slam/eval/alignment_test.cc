@@ -52,6 +52,16 @@ TEST(Association, WalksTheShorterListEstimateOnEqualLength) {
   EXPECT_EQ(a.est_index[1], 1u);
 }
 
+TEST(Association, OffsetIsAddedToEstimateStamps) {
+  // Estimate clock 10 s behind: offset +10 aligns it, whichever list is longer.
+  Association a = AssociateByTimestamp({10.0, 11.0, 12.0}, {0.0, 1.0, 2.0}, 0.01, 10.0);
+  EXPECT_EQ(a.size(), 3u);
+  a = AssociateByTimestamp({10.0, 11.0}, {0.0, 1.0, 2.0}, 0.01, 10.0);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a.est_index[1], 1u);
+  EXPECT_EQ(AssociateByTimestamp({10.0, 11.0}, {0.0, 1.0, 2.0}, 0.01).size(), 0u);
+}
+
 TEST(Association, EmptyAndNoOverlap) {
   EXPECT_EQ(AssociateByTimestamp({}, {1.0}, 0.01).size(), 0u);
   EXPECT_EQ(AssociateByTimestamp({1.0, 2.0}, {10.0, 11.0}, 0.01).size(), 0u);
