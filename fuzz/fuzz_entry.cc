@@ -134,7 +134,7 @@ int FuzzResultsJson(const uint8_t* data, size_t size) {
 
 const std::vector<Target>& Targets() {
   static const std::vector<Target> targets = {
-      {"scenario", FuzzScenario},         {"tum_trajectory", FuzzTumTrajectory},
+      {"scenario", FuzzScenario},          {"tum_trajectory", FuzzTumTrajectory},
       {"settings_yaml", FuzzSettingsYaml}, {"euroc_sensor_yaml", FuzzEurocSensorYaml},
       {"kitti_calib", FuzzKittiCalib},     {"results_json", FuzzResultsJson},
   };
