@@ -9,7 +9,7 @@ PACKAGES=(
   libbullet-dev libassimp-dev libosmesa6-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
   libgtest-dev libbenchmark-dev
-  libcairo2-dev
+  libcairo2-dev libssl-dev
   parallel
 )
 # Optional extras: pass --with-extras for the report screenshot check and fuzzing.

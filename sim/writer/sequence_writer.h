@@ -70,7 +70,7 @@ class SequenceWriter {
 
   const std::filesystem::path& out_dir() const { return out_dir_; }
   const std::filesystem::path& temp_dir() const { return temp_dir_; }
-  double encode_seconds() const;  // encoder thread busy time so far
+  double encode_seconds() const;  // CPU time the encoder threads spent so far
 
   static std::string ImageName(int64_t timestamp_ns);    // "0000000000033333333.png"
   static std::string TumSeconds(int64_t timestamp_ns);   // "0.033333333"

@@ -1,7 +1,11 @@
-// Straightforward SHA-256 compression function over 64-byte blocks.
+// Straightforward SHA-256 compression function over 64-byte blocks; whole buffers go through
+// OpenSSL's EVP (SHA-NI accelerated, ~4x faster) when the build has it.
 #include "sim/writer/sha256.h"
 
 #include <cstring>
+#ifdef ABSLAM_HAVE_OPENSSL
+#include <openssl/evp.h>
+#endif
 
 namespace abslam::sim {
 namespace {
@@ -96,6 +100,19 @@ std::string Sha256::HexDigest() {
 }
 
 std::string Sha256Hex(const void* data, size_t size) {
+#ifdef ABSLAM_HAVE_OPENSSL
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  if (EVP_Digest(data, size, md, &n, EVP_sha256(), nullptr) == 1 && n == 32) {
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    for (unsigned int i = 0; i < n; ++i) {
+      out += hex[md[i] >> 4];
+      out += hex[md[i] & 0xF];
+    }
+    return out;
+  }
+#endif
   Sha256 s;
   s.Update(data, size);
   return s.HexDigest();

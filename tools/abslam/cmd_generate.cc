@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -95,7 +96,7 @@ class ImageSource {
 };
 
 struct Costs {
-  double physics_s = 0.0, render_s = 0.0;
+  double physics_s = 0.0, render_s = 0.0, setup_s = 0.0;
 };
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -121,18 +122,19 @@ int RunGenerate(const GenerateArgs& args) {
     spdlog::warn("camera.rolling_shutter_ms is stored but not rendered yet (global shutter images)");
   }
 
+  Costs costs;
   sim::WriterOptions wopt;
   wopt.force = args.force;
   sim::SequenceWriter writer(args.out, wopt);
   std::signal(SIGINT, OnGenerateSignal);
   std::signal(SIGTERM, OnGenerateSignal);
   ImageSource source(scenario, camera, road, args);
+  costs.setup_s = Since(wall0);
 
   const double h = plan.substep_s();
   const double exposure_s = scenario.camera.exposure_ms * 1e-3;
   const int64_t half_exposure_steps = int64_t(std::ceil(0.5 * exposure_s / h)) + 1;
   sim::VehicleSim vehicle(road, sim::VehicleSimOptionsFromScenario(scenario, h));
-  Costs costs;
   auto t0 = Clock::now();
   vehicle.Start(-half_exposure_steps - 1);
   sim::StateHistory history;
@@ -206,11 +208,14 @@ int RunGenerate(const GenerateArgs& args) {
   writer.Finish(meta);
   const double wall = Since(wall0);
   const double n = double(meta.frames.size());
+  timespec cpu{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
   std::printf("generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps "
-              "(per frame: physics %.2f ms, render %.2f ms, encode %.2f ms on the writer thread%s) -> %s\n",
+              "(per frame: physics %.2f ms, render %.2f ms, encode %.2f ms cpu on the writer thread; "
+              "process cpu %.2f s, set-up %.2f s%s) -> %s\n",
               meta.frames.size(), path_length, meta.simulated_s, wall, n / wall, 1e3 * costs.physics_s / n,
-              1e3 * costs.render_s / n, 1e3 * writer.encode_seconds() / n,
-              source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+              1e3 * costs.render_s / n, 1e3 * writer.encode_seconds() / n, double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec,
+              costs.setup_s, source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
   return 0;
 }
 
