@@ -74,15 +74,15 @@ TEST(Physics, CarPresetNumbers) {
   EXPECT_GT(car.max_suspension_force_n, 3.0 * k * car.mass_kg * car.suspension_travel_m);
 }
 
-TEST(Physics, RobotShakesMoreOnRoughGround) {
+double PitchSwingOnRoughGround(const std::string& preset, double up_m) {
   Scenario s;
   s.name = "t";
   s.speed_mps = 1.5;
-  s.vehicle_preset = "robot";
+  s.vehicle_preset = preset;
   s.road.bumps.clear();
   s.road.roughness_amplitude_m = 0.01;
   s.road.roughness_wavelength_m = 1.0;
-  s.camera.mount.up_m = 0.4;
+  s.camera.mount.up_m = up_m;
   const Road road({{0, 0}, {60, 0}}, RoadOptionsFromScenario(s));
   VehicleSim sim(road, VehicleSimOptionsFromScenario(s, 1.0 / 600.0));
   sim.Start();
@@ -92,8 +92,37 @@ TEST(Physics, RobotShakesMoreOnRoughGround) {
     lo = std::min(lo, p);
     hi = std::max(hi, p);
   }
-  std::printf("robot pitch swing on 1 cm roughness: %.3f deg\n", hi - lo);
-  EXPECT_GT(hi - lo, 1.0);
+  return hi - lo;
+}
+
+TEST(Physics, RobotShakesMoreOnRoughGround) {
+  const double robot = PitchSwingOnRoughGround("robot", 0.4);
+  const double car = PitchSwingOnRoughGround("car", 1.6);
+  std::printf("pitch swing on 1 cm roughness at 1.5 m/s: robot %.3f deg, car %.3f deg\n", robot, car);
+  EXPECT_GT(robot, 1.0);
+  EXPECT_GT(robot, 3.0 * car);
+}
+
+TEST(Physics, DriverFollowsSharpTurns) {
+  const Scenario s = LoadScenario(std::string(ABSLAM_SOURCE_DIR) + "/scenarios/sharp-turns.yaml");
+  const Road road(s.road.route, RoadOptionsFromScenario(s));
+  VehicleSim sim(road, VehicleSimOptionsFromScenario(s, 1.0 / 600.0));
+  sim.Start();
+  double max_offset = 0.0, min_speed = 1e9, max_yaw_rate = 0.0, s_hint = 0.0;
+  while (sim.state().s_m < road.length() - 1.0 && sim.state().t_s < 60.0) {
+    const SubstepState& st = sim.Step();
+    const Eigen::Vector2d p = st.world_from_body.translation.head<2>();
+    s_hint = road.path().Project(p, s_hint, 3.0);
+    max_offset = std::max(max_offset, (p - road.path().Position(s_hint)).norm());
+    min_speed = std::min(min_speed, st.speed_mps);
+    max_yaw_rate = std::max(max_yaw_rate, std::abs(st.omega_world.z()));
+  }
+  std::printf("sharp turns: max offset %.3f m, min speed %.2f m/s, max yaw rate %.1f deg/s, %.1f s\n", max_offset,
+              min_speed, max_yaw_rate * kRadToDeg, sim.state().t_s);
+  EXPECT_GE(sim.state().s_m, road.length() - 1.0);
+  EXPECT_LT(max_offset, 0.6);
+  EXPECT_GT(min_speed, 4.0);
+  EXPECT_GT(max_yaw_rate * kRadToDeg, 20.0);
 }
 
 }  // namespace
