@@ -599,11 +599,12 @@ struct GlRenderer::Impl {
     last_tex = accum_target.tex;
   }
 
-  // Renders the middle pose once, then gathers every sub-frame from it (kGatherFragment).
-  void Reproject(const std::vector<Rigid3d>& poses, double time_s, const ColorTarget& out) {
+  void DrawExposure(const std::vector<Rigid3d>& poses, double time_s, bool reproject, int row0,
+                    int row1);
+
+  // Traces every sub-frame back into the rendered middle pose (kGatherFragment) and encodes.
+  void Gather(const std::vector<Rigid3d>& poses, const ColorTarget& out) {
     const Rigid3d& mid = poses[poses.size() / 2];
-    RenderSubframe(mid, time_s, scene_target, false);
-    last_tex = scene_target.tex;
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
     glViewport(0, 0, w, h);
     glDisable(GL_DEPTH_TEST);
@@ -773,34 +774,65 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
 
 void GlRenderer::SetLamps(const std::vector<PointLight>& lamps) { impl_->lamps = lamps; }
 
-cv::Mat GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s,
-                                   const SensorSettings& sensor, bool reproject) {
-  Impl& d = *impl_;
-  if (world_from_cam.empty()) throw std::invalid_argument("RenderExposure: no sub-frame poses");
-  d.context.MakeCurrent();
-  d.sensor = sensor;
-  const ColorTarget& out = d.grey ? d.out_grey : d.out_rgba;
-  if (world_from_cam.size() == 1) {
+void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double time_s,
+                                    bool reproject, int row0, int row1) {
+  const ColorTarget& out = grey ? out_grey : out_rgba;
+  // Rows [row0, row1) only (GL row = image row). The reprojection reads neighbours: its
+  // rendered frame covers a margin of rows around the band.
+  const bool band = row0 > 0 || row1 < h;
+  const int margin = reproject ? 48 : 0;
+  auto scissor = [&](int extra) {
+    if (!band) return;
+    glEnable(GL_SCISSOR_TEST);
+    const int r0 = std::max(0, row0 - extra), r1 = std::min(h, row1 + extra);
+    glScissor(0, r0, w, r1 - r0);
+  };
+  if (poses.size() == 1) {
+    scissor(0);
     // One pass: scene, sky and particles write the final 8-bit value.
-    d.RenderSubframe(world_from_cam[0], time_s, out, true);
-    d.last_tex = 0;
+    RenderSubframe(poses[0], time_s, out, true);
+    last_tex = 0;
   } else if (reproject) {
-    d.Reproject(world_from_cam, time_s, out);
+    scissor(margin);
+    RenderSubframe(poses[poses.size() / 2], time_s, scene_target, false);
+    last_tex = scene_target.tex;
+    scissor(0);
+    Gather(poses, out);
   } else {
-    d.RenderLinear(world_from_cam, time_s);
+    scissor(0);
+    RenderLinear(poses, time_s);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
-    glViewport(0, 0, d.w, d.h);
+    glViewport(0, 0, w, h);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
-    glUseProgram(d.resolve.id);
-    glUniform1i(d.resolve.u["u_src"], 0);
-    d.SetSensor(d.resolve.u);
+    glUseProgram(resolve.id);
+    glUniform1i(resolve.u["u_src"], 0);
+    SetSensor(resolve.u);
     glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, d.noise_tex);
+    glBindTexture(GL_TEXTURE_2D, noise_tex);
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, d.last_tex);
-    glBindVertexArray(d.empty_vao);
+    glBindTexture(GL_TEXTURE_2D, last_tex);
+    glBindVertexArray(empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glDisable(GL_SCISSOR_TEST);
+}
+
+cv::Mat GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s,
+                                   const SensorSettings& sensor, bool reproject) {
+  return RenderRows({world_from_cam}, time_s, sensor, reproject);
+}
+
+cv::Mat GlRenderer::RenderRows(const std::vector<std::vector<Rigid3d>>& poses_per_band,
+                               double time_s, const SensorSettings& sensor, bool reproject) {
+  Impl& d = *impl_;
+  if (poses_per_band.empty()) throw std::invalid_argument("RenderRows: no bands");
+  d.context.MakeCurrent();
+  d.sensor = sensor;
+  const int bands = static_cast<int>(poses_per_band.size());
+  for (int b = 0; b < bands; ++b) {
+    if (poses_per_band[b].empty()) throw std::invalid_argument("RenderRows: band without poses");
+    d.DrawExposure(poses_per_band[b], time_s, reproject, b * d.h / bands, (b + 1) * d.h / bands);
   }
   return d.ReadOutput(d.grey);
 }

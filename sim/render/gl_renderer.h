@@ -51,6 +51,10 @@ class GlRenderer {
   // its depth (up to 16 sub-frames, ~5x cheaper). time_s moves rain and snow.
   cv::Mat RenderExposure(const std::vector<Rigid3d>& world_from_cam, double time_s,
                          const SensorSettings& sensor, bool reproject = false);
+  // Rolling shutter: the image split into equal bands of rows, top to bottom; band b is
+  // exposed with its own sub-frame poses (rows [b*H/B, (b+1)*H/B)).
+  cv::Mat RenderRows(const std::vector<std::vector<Rigid3d>>& poses_per_band, double time_s,
+                     const SensorSettings& sensor, bool reproject = false);
   // The same exposure in linear light only (metering, tests); read it with ReadLinear.
   void RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s);
   // Mean linear luminance of the last RenderLinear (from a 1/8 downsample).

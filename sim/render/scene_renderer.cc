@@ -158,6 +158,22 @@ SceneRenderer::~SceneRenderer() = default;
 cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam_subframes,
                                       int64_t frame_index) {
   Require(!world_from_cam_subframes.empty(), "RenderExposure: no sub-frame poses");
+  return RenderBands({world_from_cam_subframes}, frame_index);
+}
+
+cv::Mat SceneRenderer::RenderRollingShutter(
+    const std::vector<std::vector<Rigid3d>>& world_from_cam_per_band, int64_t frame_index) {
+  Require(!world_from_cam_per_band.empty(), "RenderRollingShutter: no row bands");
+  Require(static_cast<int>(world_from_cam_per_band.size()) <= options_.camera.height,
+          "RenderRollingShutter: more bands than rows");
+  for (const auto& band : world_from_cam_per_band) {
+    Require(!band.empty(), "RenderRollingShutter: a row band without poses");
+  }
+  return RenderBands(world_from_cam_per_band, frame_index);
+}
+
+cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& bands,
+                                   int64_t frame_index) {
   Impl& d = *impl_;
   const Appearance& a = d.appearance;
   const double time_s = static_cast<double>(frame_index) / options_.fps;
@@ -166,7 +182,8 @@ cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam
   if (a.auto_exposure) {
     // Like a real camera, the gain comes from the frames before; the first frame is metered.
     if (d.ae_gain <= 0.f) {
-      d.gl->RenderLinear({world_from_cam_subframes[world_from_cam_subframes.size() / 2]}, time_s);
+      const std::vector<Rigid3d>& mid = bands[bands.size() / 2];
+      d.gl->RenderLinear({mid[mid.size() / 2]}, time_s);
       d.ae_gain = std::clamp(a.target_mean / std::max(d.gl->MeanLuminance(), 1e-6f), 0.5f, a.max_gain);
     }
     s.gain = d.ae_gain;
@@ -178,10 +195,13 @@ cv::Mat SceneRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam
   s.full_well_electrons = options_.shot_noise ? a.full_well_electrons : 0.f;
   s.read_sigma = static_cast<float>(options_.noise_sigma);
   s.seed = FrameSeed(options_.seed, frame_index);
-  const std::vector<Rigid3d> poses =
-      AdaptSubframes(world_from_cam_subframes, options_.camera, options_.max_subframe_step_px);
-  last_subframes_ = static_cast<int>(poses.size());
-  cv::Mat img = d.gl->RenderExposure(poses, time_s, s, options_.blur == "reproject");
+  std::vector<std::vector<Rigid3d>> thinned;
+  last_subframes_ = 0;
+  for (const auto& band : bands) {
+    thinned.push_back(AdaptSubframes(band, options_.camera, options_.max_subframe_step_px));
+    last_subframes_ = std::max(last_subframes_, static_cast<int>(thinned.back().size()));
+  }
+  cv::Mat img = d.gl->RenderRows(thinned, time_s, s, options_.blur == "reproject");
   if (a.auto_exposure) {
     const double mean = MeanLinear(img) / s.gain;
     const float proposed =

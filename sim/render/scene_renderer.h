@@ -75,6 +75,13 @@ class SceneRenderer {
   // frame_index seeds the per-frame noise so that output is deterministic.
   cv::Mat RenderExposure(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
 
+  // Rolling shutter: the rows are split into B equal bands, top to bottom (band b covers rows
+  // [b*H/B, (b+1)*H/B)); band b is exposed with its own sub-frame poses, which the caller takes
+  // at that band's row time (e.g. t_row = t_first_row + row * line_delay). One band per row is
+  // exact and slow (geometry is drawn once per band); 16-32 bands are a good compromise.
+  cv::Mat RenderRollingShutter(const std::vector<std::vector<Rigid3d>>& world_from_cam_per_band,
+                               int64_t frame_index);
+
   // Metric depth along the optical axis (CV_32F, metres, 0 where nothing was hit).
   cv::Mat RenderDepth(const Rigid3d& world_from_cam);
 
@@ -87,6 +94,8 @@ class SceneRenderer {
   cv::Mat RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
 
  private:
+  cv::Mat RenderBands(const std::vector<std::vector<Rigid3d>>& bands, int64_t frame_index);
+
   struct Impl;
   RendererOptions options_;
   std::unique_ptr<Impl> impl_;

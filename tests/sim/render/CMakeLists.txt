@@ -1,3 +1,5 @@
 abslam_test(NAME test_render_projection SOURCES projection_test.cc DEPS sim_render LABELS unit)
 abslam_test(NAME test_render_appearance SOURCES appearance_test.cc DEPS sim_render ${OpenCV_LIBS}
             LABELS scenario)
+abslam_test(NAME test_render_rolling_shutter SOURCES rolling_shutter_test.cc DEPS sim_render
+            LABELS unit)
