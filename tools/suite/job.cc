@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "sim/scenario/scenario.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 
@@ -148,6 +149,8 @@ SuiteInput LoadScenario(const fs::path& path) {
   if (!std::regex_match(in.name, kName)) {
     throw InputError(path.string() + ": name: '" + in.name + "' must match [a-z0-9-]+");
   }
+  // The generator's own strict schema: unknown keys, wrong types, values out of range.
+  sim::ParseScenario(in.content, path.string());
   return in;
 }
 

@@ -56,9 +56,8 @@ struct Shard {
 // Parses "K/N". Throws InputError ("--shard 3/2: expected K/N with 1 <= K <= N").
 Shard ParseShard(const std::string& text);
 
-// Reads a scenario file: YAML that parses, with a `name` matching [a-z0-9-]+. Throws
-// InputError naming the file (and the key) when it does not. Full schema validation is
-// generate's; its exit 2 then fails the job with the message in the log.
+// Reads a scenario file and validates it with the generator's strict schema (sim/scenario).
+// Throws InputError naming the file and the key path when it does not validate.
 SuiteInput LoadScenario(const std::filesystem::path& path);
 
 // A recorded sequence folder for stress/shake: must hold groundtruth.txt. Throws InputError.

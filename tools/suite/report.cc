@@ -209,7 +209,7 @@ td.x{text-align:center;color:#a00;font-weight:bold}tr.reg td,td.reg{background:#
 .pass{color:#176b17;font-weight:bold}.failed{color:#a00;font-weight:bold}.regression{color:#c00;font-weight:bold}
 .meta{font-size:13px;color:#444;line-height:1.6}.warn{background:#fff3cd;border:1px solid #e0c060;padding:6px 10px;margin:6px 0}
 .plots{display:flex;flex-wrap:wrap;gap:12px}.plots figure{margin:0;border:1px solid #ddd;padding:6px}
-.plots img{width:440px;height:auto}figcaption{font-size:12px;text-align:center}code{font-size:12px})";
+.plots img{width:600px;max-width:100%;height:auto}figcaption{font-size:12px;text-align:center}code{font-size:12px})";
 
 std::string StatusSpan(const std::string& s) { return "<span class=\"" + s + "\">" + s + "</span>"; }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
@@ -121,9 +122,10 @@ double Get(const Record& r, const char* key, const char* sub = nullptr) {
 
 }  // namespace
 
-const BaselineEntry* Baseline::Find(const std::string& scenario, const std::string& mode) const {
+const BaselineEntry* Baseline::Find(const std::string& scenario, const std::string& mode,
+                                    std::optional<double> duration_s) const {
   for (const auto& e : entries) {
-    if (e.scenario == scenario && e.mode == mode) return &e;
+    if (e.scenario == scenario && e.mode == mode && e.duration_s == duration_s) return &e;
   }
   return nullptr;
 }
@@ -148,16 +150,17 @@ Baseline LoadBaseline(const fs::path& path) {
   for (size_t i = 0; i < root["runs"].size(); ++i) {
     const json& r = root["runs"][i];
     const std::string p = "runs[" + std::to_string(i) + "]";
-    s.OnlyKeys(r, p, {"scenario", "mode", "completion", "ate_pct", "rpe", "tolerance"});
+    s.OnlyKeys(r, p, {"scenario", "mode", "duration_s", "completion", "ate_pct", "rpe", "tolerance"});
     BaselineEntry e;
     e.scenario = s.String(r, p, "scenario");
     e.mode = s.String(r, p, "mode");
     if (e.mode != "orb" && e.mode != "ab") s.Fail(p + ".mode", "expected orb or ab");
+    if (r.contains("duration_s")) e.duration_s = s.Number(r, p, "duration_s");
     e.completion = s.Number(r, p, "completion");
     e.ate_pct = s.Number(r, p, "ate_pct");
     e.rpe = s.Number(r, p, "rpe");
     if (r.contains("tolerance")) e.tolerance = s.ParseTolerance(r["tolerance"], p + ".tolerance");
-    if (b.Find(e.scenario, e.mode)) s.Fail(p, "duplicate entry for " + e.scenario + "/" + e.mode);
+    if (b.Find(e.scenario, e.mode, e.duration_s)) s.Fail(p, "duplicate entry for " + e.scenario + "/" + e.mode);
     b.entries.push_back(e);
   }
   return b;
@@ -167,15 +170,16 @@ std::string BaselineToJson(const Baseline& b) {
   json runs = json::array();
   std::vector<BaselineEntry> sorted = b.entries;
   std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) {
-    return std::tie(x.scenario, x.mode) < std::tie(y.scenario, y.mode);
+    return std::make_tuple(x.scenario, x.duration_s.value_or(1e18), x.mode) <
+           std::make_tuple(y.scenario, y.duration_s.value_or(1e18), y.mode);
   });
   auto round6 = [](double v) { return std::round(v * 1e6) / 1e6; };
   for (const auto& e : sorted) {
-    json r = {{"scenario", e.scenario},
-              {"mode", e.mode},
-              {"completion", round6(e.completion)},
+    json r = {{"scenario", e.scenario}, {"mode", e.mode}};
+    if (e.duration_s) r["duration_s"] = *e.duration_s;
+    r.update(json{{"completion", round6(e.completion)},
               {"ate_pct", round6(e.ate_pct)},
-              {"rpe", round6(e.rpe)}};
+              {"rpe", round6(e.rpe)}});
     if (e.tolerance) r["tolerance"] = ToleranceJson(*e.tolerance);
     runs.push_back(r);
   }
@@ -191,6 +195,7 @@ void UpdateBaseline(const std::vector<Record>& records, Baseline* baseline) {
     BaselineEntry e;
     e.scenario = r["scenario"].get<std::string>();
     e.mode = r["mode"].get<std::string>();
+    if (r.contains("duration_s") && r["duration_s"].is_number()) e.duration_s = r["duration_s"].get<double>();
     e.completion = Get(r, "completion");
     if (!std::isfinite(e.completion)) e.completion = 0.0;
     e.ate_pct = Get(r, "ate_pct");
@@ -200,7 +205,7 @@ void UpdateBaseline(const std::vector<Record>& records, Baseline* baseline) {
     if (!std::isfinite(e.rpe)) e.rpe = 1e6;
     bool replaced = false;
     for (auto& old : baseline->entries) {
-      if (old.scenario == e.scenario && old.mode == e.mode) {
+      if (old.scenario == e.scenario && old.mode == e.mode && old.duration_s == e.duration_s) {
         e.tolerance = old.tolerance;
         old = e;
         replaced = true;
@@ -220,7 +225,9 @@ void AssignStatus(const Baseline* baseline, Record* record) {
   r.erase("regressed");
   r.erase("baseline");
   if (!baseline || r.contains("amplitude")) return;
-  const BaselineEntry* e = baseline->Find(r.value("scenario", ""), r.value("mode", ""));
+  std::optional<double> duration;
+  if (r.contains("duration_s") && r["duration_s"].is_number()) duration = r["duration_s"].get<double>();
+  const BaselineEntry* e = baseline->Find(r.value("scenario", ""), r.value("mode", ""), duration);
   if (!e) return;
   const Tolerance tol = e->tolerance.value_or(baseline->default_tolerance);
   r["baseline"] = {{"completion", e->completion}, {"ate_pct", e->ate_pct}, {"rpe", e->rpe}};

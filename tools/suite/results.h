@@ -40,6 +40,7 @@ struct Tolerance {
 
 struct BaselineEntry {
   std::string scenario, mode;
+  std::optional<double> duration_s;  // set: figures of runs cut with --duration (short suites)
   double completion = 0.0, ate_pct = 0.0, rpe = 0.0;  // rpe = rpe_trans.rmse
   std::optional<Tolerance> tolerance;                 // overrides the file's default
 };
@@ -47,7 +48,8 @@ struct BaselineEntry {
 struct Baseline {
   Tolerance default_tolerance;
   std::vector<BaselineEntry> entries;
-  const BaselineEntry* Find(const std::string& scenario, const std::string& mode) const;
+  const BaselineEntry* Find(const std::string& scenario, const std::string& mode,
+                            std::optional<double> duration_s = std::nullopt) const;
 };
 
 // Strict reader: a parse error or an unknown/mistyped key throws InputError naming the file and

@@ -111,6 +111,7 @@ Record BaseRecord(const Job& job) {
   r["mode"] = job.mode;
   if (job.amplitude) r["amplitude"] = *job.amplitude;
   if (job.seed) r["seed"] = *job.seed;
+  if (job.duration_s) r["duration_s"] = *job.duration_s;
   r["job_id"] = job.Id();
   r["job_index"] = job.index;
   r["cache_key"] = job.CacheKey();

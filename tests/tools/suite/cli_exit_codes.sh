@@ -19,6 +19,7 @@ mkdir -p "$T/scen"
 printf 'name: good\n# fake: ate=0.4\n' > "$T/scen/good.yaml"
 printf 'name: Bad Name\n' > "$T/bad.yaml"
 printf '{"abslam_baseline": 1, "runs": [' > "$T/broken.json"
+printf 'name: typo\nroad:\n  bumps:\n    - {at_m: 40, height_m: high}\n' > "$T/typo.yaml"
 common=(--abslam "$FAKE" --cache "$T/cache" -j 2 --duration 5)
 expect 2 "3/2" -- "$ABSLAM" suite "$T/scen" --shard 3/2 "${common[@]}" --report "$T/r"
 expect 2 "unknown mode 'fast'" -- "$ABSLAM" suite "$T/scen" --modes orb,fast "${common[@]}" --report "$T/r"
@@ -27,6 +28,7 @@ expect 2 "bad.yaml" -- "$ABSLAM" suite "$T/scen" "$T/bad.yaml" "${common[@]}" --
 [[ -e "$T/r/results.json" ]] && { echo "FAIL: a bad scenario without --keep-going still ran"; fail=1; }
 expect 2 "bad.yaml" -- "$ABSLAM" suite "$T/scen" "$T/bad.yaml" --keep-going "${common[@]}" --report "$T/r"
 [[ -e "$T/r/results.json" ]] || { echo "FAIL: --keep-going did not run the valid scenarios"; fail=1; }
+expect 2 "bumps\[0\].height_m" -- "$ABSLAM" suite "$T/typo.yaml" "${common[@]}" --report "$T/r"
 expect 2 "nothing.yaml" -- "$ABSLAM" suite "$T/nothing.yaml" "${common[@]}" --report "$T/r"
 expect 2 "results.json" -- "$ABSLAM" suite merge "$T/nowhere" --report "$T/m"
 expect 2 "amplitudes" -- "$ABSLAM" stress "$T/scen/good.yaml" --amplitudes 1,x "${common[@]}" --report "$T/s"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The suite through the real generate -> run -> eval (CTest labels `scenario` and `full`).
 #   suite_short.sh ABSLAM SOURCE_DIR OUT_DIR short|full
-# short: two shipped scenarios cut to a few seconds, both modes, no baseline; asserts the report
+# short: two shipped scenarios cut to 2.5 s, both modes, compared with the baseline entries
+#        recorded for that duration (duration_s in scenarios/baseline.json); asserts the report
 #        contract, then --resume re-runs nothing. full: every shipped scenario against
 #        scenarios/baseline.json (exit 1 on a regression). Exit 77 (skipped) while generate or
 #        run is not built yet.
@@ -15,10 +16,11 @@ if [[ $KIND == full ]]; then
   exec "$ABSLAM" suite scenarios -j "$(nproc)" --report "$OUT/suite-full" --cache "$OUT/suite-cache"
 fi
 rm -rf "$OUT/suite-short"
-"$ABSLAM" suite scenarios/default.yaml scenarios/low-speed-bumpy-sunny-day.yaml --duration 2.5 --no-baseline \
+"$ABSLAM" suite scenarios/default.yaml scenarios/low-speed-bumpy-sunny-day.yaml --duration 2.5 \
   -j "$(nproc)" --timeout 600 --report "$OUT/suite-short" --cache "$OUT/suite-cache"
 rc=$?
-[[ $rc -le 1 ]] || { echo "suite exit $rc"; exit 1; }
+# Exit 1 = a regression against the committed short-run entries of scenarios/baseline.json.
+[[ $rc -eq 0 ]] || { echo "suite exit $rc"; exit 1; }
 python3 - "$OUT/suite-short" <<'PY' || exit 1
 import json, os, sys
 d = sys.argv[1]
@@ -36,6 +38,6 @@ assert "<table" in html and "http://" not in html and "https://" not in html
 PY
 # Everything is complete: --resume runs no job.
 "$ABSLAM" suite scenarios/default.yaml scenarios/low-speed-bumpy-sunny-day.yaml --duration 2.5 --no-baseline \
-  --resume --report "$OUT/suite-short" --cache "$OUT/suite-cache" > "$OUT/suite-short/resume.txt" 2>&1
+  --resume --no-baseline --report "$OUT/suite-short" --cache "$OUT/suite-cache" > "$OUT/suite-short/resume.txt" 2>&1
 [[ $(grep -c "resume: keeping" "$OUT/suite-short/resume.txt") -eq 4 ]] || { cat "$OUT/suite-short/resume.txt"; exit 1; }
 echo "suite short: ok"

@@ -202,7 +202,9 @@ TEST_F(SuiteTest, BaselineRegressionExitsOneAndUpdateRewritesIt) {
   EXPECT_EQ(RunSuite(o), 0);
   const Baseline b = LoadBaseline(root_ / "baseline.json");
   ASSERT_EQ(b.entries.size(), 2u);
-  EXPECT_NEAR(b.Find("one", "ab")->ate_pct, 0.8, 1e-9);
+  EXPECT_EQ(b.Find("one", "ab"), nullptr);  // entries are per duration: these runs were cut to 10 s
+  ASSERT_NE(b.Find("one", "ab", 10.0), nullptr);
+  EXPECT_NEAR(b.Find("one", "ab", 10.0)->ate_pct, 0.8, 1e-9);
   EXPECT_EQ(RunSuite(Options()), 0);  // same figures: pass
   // The scenario gets worse: ATE doubles beyond the tolerance.
   std::ofstream(root_ / "scen/one.yaml") << "name: one\n# fake: ate=0.8\n";
@@ -224,6 +226,15 @@ TEST_F(SuiteTest, BadInputThrowsNamingTheItem) {
     EXPECT_NE(std::string(e.what()).find("broken.yaml"), std::string::npos) << e.what();
   }
   EXPECT_EQ(Calls("generate"), 0);  // nothing ran
+  std::ofstream(root_ / "typo.yaml") << "name: typo\nvehicle: {preset: car, sped_mps: 3}\n";
+  SuiteOptions typo = Options();
+  typo.inputs = {(root_ / "typo.yaml").string()};
+  try {
+    RunSuite(typo);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.sped_mps"), std::string::npos) << e.what();
+  }
   SuiteOptions o = Options();
   o.keep_going = true;
   EXPECT_EQ(RunSuite(o), 2);
@@ -290,6 +301,34 @@ TEST_F(SuiteTest, StressFindsTheBreakdownAmplitudePerMode) {
   EXPECT_NE(ReadFileToString(root_ / "stress/index.html").find("<svg"), std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(root_ / "stress/stress.svg"));
   EXPECT_EQ(Calls("generate"), 5);  // one sequence per amplitude
+}
+
+TEST_F(SuiteTest, StressOnARecordedSequenceShakesEachAmplitudeAndSeed) {
+  const fs::path seq = root_ / "kitti-like";
+  fs::create_directories(seq / "image_0");
+  {
+    std::ofstream gt(seq / "groundtruth.txt");
+    for (int i = 0; i < 20; ++i) gt << i << ".0 " << i << " 0 0 0 0 0 1\n";
+  }
+  StressOptions o;
+  o.input = seq.string();
+  o.amplitudes = "0,2";
+  o.seeds = 2;
+  o.runner.abslam_exe = kFake;
+  o.runner.report_dir = root_ / "stress";
+  o.runner.cache_dir = root_ / "cache";
+  o.runner.parallel = 2;
+  EXPECT_EQ(RunStress(o), 0);
+  const json res = Results("stress");
+  EXPECT_EQ(res["results"].size(), 8u);
+  EXPECT_EQ(Calls("shake"), 4);  // one shaken copy per amplitude and seed, shared by the modes
+  EXPECT_EQ(Calls("generate"), 0);
+  EXPECT_EQ(res["stress"]["breakdown"]["orb"], 2.0);
+  EXPECT_TRUE(res["stress"]["breakdown"]["ab"].is_null());
+  EXPECT_EQ(res["stress"]["rows"][1]["modes"]["orb"]["runs"], 2);
+  EXPECT_EQ(res["stress"]["rows"][1]["modes"]["orb"]["runs_ok"], 0);
+  EXPECT_NE(res["stress"]["unit"].get<std::string>().find("degrees"), std::string::npos);
+  EXPECT_TRUE(Find(res, "kitti-like__a2__s1__ab").is_object());
 }
 
 }  // namespace
