@@ -96,10 +96,16 @@ class ImageSource {
 };
 
 struct Costs {
-  double physics_s = 0.0, render_s = 0.0, setup_s = 0.0;
+  double physics_s = 0.0, render_s = 0.0, render_cpu_s = 0.0, setup_s = 0.0;
 };
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 void Progress(bool show, int64_t frame, int64_t total, double s_m) {
   if (!show || (frame % 10 != 0 && frame + 1 != total)) return;
@@ -167,10 +173,12 @@ int RunGenerate(const GenerateArgs& args) {
       frame.exposure_poses.push_back(t == mid->t_s ? mid->world_from_cam : history.CameraAt(t));
     }
     t0 = Clock::now();
+    const double cpu0 = ThreadCpuSeconds();
     const cv::Mat image = source.Exposure(frame.exposure_poses, k);
     cv::Mat depth;
     if (args.depth) depth = source.Depth(frame.world_from_cam);
     costs.render_s += Since(t0);
+    costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
     writer.AddImage(frame.timestamp_ns, image);
     if (args.depth) writer.AddDepth(frame.timestamp_ns, depth);
     meta.frames.push_back(std::move(frame));
@@ -211,10 +219,10 @@ int RunGenerate(const GenerateArgs& args) {
   timespec cpu{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
   std::printf("generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps "
-              "(per frame: physics %.2f ms, render %.2f ms, encode %.2f ms cpu on the writer thread; "
-              "process cpu %.2f s, set-up %.2f s%s) -> %s\n",
+              "(per frame: physics %.2f ms, render %.2f ms (%.2f ms cpu in this thread), encode %.2f ms cpu "
+              "on the writer thread; process cpu %.2f s, set-up %.2f s%s) -> %s\n",
               meta.frames.size(), path_length, meta.simulated_s, wall, n / wall, 1e3 * costs.physics_s / n,
-              1e3 * costs.render_s / n, 1e3 * writer.encode_seconds() / n, double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec,
+              1e3 * costs.render_s / n, 1e3 * costs.render_cpu_s / n, 1e3 * writer.encode_seconds() / n, double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec,
               costs.setup_s, source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
   return 0;
 }
