@@ -1,6 +1,8 @@
 // abslam generate SCENARIO.yaml -o SEQ_DIR: scenario -> road -> physics -> sensors -> render ->
 // writer (SPEC.md sections 1-3). Simulation and rendering run on this thread; PNG encoding on
 // the writer's thread behind a bounded queue. SIGINT/SIGTERM remove the partial output.
+// camera.rolling_shutter_ms > 0: rows are read out top to bottom over that time; the frame
+// timestamp and its ground-truth pose are those of the middle row.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -116,6 +118,24 @@ void Progress(bool show, int64_t frame, int64_t total, double s_m) {
   std::fflush(stderr);
 }
 
+// Bands of rows rendered at their own readout times and stacked (16 bands: one render each).
+cv::Mat RollingShutterExposure(ImageSource& source, const sim::StateHistory& history, const PinholeCamera& camera,
+                               double t_mid_s, double exposure_s, double readout_s, int64_t index) {
+  const int bands = std::min(16, camera.height);
+  cv::Mat out;
+  for (int b = 0; b < bands; ++b) {
+    const int r0 = camera.height * b / bands, r1 = camera.height * (b + 1) / bands;
+    const double row = 0.5 * (r0 + r1 - 1);
+    const double t_band = t_mid_s + (row / std::max(1, camera.height - 1) - 0.5) * readout_s;
+    std::vector<Rigid3d> poses;
+    for (double t : sim::ExposureTimes(t_band, exposure_s)) poses.push_back(history.CameraAt(t));
+    const cv::Mat img = source.Exposure(poses, index);
+    if (out.empty()) out.create(img.size(), img.type());
+    img.rowRange(r0, r1).copyTo(out.rowRange(r0, r1));
+  }
+  return out;
+}
+
 int RunGenerate(const GenerateArgs& args) {
   const auto wall0 = Clock::now();
   sim::Scenario scenario = sim::LoadScenario(args.scenario);
@@ -124,9 +144,6 @@ int RunGenerate(const GenerateArgs& args) {
   const sim::Road road(scenario.road.route, sim::RoadOptionsFromScenario(scenario));
   const PinholeCamera camera =
       PinholeCamera::FromHfov(scenario.camera.width, scenario.camera.height, scenario.camera.hfov_deg);
-  if (scenario.camera.rolling_shutter_ms > 0.0) {
-    spdlog::warn("camera.rolling_shutter_ms is stored but not rendered yet (global shutter images)");
-  }
 
   Costs costs;
   sim::WriterOptions wopt;
@@ -139,7 +156,10 @@ int RunGenerate(const GenerateArgs& args) {
 
   const double h = plan.substep_s();
   const double exposure_s = scenario.camera.exposure_ms * 1e-3;
-  const int64_t half_exposure_steps = int64_t(std::ceil(0.5 * exposure_s / h)) + 1;
+  // Rolling shutter: rows read out top to bottom over readout_s; the timestamp (and the GT pose)
+  // belongs to the middle row. Rendered as horizontal bands, each at its own exposure time.
+  const double readout_s = scenario.camera.rolling_shutter_ms * 1e-3;
+  const int64_t half_exposure_steps = int64_t(std::ceil(0.5 * (exposure_s + readout_s) / h)) + 1;
   sim::VehicleSim vehicle(road, sim::VehicleSimOptionsFromScenario(scenario, h));
   auto t0 = Clock::now();
   vehicle.Start(-half_exposure_steps - 1);
@@ -174,7 +194,9 @@ int RunGenerate(const GenerateArgs& args) {
     }
     t0 = Clock::now();
     const double cpu0 = ThreadCpuSeconds();
-    const cv::Mat image = source.Exposure(frame.exposure_poses, k);
+    const cv::Mat image = readout_s > 0.0 ? RollingShutterExposure(source, history, camera, mid->t_s, exposure_s,
+                                                                   readout_s, k)
+                                          : source.Exposure(frame.exposure_poses, k);
     cv::Mat depth;
     if (args.depth) depth = source.Depth(frame.world_from_cam);
     costs.render_s += Since(t0);
