@@ -55,7 +55,7 @@ std::vector<SequenceFrame> ReadEurocIndex(const fs::path& csv, const fs::path& i
     const std::string name = comma == std::string::npos ? "" : Trim(text.substr(comma + 1));
     if (!ns || name.empty()) {
       throw InputError(Where(csv, line.number) + ": expected '<timestamp_ns>,<filename>', got '" +
-                       text + "'");
+                       text.substr(0, 100) + (text.size() > 100 ? "...'" : "'"));
     }
     AddFrame(csv, line.number, *ns, image_dir / name, &frames);
   }
@@ -74,7 +74,7 @@ std::vector<SequenceFrame> ReadTumIndex(const fs::path& rgb_txt, const fs::path&
         fields.size() >= 2 ? ParseSecondsToNs(fields[0]) : std::nullopt;
     if (!ns) {
       throw InputError(Where(rgb_txt, line.number) + ": expected '<seconds> <image path>', got '" +
-                       text + "'");
+                       text.substr(0, 100) + (text.size() > 100 ? "...'" : "'"));
     }
     AddFrame(rgb_txt, line.number, *ns, root / fields[1], &frames);
   }
@@ -91,7 +91,7 @@ std::vector<SequenceFrame> ReadKittiIndex(const fs::path& times_txt, const fs::p
     const std::optional<int64_t> ns = ParseSecondsToNs(text);
     if (!ns) {
       throw InputError(Where(times_txt, line.number) + ": expected a time in seconds, got '" +
-                       text + "'");
+                       text.substr(0, 100) + (text.size() > 100 ? "...'" : "'"));
     }
     char name[32];
     std::snprintf(name, sizeof(name), "%06zu.png", frames.size());
