@@ -19,7 +19,8 @@ MountVibration::MountVibration(const MountVibrationOptions& options)
   options_.Check();
 }
 
-void MountVibration::Step(double h, const Eigen::Vector3d& alpha_body, const Eigen::Vector3d& accel_body) {
+void MountVibration::Step(double h, const Eigen::Vector3d& alpha_body,
+                          const Eigen::Vector3d& accel_body) {
   if (!enabled()) return;
   const double w = 2.0 * 3.14159265358979323846 * options_.freq_hz;
   const double z = options_.damping_ratio;
@@ -31,7 +32,8 @@ void MountVibration::Step(double h, const Eigen::Vector3d& alpha_body, const Eig
   // Base excitation: a camera on a flexible arm lags the chassis rotation, and vertical /
   // lateral acceleration bends the arm (pitch from vertical, roll from lateral).
   const Eigen::Vector3d motion(-alpha_body.x() + accel_body.y() / options_.lever_m,
-                               -alpha_body.y() - accel_body.z() / options_.lever_m, -alpha_body.z());
+                               -alpha_body.y() - accel_body.z() / options_.lever_m,
+                               -alpha_body.z());
   // Half-step exact-ish integration: semi-implicit Euler (stable for w h < 2).
   for (int a = 0; a < 3; ++a) {
     const double u = motion[a] + axis_gain[a] * sigma * normal_(rng_);

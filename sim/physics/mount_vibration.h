@@ -13,7 +13,7 @@ struct MountVibrationOptions {
   double amplitude_rad = 0.0;  // pitch amplitude of the noise part (RMS * sqrt 2), times scale
   double freq_hz = 12.0;
   double damping_ratio = 0.1;
-  double lever_m = 0.3;        // cantilever length coupling chassis acceleration into rotation
+  double lever_m = 0.3;  // cantilever length coupling chassis acceleration into rotation
   uint64_t seed = 0;
   void Check() const;
 };

@@ -26,9 +26,12 @@ double VehiclePreset::DampingPerMass() const {
 double VehiclePreset::StaticSag() const { return kG / (4.0 * StiffnessPerMass()); }
 
 void VehiclePreset::Check() const {
-  Require(mass_kg > 0 && wheel_radius_m > 0 && suspension_rest_m > 0, "vehicle preset: expected positive sizes");
-  Require(StaticSag() < suspension_rest_m, "vehicle preset: static sag exceeds the suspension rest length");
-  Require(suspension_travel_m < suspension_rest_m, "vehicle preset: travel must be below the rest length");
+  Require(mass_kg > 0 && wheel_radius_m > 0 && suspension_rest_m > 0,
+          "vehicle preset: expected positive sizes");
+  Require(StaticSag() < suspension_rest_m,
+          "vehicle preset: static sag exceeds the suspension rest length");
+  Require(suspension_travel_m < suspension_rest_m,
+          "vehicle preset: travel must be below the rest length");
 }
 
 VehiclePreset CarPreset() {

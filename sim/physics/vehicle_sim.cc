@@ -3,9 +3,9 @@
 // z up); the body frame reported outside is x forward, y left, z up.
 #include "sim/physics/vehicle_sim.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
 #include <BulletDynamics/Vehicle/btRaycastVehicle.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,8 +19,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 const btCollisionObject* g_ground_object = nullptr;
 
-bool AdjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int part0, int index0,
-                         const btCollisionObjectWrapper* w1, int part1, int index1) {
+bool AdjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int part0,
+                         int index0, const btCollisionObjectWrapper* w1, int part1, int index1) {
   if (w1->getCollisionObject() == g_ground_object) {
     btAdjustInternalEdgeContacts(cp, w1, w0, part1, index1);
   } else if (w0->getCollisionObject() == g_ground_object) {
@@ -44,7 +44,8 @@ Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 void VehicleSimOptions::Check() const {
   preset.Check();
   vibration.Check();
-  Require(substep_s > 0.0 && substep_s <= 1.0 / 240.0 + 1e-12, "physics substep: expected <= 1/240 s");
+  Require(substep_s > 0.0 && substep_s <= 1.0 / 240.0 + 1e-12,
+          "physics substep: expected <= 1/240 s");
   Require(speed_mps > 0.0, "vehicle.speed_mps: expected > 0");
   Require(warmup_steps >= 0, "warm-up: expected >= 0 substeps");
 }
@@ -89,7 +90,10 @@ VehicleSimOptions VehicleSimOptionsFromScenario(const Scenario& s, double subste
 }
 
 VehicleSim::VehicleSim(const Road& road, const VehicleSimOptions& options)
-    : road_(road), options_(options), bt_(std::make_unique<Bullet>()), vibration_(options.vibration) {
+    : road_(road),
+      options_(options),
+      bt_(std::make_unique<Bullet>()),
+      vibration_(options.vibration) {
   options_.Check();
   const VehiclePreset& p = options_.preset;
   Bullet& b = *bt_;
@@ -115,7 +119,8 @@ VehicleSim::VehicleSim(const Road& road, const VehicleSimOptions& options)
   b.edge_info = std::make_unique<btTriangleInfoMap>();
   btGenerateInternalEdgeInfo(b.ground_shape.get(), b.edge_info.get());
   b.ground = std::make_unique<btRigidBody>(0.0, nullptr, b.ground_shape.get());
-  b.ground->setCollisionFlags(b.ground->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+  b.ground->setCollisionFlags(b.ground->getCollisionFlags() |
+                              btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
   b.world.addRigidBody(b.ground.get());
   g_ground_object = b.ground.get();
   gContactAddedCallback = AdjustInternalEdges;
@@ -162,11 +167,13 @@ VehicleSim::VehicleSim(const Road& road, const VehicleSimOptions& options)
   b.vehicle->setCoordinateSystem(0, 2, 1);
   const btVector3 down(0, 0, -1), axle(1, 0, 0);
   const double hx = p.track_m / 2;
-  const btVector3 hard_points[4] = {{-hx, p.front_axle_m, 0}, {hx, p.front_axle_m, 0},
-                                    {-hx, -p.rear_axle_m, 0}, {hx, -p.rear_axle_m, 0}};
+  const btVector3 hard_points[4] = {{-hx, p.front_axle_m, 0},
+                                    {hx, p.front_axle_m, 0},
+                                    {-hx, -p.rear_axle_m, 0},
+                                    {hx, -p.rear_axle_m, 0}};
   for (int i = 0; i < 4; ++i) {
-    btWheelInfo& w = b.vehicle->addWheel(hard_points[i], down, axle, p.suspension_rest_m, p.wheel_radius_m,
-                                         tuning, i < 2);
+    btWheelInfo& w = b.vehicle->addWheel(hard_points[i], down, axle, p.suspension_rest_m,
+                                         p.wheel_radius_m, tuning, i < 2);
     w.m_rollInfluence = p.roll_influence;
   }
   b.world.addVehicle(b.vehicle.get());
@@ -180,13 +187,15 @@ VehicleSim::~VehicleSim() = default;
 
 Rigid3d VehicleSim::BodyFromCam(const Eigen::Vector3d& a) const {
   const VehiclePreset& p = options_.preset;
-  const Eigen::Vector3d p_cam(options_.mount.forward_m, 0.0, options_.mount.up_m - p.CentreOfMassHeight());
+  const Eigen::Vector3d p_cam(options_.mount.forward_m, 0.0,
+                              options_.mount.up_m - p.CentreOfMassHeight());
   Eigen::Matrix3d body_from_optical;
   body_from_optical << 0, 0, 1,  //
       -1, 0, 0,                  //
       0, -1, 0;
   const double pitch_down = -options_.mount.pitch_deg * kPi / 180.0;
-  const Eigen::Matrix3d mount = Eigen::AngleAxisd(pitch_down, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d mount =
+      Eigen::AngleAxisd(pitch_down, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Matrix3d vib = (Eigen::AngleAxisd(a.z(), Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(a.y(), Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(a.x(), Eigen::Vector3d::UnitX()))
@@ -204,7 +213,8 @@ void VehicleSim::Drive() {
   Eigen::Vector2d fwd(fwd3.x(), fwd3.y());
   fwd.normalize();
   const Eigen::Vector2d left(-fwd.y(), fwd.x());
-  const Eigen::Vector2d com(state_.world_from_body.translation.x(), state_.world_from_body.translation.y());
+  const Eigen::Vector2d com(state_.world_from_body.translation.x(),
+                            state_.world_from_body.translation.y());
   const Eigen::Vector2d rear = com - p.rear_axle_m * fwd;
   const double v_fwd = state_.velocity_world.dot(fwd3);
 
@@ -224,12 +234,14 @@ void VehicleSim::Drive() {
   // Speed: cruise, slowed for the sharpest curvature in the next couple of seconds.
   double kappa = 0.0;
   const double horizon = std::max(10.0, 2.0 * options_.speed_mps);
-  for (double s = state_.s_m; s <= state_.s_m + horizon; s += 1.0) kappa = std::max(kappa, std::abs(path.Curvature(s)));
+  for (double s = state_.s_m; s <= state_.s_m + horizon; s += 1.0)
+    kappa = std::max(kappa, std::abs(path.Curvature(s)));
   double target = options_.speed_mps;
   if (kappa > 1e-6) target = std::min(target, std::sqrt(p.max_lateral_accel_mps2 / kappa));
   const double error = target - v_fwd;
   speed_integral_ = std::clamp(speed_integral_ + error * options_.substep_s, -3.0, 3.0);
-  const double accel = std::clamp(1.5 * error + 0.4 * speed_integral_, -p.max_decel_mps2, p.max_accel_mps2);
+  const double accel =
+      std::clamp(1.5 * error + 0.4 * speed_integral_, -p.max_decel_mps2, p.max_accel_mps2);
   const double force = p.mass_kg * accel;
   for (int i = 0; i < 4; ++i) {
     double f = 0.0;
@@ -273,8 +285,10 @@ const SubstepState& VehicleSim::Step() {
   const Eigen::Vector3d w = ToEigen(bt_->chassis->getAngularVelocity());
   const btQuaternion q = bt_->chassis->getCenterOfMassTransform().getRotation();
   const Eigen::Matrix3d body_from_world =
-      (Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix() * ChassisFromBody()).transpose();
-  vibration_.Step(options_.substep_s, body_from_world * (w - prev_omega_world_) / options_.substep_s,
+      (Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix() * ChassisFromBody())
+          .transpose();
+  vibration_.Step(options_.substep_s,
+                  body_from_world * (w - prev_omega_world_) / options_.substep_s,
                   body_from_world * (v - prev_velocity_world_) / options_.substep_s);
   prev_velocity_world_ = v;
   prev_omega_world_ = w;

@@ -20,8 +20,8 @@ namespace abslam::sim {
 struct VehicleSimOptions {
   VehiclePreset preset = CarPreset();
   double speed_mps = 10.0;
-  double substep_s = 1.0 / 600.0;      // <= 1/240
-  int64_t warmup_steps = 900;          // substeps driven before recording starts (t = 0)
+  double substep_s = 1.0 / 600.0;  // <= 1/240
+  int64_t warmup_steps = 900;      // substeps driven before recording starts (t = 0)
   CameraMount mount;
   MountVibrationOptions vibration;
   double gravity_mps2 = 9.81;
@@ -30,14 +30,14 @@ struct VehicleSimOptions {
 
 // State after one substep, read from getCenterOfMassTransform (never motion states).
 struct SubstepState {
-  int64_t step = 0;                 // 0 = start of recording
-  double t_s = 0.0;                 // step * substep_s
+  int64_t step = 0;  // 0 = start of recording
+  double t_s = 0.0;  // step * substep_s
   Rigid3d world_from_body;
   Eigen::Vector3d velocity_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d mount_angles = Eigen::Vector3d::Zero();  // vibration roll, pitch, yaw
-  Rigid3d world_from_cam;           // camera pose including mount vibration
-  double s_m = 0.0;                 // arc length of the centre of mass along the route
+  Rigid3d world_from_cam;                                  // camera pose including mount vibration
+  double s_m = 0.0;  // arc length of the centre of mass along the route
   double steer_rad = 0.0;
   double speed_mps = 0.0;
 };

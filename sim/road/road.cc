@@ -89,7 +89,8 @@ double Road::BumpHeight(double s) const {
   double h = 0.0;
   for (const auto& b : options_.bumps) {
     const double x = s - b.at_m;
-    if (std::abs(x) < 0.5 * b.length_m) h += 0.5 * b.height_m * (1.0 + std::cos(2.0 * kPi * x / b.length_m));
+    if (std::abs(x) < 0.5 * b.length_m)
+      h += 0.5 * b.height_m * (1.0 + std::cos(2.0 * kPi * x / b.length_m));
   }
   return h;
 }
@@ -121,12 +122,14 @@ std::vector<double> Road::RowStations() const {
   rows.push_back(s1);
   for (const auto& b : options_.bumps) {
     const double step = std::clamp(b.length_m / 24.0, 0.005, 0.025);
-    for (double x = b.at_m - 0.5 * b.length_m - step; x <= b.at_m + 0.5 * b.length_m + step; x += step) {
+    for (double x = b.at_m - 0.5 * b.length_m - step; x <= b.at_m + 0.5 * b.length_m + step;
+         x += step) {
       rows.push_back(x);
     }
     rows.push_back(b.at_m);
   }
-  for (double c = std::ceil(s0 / kChunkLength) * kChunkLength; c < s1; c += kChunkLength) rows.push_back(c);
+  for (double c = std::ceil(s0 / kChunkLength) * kChunkLength; c < s1; c += kChunkLength)
+    rows.push_back(c);
   std::sort(rows.begin(), rows.end());
   std::vector<double> unique;
   for (double r : rows) {
@@ -137,7 +140,8 @@ std::vector<double> Road::RowStations() const {
 
 std::vector<double> Road::CarriagewayColumns() const {
   const double w = options_.width_m;
-  const double step = waves_.empty() ? w / 4.0 : std::min(w / 4.0, options_.roughness_wavelength_m / 6.0);
+  const double step =
+      waves_.empty() ? w / 4.0 : std::min(w / 4.0, options_.roughness_wavelength_m / 6.0);
   const int n = std::max(2, int(std::ceil(w / step)));
   std::vector<double> d;
   for (int j = 0; j <= n; ++j) d.push_back(0.5 * w - w * j / n);  // left edge to right edge
@@ -184,10 +188,16 @@ void Road::BuildChunk(const std::vector<double>& rows, RoadGeometry* geometry) c
     const double kerb_l = std::max(options_.kerb_height_m, SurfaceHeight(s, 0.5 * w) + 0.04);
     const double kerb_r = std::max(options_.kerb_height_m, SurfaceHeight(s, -0.5 * w) + 0.04);
     const double sw = options_.sidewalk_width_m;
-    const std::vector<ProfilePoint> left = {{sw + 0.55, ground_z_}, {sw + 0.25, kerb_l}, {0.25, kerb_l},
-                                            {0.03, kerb_l}, {0.0, SurfaceHeight(s, 0.5 * w)}};
-    const std::vector<ProfilePoint> right = {{0.0, SurfaceHeight(s, -0.5 * w)}, {0.03, kerb_r}, {0.25, kerb_r},
-                                             {sw + 0.25, kerb_r}, {sw + 0.55, ground_z_}};
+    const std::vector<ProfilePoint> left = {{sw + 0.55, ground_z_},
+                                            {sw + 0.25, kerb_l},
+                                            {0.25, kerb_l},
+                                            {0.03, kerb_l},
+                                            {0.0, SurfaceHeight(s, 0.5 * w)}};
+    const std::vector<ProfilePoint> right = {{0.0, SurfaceHeight(s, -0.5 * w)},
+                                             {0.03, kerb_r},
+                                             {0.25, kerb_r},
+                                             {sw + 0.25, kerb_r},
+                                             {sw + 0.55, ground_z_}};
     for (int side = 0; side < 2; ++side) {
       const auto& prof = side == 0 ? left : right;
       const double sign = side == 0 ? 1.0 : -1.0;
@@ -215,7 +225,8 @@ void Road::BuildChunk(const std::vector<double>& rows, RoadGeometry* geometry) c
   // Face-averaged normals for the shoulder (kerb faces are steep).
   std::vector<Eigen::Vector3f> acc(shoulder.positions.size(), Eigen::Vector3f::Zero());
   for (size_t k = 0; k < shoulder.indices.size(); k += 3) {
-    const uint32_t i0 = shoulder.indices[k], i1 = shoulder.indices[k + 1], i2 = shoulder.indices[k + 2];
+    const uint32_t i0 = shoulder.indices[k], i1 = shoulder.indices[k + 1],
+                   i2 = shoulder.indices[k + 2];
     const Eigen::Vector3f fn = (shoulder.positions[i1] - shoulder.positions[i0])
                                    .cross(shoulder.positions[i2] - shoulder.positions[i0]);
     acc[i0] += fn;
@@ -239,7 +250,8 @@ Mesh Road::BuildGround() const {
   const double margin = 150.0, cell = 10.0;
   lo -= Eigen::Vector2d::Constant(margin);
   hi += Eigen::Vector2d::Constant(margin);
-  const int nx = int(std::ceil((hi.x() - lo.x()) / cell)), ny = int(std::ceil((hi.y() - lo.y()) / cell));
+  const int nx = int(std::ceil((hi.x() - lo.x()) / cell)),
+            ny = int(std::ceil((hi.y() - lo.y()) / cell));
   Mesh g;
   g.material = kGround;
   for (int j = 0; j <= ny; ++j) {
@@ -270,11 +282,13 @@ RoadGeometry Road::BuildGeometry() const {
     size_t end = begin;
     while (end + 1 < rows.size() && rows[end + 1] <= chunk_end + 1e-6) ++end;
     if (end == begin) ++end;
-    BuildChunk(std::vector<double>(rows.begin() + long(begin), rows.begin() + long(end) + 1), &geometry);
+    BuildChunk(std::vector<double>(rows.begin() + long(begin), rows.begin() + long(end) + 1),
+               &geometry);
     begin = end;
   }
   geometry.meshes.push_back(BuildGround());
-  for (double s = -options_.before_start_m; s <= path_.length() + options_.after_end_m + 1e-9; s += 1.0) {
+  for (double s = -options_.before_start_m; s <= path_.length() + options_.after_end_m + 1e-9;
+       s += 1.0) {
     CenterlineSample c;
     c.s_m = s;
     c.position = SurfacePoint(s, 0.0);

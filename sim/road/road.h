@@ -18,10 +18,10 @@ struct RoadOptions {
   double width_m = 7.0;
   double roughness_amplitude_m = 0.0;  // already multiplied by shake.scale
   double roughness_wavelength_m = 2.0;
-  std::vector<BumpSpec> bumps;         // heights already multiplied by shake.scale
+  std::vector<BumpSpec> bumps;  // heights already multiplied by shake.scale
   uint64_t seed = 0;
-  double before_start_m = 40.0;        // straight road built behind the route start
-  double after_end_m = 80.0;           // straight road built past the route end (seen ahead)
+  double before_start_m = 40.0;  // straight road built behind the route start
+  double after_end_m = 80.0;     // straight road built past the route end (seen ahead)
   double kerb_height_m = 0.12;
   double sidewalk_width_m = 2.0;
   void Check() const;

@@ -15,7 +15,8 @@ RoadPath::RoadPath(const std::vector<Eigen::Vector2d>& waypoints) : waypoints_(w
   knots_.assign(n, 0.0);
   for (size_t i = 1; i < n; ++i) {
     const double h = (waypoints[i] - waypoints[i - 1]).norm();
-    Require(h > 1e-6, "road.route[" + std::to_string(i) + "]: expected a waypoint distinct from the previous one");
+    Require(h > 1e-6, "road.route[" + std::to_string(i) +
+                          "]: expected a waypoint distinct from the previous one");
     knots_[i] = knots_[i - 1] + h;
   }
   // Natural spline: M_0 = M_{n-1} = 0, tridiagonal system for the interior second derivatives.
@@ -30,7 +31,8 @@ RoadPath::RoadPath(const std::vector<Eigen::Vector2d>& waypoints) : waypoints_(w
       a[k] = h0;
       b[k] = 2.0 * (h0 + h1);
       c[k] = h1;
-      r[k] = 6.0 * ((waypoints[i + 1] - waypoints[i]) / h1 - (waypoints[i] - waypoints[i - 1]) / h0);
+      r[k] =
+          6.0 * ((waypoints[i + 1] - waypoints[i]) / h1 - (waypoints[i] - waypoints[i - 1]) / h0);
     }
     for (size_t k = 1; k < m; ++k) {  // Thomas algorithm
       const double w = a[k] / b[k - 1];
@@ -87,9 +89,7 @@ Eigen::Vector2d RoadPath::Position(double s) const {
   return EvalSpline(UFromS(s)).p;
 }
 
-Eigen::Vector2d RoadPath::Tangent(double s) const {
-  return EvalSpline(UFromS(s)).d1.normalized();
-}
+Eigen::Vector2d RoadPath::Tangent(double s) const { return EvalSpline(UFromS(s)).d1.normalized(); }
 
 Eigen::Vector2d RoadPath::LeftNormal(double s) const {
   const Eigen::Vector2d t = Tangent(s);

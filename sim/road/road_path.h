@@ -17,9 +17,9 @@ class RoadPath {
   const std::vector<Eigen::Vector2d>& waypoints() const { return waypoints_; }
 
   Eigen::Vector2d Position(double s) const;
-  Eigen::Vector2d Tangent(double s) const;        // unit
-  Eigen::Vector2d LeftNormal(double s) const;     // unit, tangent rotated +90 deg
-  double Curvature(double s) const;               // 1/m, positive turning left
+  Eigen::Vector2d Tangent(double s) const;     // unit
+  Eigen::Vector2d LeftNormal(double s) const;  // unit, tangent rotated +90 deg
+  double Curvature(double s) const;            // 1/m, positive turning left
   // Arc length of the point of the path closest to p, searched within +-search_m of s_hint.
   double Project(const Eigen::Vector2d& p, double s_hint, double search_m = 10.0) const;
 
@@ -31,9 +31,9 @@ class RoadPath {
   double UFromS(double s) const;
 
   std::vector<Eigen::Vector2d> waypoints_;
-  std::vector<double> knots_;               // cumulative chord length
-  std::vector<Eigen::Vector2d> second_;     // spline second derivatives at the knots
-  std::vector<double> u_table_, s_table_;   // arc-length table
+  std::vector<double> knots_;              // cumulative chord length
+  std::vector<Eigen::Vector2d> second_;    // spline second derivatives at the knots
+  std::vector<double> u_table_, s_table_;  // arc-length table
 };
 
 }  // namespace abslam::sim

@@ -126,7 +126,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 std::vector<Eigen::Vector2d> ParseRoute(const YAML::Node& n, const MapReader& road) {
   const std::string key = road.Key("route");
   if (!n.IsSequence()) road.Fail(key, "a list of [x, y] waypoints in metres", n);
-  if (n.size() < 2) road.Fail(key, "at least 2 waypoints [x, y] (got " + std::to_string(n.size()) + ")", n);
+  if (n.size() < 2)
+    road.Fail(key, "at least 2 waypoints [x, y] (got " + std::to_string(n.size()) + ")", n);
   std::vector<Eigen::Vector2d> route;
   for (size_t i = 0; i < n.size(); ++i) {
     const std::string ki = key + "[" + std::to_string(i) + "]";
@@ -155,7 +156,8 @@ std::vector<BumpSpec> ParseBumps(const YAML::Node& n, const MapReader& road) {
     MapReader b(n[i], key + "[" + std::to_string(i) + "]", road.source(),
                 {"at_m", "height_m", "length_m"});
     BumpSpec bump;
-    if (!b.Has("at_m")) b.Fail(b.Key("at_m"), "a distance along the route in metres (required)", n[i]);
+    if (!b.Has("at_m"))
+      b.Fail(b.Key("at_m"), "a distance along the route in metres (required)", n[i]);
     bump.at_m = b.Double("at_m", bump.at_m, 0.0, 1e6);
     bump.height_m = b.Double("height_m", bump.height_m, 0.0, 0.5);
     bump.length_m = b.Double("length_m", bump.length_m, 0.05, 30.0);
@@ -180,12 +182,14 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
   }
   c->exposure_ms = r.Double("exposure_ms", c->exposure_ms, 0.0, 1000.0);
   if (c->exposure_ms >= 1000.0 / c->fps) {
-    r.Fail("camera.exposure_ms", "a shutter time shorter than the frame period " +
-                                     std::to_string(1000.0 / c->fps) + " ms",
-           r.Get("exposure_ms"));
+    r.Fail(
+        "camera.exposure_ms",
+        "a shutter time shorter than the frame period " + std::to_string(1000.0 / c->fps) + " ms",
+        r.Get("exposure_ms"));
   }
   c->noise_sigma = r.Double("noise_sigma", c->noise_sigma, 0.0, 50.0);
-  c->rolling_shutter_ms = r.Double("rolling_shutter_ms", c->rolling_shutter_ms, 0.0, 1000.0 / c->fps);
+  c->rolling_shutter_ms =
+      r.Double("rolling_shutter_ms", c->rolling_shutter_ms, 0.0, 1000.0 / c->fps);
 }
 
 void ParseRoad(const YAML::Node& n, const std::string& source, ScenarioRoad* road) {
@@ -195,7 +199,8 @@ void ParseRoad(const YAML::Node& n, const std::string& source, ScenarioRoad* roa
   if (r.Has("roughness")) {
     MapReader g(r.Get("roughness"), "road.roughness", source, {"amplitude_m", "wavelength_m"});
     road->roughness_amplitude_m = g.Double("amplitude_m", road->roughness_amplitude_m, 0.0, 0.3);
-    road->roughness_wavelength_m = g.Double("wavelength_m", road->roughness_wavelength_m, 0.2, 100.0);
+    road->roughness_wavelength_m =
+        g.Double("wavelength_m", road->roughness_wavelength_m, 0.2, 100.0);
   }
   if (r.Has("bumps")) road->bumps = ParseBumps(r.Get("bumps"), r);
   const double length = PolylineLength(road->route);
@@ -231,7 +236,8 @@ Scenario ParseRoot(const YAML::Node& root, const std::string& source) {
   s.name = r.Pattern("name", s.name, "[a-z0-9-]+", "a name matching [a-z0-9-]+");
   s.seed = uint64_t(r.Int("seed", 0, 0, std::numeric_limits<int64_t>::max()));
   s.duration_s = r.Double("duration_s", s.duration_s, 0.0, 3600.0, true);
-  s.scene = r.Pattern("scene", s.scene, "[A-Za-z0-9_-]+", "a folder name under scenes/ ([A-Za-z0-9_-]+)");
+  s.scene =
+      r.Pattern("scene", s.scene, "[A-Za-z0-9_-]+", "a folder name under scenes/ ([A-Za-z0-9_-]+)");
   if (r.Has("vehicle")) {
     MapReader v(r.Get("vehicle"), "vehicle", source, {"preset", "speed_mps"});
     s.vehicle_preset = v.Choice("preset", s.vehicle_preset, {"car", "robot"});
@@ -296,7 +302,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
     throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
-  if (!root.IsDefined() || root.IsNull()) throw InputError(source + ": empty scenario file (expected a mapping with at least 'name')");
+  if (!root.IsDefined() || root.IsNull())
+    throw InputError(source + ": empty scenario file (expected a mapping with at least 'name')");
   Scenario s = ParseRoot(root, source);
   s.Check();
   return s;
@@ -305,7 +312,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
 Scenario LoadScenario(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in || std::filesystem::is_directory(path)) {
-    throw InputError(path.string() + ": cannot open the scenario file (expected a readable YAML file)");
+    throw InputError(path.string() +
+                     ": cannot open the scenario file (expected a readable YAML file)");
   }
   std::ostringstream os;
   os << in.rdbuf();

@@ -55,10 +55,10 @@ struct ScenarioShake {
 struct ScenarioImu {
   int rate_hz = 200;
   bool noise = false;
-  double gyro_noise_density = 1.6968e-4;   // rad/s/sqrt(Hz)
-  double gyro_random_walk = 1.9393e-5;     // rad/s^2/sqrt(Hz)
-  double accel_noise_density = 2.0e-3;     // m/s^2/sqrt(Hz)
-  double accel_random_walk = 3.0e-3;       // m/s^3/sqrt(Hz)
+  double gyro_noise_density = 1.6968e-4;  // rad/s/sqrt(Hz)
+  double gyro_random_walk = 1.9393e-5;    // rad/s^2/sqrt(Hz)
+  double accel_noise_density = 2.0e-3;    // m/s^2/sqrt(Hz)
+  double accel_random_walk = 3.0e-3;      // m/s^3/sqrt(Hz)
 };
 
 struct Scenario {

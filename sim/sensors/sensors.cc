@@ -20,8 +20,10 @@ SamplingPlan MakeSamplingPlan(int camera_fps, int imu_rate_hz) {
   int rate = base;
   while (rate < 240) rate += base;
   if (rate > 4800) {
-    throw InputError("camera.fps / imu.rate_hz: expected rates whose least common multiple is at most 4800 Hz (got " +
-                     std::to_string(camera_fps) + " fps and " + std::to_string(imu_rate_hz) + " Hz)");
+    throw InputError(
+        "camera.fps / imu.rate_hz: expected rates whose least common multiple is at most 4800 Hz "
+        "(got " +
+        std::to_string(camera_fps) + " fps and " + std::to_string(imu_rate_hz) + " Hz)");
   }
   SamplingPlan plan;
   plan.physics_hz = rate;
@@ -53,7 +55,8 @@ Rigid3d StateHistory::CameraAt(double t_s) const {
   if (f <= 1e-12) return a.world_from_cam;
   if (f >= 1.0 - 1e-12) return b.world_from_cam;
   const Eigen::Quaterniond q = a.world_from_cam.rotation.slerp(f, b.world_from_cam.rotation);
-  const Eigen::Vector3d t = (1.0 - f) * a.world_from_cam.translation + f * b.world_from_cam.translation;
+  const Eigen::Vector3d t =
+      (1.0 - f) * a.world_from_cam.translation + f * b.world_from_cam.translation;
   return Rigid3d(q, t);
 }
 
@@ -77,8 +80,12 @@ ImuNoiseOptions ImuNoiseFromScenario(const Scenario& s) {
   return o;
 }
 
-ImuSynthesizer::ImuSynthesizer(const SamplingPlan& plan, const ImuNoiseOptions& noise, double gravity_mps2)
-    : plan_(plan), noise_(noise), gravity_(gravity_mps2), rng_(noise.seed * 0xA0761D6478BD642Full + 0x494D55ull) {}
+ImuSynthesizer::ImuSynthesizer(const SamplingPlan& plan, const ImuNoiseOptions& noise,
+                               double gravity_mps2)
+    : plan_(plan),
+      noise_(noise),
+      gravity_(gravity_mps2),
+      rng_(noise.seed * 0xA0761D6478BD642Full + 0x494D55ull) {}
 
 void ImuSynthesizer::Feed(const SubstepState& state, std::vector<ImuSample>* imu,
                           std::vector<BodyGroundTruth>* gt) {

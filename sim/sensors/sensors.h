@@ -32,8 +32,8 @@ SamplingPlan MakeSamplingPlan(int camera_fps, int imu_rate_hz);
 struct CameraSample {
   int64_t index = 0;
   int64_t timestamp_ns = 0;
-  Rigid3d world_from_cam;                 // at mid-exposure, exactly the rendered pose
-  std::vector<Rigid3d> exposure_poses;    // 1 when exposure is 0, else >= 9, symmetric in time
+  Rigid3d world_from_cam;               // at mid-exposure, exactly the rendered pose
+  std::vector<Rigid3d> exposure_poses;  // 1 when exposure is 0, else >= 9, symmetric in time
   double s_m = 0.0;
 };
 
@@ -83,9 +83,11 @@ struct ImuNoiseOptions {
 // state k+1 is known.
 class ImuSynthesizer {
  public:
-  ImuSynthesizer(const SamplingPlan& plan, const ImuNoiseOptions& noise, double gravity_mps2 = 9.81);
+  ImuSynthesizer(const SamplingPlan& plan, const ImuNoiseOptions& noise,
+                 double gravity_mps2 = 9.81);
   // Feed every substep state in order (from step 0 on). Appends finished samples.
-  void Feed(const SubstepState& state, std::vector<ImuSample>* imu, std::vector<BodyGroundTruth>* gt);
+  void Feed(const SubstepState& state, std::vector<ImuSample>* imu,
+            std::vector<BodyGroundTruth>* gt);
 
  private:
   SamplingPlan plan_;

@@ -1,15 +1,15 @@
 // Sequence folder writer. Text formats: SPEC.md section 3 and reference/sim.md section 4.
 #include "sim/writer/sequence_writer.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
-#include <ctime>
 #include <cinttypes>
 #include <cstdarg>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -44,8 +44,10 @@ std::string Matrix4Row(const Eigen::Matrix4d& m, const char* sep) {
 
 void WriterOptions::Check() const {
   Require(queue_capacity >= 1, "writer: queue capacity must be >= 1");
-  Require(png_compression >= 0 && png_compression <= 9, "writer: PNG compression must be in [0, 9]");
-  Require(encoder_threads >= 1 && encoder_threads <= 8, "writer: encoder threads must be in [1, 8]");
+  Require(png_compression >= 0 && png_compression <= 9,
+          "writer: PNG compression must be in [0, 9]");
+  Require(encoder_threads >= 1 && encoder_threads <= 8,
+          "writer: encoder threads must be in [1, 8]");
 }
 
 std::string SequenceWriter::ImageName(int64_t t) { return Fmt("%019" PRId64 ".png", t); }
@@ -56,7 +58,8 @@ std::string SequenceWriter::TumSeconds(int64_t t) {
   return Fmt("%s%" PRId64 ".%09" PRId64, sign, a / 1000000000, a % 1000000000);
 }
 
-SequenceWriter::SequenceWriter(const fs::path& out_dir, const WriterOptions& options) : options_(options) {
+SequenceWriter::SequenceWriter(const fs::path& out_dir, const WriterOptions& options)
+    : options_(options) {
   options_.Check();
   Require(!out_dir.empty(), "-o: expected an output folder");
   std::error_code ec;
@@ -64,7 +67,9 @@ SequenceWriter::SequenceWriter(const fs::path& out_dir, const WriterOptions& opt
   if (out_dir_.filename().empty()) out_dir_ = out_dir_.parent_path();
   if (fs::exists(out_dir_, ec)) {
     if (!options_.force) {
-      throw InputError(out_dir.string() + ": the output folder already exists (expected a new path, or --force to replace it)");
+      throw InputError(
+          out_dir.string() +
+          ": the output folder already exists (expected a new path, or --force to replace it)");
     }
     if (!fs::is_directory(out_dir_, ec)) {
       throw InputError(out_dir.string() + ": exists and is not a folder (expected a folder path)");
@@ -73,9 +78,12 @@ SequenceWriter::SequenceWriter(const fs::path& out_dir, const WriterOptions& opt
   const fs::path parent = out_dir_.parent_path();
   if (!fs::exists(parent, ec)) {
     fs::create_directories(parent, ec);
-    if (ec) throw InputError(out_dir.string() + ": cannot create the parent folder (" + ec.message() + ")");
+    if (ec)
+      throw InputError(out_dir.string() + ": cannot create the parent folder (" + ec.message() +
+                       ")");
   }
-  temp_dir_ = parent / ("." + out_dir_.filename().string() + ".partial-" + std::to_string(::getpid()));
+  temp_dir_ =
+      parent / ("." + out_dir_.filename().string() + ".partial-" + std::to_string(::getpid()));
   fs::remove_all(temp_dir_, ec);
   if (!fs::create_directory(temp_dir_, ec) || ec) {
     throw InputError(out_dir.string() + ": cannot write the output folder (" +
@@ -85,10 +93,12 @@ SequenceWriter::SequenceWriter(const fs::path& out_dir, const WriterOptions& opt
     fs::create_directories(temp_dir_ / d, ec);
     if (ec) {
       Abort();
-      throw InputError(out_dir.string() + ": cannot write the output folder (" + ec.message() + ")");
+      throw InputError(out_dir.string() + ": cannot write the output folder (" + ec.message() +
+                       ")");
     }
   }
-  for (int i = 0; i < options_.encoder_threads; ++i) encoders_.emplace_back([this] { EncoderLoop(); });
+  for (int i = 0; i < options_.encoder_threads; ++i)
+    encoders_.emplace_back([this] { EncoderLoop(); });
 }
 
 SequenceWriter::~SequenceWriter() {
@@ -115,14 +125,16 @@ void SequenceWriter::EncoderLoop() {
       std::vector<uchar> png;
       // Huffman-only: sensor noise defeats LZ77 matching anyway; ~35% faster and smaller here.
       if (!cv::imencode(".png", job.image, png,
-                        {cv::IMWRITE_PNG_COMPRESSION, options_.png_compression, cv::IMWRITE_PNG_STRATEGY,
-                         cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY})) {
+                        {cv::IMWRITE_PNG_COMPRESSION, options_.png_compression,
+                         cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY})) {
         throw std::runtime_error("PNG encoding failed for " + job.rel_path);
       }
       hash = Sha256Hex(png.data(), png.size());
       std::ofstream out(temp_dir_ / job.rel_path, std::ios::binary);
       out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
-      if (!out) throw InputError((out_dir_ / job.rel_path).string() + ": cannot write the image (disk full?)");
+      if (!out)
+        throw InputError((out_dir_ / job.rel_path).string() +
+                         ": cannot write the image (disk full?)");
     } catch (...) {
       error = std::current_exception();
     }
@@ -219,13 +231,14 @@ std::string CameraSensorYaml(const SequenceMeta& m) {
   s += "sensor_type: camera\n";
   s += "comment: abslam simulated pinhole camera (" + m.scenario_name + ")\n\n";
   s += "# Sensor extrinsics wrt. the body-frame.\n";
-  s += "T_BS:\n  cols: 4\n  rows: 4\n  data: [" + Matrix4Row(m.body_from_cam.ToMatrix(), ", ") + "]\n\n";
+  s += "T_BS:\n  cols: 4\n  rows: 4\n  data: [" + Matrix4Row(m.body_from_cam.ToMatrix(), ", ") +
+       "]\n\n";
   s += "# Camera specific definitions.\n";
   s += Fmt("rate_hz: %d\n", m.fps);
   s += Fmt("resolution: [%d, %d]\n", m.camera.width, m.camera.height);
   s += "camera_model: pinhole\n";
-  s += Fmt("intrinsics: [%.9f, %.9f, %.9f, %.9f] #fu, fv, cu, cv\n", m.camera.fx, m.camera.fy, m.camera.cx,
-           m.camera.cy);
+  s += Fmt("intrinsics: [%.9f, %.9f, %.9f, %.9f] #fu, fv, cu, cv\n", m.camera.fx, m.camera.fy,
+           m.camera.cx, m.camera.cy);
   s += "distortion_model: radial-tangential\n";
   s += "distortion_coefficients: [0.0, 0.0, 0.0, 0.0]\n";
   return s;
@@ -237,7 +250,8 @@ std::string CalibYaml(const SequenceMeta& m) {
   s += "# ORB-SLAM3 settings (File.version 1.0) for an abslam generated sequence.\n";
   s += "File.version: \"1.0\"\n\n";
   s += "Camera.type: \"PinHole\"\n";
-  s += Fmt("Camera1.fx: %.9f\nCamera1.fy: %.9f\nCamera1.cx: %.9f\nCamera1.cy: %.9f\n\n", c.fx, c.fy, c.cx, c.cy);
+  s += Fmt("Camera1.fx: %.9f\nCamera1.fy: %.9f\nCamera1.cx: %.9f\nCamera1.cy: %.9f\n\n", c.fx, c.fy,
+           c.cx, c.cy);
   s += Fmt("Camera.width: %d\nCamera.height: %d\n", c.width, c.height);
   s += Fmt("Camera.fps: %d\n", m.fps);
   s += "# Colour order of 3-channel images: 0 = BGR (images here are grey or BGR).\n";
@@ -250,12 +264,13 @@ std::string CalibYaml(const SequenceMeta& m) {
   s += "IMU.T_b_c1: !!opencv-matrix\n  rows: 4\n  cols: 4\n  dt: f\n  data: [" +
        Matrix4Row(m.body_from_cam.ToMatrix(), ", ") + "]\n";
   s += Fmt("IMU.NoiseGyro: %.9g\nIMU.NoiseAcc: %.9g\nIMU.GyroWalk: %.9g\nIMU.AccWalk: %.9g\n",
-           m.imu_noise.gyro_noise_density, m.imu_noise.accel_noise_density, m.imu_noise.gyro_random_walk,
-           m.imu_noise.accel_random_walk);
+           m.imu_noise.gyro_noise_density, m.imu_noise.accel_noise_density,
+           m.imu_noise.gyro_random_walk, m.imu_noise.accel_random_walk);
   s += Fmt("IMU.Frequency: %d.0\n\n", m.imu_rate_hz);
   s += "Viewer.KeyFrameSize: 0.05\nViewer.KeyFrameLineWidth: 1.0\nViewer.GraphLineWidth: 0.9\n";
   s += "Viewer.PointSize: 2.0\nViewer.CameraSize: 0.08\nViewer.CameraLineWidth: 3.0\n";
-  s += "Viewer.ViewpointX: 0.0\nViewer.ViewpointY: -0.7\nViewer.ViewpointZ: -1.8\nViewer.ViewpointF: 500.0\n";
+  s += "Viewer.ViewpointX: 0.0\nViewer.ViewpointY: -0.7\nViewer.ViewpointZ: "
+       "-1.8\nViewer.ViewpointF: 500.0\n";
   return s;
 }
 
@@ -263,48 +278,55 @@ void SequenceWriter::Finish(const SequenceMeta& m) {
   Require(!finished_ && !aborted_, "SequenceWriter: already finished or aborted");
   StopEncoders();
   RethrowEncoderError();
-  std::string cam_csv = "#timestamp [ns],filename\n", rgb, times, gt, depth_csv = "#timestamp [ns],filename\n";
+  std::string cam_csv = "#timestamp [ns],filename\n", rgb, times, gt,
+              depth_csv = "#timestamp [ns],filename\n";
   rgb = "# color images\n# file: 'abslam generate " + m.scenario_name + "'\n# timestamp filename\n";
   gt = "# timestamp tx ty tz qx qy qz qw (T_world_camera, camera optical frame)\n";
   for (const CameraSample& f : m.frames) {
     const std::string name = ImageName(f.timestamp_ns);
-    Require(hashes_.count("mav0/cam0/data/" + name) == 1, "SequenceWriter: frame without an image: " + name);
+    Require(hashes_.count("mav0/cam0/data/" + name) == 1,
+            "SequenceWriter: frame without an image: " + name);
     cam_csv += Fmt("%" PRId64 ",", f.timestamp_ns) + name + "\n";
     depth_csv += Fmt("%" PRId64 ",", f.timestamp_ns) + name + "\n";
     rgb += TumSeconds(f.timestamp_ns) + " mav0/cam0/data/" + name + "\n";
     times += name.substr(0, name.size() - 4) + "\n";
     const Eigen::Quaterniond& q = f.world_from_cam.rotation;
     const Eigen::Vector3d& t = f.world_from_cam.translation;
-    gt += TumSeconds(f.timestamp_ns) +
-          Fmt(" %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    gt += TumSeconds(f.timestamp_ns) + Fmt(" %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", t.x(), t.y(),
+                                           t.z(), q.x(), q.y(), q.z(), q.w());
   }
   std::string imu_csv =
       "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
       "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
   for (const ImuSample& s : m.imu) {
-    imu_csv += Fmt("%" PRId64 ",%.12f,%.12f,%.12f,%.12f,%.12f,%.12f\n", s.timestamp_ns, s.gyro.x(), s.gyro.y(),
-                   s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z());
+    imu_csv += Fmt("%" PRId64 ",%.12f,%.12f,%.12f,%.12f,%.12f,%.12f\n", s.timestamp_ns, s.gyro.x(),
+                   s.gyro.y(), s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z());
   }
   std::string gt_csv =
-      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], "
-      "v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y [rad s^-1], "
+      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
+      "q_RS_z [], "
+      "v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y "
+      "[rad s^-1], "
       "b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n";
   for (const BodyGroundTruth& g : m.body_gt) {
     const Eigen::Quaterniond& q = g.world_from_body.rotation;
     const Eigen::Vector3d& p = g.world_from_body.translation;
-    gt_csv += Fmt("%" PRId64 ",%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,", g.timestamp_ns, p.x(), p.y(), p.z(), q.w(),
-                  q.x(), q.y(), q.z()) +
-              Fmt("%.9f,%.9f,%.9f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", g.velocity_world.x(), g.velocity_world.y(),
-                  g.velocity_world.z(), g.gyro_bias.x(), g.gyro_bias.y(), g.gyro_bias.z(), g.accel_bias.x(),
-                  g.accel_bias.y(), g.accel_bias.z());
+    gt_csv += Fmt("%" PRId64 ",%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,", g.timestamp_ns, p.x(),
+                  p.y(), p.z(), q.w(), q.x(), q.y(), q.z()) +
+              Fmt("%.9f,%.9f,%.9f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", g.velocity_world.x(),
+                  g.velocity_world.y(), g.velocity_world.z(), g.gyro_bias.x(), g.gyro_bias.y(),
+                  g.gyro_bias.z(), g.accel_bias.x(), g.accel_bias.y(), g.accel_bias.z());
   }
-  std::string imu_yaml = "# General sensor definitions.\nsensor_type: imu\ncomment: abslam simulated IMU (";
-  imu_yaml += m.imu_noise.enabled ? "white noise and bias random walk applied" : "noise-free; densities nominal";
-  imu_yaml += ")\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [" +
-              Matrix4Row(Eigen::Matrix4d::Identity(), ", ") + "]\n";
+  std::string imu_yaml =
+      "# General sensor definitions.\nsensor_type: imu\ncomment: abslam simulated IMU (";
+  imu_yaml += m.imu_noise.enabled ? "white noise and bias random walk applied"
+                                  : "noise-free; densities nominal";
+  imu_yaml +=
+      ")\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [" +
+      Matrix4Row(Eigen::Matrix4d::Identity(), ", ") + "]\n";
   imu_yaml += Fmt("rate_hz: %d\n\n", m.imu_rate_hz);
-  imu_yaml += Fmt("gyroscope_noise_density: %.9g\ngyroscope_random_walk: %.9g\n", m.imu_noise.gyro_noise_density,
-                  m.imu_noise.gyro_random_walk);
+  imu_yaml += Fmt("gyroscope_noise_density: %.9g\ngyroscope_random_walk: %.9g\n",
+                  m.imu_noise.gyro_noise_density, m.imu_noise.gyro_random_walk);
   imu_yaml += Fmt("accelerometer_noise_density: %.9g\naccelerometer_random_walk: %.9g\n",
                   m.imu_noise.accel_noise_density, m.imu_noise.accel_random_walk);
   WriteText("mav0/cam0/data.csv", cam_csv);
@@ -313,8 +335,10 @@ void SequenceWriter::Finish(const SequenceMeta& m) {
   WriteText("mav0/imu0/sensor.yaml", imu_yaml);
   WriteText("mav0/state_groundtruth_estimate0/data.csv", gt_csv);
   WriteText("mav0/state_groundtruth_estimate0/sensor.yaml",
-            "# General sensor definitions.\nsensor_type: visual-inertial\ncomment: exact simulator ground truth of "
-            "the body (IMU) frame\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [" +
+            "# General sensor definitions.\nsensor_type: visual-inertial\ncomment: exact simulator "
+            "ground truth of "
+            "the body (IMU) frame\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  "
+            "rows: 4\n  data: [" +
                 Matrix4Row(Eigen::Matrix4d::Identity(), ", ") + "]\n");
   if (m.has_depth) WriteText("mav0/depth0/data.csv", depth_csv);
   WriteText("rgb.txt", rgb);
@@ -333,8 +357,12 @@ void SequenceWriter::Finish(const SequenceMeta& m) {
   j["path_length_m"] = std::round(m.path_length_m * 1e6) / 1e6;
   j["simulated_s"] = std::round(m.simulated_s * 1e9) / 1e9;
   j["timestamps"] = "int64 ns from the start of recording; frame timestamp = mid-exposure";
-  j["camera"] = {{"width", m.camera.width}, {"height", m.camera.height}, {"fx", m.camera.fx},
-                 {"fy", m.camera.fy},       {"cx", m.camera.cx},         {"cy", m.camera.cy},
+  j["camera"] = {{"width", m.camera.width},
+                 {"height", m.camera.height},
+                 {"fx", m.camera.fx},
+                 {"fy", m.camera.fy},
+                 {"cx", m.camera.cx},
+                 {"cy", m.camera.cy},
                  {"fps", m.fps}};
   nlohmann::json files = nlohmann::json::object();
   for (const auto& [path, hash] : hashes_) files[path] = hash;
@@ -344,12 +372,17 @@ void SequenceWriter::Finish(const SequenceMeta& m) {
   std::error_code ec;
   fs::path old;
   if (fs::exists(out_dir_, ec)) {  // --force: move the old folder aside, then drop it
-    old = out_dir_.parent_path() / ("." + out_dir_.filename().string() + ".old-" + std::to_string(::getpid()));
+    old = out_dir_.parent_path() /
+          ("." + out_dir_.filename().string() + ".old-" + std::to_string(::getpid()));
     fs::rename(out_dir_, old, ec);
-    if (ec) throw InputError(out_dir_.string() + ": cannot replace the existing folder (" + ec.message() + ")");
+    if (ec)
+      throw InputError(out_dir_.string() + ": cannot replace the existing folder (" + ec.message() +
+                       ")");
   }
   fs::rename(temp_dir_, out_dir_, ec);
-  if (ec) throw InputError(out_dir_.string() + ": cannot move the finished sequence into place (" + ec.message() + ")");
+  if (ec)
+    throw InputError(out_dir_.string() + ": cannot move the finished sequence into place (" +
+                     ec.message() + ")");
   finished_ = true;
   if (!old.empty()) fs::remove_all(old, ec);
 }

@@ -4,7 +4,6 @@
 // ns from the start of recording; image files are named by the 19-digit zero-padded timestamp.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -12,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,14 +25,14 @@ namespace abslam::sim {
 struct SequenceMeta {
   PinholeCamera camera;
   int fps = 30;
-  bool rgb_images = false;               // false: 8-bit grey PNGs (Camera.RGB is 0 either way: BGR)
-  Rigid3d body_from_cam;                 // nominal mount, T_BS of cam0
-  std::vector<CameraSample> frames;      // ground truth per written image, same order
+  bool rgb_images = false;           // false: 8-bit grey PNGs (Camera.RGB is 0 either way: BGR)
+  Rigid3d body_from_cam;             // nominal mount, T_BS of cam0
+  std::vector<CameraSample> frames;  // ground truth per written image, same order
   std::vector<ImuSample> imu;
   std::vector<BodyGroundTruth> body_gt;
   int imu_rate_hz = 200;
   ImuNoiseOptions imu_noise;
-  std::string scenario_yaml;             // resolved scenario
+  std::string scenario_yaml;  // resolved scenario
   std::string scenario_name;
   uint64_t seed = 0;
   std::string generator = "abslam generate 0.1.0";
@@ -72,8 +72,8 @@ class SequenceWriter {
   const std::filesystem::path& temp_dir() const { return temp_dir_; }
   double encode_seconds() const;  // CPU time the encoder threads spent so far
 
-  static std::string ImageName(int64_t timestamp_ns);    // "0000000000033333333.png"
-  static std::string TumSeconds(int64_t timestamp_ns);   // "0.033333333"
+  static std::string ImageName(int64_t timestamp_ns);   // "0000000000033333333.png"
+  static std::string TumSeconds(int64_t timestamp_ns);  // "0.033333333"
 
  private:
   struct Job {

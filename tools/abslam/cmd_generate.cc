@@ -10,8 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <optional>
 #include <random>
@@ -48,7 +48,8 @@ struct GenerateArgs {
 // non-visual outputs, builds without sim_render).
 class ImageSource {
  public:
-  ImageSource(const sim::Scenario& s, const PinholeCamera& camera, const sim::Road& road, const GenerateArgs& args)
+  ImageSource(const sim::Scenario& s, const PinholeCamera& camera, const sim::Road& road,
+              const GenerateArgs& args)
       : camera_(camera) {
 #ifdef ABSLAM_HAVE_SIM_RENDER
     if (!args.placeholder) {
@@ -101,7 +102,9 @@ struct Costs {
   double physics_s = 0.0, render_s = 0.0, render_cpu_s = 0.0, setup_s = 0.0;
 };
 
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double ThreadCpuSeconds() {
   timespec t{};
@@ -113,14 +116,17 @@ void Progress(bool show, int64_t frame, int64_t total, double s_m) {
   if (!show || (frame % 10 != 0 && frame + 1 != total)) return;
   const int width = 30;
   const int filled = total > 0 ? int(width * std::min<int64_t>(frame + 1, total) / total) : 0;
-  std::fprintf(stderr, "\rgenerate [%s%s] frame %lld/%lld  %.0f m", std::string(size_t(filled), '=').c_str(),
-               std::string(size_t(width - filled), ' ').c_str(), (long long)(frame + 1), (long long)total, s_m);
+  std::fprintf(stderr, "\rgenerate [%s%s] frame %lld/%lld  %.0f m",
+               std::string(size_t(filled), '=').c_str(),
+               std::string(size_t(width - filled), ' ').c_str(), (long long)(frame + 1),
+               (long long)total, s_m);
   std::fflush(stderr);
 }
 
 // Bands of rows rendered at their own readout times and stacked (16 bands: one render each).
-cv::Mat RollingShutterExposure(ImageSource& source, const sim::StateHistory& history, const PinholeCamera& camera,
-                               double t_mid_s, double exposure_s, double readout_s, int64_t index) {
+cv::Mat RollingShutterExposure(ImageSource& source, const sim::StateHistory& history,
+                               const PinholeCamera& camera, double t_mid_s, double exposure_s,
+                               double readout_s, int64_t index) {
   const int bands = std::min(16, camera.height);
   cv::Mat out;
   for (int b = 0; b < bands; ++b) {
@@ -142,8 +148,8 @@ int RunGenerate(const GenerateArgs& args) {
   sim::ApplyOverrides({args.shake, args.seed, args.duration}, &scenario);
   const sim::SamplingPlan plan = sim::MakeSamplingPlan(scenario.camera.fps, scenario.imu.rate_hz);
   const sim::Road road(scenario.road.route, sim::RoadOptionsFromScenario(scenario));
-  const PinholeCamera camera =
-      PinholeCamera::FromHfov(scenario.camera.width, scenario.camera.height, scenario.camera.hfov_deg);
+  const PinholeCamera camera = PinholeCamera::FromHfov(
+      scenario.camera.width, scenario.camera.height, scenario.camera.hfov_deg);
 
   Costs costs;
   sim::WriterOptions wopt;
@@ -169,7 +175,8 @@ int RunGenerate(const GenerateArgs& args) {
   history.Push(vehicle.state());
   costs.physics_s += Since(t0);
 
-  const int64_t max_frames = int64_t(std::floor(scenario.duration_s * scenario.camera.fps + 1e-9)) + 1;
+  const int64_t max_frames =
+      int64_t(std::floor(scenario.duration_s * scenario.camera.fps + 1e-9)) + 1;
   const bool show = !args.quiet && ::isatty(2);
   for (int64_t k = 0; k < max_frames; ++k) {
     if (g_signal.load()) break;
@@ -194,9 +201,10 @@ int RunGenerate(const GenerateArgs& args) {
     }
     t0 = Clock::now();
     const double cpu0 = ThreadCpuSeconds();
-    const cv::Mat image = readout_s > 0.0 ? RollingShutterExposure(source, history, camera, mid->t_s, exposure_s,
-                                                                   readout_s, k)
-                                          : source.Exposure(frame.exposure_poses, k);
+    const cv::Mat image =
+        readout_s > 0.0
+            ? RollingShutterExposure(source, history, camera, mid->t_s, exposure_s, readout_s, k)
+            : source.Exposure(frame.exposure_poses, k);
     cv::Mat depth;
     if (args.depth) depth = source.Depth(frame.world_from_cam);
     costs.render_s += Since(t0);
@@ -210,18 +218,23 @@ int RunGenerate(const GenerateArgs& args) {
   if (show) std::fprintf(stderr, "\n");
   if (const int sig = g_signal.load()) {
     writer.Abort();
-    std::fprintf(stderr, "generate: interrupted by signal %d; the partial output was removed\n", sig);
+    std::fprintf(stderr, "generate: interrupted by signal %d; the partial output was removed\n",
+                 sig);
     return 128 + sig;
   }
-  Require(meta.frames.size() >= 2, "road.route: expected a route long enough for at least 2 frames");
+  Require(meta.frames.size() >= 2,
+          "road.route: expected a route long enough for at least 2 frames");
   // IMU and body GT over the frames' time span.
   const int64_t last_ns = meta.frames.back().timestamp_ns;
   while (!meta.imu.empty() && meta.imu.back().timestamp_ns > last_ns) meta.imu.pop_back();
-  while (!meta.body_gt.empty() && meta.body_gt.back().timestamp_ns > last_ns) meta.body_gt.pop_back();
+  while (!meta.body_gt.empty() && meta.body_gt.back().timestamp_ns > last_ns)
+    meta.body_gt.pop_back();
 
   double path_length = 0.0;
   for (size_t i = 1; i < meta.frames.size(); ++i) {
-    path_length += (meta.frames[i].world_from_cam.translation - meta.frames[i - 1].world_from_cam.translation).norm();
+    path_length +=
+        (meta.frames[i].world_from_cam.translation - meta.frames[i - 1].world_from_cam.translation)
+            .norm();
   }
   meta.camera = camera;
   meta.fps = scenario.camera.fps;
@@ -240,12 +253,15 @@ int RunGenerate(const GenerateArgs& args) {
   const double n = double(meta.frames.size());
   timespec cpu{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
-  std::printf("generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps "
-              "(per frame: physics %.2f ms, render %.2f ms (%.2f ms cpu in this thread), encode %.2f ms cpu "
-              "on the writer thread; process cpu %.2f s, set-up %.2f s%s) -> %s\n",
-              meta.frames.size(), path_length, meta.simulated_s, wall, n / wall, 1e3 * costs.physics_s / n,
-              1e3 * costs.render_s / n, 1e3 * costs.render_cpu_s / n, 1e3 * writer.encode_seconds() / n, double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec,
-              costs.setup_s, source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+  std::printf(
+      "generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps "
+      "(per frame: physics %.2f ms, render %.2f ms (%.2f ms cpu in this thread), encode %.2f ms "
+      "cpu "
+      "on the writer thread; process cpu %.2f s, set-up %.2f s%s) -> %s\n",
+      meta.frames.size(), path_length, meta.simulated_s, wall, n / wall, 1e3 * costs.physics_s / n,
+      1e3 * costs.render_s / n, 1e3 * costs.render_cpu_s / n, 1e3 * writer.encode_seconds() / n,
+      double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec, costs.setup_s,
+      source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
   return 0;
 }
 
@@ -257,7 +273,8 @@ Command AddGenerate(CLI::App& parent) {
 #ifdef ABSLAM_DEFAULT_SCENES_ROOT
   args->scenes_root = ABSLAM_DEFAULT_SCENES_ROOT;
 #endif
-  cmd.app = parent.add_subcommand("generate", "simulate a scenario and write a sequence folder (SPEC.md section 3)");
+  cmd.app = parent.add_subcommand(
+      "generate", "simulate a scenario and write a sequence folder (SPEC.md section 3)");
   cmd.app->add_option("scenario", args->scenario, "scenario YAML (SPEC.md section 2)")->required();
   cmd.app->add_option("-o,--output", args->out, "sequence folder to write")->required();
   cmd.app->add_option("--shake", args->shake, "override shake.scale");
@@ -265,10 +282,13 @@ Command AddGenerate(CLI::App& parent) {
   cmd.app->add_option("--duration", args->duration, "override duration_s (seconds)");
   cmd.app->add_flag("--quiet", args->quiet, "no progress bar");
   cmd.app->add_flag("--force", args->force, "replace an existing output folder");
-  cmd.app->add_flag("--depth", args->depth, "also write metric depth (16-bit PNG, mm) under mav0/depth0");
-  cmd.app->add_option("--scenes", args->scenes_root, "folder holding scenes/<name> (default: the source tree's)");
-  cmd.app->add_flag("--placeholder-images", args->placeholder,
-                    "write flat placeholder images instead of rendering (tests of the non-visual outputs)");
+  cmd.app->add_flag("--depth", args->depth,
+                    "also write metric depth (16-bit PNG, mm) under mav0/depth0");
+  cmd.app->add_option("--scenes", args->scenes_root,
+                      "folder holding scenes/<name> (default: the source tree's)");
+  cmd.app->add_flag(
+      "--placeholder-images", args->placeholder,
+      "write flat placeholder images instead of rendering (tests of the non-visual outputs)");
   cmd.run = [args] { return RunGenerate(*args); };
   return cmd;
 }

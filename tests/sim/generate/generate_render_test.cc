@@ -4,10 +4,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <opencv2/core.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "slam/io/sequence.h"
@@ -16,7 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 int Generate(const std::string& args) {
-  const std::string cmd = std::string(ABSLAM_BINARY_DIR) + "/abslam generate " + args + " --quiet > /dev/null 2>&1";
+  const std::string cmd =
+      std::string(ABSLAM_BINARY_DIR) + "/abslam generate " + args + " --quiet > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -29,13 +30,15 @@ std::string Slurp(const fs::path& p) {
 }
 
 TEST(GenerateRendered, DeterministicAndReadable) {
-  const fs::path root = fs::temp_directory_path() / ("abslam-generate-render-" + std::to_string(::getpid()));
+  const fs::path root =
+      fs::temp_directory_path() / ("abslam-generate-render-" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root);
   const fs::path scenario = root / "s.yaml";
-  std::ofstream(scenario) << "name: rendered\nduration_s: 0.4\ncamera: {width: 320, height: 240, exposure_ms: 4}\n"
-                             "road: {route: [[0, 0], [80, 0]], bumps: [{at_m: 2, height_m: 0.1, length_m: 0.5}]}\n"
-                             "shake: {mount_vibration: {amplitude_deg: 0.2, freq_hz: 12}}\n";
+  std::ofstream(scenario)
+      << "name: rendered\nduration_s: 0.4\ncamera: {width: 320, height: 240, exposure_ms: 4}\n"
+         "road: {route: [[0, 0], [80, 0]], bumps: [{at_m: 2, height_m: 0.1, length_m: 0.5}]}\n"
+         "shake: {mount_vibration: {amplitude_deg: 0.2, freq_hz: 12}}\n";
   ASSERT_EQ(Generate(scenario.string() + " -o " + (root / "a").string() + " --depth"), 0);
   ASSERT_EQ(Generate(scenario.string() + " -o " + (root / "b").string() + " --depth"), 0);
   const std::string a = Slurp(root / "a/manifest.json");

@@ -69,14 +69,16 @@ const char* kSmall =
     "shake: {mount_vibration: {amplitude_deg: 0.2, freq_hz: 12}}\n";
 
 TEST_F(Generate, MissingScenarioFile) {
-  const Result r = GenerateCmd((root_ / "nope.yaml").string() + " -o " + (root_ / "out/seq").string());
+  const Result r =
+      GenerateCmd((root_ / "nope.yaml").string() + " -o " + (root_ / "out/seq").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("nope.yaml"), std::string::npos) << r.output;
   EXPECT_TRUE(OutputEmpty());
 }
 
 TEST_F(Generate, YamlSyntaxErrorNamesTheLine) {
-  const fs::path s = Scenario("bad.yaml", "name: bad\nroad:\n  route: [[0, 0], [50, 0]\n  width_m: 7\n");
+  const fs::path s =
+      Scenario("bad.yaml", "name: bad\nroad:\n  route: [[0, 0], [50, 0]\n  width_m: 7\n");
   const Result r = GenerateCmd(s.string() + " -o " + (root_ / "out/seq").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("bad.yaml:4:"), std::string::npos) << r.output;
@@ -92,7 +94,8 @@ TEST_F(Generate, RouteWithOnePoint) {
 }
 
 TEST_F(Generate, BumpPastTheEndOfTheRoute) {
-  const fs::path s = Scenario("b.yaml", "name: b\nroad: {route: [[0, 0], [50, 0]], bumps: [{at_m: 10}, {at_m: 70}]}\n");
+  const fs::path s = Scenario(
+      "b.yaml", "name: b\nroad: {route: [[0, 0], [50, 0]], bumps: [{at_m: 10}, {at_m: 70}]}\n");
   const Result r = GenerateCmd(s.string() + " -o " + (root_ / "out/seq").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("road.bumps[1].at_m"), std::string::npos) << r.output;
@@ -101,7 +104,8 @@ TEST_F(Generate, BumpPastTheEndOfTheRoute) {
 
 TEST_F(Generate, UnwritableOutputFolder) {
   const fs::path s = Scenario("s.yaml", kSmall);
-  const Result r = GenerateCmd(s.string() + " -o /proc/abslam-cannot-write/seq --placeholder-images --quiet");
+  const Result r =
+      GenerateCmd(s.string() + " -o /proc/abslam-cannot-write/seq --placeholder-images --quiet");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/proc/abslam-cannot-write"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists("/proc/abslam-cannot-write"));
@@ -111,13 +115,15 @@ TEST_F(Generate, ExistingOutputFolder) {
   const fs::path s = Scenario("s.yaml", kSmall);
   fs::create_directories(root_ / "out/seq");
   std::ofstream(root_ / "out/seq/mine.txt") << "keep";
-  const Result r = GenerateCmd(s.string() + " -o " + (root_ / "out/seq").string() + " --placeholder-images --quiet");
+  const Result r = GenerateCmd(s.string() + " -o " + (root_ / "out/seq").string() +
+                               " --placeholder-images --quiet");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("already exists"), std::string::npos) << r.output;
   EXPECT_EQ(Slurp(root_ / "out/seq/mine.txt"), "keep");
   EXPECT_EQ(std::distance(fs::directory_iterator(root_ / "out"), fs::directory_iterator()), 1);
   // --force replaces it.
-  const Result f = GenerateCmd(s.string() + " -o " + (root_ / "out/seq").string() + " --placeholder-images --quiet --force");
+  const Result f = GenerateCmd(s.string() + " -o " + (root_ / "out/seq").string() +
+                               " --placeholder-images --quiet --force");
   EXPECT_EQ(f.code, 0) << f.output;
   EXPECT_TRUE(fs::exists(root_ / "out/seq/manifest.json"));
   EXPECT_FALSE(fs::exists(root_ / "out/seq/mine.txt"));
@@ -126,7 +132,7 @@ TEST_F(Generate, ExistingOutputFolder) {
 TEST_F(Generate, OverridesAndSummaryLine) {
   const fs::path s = Scenario("s.yaml", kSmall);
   const Result r = GenerateCmd(s.string() + " -o " + (root_ / "out/seq").string() +
-                       " --placeholder-images --quiet --duration 1 --seed 9 --shake 2");
+                               " --placeholder-images --quiet --duration 1 --seed 9 --shake 2");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("generate: 31 frames"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(" fps"), std::string::npos);
@@ -139,13 +145,23 @@ TEST_F(Generate, OverridesAndSummaryLine) {
 
 TEST_F(Generate, ManifestIsDeterministic) {
   const fs::path s = Scenario("s.yaml", kSmall);
-  ASSERT_EQ(GenerateCmd(s.string() + " -o " + (root_ / "out/a").string() + " --placeholder-images --quiet").code, 0);
-  ASSERT_EQ(GenerateCmd(s.string() + " -o " + (root_ / "out/b").string() + " --placeholder-images --quiet").code, 0);
-  const std::string a = Slurp(root_ / "out/a/manifest.json"), b = Slurp(root_ / "out/b/manifest.json");
+  ASSERT_EQ(GenerateCmd(s.string() + " -o " + (root_ / "out/a").string() +
+                        " --placeholder-images --quiet")
+                .code,
+            0);
+  ASSERT_EQ(GenerateCmd(s.string() + " -o " + (root_ / "out/b").string() +
+                        " --placeholder-images --quiet")
+                .code,
+            0);
+  const std::string a = Slurp(root_ / "out/a/manifest.json"),
+                    b = Slurp(root_ / "out/b/manifest.json");
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
   // A different seed changes the mount vibration and so the ground truth.
-  ASSERT_EQ(GenerateCmd(s.string() + " -o " + (root_ / "out/c").string() + " --placeholder-images --quiet --seed 1").code, 0);
+  ASSERT_EQ(GenerateCmd(s.string() + " -o " + (root_ / "out/c").string() +
+                        " --placeholder-images --quiet --seed 1")
+                .code,
+            0);
   EXPECT_NE(Slurp(root_ / "out/a/groundtruth.txt"), Slurp(root_ / "out/c/groundtruth.txt"));
 }
 
@@ -160,12 +176,13 @@ TEST_F(Generate, InterruptLeavesNothingBehind) {
     const int devnull = open("/dev/null", O_WRONLY);
     dup2(devnull, 1);
     dup2(devnull, 2);
-    execl(kAbslam.c_str(), "abslam", "generate", s.c_str(), "-o", out.c_str(), "--placeholder-images", "--quiet",
-          static_cast<char*>(nullptr));
+    execl(kAbslam.c_str(), "abslam", "generate", s.c_str(), "-o", out.c_str(),
+          "--placeholder-images", "--quiet", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait until the temporary folder exists, then interrupt.
-  for (int i = 0; i < 200 && OutputEmpty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < 200 && OutputEmpty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGINT);
   int status = 0;

@@ -25,7 +25,8 @@ struct Drive {
   double max_lateral_m = 0.0;
 };
 
-Drive DriveOver(const std::vector<BumpSpec>& bumps, double speed, const std::string& preset = "car") {
+Drive DriveOver(const std::vector<BumpSpec>& bumps, double speed,
+                const std::string& preset = "car") {
   Scenario s;
   s.name = "t";
   s.speed_mps = speed;
@@ -54,8 +55,8 @@ Drive DriveOver(const std::vector<BumpSpec>& bumps, double speed, const std::str
 TEST(Physics, BumpSwingsCameraPitchSmoothRoadDoesNot) {
   const Drive bump = DriveOver({BumpSpec{40.0, 0.10, 0.5}}, 8.0);
   const Drive smooth = DriveOver({}, 8.0);
-  std::printf("pitch swing: bump %.3f deg, smooth %.4f deg; speed %.2f..%.2f m/s\n", bump.pitch_swing_deg,
-              smooth.pitch_swing_deg, bump.min_speed, bump.max_speed);
+  std::printf("pitch swing: bump %.3f deg, smooth %.4f deg; speed %.2f..%.2f m/s\n",
+              bump.pitch_swing_deg, smooth.pitch_swing_deg, bump.min_speed, bump.max_speed);
   EXPECT_GE(bump.pitch_swing_deg, 1.0);
   EXPECT_LT(smooth.pitch_swing_deg, 0.1);
   EXPECT_GT(bump.min_speed, 6.5);  // the driver holds speed over the bump
@@ -98,7 +99,8 @@ double PitchSwingOnRoughGround(const std::string& preset, double up_m) {
 TEST(Physics, RobotShakesMoreOnRoughGround) {
   const double robot = PitchSwingOnRoughGround("robot", 0.4);
   const double car = PitchSwingOnRoughGround("car", 1.6);
-  std::printf("pitch swing on 1 cm roughness at 1.5 m/s: robot %.3f deg, car %.3f deg\n", robot, car);
+  std::printf("pitch swing on 1 cm roughness at 1.5 m/s: robot %.3f deg, car %.3f deg\n", robot,
+              car);
   EXPECT_GT(robot, 1.0);
   EXPECT_GT(robot, 3.0 * car);
 }
@@ -117,8 +119,9 @@ TEST(Physics, DriverFollowsSharpTurns) {
     min_speed = std::min(min_speed, st.speed_mps);
     max_yaw_rate = std::max(max_yaw_rate, std::abs(st.omega_world.z()));
   }
-  std::printf("sharp turns: max offset %.3f m, min speed %.2f m/s, max yaw rate %.1f deg/s, %.1f s\n", max_offset,
-              min_speed, max_yaw_rate * kRadToDeg, sim.state().t_s);
+  std::printf(
+      "sharp turns: max offset %.3f m, min speed %.2f m/s, max yaw rate %.1f deg/s, %.1f s\n",
+      max_offset, min_speed, max_yaw_rate * kRadToDeg, sim.state().t_s);
   EXPECT_GE(sim.state().s_m, road.length() - 1.0);
   EXPECT_LT(max_offset, 0.6);
   EXPECT_GT(min_speed, 4.0);

@@ -15,7 +15,8 @@ constexpr double kPi = 3.14159265358979323846;
 // Height of the triangle soup at (x, y): the first triangle (seen from above) containing it.
 std::optional<double> MeshHeight(const TriangleSoup& soup, double x, double y, double min_z) {
   for (size_t k = 0; k < soup.indices.size(); k += 3) {
-    const Eigen::Vector3d &a = soup.vertices[soup.indices[k]], &b = soup.vertices[soup.indices[k + 1]],
+    const Eigen::Vector3d &a = soup.vertices[soup.indices[k]],
+                          &b = soup.vertices[soup.indices[k + 1]],
                           &c = soup.vertices[soup.indices[k + 2]];
     const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
     if (std::abs(det) < 1e-12) continue;
@@ -61,7 +62,8 @@ TEST(Road, PathIsC2ThroughWaypoints) {
   EXPECT_LT(max_jump, 2e-3);
   // Passes through the waypoints and is arc-length parameterised.
   double s_hint = 0.0, d_min = 1e9;
-  for (double s = 0; s < path.length(); s += 0.01) d_min = std::min(d_min, (path.Position(s) - Eigen::Vector2d(62, 3)).norm());
+  for (double s = 0; s < path.length(); s += 0.01)
+    d_min = std::min(d_min, (path.Position(s) - Eigen::Vector2d(62, 3)).norm());
   EXPECT_LT(d_min, 0.01);
   const double ds = 0.01;
   EXPECT_NEAR((path.Position(30.0 + ds) - path.Position(30.0)).norm(), ds, 1e-6);
@@ -135,8 +137,9 @@ TEST(Road, GeometryUsesMaterialSlotsAndCentreline) {
       }
       // Triangles face up (counter-clockwise seen from above).
       for (size_t k = 0; k < m.indices.size(); k += 3) {
-        const Eigen::Vector3f n = (m.positions[m.indices[k + 1]] - m.positions[m.indices[k]])
-                                      .cross(m.positions[m.indices[k + 2]] - m.positions[m.indices[k]]);
+        const Eigen::Vector3f n =
+            (m.positions[m.indices[k + 1]] - m.positions[m.indices[k]])
+                .cross(m.positions[m.indices[k + 2]] - m.positions[m.indices[k]]);
         ASSERT_GT(n.z(), 0.f);
       }
     }
@@ -146,7 +149,8 @@ TEST(Road, GeometryUsesMaterialSlotsAndCentreline) {
   EXPECT_EQ(counts[kGround], 1);
   ASSERT_GT(g.centerline.size(), 100u);
   for (size_t i = 1; i < g.centerline.size(); ++i) {
-    EXPECT_LE((g.centerline[i].position - g.centerline[i - 1].position).head<2>().norm(), 1.0 + 1e-6);
+    EXPECT_LE((g.centerline[i].position - g.centerline[i - 1].position).head<2>().norm(),
+              1.0 + 1e-6);
   }
 }
 

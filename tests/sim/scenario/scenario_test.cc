@@ -68,7 +68,8 @@ TEST(Scenario, ErrorsNameTheKeyPath) {
       {"name: x\ncamera: {fps: 29.97}\n", "camera.fps", "an integer"},
       {"name: x\ncamera: {hfov_deg: 200}\n", "camera.hfov_deg", "[1, 170]"},
       {"name: x\ncamera: {mount: {up_m: -1}}\n", "camera.mount.up_m", "a number in"},
-      {"name: x\ncamera: {exposure_ms: 40}\n", "camera.exposure_ms", "shorter than the frame period"},
+      {"name: x\ncamera: {exposure_ms: 40}\n", "camera.exposure_ms",
+       "shorter than the frame period"},
       {"name: x\nvehicle: {preset: truck}\n", "vehicle.preset", "car, robot"},
       {"name: x\nvehicle: {speed_mps: 0}\n", "vehicle.speed_mps", "(0, 40]"},
       {"name: Bad_Name\n", "name", "[a-z0-9-]+"},
@@ -77,14 +78,19 @@ TEST(Scenario, ErrorsNameTheKeyPath) {
       {"name: x\nduration_s: [1]\n", "duration_s", "a number"},
       {"name: x\nroad: {route: [[0, 0]]}\n", "road.route", "at least 2 waypoints"},
       {"name: x\nroad: {route: [[0, 0], [1, 2, 3]]}\n", "road.route[1]", "[x, y]"},
-      {"name: x\nroad: {route: [[0, 0], [100, 0]], bumps: [{at_m: 10}, {at_m: 20}, {at_m: 30, height_m: 2}]}\n",
+      {"name: x\nroad: {route: [[0, 0], [100, 0]], bumps: [{at_m: 10}, {at_m: 20}, {at_m: 30, "
+       "height_m: 2}]}\n",
        "road.bumps[2].height_m", "[0, 0.5]"},
-      {"name: x\nroad: {route: [[0, 0], [100, 0]], bumps: [{at_m: 150}]}\n", "road.bumps[0].at_m", "route length"},
+      {"name: x\nroad: {route: [[0, 0], [100, 0]], bumps: [{at_m: 150}]}\n", "road.bumps[0].at_m",
+       "route length"},
       {"name: x\nroad: {bumps: [{height_m: 0.1}]}\n", "road.bumps[0].at_m", "required"},
-      {"name: x\nroad: {bumps: [{at_m: 10, size: 1}]}\n", "'road.bumps[0].size'", "expected one of"},
-      {"name: x\nroad: {roughness: {amplitude_m: -0.1}}\n", "road.roughness.amplitude_m", "a number in"},
+      {"name: x\nroad: {bumps: [{at_m: 10, size: 1}]}\n", "'road.bumps[0].size'",
+       "expected one of"},
+      {"name: x\nroad: {roughness: {amplitude_m: -0.1}}\n", "road.roughness.amplitude_m",
+       "a number in"},
       {"name: x\nshake: {scale: -1}\n", "shake.scale", "[0, 100]"},
-      {"name: x\nshake: {mount_vibration: {freq_hz: 0}}\n", "shake.mount_vibration.freq_hz", "a number in"},
+      {"name: x\nshake: {mount_vibration: {freq_hz: 0}}\n", "shake.mount_vibration.freq_hz",
+       "a number in"},
       {"name: x\nconditions: {weather: fog}\n", "conditions.weather", "clear, rain, snow"},
       {"name: x\nconditions: {time: dusk}\n", "conditions.time", "day, night"},
       {"name: x\nimu: {noise: maybe}\n", "imu.noise", "true or false"},
@@ -126,10 +132,12 @@ TEST(Scenario, OverridesApplyAndAreChecked) {
 TEST(Scenario, ResolvedYamlRoundTrips) {
   const Scenario a = ParseScenario(
       "name: rt\nseed: 5\nvehicle: {preset: robot, speed_mps: 1.25}\n"
-      "road: {route: [[0, 0], [30, 1.5], [60, -2]], bumps: [{at_m: 12.5, height_m: 0.031, length_m: 0.3}],"
+      "road: {route: [[0, 0], [30, 1.5], [60, -2]], bumps: [{at_m: 12.5, height_m: 0.031, "
+      "length_m: 0.3}],"
       " roughness: {amplitude_m: 0.01, wavelength_m: 0.7}}\n"
       "shake: {scale: 1.5, mount_vibration: {amplitude_deg: 0.3, freq_hz: 15}}\n"
-      "conditions: {time: night, weather: snow}\ncamera: {rolling_shutter_ms: 5}\nimu: {noise: true}\n");
+      "conditions: {time: night, weather: snow}\ncamera: {rolling_shutter_ms: 5}\nimu: {noise: "
+      "true}\n");
   const std::string yaml = ScenarioToYaml(a);
   const Scenario b = ParseScenario(yaml, "resolved");
   EXPECT_EQ(ScenarioToYaml(b), yaml);
@@ -146,7 +154,8 @@ TEST(Scenario, ResolvedYamlRoundTrips) {
 
 TEST(Scenario, ShippedScenariosParse) {
   for (const char* n : {"default", "smooth-road", "sharp-turns", "low-speed-bumpy-sunny-day",
-                        "low-speed-bumpy-sunny-night", "high-speed-bumps-snowy-day", "high-speed-bumps-snowy-night"}) {
+                        "low-speed-bumpy-sunny-night", "high-speed-bumps-snowy-day",
+                        "high-speed-bumps-snowy-night"}) {
     const Scenario s = LoadScenario(std::string(ABSLAM_SOURCE_DIR) + "/scenarios/" + n + ".yaml");
     EXPECT_EQ(s.name, n);
     // Long enough for the duration at the cruise speed.

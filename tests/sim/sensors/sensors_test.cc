@@ -29,7 +29,8 @@ Recording Record(double duration_s, bool bumpy) {
   s.name = "imu";
   s.speed_mps = 10.0;
   s.road.route = {{0, 0}, {60, 0}, {120, 15}, {200, 0}};
-  s.road.bumps = bumpy ? std::vector<BumpSpec>{{30, 0.1, 0.5}, {60, 0.08, 0.6}, {90, 0.1, 0.5}} : std::vector<BumpSpec>{};
+  s.road.bumps = bumpy ? std::vector<BumpSpec>{{30, 0.1, 0.5}, {60, 0.08, 0.6}, {90, 0.1, 0.5}}
+                       : std::vector<BumpSpec>{};
   s.road.roughness_amplitude_m = bumpy ? 0.005 : 0.0;
   const SamplingPlan plan = MakeSamplingPlan(30, 200);
   const Road road(s.road.route, RoadOptionsFromScenario(s));
@@ -81,9 +82,12 @@ TEST(Sensors, GyroIntegratesToTheGroundTruthRotation) {
     }
     const Eigen::Quaterniond& truth = r.gt[i0 + window].world_from_body.rotation;
     max_err_deg = std::max(max_err_deg, RotationAngle(q.conjugate() * truth) * kRadToDeg);
-    max_rot_deg = std::max(max_rot_deg, RotationAngle(r.gt[i0].world_from_body.rotation.conjugate() * truth) * kRadToDeg);
+    max_rot_deg =
+        std::max(max_rot_deg,
+                 RotationAngle(r.gt[i0].world_from_body.rotation.conjugate() * truth) * kRadToDeg);
   }
-  std::printf("gyro: max rotation per 0.1 s %.3f deg, max integration error %.5f deg\n", max_rot_deg, max_err_deg);
+  std::printf("gyro: max rotation per 0.1 s %.3f deg, max integration error %.5f deg\n",
+              max_rot_deg, max_err_deg);
   EXPECT_GT(max_rot_deg, 0.5);  // the drive actually rotates (bumps, curves)
   EXPECT_LT(max_err_deg, 0.02);
 }
@@ -106,15 +110,18 @@ TEST(Sensors, AccelerometerIsGroundTruthAccelerationMinusGravity) {
     max_err = std::max(max_err, (dv - truth).norm());
     max_dv = std::max(max_dv, truth.norm());
   }
-  std::printf("accel: max |dv| per 0.1 s %.3f m/s, max integration error %.4f m/s\n", max_dv, max_err);
+  std::printf("accel: max |dv| per 0.1 s %.3f m/s, max integration error %.4f m/s\n", max_dv,
+              max_err);
   EXPECT_GT(max_dv, 0.2);
   EXPECT_LT(max_err, 0.05 * max_dv);
   // Pointwise: away from bumps the sample equals R^T (a - g) with a from GT velocities.
   const Recording smooth = Record(4.0, false);
   double max_point = 0.0;
   for (size_t k = 1; k + 1 < smooth.imu.size(); ++k) {
-    const double dt = double(smooth.imu[k + 1].timestamp_ns - smooth.imu[k - 1].timestamp_ns) * 1e-9;
-    const Eigen::Vector3d a = (smooth.gt[k + 1].velocity_world - smooth.gt[k - 1].velocity_world) / dt;
+    const double dt =
+        double(smooth.imu[k + 1].timestamp_ns - smooth.imu[k - 1].timestamp_ns) * 1e-9;
+    const Eigen::Vector3d a =
+        (smooth.gt[k + 1].velocity_world - smooth.gt[k - 1].velocity_world) / dt;
     const Eigen::Vector3d f = smooth.gt[k].world_from_body.rotation.conjugate() * (a - g);
     max_point = std::max(max_point, (f - smooth.imu[k].accel).norm());
   }

@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <opencv2/core.hpp>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "sim/writer/sequence_writer.h"
@@ -26,7 +26,8 @@ std::string Slurp(const fs::path& p) {
 }
 
 fs::path TempRoot() {
-  const fs::path root = fs::temp_directory_path() / ("abslam-writer-test-" + std::to_string(::getpid()));
+  const fs::path root =
+      fs::temp_directory_path() / ("abslam-writer-test-" + std::to_string(::getpid()));
   fs::create_directories(root);
   return root;
 }
@@ -74,7 +75,8 @@ TEST(Sha256, KnownVectors) {
   EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 TEST(Writer, SequenceReadsBackThroughSlamIo) {
@@ -116,7 +118,8 @@ TEST(Writer, SequenceReadsBackThroughSlamIo) {
   const std::string imu = Slurp(out / "mav0/imu0/data.csv");
   EXPECT_EQ(imu.rfind("#timestamp [ns],w_RS_S_x [rad s^-1]", 0), 0u);
   const std::string gt = Slurp(out / "mav0/state_groundtruth_estimate0/data.csv");
-  EXPECT_NE(gt.find("\n0,0.000000000,0.000000000,0.000000000,1.000000000000,0.0"), std::string::npos);
+  EXPECT_NE(gt.find("\n0,0.000000000,0.000000000,0.000000000,1.000000000000,0.0"),
+            std::string::npos);
 
   // calib.yaml: ORB-SLAM3 v1.0 keys with the types Settings.cc demands.
   cv::FileStorage fsr((out / "calib.yaml").string(), cv::FileStorage::READ);
