@@ -36,7 +36,8 @@ SceneRenderer& Renderer(int scene, int time, int weather, int reproject = 0) {
     spdlog::set_level(spdlog::level::warn);
     RendererOptions o;
     // ABSLAM_BENCH_SCALE=2 renders at half resolution (fragment- vs geometry-bound check).
-    const int scale = std::getenv("ABSLAM_BENCH_SCALE") ? std::atoi(std::getenv("ABSLAM_BENCH_SCALE")) : 1;
+    const int scale =
+        std::getenv("ABSLAM_BENCH_SCALE") ? std::atoi(std::getenv("ABSLAM_BENCH_SCALE")) : 1;
     o.camera = PinholeCamera::FromHfov(640 / scale, 480 / scale, 90.0);
     o.scenes_root = ABSLAM_SOURCE_DIR "/scenes";
     o.scene = kScenes[scene];
@@ -58,8 +59,8 @@ double ProcessCpuS() {
 
 // Args: scene, time, weather, sub-frames, blur method (0 render, 1 reproject).
 void BM_Exposure(benchmark::State& state) {
-  SceneRenderer& r = Renderer(int(state.range(0)), int(state.range(1)), int(state.range(2)),
-                              int(state.range(4)));
+  SceneRenderer& r =
+      Renderer(int(state.range(0)), int(state.range(1)), int(state.range(2)), int(state.range(4)));
   const int n = int(state.range(3));
   double x = 20.0;
   int64_t frame = 0;

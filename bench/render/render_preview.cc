@@ -44,15 +44,21 @@ int main(int argc, char** argv) {
                            Eigen::Vector3d(x + dx, 1.5, 1.6));
       }
       const cv::Mat img = r.RenderExposure(poses, 0);
-      cv::imwrite(std::string(argv[3]) + "/" + argv[2] + "_" + time + "_" + weather + (argc > 6 ? std::string("_") + argv[6] : "") + ".png", img);
+      cv::imwrite(std::string(argv[3]) + "/" + argv[2] + "_" + time + "_" + weather +
+                      (argc > 6 ? std::string("_") + argv[6] : "") + ".png",
+                  img);
       frames.push_back(img);
-      labels.push_back(std::string(time) + " " + weather + " gain " + std::to_string(r.last_gain()));
+      labels.push_back(std::string(time) + " " + weather + " gain " +
+                       std::to_string(r.last_gain()));
     }
   }
   ContactSheetOptions sheet;
   sheet.columns = 3;
   sheet.thumb_width = 400;
-  sheet.title = std::string(argv[2]) + " at x = " + std::to_string(x) + ", " + std::to_string(subframes) + " sub-frames " + (argc > 6 ? argv[6] : "");
-  cv::imwrite(std::string(argv[3]) + "/" + argv[2] + "_sheet" + (argc > 6 ? std::string("_") + argv[6] : "") + ".png", MakeContactSheet(frames, labels, sheet));
+  sheet.title = std::string(argv[2]) + " at x = " + std::to_string(x) + ", " +
+                std::to_string(subframes) + " sub-frames " + (argc > 6 ? argv[6] : "");
+  cv::imwrite(std::string(argv[3]) + "/" + argv[2] + "_sheet" +
+                  (argc > 6 ? std::string("_") + argv[6] : "") + ".png",
+              MakeContactSheet(frames, labels, sheet));
   return 0;
 }

@@ -69,6 +69,7 @@ Appearance AppearanceFor(const std::string& time_of_day, const std::string& weat
                                      : Eigen::Vector3f(0.03f, 0.03f, 0.035f);
     a.headlights = true;
     a.street_lamps = true;
+    a.exposure_factor = 2.0f;
     a.auto_exposure = true;
     a.target_mean = 0.045f;
     a.max_gain = 24.f;

@@ -18,7 +18,7 @@ struct Appearance {
   float wetness = 0.0f;     // 0 dry .. 1 soaked: darker albedo, specular sheen
   float snow_cover = 0.0f;  // 0 none .. 1 full white cover on up-facing surfaces
   ParticleKind particles = ParticleKind::kNone;
-  int particle_count = 0;       // in a box around the camera
+  int particle_count = 0;        // in a box around the camera
   float particle_speed_mps = 0;  // fall speed
   float contrast = 1.0f;         // < 1 pulls the image towards its mean (rain)
   bool auto_exposure = false;    // night: gain chosen from the frame, up to max_gain
@@ -26,6 +26,9 @@ struct Appearance {
   float max_gain = 1.0f;
   float full_well_electrons = 6000.f;  // electrons at linear 1.0 before gain: shot noise scale
   float vignetting = 0.2f;             // relative darkening at the image corner
+  // A camera's auto exposure opens the shutter longer at night: the generator multiplies
+  // camera.exposure_ms by this (SceneRenderer::exposure_factor()), so night frames blur more.
+  float exposure_factor = 1.0f;
   bool headlights = false;
   bool street_lamps = false;
 };

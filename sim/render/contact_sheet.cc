@@ -30,7 +30,8 @@ std::string Seconds(int64_t t_ns) {
 
 void WritePng(const cv::Mat& sheet, const std::filesystem::path& out_png) {
   std::vector<uint8_t> bytes;
-  Require(cv::imencode(".png", sheet, bytes), "cannot encode contact sheet '" + out_png.string() + "'");
+  Require(cv::imencode(".png", sheet, bytes),
+          "cannot encode contact sheet '" + out_png.string() + "'");
   WriteFileAtomic(out_png, std::string(bytes.begin(), bytes.end()));
 }
 
@@ -76,7 +77,8 @@ cv::Mat MakeContactSheet(const std::vector<cv::Mat>& images, const std::vector<s
   return sheet;
 }
 
-void WriteContactSheet(const std::vector<cv::Mat>& images, const std::vector<int64_t>& timestamps_ns,
+void WriteContactSheet(const std::vector<cv::Mat>& images,
+                       const std::vector<int64_t>& timestamps_ns,
                        const std::filesystem::path& out_png, const ContactSheetOptions& options) {
   std::vector<std::string> labels;
   for (int64_t t : timestamps_ns) labels.push_back(Seconds(t));

@@ -11,10 +11,10 @@
 namespace abslam::sim {
 
 struct ContactSheetOptions {
-  int max_frames = 12;      // evenly spaced picks from the frames given
+  int max_frames = 12;  // evenly spaced picks from the frames given
   int columns = 4;
-  int thumb_width = 320;    // pixels; height keeps the aspect ratio
-  std::string title;        // optional line on top (scenario name, conditions)
+  int thumb_width = 320;  // pixels; height keeps the aspect ratio
+  std::string title;      // optional line on top (scenario name, conditions)
   void Check() const;
 };
 
@@ -31,7 +31,8 @@ void WriteContactSheet(const std::vector<std::filesystem::path>& image_paths,
                        const ContactSheetOptions& options = {});
 
 // Same for frames already in memory.
-void WriteContactSheet(const std::vector<cv::Mat>& images, const std::vector<int64_t>& timestamps_ns,
+void WriteContactSheet(const std::vector<cv::Mat>& images,
+                       const std::vector<int64_t>& timestamps_ns,
                        const std::filesystem::path& out_png,
                        const ContactSheetOptions& options = {});
 

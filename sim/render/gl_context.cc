@@ -46,8 +46,8 @@ OffscreenContext::~OffscreenContext() {
 }
 
 void OffscreenContext::MakeCurrent() {
-  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), buffer_.data(), GL_UNSIGNED_BYTE,
-                         width_, height_)) {
+  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), buffer_.data(), GL_UNSIGNED_BYTE, width_,
+                         height_)) {
     throw std::runtime_error("OSMesa: make current failed");
   }
 }

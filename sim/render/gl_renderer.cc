@@ -15,74 +15,17 @@
 
 #include "sim/render/gl_context.h"
 #include "sim/render/gl_shaders.h"
+#include "sim/render/gl_util.h"
 
 namespace abslam::sim {
 namespace {
 
-constexpr double kNearM = 0.05;
-constexpr double kFarM = 1500.0;
-constexpr int kMaxPointLights = 4;
-constexpr int kNoiseWidth = 1024;  // power of two, >= image width for no repeats
-constexpr int kNoiseHeight = 512;
-constexpr int kAeDownsample = 8;
-constexpr int kMaxGather = 16;  // sub-frames the reprojection blur traces
-
-GLuint Compile(GLenum type, const std::string& source) {
-  GLuint shader = glCreateShader(type);
-  const char* src = source.c_str();
-  glShaderSource(shader, 1, &src, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-    throw std::runtime_error(std::string("render: shader compile failed: ") + log);
-  }
-  return shader;
-}
-
-// Links a program from vertex and fragment bodies, each prefixed with the version, the
-// defines and (for fragments) the sensor functions.
-GLuint Link(const std::string& defines, const char* vs, const char* fs) {
-  GLuint program = glCreateProgram();
-  const std::string prefix = std::string(shaders::kVersion) + defines + shaders::kTypes;
-  GLuint v = Compile(GL_VERTEX_SHADER, prefix + vs);
-  GLuint f = Compile(GL_FRAGMENT_SHADER, prefix + shaders::kSensor + fs);
-  glAttachShader(program, v);
-  glAttachShader(program, f);
-  glLinkProgram(program);
-  glDeleteShader(v);
-  glDeleteShader(f);
-  GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetProgramInfoLog(program, sizeof(log), nullptr, log);
-    throw std::runtime_error(std::string("render: program link failed: ") + log);
-  }
-  return program;
-}
-
-// Uniform locations looked up once per program.
-class Uniforms {
- public:
-  Uniforms() = default;
-  explicit Uniforms(GLuint program) : program_(program) {}
-  GLint operator[](const char* name) {
-    auto it = cache_.find(name);
-    if (it != cache_.end()) return it->second;
-    GLint loc = glGetUniformLocation(program_, name);
-    cache_.emplace(name, loc);
-    return loc;
-  }
-
- private:
-  GLuint program_ = 0;
-  std::map<std::string, GLint> cache_;
-};
-
-void SetVec3(GLint loc, const Eigen::Vector3f& v) { glUniform3f(loc, v.x(), v.y(), v.z()); }
+using gl::BoxVisible;
+using gl::ColorTarget;
+using gl::Link;
+using gl::MakeTarget;
+using gl::SetVec3;
+using gl::Uniforms;
 
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
@@ -96,67 +39,13 @@ struct Batch {
   Eigen::Vector3f lo, hi;  // bounding box, world
 };
 
-// True when the box is (at least partly) inside the view frustum and within max_dist_m.
-bool BoxVisible(const Eigen::Matrix4f& clip_from_world, const Eigen::Vector3f& lo,
-                const Eigen::Vector3f& hi, const Eigen::Vector3f& cam_pos, float max_dist_m) {
-  const Eigen::Vector3f nearest = cam_pos.cwiseMax(lo).cwiseMin(hi);
-  if ((nearest - cam_pos).squaredNorm() > max_dist_m * max_dist_m) return false;
-  // Outside when all 8 corners are beyond one clip plane.
-  int out[6] = {0, 0, 0, 0, 0, 0};
-  for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector4f p(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
-                            k & 4 ? hi.z() : lo.z(), 1.f);
-    const Eigen::Vector4f c = clip_from_world * p;
-    out[0] += c.x() < -c.w();
-    out[1] += c.x() > c.w();
-    out[2] += c.y() < -c.w();
-    out[3] += c.y() > c.w();
-    out[4] += c.z() < -c.w();
-    out[5] += c.z() > c.w();
-  }
-  for (int i = 0; i < 6; ++i) {
-    if (out[i] == 8) return false;
-  }
-  return true;
-}
-
-struct ColorTarget {
-  GLuint fbo = 0, tex = 0, depth_rb = 0, depth_tex = 0;
-};
-
-// Colour texture + optional depth (renderbuffer, or a sampleable texture with depth_texture).
-ColorTarget MakeTarget(int w, int h, GLenum internal_format, GLenum format, GLenum type,
-                       bool with_depth, bool depth_texture = false) {
-  ColorTarget t;
-  glGenTextures(1, &t.tex);
-  glBindTexture(GL_TEXTURE_2D, t.tex);
-  glTexImage2D(GL_TEXTURE_2D, 0, internal_format, w, h, 0, format, type, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glGenFramebuffers(1, &t.fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.tex, 0);
-  if (with_depth && depth_texture) {
-    glGenTextures(1, &t.depth_tex);
-    glBindTexture(GL_TEXTURE_2D, t.depth_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, w, h, 0, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT,
-                 nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, t.depth_tex, 0);
-  } else if (with_depth) {
-    glGenRenderbuffers(1, &t.depth_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, t.depth_rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth_rb);
-  }
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("render: framebuffer incomplete");
-  }
-  return t;
-}
+constexpr double kNearM = 0.05;
+constexpr double kFarM = 1500.0;
+constexpr int kMaxPointLights = 4;
+constexpr int kNoiseWidth = 1024;  // power of two, >= image width for no repeats
+constexpr int kNoiseHeight = 512;
+constexpr int kAeDownsample = 8;
+constexpr int kMaxGather = 16;  // sub-frames the reprojection blur traces
 
 }  // namespace
 
@@ -191,7 +80,7 @@ struct GlRenderer::Impl {
   GLuint vao = 0, vbo = 0, ibo = 0, empty_vao = 0;
   GLuint particle_vao = 0, particle_vbo = 0, noise_tex = 0;
   GLsizei particle_vertices = 0;
-  Program scene[2][2];  // [fused][alpha test]
+  Program scene[2][2];          // [fused][alpha test]
   Program sky[2], particle[2];  // [fused]
   Program accum, resolve, depth;
   std::map<int, Program> gather;  // by sub-frame count, compiled on first use
@@ -208,7 +97,11 @@ struct GlRenderer::Impl {
   SensorSettings sensor;
 
   Impl(const PinholeCamera& cam, bool grey_output)
-      : camera(cam), grey(grey_output), context(cam.width, cam.height), w(cam.width), h(cam.height) {
+      : camera(cam),
+        grey(grey_output),
+        context(cam.width, cam.height),
+        w(cam.width),
+        h(cam.height) {
     projection = ProjectionFromPinhole(camera, kNearM, kFarM);
     MakePrograms(false);
     accum.Make(Defines(), shaders::kFullscreenVertex, shaders::kAccumulateFragment);
@@ -382,7 +275,8 @@ struct GlRenderer::Impl {
     const double r2 = std::pow(std::max(camera.cx, w - 1 - camera.cx), 2) +
                       std::pow(std::max(camera.cy, h - 1 - camera.cy), 2);
     glUniform1f(u["u_corner_r2"], static_cast<float>(r2));
-    glUniform1f(u["u_inv_full_well"], s.full_well_electrons > 0 ? 1.f / s.full_well_electrons : 0.f);
+    glUniform1f(u["u_inv_full_well"],
+                s.full_well_electrons > 0 ? 1.f / s.full_well_electrons : 0.f);
     glUniform1f(u["u_read_sigma"], s.read_sigma);
     glUniform2i(u["u_noise_offset"], static_cast<int>(s.seed & (kNoiseWidth - 1)),
                 static_cast<int>((s.seed >> 10) & (kNoiseHeight - 1)));
@@ -531,15 +425,18 @@ struct GlRenderer::Impl {
     Uniforms& u = p.u;
     glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
     SetVec3(u["u_cam_pos"], world_from_cam.translation.cast<float>());
-    SetVec3(u["u_box"], rain ? Eigen::Vector3f(16.f, 16.f, 8.f) : Eigen::Vector3f(24.f, 24.f, 10.f));
+    SetVec3(u["u_box"],
+            rain ? Eigen::Vector3f(16.f, 16.f, 8.f) : Eigen::Vector3f(24.f, 24.f, 10.f));
     const float v = appearance.particle_speed_mps;
-    SetVec3(u["u_velocity"], rain ? Eigen::Vector3f(0.4f, 0.2f, -v) : Eigen::Vector3f(0.5f, 0.3f, -v));
+    SetVec3(u["u_velocity"],
+            rain ? Eigen::Vector3f(0.4f, 0.2f, -v) : Eigen::Vector3f(0.5f, 0.3f, -v));
     // Wrapped time keeps float precision over long runs.
     glUniform1f(u["u_time"], static_cast<float>(std::fmod(time_s, 1000.0)));
     glUniform1f(u["u_streak_s"], 0.035f);
     glUniform1f(u["u_point_px"], 0.025f);
     glUniform1f(u["u_fx"], static_cast<float>(camera.fx));
-    SetColor(u["u_base"], (rain ? 0.9f : 1.0f) * (l.ambient + 0.5f * l.sun_color) + 0.05f * l.fog_color);
+    SetColor(u["u_base"],
+             (rain ? 0.9f : 1.0f) * (l.ambient + 0.5f * l.sun_color) + 0.05f * l.fog_color);
     glUniform1f(u["u_alpha"], rain ? 0.35f : 0.9f);
     SetSpots(u, world_from_cam, false);
     if (fused) SetSensor(u);
@@ -630,10 +527,11 @@ struct GlRenderer::Impl {
     const double tm = double(n / 2) / double(n - 1);
     for (int k = 0; k < count; ++k) {
       const double t = count == 1 ? tm : double(k) / double(count - 1);
-      const double l0 = (t - tm) * (t - 1.0) / tm;              // / ((0 - tm) (0 - 1))
+      const double l0 = (t - tm) * (t - 1.0) / tm;  // / ((0 - tm) (0 - 1))
       const double l1 = t * (t - 1.0) / (tm * (tm - 1.0));
       const double l2 = t * (t - tm) / (1.0 - tm);
-      glUniform3f(u[("u_basis[" + std::to_string(k) + "]").c_str()], float(l0), float(l1), float(l2));
+      glUniform3f(u[("u_basis[" + std::to_string(k) + "]").c_str()], float(l0), float(l1),
+                  float(l2));
     }
     glUniform4f(u["u_intrinsics"], float(camera.fx), float(camera.fy), float(camera.cx),
                 float(camera.cy));
@@ -697,10 +595,12 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
     }
     for (size_t i = 0; i + 2 < m.indices.size(); i += 3) {
       const Eigen::Vector3f c = (m.positions[m.indices[i]] + m.positions[m.indices[i + 1]] +
-                                 m.positions[m.indices[i + 2]]) / 3.f;
+                                 m.positions[m.indices[i + 2]]) /
+                                3.f;
       const int64_t cx = static_cast<int64_t>(std::floor(c.x() / kCellM));
       const int64_t cy = static_cast<int64_t>(std::floor(c.y() / kCellM));
-      tris.push_back({material, (cx + (1 << 20)) * (1 << 21) + (cy + (1 << 20)),
+      tris.push_back({material,
+                      (cx + (1 << 20)) * (1 << 21) + (cy + (1 << 20)),
                       {base + m.indices[i], base + m.indices[i + 1], base + m.indices[i + 2]}});
     }
   }
@@ -756,9 +656,11 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(6 * sizeof(float)));
   glBindVertexArray(0);
   spdlog::debug("render: uploaded {} triangles in {} batches, {} textures", triangle_count_,
                 d.batches.size(), d.textures.size());

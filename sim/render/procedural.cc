@@ -69,7 +69,8 @@ void AddGrain(cv::Mat& bgr, double sigma, double speckle_density, cv::RNG& rng) 
   for (int i = 0; i < speckles; ++i) {
     const cv::Point c(rng.uniform(0, bgr.cols), rng.uniform(0, bgr.rows));
     const int r = rng.uniform(1, 3);
-    const double delta = rng.uniform(-1.0, 1.0) > 0 ? rng.uniform(35.0, 80.0) : -rng.uniform(30.0, 60.0);
+    const double delta =
+        rng.uniform(-1.0, 1.0) > 0 ? rng.uniform(35.0, 80.0) : -rng.uniform(30.0, 60.0);
     const cv::Vec3b base = bgr.at<cv::Vec3b>(c);
     const cv::Scalar col(cv::saturate_cast<uint8_t>(base[0] + delta),
                          cv::saturate_cast<uint8_t>(base[1] + delta),
@@ -89,8 +90,8 @@ cv::Mat MakeRoadSurface(int lanes, double width_m, double length_m, uint64_t see
     const int pw = rng.uniform(30, 140), ph = rng.uniform(40, 200);
     const cv::Point p0(rng.uniform(0, w - pw), rng.uniform(0, h - ph));
     const int shade = rng.uniform(-28, 20);
-    cv::rectangle(img, cv::Rect(p0, cv::Size(pw, ph)), cv::Scalar(82 + shade, 84 + shade, 86 + shade),
-                  cv::FILLED);
+    cv::rectangle(img, cv::Rect(p0, cv::Size(pw, ph)),
+                  cv::Scalar(82 + shade, 84 + shade, 86 + shade), cv::FILLED);
   }
   // Cracks: dark random walks.
   for (int i = 0; i < 14; ++i) {

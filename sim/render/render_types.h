@@ -17,15 +17,15 @@ struct Texture {
 };
 
 struct Material {
-  int texture = -1;                          // index into SceneGeometry::textures, -1 = none
+  int texture = -1;                           // index into SceneGeometry::textures, -1 = none
   Eigen::Vector3f base_color{1.f, 1.f, 1.f};  // linear, multiplies the texture
-  Eigen::Vector3f emissive{0.f, 0.f, 0.f};    // linear radiance added unlit (lamps, windows at night)
-  float specular = 0.0f;                      // 0 = matte; wet roads use ~0.5
-  Eigen::Vector2f uv_scale{1.f, 1.f};  // texture coordinate = mesh uv * uv_scale
-  float snow_cover = 1.0f;             // how much snow settles on up-facing parts (0 = none)
-  float wet_response = 1.0f;           // how much rain darkens it and makes it shine (0 = none)
-  bool double_sided = true;            // lit from both sides (thin walls, signs, leaves)
-  bool alpha_test = false;             // texels with alpha < 0.5 are holes (leaves, fences)
+  Eigen::Vector3f emissive{0.f, 0.f, 0.f};  // linear radiance added unlit (lamps, windows at night)
+  float specular = 0.0f;                    // 0 = matte; wet roads use ~0.5
+  Eigen::Vector2f uv_scale{1.f, 1.f};       // texture coordinate = mesh uv * uv_scale
+  float snow_cover = 1.0f;                  // how much snow settles on up-facing parts (0 = none)
+  float wet_response = 1.0f;  // how much rain darkens it and makes it shine (0 = none)
+  bool double_sided = true;   // lit from both sides (thin walls, signs, leaves)
+  bool alpha_test = false;    // texels with alpha < 0.5 are holes (leaves, fences)
   int draw_order = 0;  // lower first; large, often hidden surfaces (ground) last for early depth
 };
 

@@ -27,15 +27,15 @@ struct Asset {
 
 struct Row {
   std::vector<std::string> assets;
-  std::string side = "both";    // left | right | both
-  double offset_m = 3.0;        // from the road edge to the asset origin
+  std::string side = "both";  // left | right | both
+  double offset_m = 3.0;      // from the road edge to the asset origin
   double offset_jitter_m = 0.0;
   double spacing_m = 10.0;
   double jitter_m = 0.0;
   double probability = 1.0;
   double yaw_jitter_deg = 0.0;
   double start_m = 0.0;
-  bool face_road = true;        // false: back to the road (e.g. benches facing a lawn)
+  bool face_road = true;  // false: back to the road (e.g. benches facing a lawn)
 };
 
 struct Lamps {
@@ -96,8 +96,9 @@ Description ParseDescription(const fs::path& file) {
     int i = 0;
     for (const YAML::Node& n : root["rows"]) {
       const std::string where = "rows[" + std::to_string(i++) + "]";
-      CheckKeys(n, {"assets", "side", "offset_m", "offset_jitter_m", "spacing_m", "jitter_m",
-                    "probability", "yaw_jitter_deg", "start_m", "face_road"},
+      CheckKeys(n,
+                {"assets", "side", "offset_m", "offset_jitter_m", "spacing_m", "jitter_m",
+                 "probability", "yaw_jitter_deg", "start_m", "face_road"},
                 where, file);
       Row r;
       r.assets = Get<std::vector<std::string>>(n, "assets", {}, where, file);
@@ -146,8 +147,8 @@ Description ParseDescription(const fs::path& file) {
 }
 
 Texture LoadTexture(const fs::path& path, const fs::path& referenced_by) {
-  Require(fs::is_regular_file(path), "missing texture '" + path.string() + "' (used by '" +
-                                         referenced_by.string() + "')");
+  Require(fs::is_regular_file(path),
+          "missing texture '" + path.string() + "' (used by '" + referenced_by.string() + "')");
   cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   Require(!img.empty(), "cannot decode texture '" + path.string() + "'");
   Texture t;
@@ -210,7 +211,8 @@ Material ConvertMaterial(const aiMaterial* am, const fs::path& mesh_file, const 
     m.emissive = look.night ? Eigen::Vector3f(0.30f, 0.24f, 0.14f) : Eigen::Vector3f::Zero();
     m.specular = 0.3f;
   }
-  if (has("lamp")) m.emissive = look.night ? Eigen::Vector3f(6.f, 5.5f, 4.f) : Eigen::Vector3f::Zero();
+  if (has("lamp"))
+    m.emissive = look.night ? Eigen::Vector3f(6.f, 5.5f, 4.f) : Eigen::Vector3f::Zero();
   if (has("glass") || has("paint")) m.specular = 0.4f;
   m.snow_cover = (has("roof") || has("leaves") || has("hedge")) ? 1.0f : 0.8f;
   m.wet_response = has("glass") ? 0.3f : 0.7f;
@@ -220,13 +222,13 @@ Material ConvertMaterial(const aiMaterial* am, const fs::path& mesh_file, const 
 Asset LoadAsset(const fs::path& file, const Appearance& look) {
   Require(fs::is_regular_file(file), "missing mesh '" + file.string() + "'");
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-                         aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
-                         aiProcess_FlipUVs);
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                                           aiProcess_JoinIdenticalVertices |
+                                           aiProcess_PreTransformVertices | aiProcess_FlipUVs);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || scene->mNumMeshes == 0) {
-    throw InputError("broken mesh '" + file.string() + "': " +
-                     (scene == nullptr ? importer.GetErrorString() : "no meshes"));
+    throw InputError("broken mesh '" + file.string() +
+                     "': " + (scene == nullptr ? importer.GetErrorString() : "no meshes"));
   }
   Asset asset;
   std::map<std::string, int> texture_index;
@@ -326,7 +328,8 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
   Require(fs::is_directory(scene_dir), "scene folder not found: '" + scene_dir.string() + "'");
   const Description desc = ParseDescription(scene_dir / "scene.yaml");
   std::map<std::string, Asset> assets;
-  for (const auto& [name, file] : desc.assets) assets[name] = LoadAsset(scene_dir / file, appearance);
+  for (const auto& [name, file] : desc.assets)
+    assets[name] = LoadAsset(scene_dir / file, appearance);
   PlacedScene out;
   if (road.centerline.size() < 2) return out;
   std::mt19937_64 rng(seed * 0xD1B54A32D192ED03ull + 99);
@@ -379,8 +382,8 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
                     material_base);
       }
       PointLight light;
-      light.position = (p - side * l.head_out_m * left + Eigen::Vector3d(0, 0, l.height_m - 0.3))
-                           .cast<float>();
+      light.position =
+          (p - side * l.head_out_m * left + Eigen::Vector3d(0, 0, l.height_m - 0.3)).cast<float>();
       light.color = l.color;
       light.range_m = static_cast<float>(l.range_m);
       out.lamps.push_back(light);

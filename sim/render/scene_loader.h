@@ -14,8 +14,8 @@
 namespace abslam::sim {
 
 struct PlacedScene {
-  SceneGeometry geometry;          // objects only (no road)
-  std::vector<PointLight> lamps;   // street lamps (used at night)
+  SceneGeometry geometry;         // objects only (no road)
+  std::vector<PointLight> lamps;  // street lamps (used at night)
 };
 
 // Throws InputError naming the file for a missing folder/description, an unknown key, a broken

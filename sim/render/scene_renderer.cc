@@ -16,7 +16,8 @@ namespace abslam::sim {
 namespace {
 
 uint32_t FrameSeed(uint64_t seed, int64_t frame_index) {
-  uint64_t x = seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(frame_index) * 0xBF58476D1CE4E5B9ull;
+  uint64_t x =
+      seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(frame_index) * 0xBF58476D1CE4E5B9ull;
   x ^= x >> 31;
   x *= 0x94D049BB133111EBull;
   x ^= x >> 29;
@@ -65,7 +66,8 @@ std::vector<Rigid3d> AdaptSubframes(const std::vector<Rigid3d>& poses, const Pin
   const size_t n = poses.size();
   if (n <= 2 || max_step_px <= 0) return poses;
   const double motion = ImageMotionPx(cam, poses.front(), poses.back());
-  const size_t k = std::clamp<size_t>(static_cast<size_t>(std::ceil(motion / max_step_px)) + 1, 1, n);
+  const size_t k =
+      std::clamp<size_t>(static_cast<size_t>(std::ceil(motion / max_step_px)) + 1, 1, n);
   if (k >= n) return poses;
   std::vector<Rigid3d> out;
   for (size_t i = 0; i < k; ++i) {
@@ -138,8 +140,8 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
   SceneGeometry scene = RoadScene(road, options_.seed);
   std::vector<PointLight> lamps;
   if (options_.scene != "none") {
-    PlacedScene placed = LoadAndPlaceScene(options_.scenes_root / options_.scene, road,
-                                           d.appearance, options_.seed);
+    PlacedScene placed =
+        LoadAndPlaceScene(options_.scenes_root / options_.scene, road, d.appearance, options_.seed);
     AppendGeometry(placed.geometry, scene);
     lamps = std::move(placed.lamps);
   }
@@ -184,7 +186,8 @@ cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& band
     if (d.ae_gain <= 0.f) {
       const std::vector<Rigid3d>& mid = bands[bands.size() / 2];
       d.gl->RenderLinear({mid[mid.size() / 2]}, time_s);
-      d.ae_gain = std::clamp(a.target_mean / std::max(d.gl->MeanLuminance(), 1e-6f), 0.5f, a.max_gain);
+      d.ae_gain =
+          std::clamp(a.target_mean / std::max(d.gl->MeanLuminance(), 1e-6f), 0.5f, a.max_gain);
     }
     s.gain = d.ae_gain;
   }
@@ -210,6 +213,8 @@ cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& band
   }
   return img;
 }
+
+double SceneRenderer::exposure_factor() const { return impl_->appearance.exposure_factor; }
 
 cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {
   return impl_->gl->RenderDepth(world_from_cam);

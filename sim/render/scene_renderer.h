@@ -4,10 +4,10 @@
 // camera optical frame x right, y down, z forward; pixels as in slam/geometry/camera.h.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -19,36 +19,37 @@ namespace abslam::sim {
 
 // A sample of the road centreline, for placing objects beside the road.
 struct CenterlineSample {
-  double s_m = 0.0;                  // distance along the route
-  Eigen::Vector3d position;          // on the road surface, world
-  Eigen::Vector3d tangent;           // unit, horizontal, direction of travel
+  double s_m = 0.0;          // distance along the route
+  Eigen::Vector3d position;  // on the road surface, world
+  Eigen::Vector3d tangent;   // unit, horizontal, direction of travel
 };
 
 // Road geometry handed over by sim/road. Material slots the road mesh uses:
-//   kRoadSurface: carriageway, uv.x in [0,1] from the left edge to the right edge, uv.y = s in metres;
-//   kShoulder: kerbs and shoulders, uv in metres; kGround: surrounding terrain, uv in metres.
+//   kRoadSurface: carriageway, uv.x in [0,1] from the left edge to the right edge, uv.y = s in
+//   metres; kShoulder: kerbs and shoulders, uv in metres; kGround: surrounding terrain, uv in
+//   metres.
 enum RoadMaterial : int { kRoadSurface = 0, kShoulder = 1, kGround = 2, kNumRoadMaterials = 3 };
 
 struct RoadGeometry {
-  std::vector<Mesh> meshes;  // Mesh::material is one of RoadMaterial
+  std::vector<Mesh> meshes;                  // Mesh::material is one of RoadMaterial
   std::vector<CenterlineSample> centerline;  // spacing <= 1 m
   double road_width_m = 7.0;
   int lanes = 2;
 };
 
 struct RendererOptions {
-  PinholeCamera camera;                 // exactly the pinhole written to calib.yaml
-  std::filesystem::path scenes_root;    // folder holding scenes/<name>/
+  PinholeCamera camera;               // exactly the pinhole written to calib.yaml
+  std::filesystem::path scenes_root;  // folder holding scenes/<name>/
   std::string scene = "town";
-  std::string time_of_day = "day";      // day | night
-  std::string weather = "clear";        // clear | rain | snow
-  double noise_sigma = 1.0;             // additive Gaussian, grey levels
+  std::string time_of_day = "day";  // day | night
+  std::string weather = "clear";    // clear | rain | snow
+  double noise_sigma = 1.0;         // additive Gaussian, grey levels
   uint64_t seed = 0;
-  bool grey = true;                     // write 8-bit grey (else 8-bit BGR)
-  double fps = 30.0;                    // frame_index / fps = time of falling rain and snow
-  bool shot_noise = true;               // signal-dependent noise (grows with night-time gain)
-  bool vignetting = true;               // darker image corners
-  SceneGeometry extra_geometry;         // added to the scene as is (test markers, props)
+  bool grey = true;              // write 8-bit grey (else 8-bit BGR)
+  double fps = 30.0;             // frame_index / fps = time of falling rain and snow
+  bool shot_noise = true;        // signal-dependent noise (grows with night-time gain)
+  bool vignetting = true;        // darker image corners
+  SceneGeometry extra_geometry;  // added to the scene as is (test markers, props)
   // Exposure blur adapts the number of rendered sub-frames to the image-space motion: the
   // given poses are thinned (evenly) until consecutive ones move the image by at most this
   // many pixels (measured at 2 m depth over the image). 0 = always render every pose.
@@ -88,6 +89,9 @@ class SceneRenderer {
   const RendererOptions& options() const { return options_; }
   // Gain applied to the last exposure (auto exposure at night).
   float last_gain() const { return last_gain_; }
+  // Suggested multiplier of camera.exposure_ms for the conditions (2 at night: longer
+  // exposure, more blur, as a real camera's auto exposure does; 1 by day).
+  double exposure_factor() const;
   // Sub-frames actually rendered for the last exposure (see max_subframe_step_px).
   int last_subframes() const { return last_subframes_; }
   // Linear radiance of an exposure before gain and noise, CV_32FC3 RGB (tests).

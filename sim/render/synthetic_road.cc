@@ -37,8 +37,8 @@ void AddStrip(const std::vector<CenterlineSample>& c, double a, double b, double
 
 }  // namespace
 
-RoadGeometry MakeSyntheticRoad(const std::vector<Eigen::Vector2d>& route, double width_m,
-                               int lanes, double shoulder_m, double ground_m) {
+RoadGeometry MakeSyntheticRoad(const std::vector<Eigen::Vector2d>& route, double width_m, int lanes,
+                               double shoulder_m, double ground_m) {
   RoadGeometry road;
   road.road_width_m = width_m;
   road.lanes = lanes;

@@ -1,8 +1,8 @@
 // Writes the scene assets (OBJ + MTL meshes, PNG textures, scene.yaml) of scenes/town and
 // scenes/campus. Deterministic: running it twice writes identical bytes.
 //   make_scenes <scenes_root>
-#include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
 #include <random>
@@ -45,7 +45,8 @@ void Building(const fs::path& dir, int k) {
   FacadeLayout layout{floors[k], columns[k], true};
   WritePng(dir / ("facade_" + std::to_string(k) + ".png"), Facade(layout, 100 + k));
   MeshWriter m;
-  const int facade = m.AddMaterial({"facade_" + std::to_string(k), "facade_" + std::to_string(k) + ".png"});
+  const int facade =
+      m.AddMaterial({"facade_" + std::to_string(k), "facade_" + std::to_string(k) + ".png"});
   const int side = m.AddMaterial({"wall", "side_wall.png"});
   const int roof = m.AddMaterial({"roof", "roof.png"});
   const int glass = m.AddMaterial({"window_lit", "glass.png"});
@@ -79,8 +80,8 @@ void Building(const fs::path& dir, int k) {
 }
 
 void Car(const fs::path& dir, int k) {
-  const Vector3f paints[] = {{0.55f, 0.06f, 0.05f}, {0.08f, 0.15f, 0.45f}, {0.7f, 0.7f, 0.7f},
-                             {0.08f, 0.08f, 0.08f}};
+  const Vector3f paints[] = {
+      {0.55f, 0.06f, 0.05f}, {0.08f, 0.15f, 0.45f}, {0.7f, 0.7f, 0.7f}, {0.08f, 0.08f, 0.08f}};
   MeshWriter m;
   const int body = m.AddMaterial({"paint", "car_body.png", paints[k]});
   const int tyre = m.AddMaterial({"tyre", "tyre.png"});
@@ -114,7 +115,8 @@ void Car(const fs::path& dir, int k) {
 void Tree(const fs::path& dir, int k) {
   MeshWriter m;
   const int bark = m.AddMaterial({"bark", "bark.png"});
-  const int leaves = m.AddMaterial({"leaves", "leaves.png", k == 0 ? Vector3f(1, 1, 1) : Vector3f(0.8f, 0.9f, 0.6f)});
+  const int leaves = m.AddMaterial(
+      {"leaves", "leaves.png", k == 0 ? Vector3f(1, 1, 1) : Vector3f(0.8f, 0.9f, 0.6f)});
   const float trunk = k == 0 ? 2.6f : 2.0f;
   m.Cylinder(bark, {0, 0, 0}, 'z', 0.16f, trunk + 0.6f, 8, 1.f);
   m.Blob(leaves, {0, 0, trunk + 1.5f}, {1.9f, 1.9f, 1.7f}, 0.18f, 300 + k);
@@ -171,7 +173,9 @@ void Town(const fs::path& dir) {
   for (int k = 0; k < 4; ++k) SignPole(dir, k);
   Lamp(dir, "lamp", 6.f);
   Bollard(dir);
-  WriteFileAtomic(dir / "scene.yaml", R"(# Scene "town": a street lined with buildings (facades, windows, doors, shop signs),
+  WriteFileAtomic(
+      dir / "scene.yaml",
+      R"(# Scene "town": a street lined with buildings (facades, windows, doors, shop signs),
 # parked cars, trees, sign poles, bollards and street lamps. Written by tools/make_scenes.
 # Asset frame: z up, +y faces the road, x along the road. Rows are placed on any route from
 # the scenario seed (sim/render/scene_loader.cc); offsets are metres beyond the road edge.
@@ -210,7 +214,8 @@ void Campus(const fs::path& dir) {
   WritePng(dir / "hedge.png", Hedge(32));
   WritePng(dir / "wood.png", Wood(33));
   WritePng(dir / "lawn.png", Lawn(34));
-  for (int k = 0; k < 2; ++k) WritePng(dir / ("office_" + std::to_string(k) + ".png"), OfficeFacade(40 + k));
+  for (int k = 0; k < 2; ++k)
+    WritePng(dir / ("office_" + std::to_string(k) + ".png"), OfficeFacade(40 + k));
   {
     MeshWriter m;
     const int brick = m.AddMaterial({"brick", "brick.png"});
@@ -229,9 +234,12 @@ void Campus(const fs::path& dir) {
     MeshWriter m;
     const int wood = m.AddMaterial({"wood", "wood.png"});
     const int metal = m.AddMaterial({"metal", "metal.png", {0.3f, 0.3f, 0.3f}});
-    for (int i = 0; i < 3; ++i) m.Box(wood, {-0.9f, -0.45f + i * 0.15f, 0.43f}, {0.9f, -0.33f + i * 0.15f, 0.47f}, 1.f);
-    for (int i = 0; i < 2; ++i) m.Box(wood, {-0.9f, -0.5f, 0.58f + i * 0.16f}, {0.9f, -0.46f, 0.7f + i * 0.16f}, 1.f);
-    for (float x : {-0.75f, 0.75f}) m.Box(metal, {x - 0.03f, -0.5f, 0.f}, {x + 0.03f, -0.05f, 0.43f}, 0.5f);
+    for (int i = 0; i < 3; ++i)
+      m.Box(wood, {-0.9f, -0.45f + i * 0.15f, 0.43f}, {0.9f, -0.33f + i * 0.15f, 0.47f}, 1.f);
+    for (int i = 0; i < 2; ++i)
+      m.Box(wood, {-0.9f, -0.5f, 0.58f + i * 0.16f}, {0.9f, -0.46f, 0.7f + i * 0.16f}, 1.f);
+    for (float x : {-0.75f, 0.75f})
+      m.Box(metal, {x - 0.03f, -0.5f, 0.f}, {x + 0.03f, -0.05f, 0.43f}, 0.5f);
     m.Write(dir, "bench");
   }
   {
@@ -244,7 +252,8 @@ void Campus(const fs::path& dir) {
       m.Box(metal, {x - 0.02f, 0.36f, 0.f}, {x + 0.02f, 0.4f, 0.8f}, 0.5f);
       m.Box(metal, {x - 0.02f, -0.4f, 0.8f}, {x + 0.02f, 0.4f, 0.84f}, 0.5f);
       if (i % 2 == 0) {  // a bike: two wheels and a frame
-        for (float y : {-0.55f, 0.5f}) m.Cylinder(tyre, {x + 0.12f, y, 0.34f}, 'x', 0.33f, 0.04f, 12, 0.5f);
+        for (float y : {-0.55f, 0.5f})
+          m.Cylinder(tyre, {x + 0.12f, y, 0.34f}, 'x', 0.33f, 0.04f, 12, 0.5f);
         m.Box(metal, {x + 0.1f, -0.5f, 0.5f}, {x + 0.16f, 0.5f, 0.55f}, 0.5f);
       }
     }
@@ -260,7 +269,8 @@ void Campus(const fs::path& dir) {
   }
   for (int k = 0; k < 2; ++k) {
     MeshWriter m;
-    const int front = m.AddMaterial({"office_" + std::to_string(k), "office_" + std::to_string(k) + ".png"});
+    const int front =
+        m.AddMaterial({"office_" + std::to_string(k), "office_" + std::to_string(k) + ".png"});
     const int side = m.AddMaterial({"wall", "side_wall.png"});
     const int roof = m.AddMaterial({"roof", "roof.png"});
     const float w = k == 0 ? 24.f : 18.f, h = k == 0 ? 10.f : 13.f;
@@ -271,7 +281,9 @@ void Campus(const fs::path& dir) {
   }
   for (int k = 0; k < 2; ++k) Tree(dir, k);
   Lamp(dir, "lamp", 4.5f);
-  WriteFileAtomic(dir / "scene.yaml", R"(# Scene "campus": paths for a ground robot with walls, hedges, benches, lawns, bike racks,
+  WriteFileAtomic(
+      dir / "scene.yaml",
+      R"(# Scene "campus": paths for a ground robot with walls, hedges, benches, lawns, bike racks,
 # trees, lamps and office buildings set back. Written by tools/make_scenes.
 # Asset frame: z up, +y faces the road, x along the road; offsets in metres beyond the edge.
 name: campus

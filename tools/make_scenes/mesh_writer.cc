@@ -84,8 +84,10 @@ void MeshWriter::Box(int material, const Eigen::Vector3f& lo, const Eigen::Vecto
 void MeshWriter::Cylinder(int material, const Eigen::Vector3f& base, char axis, float radius,
                           float length, int sides, float tile_m) {
   Eigen::Matrix3f r = Eigen::Matrix3f::Identity();  // local z -> axis
-  if (axis == 'x') r = Eigen::AngleAxisf(float(M_PI / 2), Eigen::Vector3f::UnitY()).toRotationMatrix();
-  if (axis == 'y') r = Eigen::AngleAxisf(float(-M_PI / 2), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  if (axis == 'x')
+    r = Eigen::AngleAxisf(float(M_PI / 2), Eigen::Vector3f::UnitY()).toRotationMatrix();
+  if (axis == 'y')
+    r = Eigen::AngleAxisf(float(-M_PI / 2), Eigen::Vector3f::UnitX()).toRotationMatrix();
   const float circumference = float(2 * M_PI) * radius;
   for (int i = 0; i < sides; ++i) {
     const float a0 = float(2 * M_PI) * i / sides, a1 = float(2 * M_PI) * (i + 1) / sides;
@@ -93,11 +95,13 @@ void MeshWriter::Cylinder(int material, const Eigen::Vector3f& base, char axis, 
     const Eigen::Vector3f p[4] = {base + r * (radius * n0), base + r * (radius * n1),
                                   base + r * (radius * n1 + Eigen::Vector3f(0, 0, length)),
                                   base + r * (radius * n0 + Eigen::Vector3f(0, 0, length))};
-    const float u0 = circumference * i / sides / tile_m, u1 = circumference * (i + 1) / sides / tile_m;
+    const float u0 = circumference * i / sides / tile_m,
+                u1 = circumference * (i + 1) / sides / tile_m;
     const float v1 = length / tile_m;
     const Eigen::Vector3f na[3] = {r * n0, r * n1, r * n1}, nb[3] = {r * n0, r * n1, r * n0};
     const Eigen::Vector3f ta[3] = {p[0], p[1], p[2]}, tb[3] = {p[0], p[2], p[3]};
-    const Eigen::Vector2f ua[3] = {{u0, 0}, {u1, 0}, {u1, v1}}, ub[3] = {{u0, 0}, {u1, v1}, {u0, v1}};
+    const Eigen::Vector2f ua[3] = {{u0, 0}, {u1, 0}, {u1, v1}},
+                          ub[3] = {{u0, 0}, {u1, v1}, {u0, v1}};
     Triangle(material, ta, ua, na);
     Triangle(material, tb, ub, nb);
   }
@@ -142,7 +146,8 @@ void MeshWriter::Blob(int material, const Eigen::Vector3f& centre, const Eigen::
   };
   std::vector<std::array<int, 3>> g;
   for (const auto& tri : f) {
-    const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+    const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+              c = midpoint(tri[2], tri[0]);
     g.push_back({tri[0], a, c});
     g.push_back({tri[1], b, a});
     g.push_back({tri[2], c, b});
@@ -159,10 +164,12 @@ void MeshWriter::Blob(int material, const Eigen::Vector3f& centre, const Eigen::
       const Eigen::Vector3f& d = v[tri[k]];
       p[k] = centre + (d * scale[tri[k]]).cwiseProduct(radii);
       n[k] = d.cwiseQuotient(radii).normalized();
-      uv[k] = {2.f * (std::atan2(d.y(), d.x()) / float(2 * M_PI) + 0.5f), 1.5f * (d.z() * 0.5f + 0.5f)};
+      uv[k] = {2.f * (std::atan2(d.y(), d.x()) / float(2 * M_PI) + 0.5f),
+               1.5f * (d.z() * 0.5f + 0.5f)};
     }
     // Seam: keep the three u values on one side.
-    if (std::max({uv[0].x(), uv[1].x(), uv[2].x()}) - std::min({uv[0].x(), uv[1].x(), uv[2].x()}) > 1.f) {
+    if (std::max({uv[0].x(), uv[1].x(), uv[2].x()}) - std::min({uv[0].x(), uv[1].x(), uv[2].x()}) >
+        1.f) {
       for (auto& u : uv) {
         if (u.x() < 1.f) u.x() += 2.f;
       }
@@ -177,7 +184,8 @@ void MeshWriter::Write(const std::filesystem::path& dir, const std::string& name
   for (const ObjMaterial& m : materials_) {
     mtl << "newmtl " << m.name << "\n";
     mtl << "Kd " << m.kd.x() << " " << m.kd.y() << " " << m.kd.z() << "\n";
-    if (m.ke.squaredNorm() > 0) mtl << "Ke " << m.ke.x() << " " << m.ke.y() << " " << m.ke.z() << "\n";
+    if (m.ke.squaredNorm() > 0)
+      mtl << "Ke " << m.ke.x() << " " << m.ke.y() << " " << m.ke.z() << "\n";
     if (!m.texture.empty()) mtl << "map_Kd " << m.texture << "\n";
   }
   std::ostringstream obj;

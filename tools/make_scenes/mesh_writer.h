@@ -10,10 +10,10 @@
 namespace abslam::make_scenes {
 
 struct ObjMaterial {
-  std::string name;               // conventions read by the loader: window, lamp, roof, glass...
-  std::string texture;            // PNG file name next to the OBJ, or empty
-  Eigen::Vector3f kd{1, 1, 1};    // linear, multiplies the texture
-  Eigen::Vector3f ke{0, 0, 0};    // emissive
+  std::string name;             // conventions read by the loader: window, lamp, roof, glass...
+  std::string texture;          // PNG file name next to the OBJ, or empty
+  Eigen::Vector3f kd{1, 1, 1};  // linear, multiplies the texture
+  Eigen::Vector3f ke{0, 0, 0};  // emissive
 };
 
 class MeshWriter {

@@ -25,10 +25,11 @@ void Blotches(cv::Mat& img, int count, int max_r, int spread, cv::RNG& rng) {
     const cv::Point c(rng.uniform(0, img.cols), rng.uniform(0, img.rows));
     const cv::Vec3b b = img.at<cv::Vec3b>(c);
     const int d = rng.uniform(-spread, spread + 1);
-    cv::circle(img, c, rng.uniform(1, max_r + 1),
-               cv::Scalar(cv::saturate_cast<uint8_t>(b[0] + d), cv::saturate_cast<uint8_t>(b[1] + d),
-                          cv::saturate_cast<uint8_t>(b[2] + d)),
-               cv::FILLED);
+    cv::circle(
+        img, c, rng.uniform(1, max_r + 1),
+        cv::Scalar(cv::saturate_cast<uint8_t>(b[0] + d), cv::saturate_cast<uint8_t>(b[1] + d),
+                   cv::saturate_cast<uint8_t>(b[2] + d)),
+        cv::FILLED);
   }
 }
 
@@ -79,18 +80,25 @@ cv::Mat Facade(const FacadeLayout& layout, uint32_t seed) {
     Blotches(ground, 200, 4, 18, rng);
     // Shop window, door with handle, house number.
     const int door_x = rng.uniform(n / 8, n - n / 4);
-    cv::rectangle(img, cv::Rect(door_x, y0 + 30, 70, ground_h - 30), cv::Scalar(35, 50, 80), cv::FILLED);
-    cv::rectangle(img, cv::Rect(door_x + 8, y0 + 40, 54, ground_h / 2 - 20), cv::Scalar(70, 60, 55), cv::FILLED);
-    cv::circle(img, {door_x + 58, y0 + ground_h / 2 + 30}, 4, cv::Scalar(180, 200, 210), cv::FILLED);
+    cv::rectangle(img, cv::Rect(door_x, y0 + 30, 70, ground_h - 30), cv::Scalar(35, 50, 80),
+                  cv::FILLED);
+    cv::rectangle(img, cv::Rect(door_x + 8, y0 + 40, 54, ground_h / 2 - 20), cv::Scalar(70, 60, 55),
+                  cv::FILLED);
+    cv::circle(img, {door_x + 58, y0 + ground_h / 2 + 30}, 4, cv::Scalar(180, 200, 210),
+               cv::FILLED);
     const int sx0 = door_x > n / 2 ? 24 : door_x + 100;
     const int sx1 = door_x > n / 2 ? door_x - 30 : n - 24;
-    cv::rectangle(img, cv::Rect(sx0, y0 + 40, sx1 - sx0, ground_h - 70), cv::Scalar(75, 65, 55), cv::FILLED);
+    cv::rectangle(img, cv::Rect(sx0, y0 + 40, sx1 - sx0, ground_h - 70), cv::Scalar(75, 65, 55),
+                  cv::FILLED);
     for (int k = 0; k < 6; ++k) {  // goods behind the glass
-      const cv::Point p(rng.uniform(sx0 + 5, std::max(sx0 + 6, sx1 - 30)), rng.uniform(y0 + 60, y0 + ground_h - 60));
+      const cv::Point p(rng.uniform(sx0 + 5, std::max(sx0 + 6, sx1 - 30)),
+                        rng.uniform(y0 + 60, y0 + ground_h - 60));
       cv::rectangle(img, cv::Rect(p, cv::Size(rng.uniform(10, 30), rng.uniform(10, 40))),
-                    cv::Scalar(rng.uniform(40, 220), rng.uniform(40, 220), rng.uniform(40, 220)), cv::FILLED);
+                    cv::Scalar(rng.uniform(40, 220), rng.uniform(40, 220), rng.uniform(40, 220)),
+                    cv::FILLED);
     }
-    cv::rectangle(img, cv::Rect(sx0, y0 + 40, sx1 - sx0, ground_h - 70), cv::Scalar(200, 200, 200), 4);
+    cv::rectangle(img, cv::Rect(sx0, y0 + 40, sx1 - sx0, ground_h - 70), cv::Scalar(200, 200, 200),
+                  4);
     cv::putText(img, std::to_string(rng.uniform(1, 120)), {door_x + 20, y0 + 24},
                 cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(240, 240, 240), 2, cv::LINE_AA);
   }
@@ -127,7 +135,8 @@ cv::Mat Glass(uint32_t seed) {
   for (int i = 0; i < 3; ++i) {
     const int x = rng.uniform(0, 200);
     cv::rectangle(img, cv::Rect(x, 0, rng.uniform(20, 60), rng.uniform(80, 256)),
-                  cv::Scalar(rng.uniform(60, 200), rng.uniform(60, 200), rng.uniform(60, 200)), cv::FILLED);
+                  cv::Scalar(rng.uniform(60, 200), rng.uniform(60, 200), rng.uniform(60, 200)),
+                  cv::FILLED);
   }
   Grain(img, 5, 0.001, rng);
   return img;
@@ -186,7 +195,8 @@ cv::Mat Bark(uint32_t seed) {
   cv::Mat img(128, 128, CV_8UC3, cv::Scalar(40, 60, 80));
   for (int i = 0; i < 40; ++i) {
     const int x = rng.uniform(0, 128);
-    cv::line(img, {x, 0}, {x + rng.uniform(-10, 10), 128}, cv::Scalar(20, 30, 45), rng.uniform(1, 4));
+    cv::line(img, {x, 0}, {x + rng.uniform(-10, 10), 128}, cv::Scalar(20, 30, 45),
+             rng.uniform(1, 4));
   }
   Grain(img, 10, 0.004, rng);
   return img;
@@ -221,10 +231,12 @@ cv::Mat TrafficSigns(uint32_t seed) {
     if (k == 0) {
       cv::circle(img, c, 58, cv::Scalar(30, 30, 200), cv::FILLED);
       cv::circle(img, c, 44, cv::Scalar(240, 240, 240), cv::FILLED);
-      cv::putText(img, "30", {c.x - 34, c.y + 18}, cv::FONT_HERSHEY_DUPLEX, 1.6, cv::Scalar(10, 10, 10), 4);
+      cv::putText(img, "30", {c.x - 34, c.y + 18}, cv::FONT_HERSHEY_DUPLEX, 1.6,
+                  cv::Scalar(10, 10, 10), 4);
     } else if (k == 1) {
       cv::rectangle(img, cv::Rect(k * 128 + 6, 6, 116, 116), cv::Scalar(160, 80, 20), cv::FILLED);
-      cv::putText(img, "P", {c.x - 26, c.y + 28}, cv::FONT_HERSHEY_DUPLEX, 2.6, cv::Scalar(250, 250, 250), 6);
+      cv::putText(img, "P", {c.x - 26, c.y + 28}, cv::FONT_HERSHEY_DUPLEX, 2.6,
+                  cv::Scalar(250, 250, 250), 6);
     } else if (k == 2) {
       const cv::Point tri[3] = {{c.x, 8}, {c.x + 60, 118}, {c.x - 60, 118}};
       cv::fillConvexPoly(img, tri, 3, cv::Scalar(30, 30, 200));
@@ -233,7 +245,8 @@ cv::Mat TrafficSigns(uint32_t seed) {
       cv::rectangle(img, cv::Rect(c.x - 22, 84, 44, 12), cv::Scalar(10, 10, 10), cv::FILLED);
     } else {
       cv::circle(img, c, 58, cv::Scalar(170, 90, 20), cv::FILLED);
-      cv::arrowedLine(img, {c.x - 35, c.y}, {c.x + 35, c.y}, cv::Scalar(250, 250, 250), 10, cv::LINE_AA, 0, 0.4);
+      cv::arrowedLine(img, {c.x - 35, c.y}, {c.x + 35, c.y}, cv::Scalar(250, 250, 250), 10,
+                      cv::LINE_AA, 0, 0.4);
     }
   }
   Grain(img, 3, 0.0, rng);
@@ -290,7 +303,8 @@ cv::Mat Lawn(uint32_t seed) {
   }
   Blotches(img, 1200, 2, 35, rng);
   for (int i = 0; i < 40; ++i) {  // daisies and leaves
-    cv::circle(img, {rng.uniform(0, 256), rng.uniform(0, 256)}, 2, cv::Scalar(230, 235, 240), cv::FILLED);
+    cv::circle(img, {rng.uniform(0, 256), rng.uniform(0, 256)}, 2, cv::Scalar(230, 235, 240),
+               cv::FILLED);
   }
   Grain(img, 10, 0.0, rng);
   return img;
@@ -307,7 +321,8 @@ cv::Mat OfficeFacade(uint32_t seed) {
       const int t = rng.uniform(-25, 25);
       img(pane).setTo(cv::Scalar(110 + t, 95 + t, 80 + t));
       if (rng.uniform(0, 4) == 0) {
-        cv::rectangle(img, cv::Rect(pane.x + 4, pane.y + 4, 20, 36), cv::Scalar(150, 150, 140), cv::FILLED);
+        cv::rectangle(img, cv::Rect(pane.x + 4, pane.y + 4, 20, 36), cv::Scalar(150, 150, 140),
+                      cv::FILLED);
       }
     }
   }

@@ -9,16 +9,16 @@ namespace abslam::make_scenes {
 
 struct FacadeLayout {
   int floors = 3;
-  int columns = 4;  // window columns
+  int columns = 4;   // window columns
   bool shop = true;  // ground floor shop window, door and sign band
 };
 
 cv::Mat Facade(const FacadeLayout& layout, uint32_t seed);  // whole front, 512 x 512
-cv::Mat SideWall(uint32_t seed);                           // tiles every 4 m
-cv::Mat Roof(uint32_t seed);                               // tiles every 4 m
-cv::Mat Glass(uint32_t seed);                              // window panes, 256 x 256
-cv::Mat Signs(uint32_t seed);                              // 4 shop signs stacked, 512 x 512
-cv::Mat CarBody(uint32_t seed);                            // side/top atlas, light grey
+cv::Mat SideWall(uint32_t seed);                            // tiles every 4 m
+cv::Mat Roof(uint32_t seed);                                // tiles every 4 m
+cv::Mat Glass(uint32_t seed);                               // window panes, 256 x 256
+cv::Mat Signs(uint32_t seed);                               // 4 shop signs stacked, 512 x 512
+cv::Mat CarBody(uint32_t seed);                             // side/top atlas, light grey
 cv::Mat Tyre(uint32_t seed);
 cv::Mat Bark(uint32_t seed);
 cv::Mat Leaves(uint32_t seed);

@@ -2,9 +2,9 @@
 // bad scene input. Frames are rendered on the synthetic road with the committed scenes.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <cstdlib>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -82,7 +82,8 @@ std::vector<Rigid3d> ExposurePoses(const Rigid3d& mid, double exposure_ms, int s
     const Eigen::Matrix3d pitch =
         Eigen::AngleAxisd(30.0 * M_PI / 180 * t, Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Vector3d forward = mid.RotationMatrix().col(2);
-    poses.emplace_back(Eigen::Matrix3d(mid.RotationMatrix() * pitch), mid.translation + 10.0 * t * forward);
+    poses.emplace_back(Eigen::Matrix3d(mid.RotationMatrix() * pitch),
+                       mid.translation + 10.0 * t * forward);
   }
   return poses;
 }
@@ -174,7 +175,8 @@ TEST(Determinism, EveryEffectOnGivesIdenticalFrames) {
       o.seed = 42;
       SceneRenderer renderer(o, road);
       for (int k = 0; k < 3; ++k) {
-        runs[run].push_back(renderer.RenderExposure(ExposurePoses(PoseAlong(road, 30.0 + k), 8.0, 8), k));
+        runs[run].push_back(
+            renderer.RenderExposure(ExposurePoses(PoseAlong(road, 30.0 + k), 8.0, 8), k));
       }
       runs[run].push_back(renderer.RenderDepth(PoseAlong(road, 33.0)));
     }
@@ -186,7 +188,8 @@ TEST(Determinism, EveryEffectOnGivesIdenticalFrames) {
 }
 
 // A scene folder in the build tree with the given files.
-fs::path MakeScene(const std::string& name, const std::vector<std::pair<std::string, std::string>>& files) {
+fs::path MakeScene(const std::string& name,
+                   const std::vector<std::pair<std::string, std::string>>& files) {
   const fs::path dir = fs::path(ABSLAM_BINARY_DIR) / "test_scenes" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -205,8 +208,9 @@ std::string ErrorOf(const fs::path& dir) {
   return "";
 }
 
-const char* kBoxObj = "mtllib box.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 1 0\n"
-                      "usemtl paint\nf 1/1/1 2/2/1 3/3/1\n";
+const char* kBoxObj =
+    "mtllib box.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 1 0\n"
+    "usemtl paint\nf 1/1/1 2/2/1 3/3/1\n";
 
 TEST(BadInput, MissingSceneFolderIsNamed) {
   const std::string e = ErrorOf(fs::path(ABSLAM_BINARY_DIR) / "test_scenes" / "no-such-scene");
@@ -214,24 +218,27 @@ TEST(BadInput, MissingSceneFolderIsNamed) {
 }
 
 TEST(BadInput, BrokenMeshIsNamed) {
-  const fs::path dir = MakeScene("broken-mesh", {{"scene.yaml", "assets: {a: bad.obj}\nrows:\n  - {assets: [a]}\n"},
-                                                 {"bad.obj", "v 0 0\nf 1 2 9999\n\x01\x02garbage"}});
+  const fs::path dir =
+      MakeScene("broken-mesh", {{"scene.yaml", "assets: {a: bad.obj}\nrows:\n  - {assets: [a]}\n"},
+                                {"bad.obj", "v 0 0\nf 1 2 9999\n\x01\x02garbage"}});
   const std::string e = ErrorOf(dir);
   EXPECT_NE(e.find("bad.obj"), std::string::npos) << e;
 }
 
 TEST(BadInput, MissingTextureIsNamed) {
-  const fs::path dir = MakeScene("missing-texture", {{"scene.yaml", "assets: {a: box.obj}\n"},
-                                                     {"box.obj", kBoxObj},
-                                                     {"box.mtl", "newmtl paint\nKd 1 1 1\nmap_Kd gone.png\n"}});
+  const fs::path dir =
+      MakeScene("missing-texture", {{"scene.yaml", "assets: {a: box.obj}\n"},
+                                    {"box.obj", kBoxObj},
+                                    {"box.mtl", "newmtl paint\nKd 1 1 1\nmap_Kd gone.png\n"}});
   const std::string e = ErrorOf(dir);
   EXPECT_NE(e.find("gone.png"), std::string::npos) << e;
 }
 
 TEST(BadInput, UnknownDescriptionKeyIsNamed) {
-  const fs::path dir = MakeScene("bad-key", {{"scene.yaml", "assets: {a: box.obj}\nrows:\n  - {assets: [a], spacing: 3}\n"},
-                                             {"box.obj", kBoxObj},
-                                             {"box.mtl", "newmtl paint\nKd 1 1 1\n"}});
+  const fs::path dir = MakeScene(
+      "bad-key", {{"scene.yaml", "assets: {a: box.obj}\nrows:\n  - {assets: [a], spacing: 3}\n"},
+                  {"box.obj", kBoxObj},
+                  {"box.mtl", "newmtl paint\nKd 1 1 1\n"}});
   const std::string e = ErrorOf(dir);
   EXPECT_NE(e.find("rows[0].spacing"), std::string::npos) << e;
 }

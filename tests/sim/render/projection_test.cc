@@ -50,9 +50,9 @@ TEST(Projection, MarkerCentroidMatchesPinhole) {
   const Rigid3d turned = testing::CameraAt(20.0, -1.0, 1.4, 3.0, 25.0);
   for (const PinholeCamera& cam : {testing::TestCamera(), off_centre}) {
     for (const Rigid3d& pose : {level, turned}) {
-      for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.0, 0.0, 8.0), Eigen::Vector3d(2.13, -0.71, 9.3),
-                                       Eigen::Vector3d(-3.37, 0.55, 7.1),
-                                       Eigen::Vector3d(4.4, 0.5, 6.05)}) {
+      for (const Eigen::Vector3d& p :
+           {Eigen::Vector3d(0.0, 0.0, 8.0), Eigen::Vector3d(2.13, -0.71, 9.3),
+            Eigen::Vector3d(-3.37, 0.55, 7.1), Eigen::Vector3d(4.4, 0.5, 6.05)}) {
         cases.push_back({cam, pose, p});
       }
     }
@@ -74,14 +74,17 @@ TEST(Projection, MarkerCentroidMatchesPinhole) {
     // The rasteriser fills exactly the pixels whose centre (integer u, v) lies inside, so the
     // expected centroid is the mean of those integers; a half-pixel convention error moves
     // the box edges across pixel centres and shows up as a 0.5 px shift.
-    const double half_u = c.camera.fx * 0.3 / c.p_in_cam.z(), half_v = c.camera.fy * 0.3 / c.p_in_cam.z();
+    const double half_u = c.camera.fx * 0.3 / c.p_in_cam.z(),
+                 half_v = c.camera.fy * 0.3 / c.p_in_cam.z();
     const double eu = (std::ceil(expected.x() - half_u) + std::floor(expected.x() + half_u)) / 2;
     const double ev = (std::ceil(expected.y() - half_v) + std::floor(expected.y() + half_v)) / 2;
     // Centroid of saturated pixels near the expected spot.
     const int r = 40;
     double sx = 0, sy = 0, n = 0;
-    for (int y = std::max(0, int(expected.y()) - r); y < std::min(img.rows, int(expected.y()) + r); ++y) {
-      for (int x = std::max(0, int(expected.x()) - r); x < std::min(img.cols, int(expected.x()) + r); ++x) {
+    for (int y = std::max(0, int(expected.y()) - r); y < std::min(img.rows, int(expected.y()) + r);
+         ++y) {
+      for (int x = std::max(0, int(expected.x()) - r);
+           x < std::min(img.cols, int(expected.x()) + r); ++x) {
         if (img.at<uint8_t>(y, x) == 255) {
           sx += x;
           sy += y;

@@ -22,7 +22,8 @@ inline Rigid3d CameraAt(double x, double y = 0.0, double height = 1.6, double pi
   Eigen::Matrix3d world_from_level;
   // columns: cam x (right) = -world y, cam y (down) = -world z, cam z (forward) = +world x
   world_from_level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   // pitch about the camera x axis; negative = look down (camera y down -> rotate z towards +y).
   const Eigen::Matrix3d pitch =
       Eigen::AngleAxisd(-pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();

@@ -34,8 +34,9 @@ TEST(RollingShutter, VerticalBarLeansByTheRowMotion) {
   m.emissive = Eigen::Vector3f::Constant(50.f);
   g.materials.push_back(m);
   Mesh bar;
-  for (const Eigen::Vector3d& c : {Eigen::Vector3d(-0.1, -6.0, 10.0), Eigen::Vector3d(0.1, -6.0, 10.0),
-                                   Eigen::Vector3d(0.1, 1.55, 10.0), Eigen::Vector3d(-0.1, 1.55, 10.0)}) {
+  for (const Eigen::Vector3d& c :
+       {Eigen::Vector3d(-0.1, -6.0, 10.0), Eigen::Vector3d(0.1, -6.0, 10.0),
+        Eigen::Vector3d(0.1, 1.55, 10.0), Eigen::Vector3d(-0.1, 1.55, 10.0)}) {
     bar.positions.push_back((centre * c).cast<float>());
     bar.normals.emplace_back(-1.f, 0.f, 0.f);
     bar.uvs.emplace_back(0.f, 0.f);
