@@ -94,6 +94,44 @@ std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_
   return out;
 }
 
+std::vector<int> FeatureGrid::NearLine(double a, double b, double c, double band) const {
+  std::vector<int> out;
+  if (cells_.empty()) return out;
+  const double norm = std::hypot(a, b);
+  if (norm <= 0) return out;
+  a /= norm;
+  b /= norm;
+  c /= norm;
+  const double cell_w = 1.0 / inv_cell_w_, cell_h = 1.0 / inv_cell_h_;
+  // Cell (cx, cy) covers [min + (cx - 0.5) w, min + (cx + 0.5) w) because Add() rounds.
+  auto take = [&](int cx, int cy) {
+    const auto& cell = cells_[cy * kGridCols + cx];
+    out.insert(out.end(), cell.begin(), cell.end());
+  };
+  if (std::abs(b) >= std::abs(a)) {
+    for (int cx = 0; cx < kGridCols; ++cx) {
+      const double x0 = bounds_.min_x + (cx - 0.5) * cell_w, x1 = x0 + cell_w;
+      const double ya = -(a * x0 + c) / b, yb = -(a * x1 + c) / b;
+      const double pad = band / std::abs(b);
+      const double lo = std::min(ya, yb) - pad, hi = std::max(ya, yb) + pad;
+      const int cy0 = std::max(0, static_cast<int>(std::floor((lo - bounds_.min_y) * inv_cell_h_ + 0.5)));
+      const int cy1 = std::min(kGridRows - 1, static_cast<int>(std::floor((hi - bounds_.min_y) * inv_cell_h_ + 0.5)));
+      for (int cy = cy0; cy <= cy1; ++cy) take(cx, cy);
+    }
+  } else {
+    for (int cy = 0; cy < kGridRows; ++cy) {
+      const double y0 = bounds_.min_y + (cy - 0.5) * cell_h, y1 = y0 + cell_h;
+      const double xa = -(b * y0 + c) / a, xb = -(b * y1 + c) / a;
+      const double pad = band / std::abs(a);
+      const double lo = std::min(xa, xb) - pad, hi = std::max(xa, xb) + pad;
+      const int cx0 = std::max(0, static_cast<int>(std::floor((lo - bounds_.min_x) * inv_cell_w_ + 0.5)));
+      const int cx1 = std::min(kGridCols - 1, static_cast<int>(std::floor((hi - bounds_.min_x) * inv_cell_w_ + 0.5)));
+      for (int cx = cx0; cx <= cx1; ++cx) take(cx, cy);
+    }
+  }
+  return out;
+}
+
 Frame::Frame(EntityId id_in, int64_t timestamp_ns_in, std::vector<cv::KeyPoint> keypoints_in,
              cv::Mat descriptors_in, const PinholeCamera& camera_in,
              std::shared_ptr<const ScalePyramid> pyramid_in, const ImageBounds& bounds_in)

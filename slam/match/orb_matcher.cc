@@ -312,10 +312,8 @@ int OrbMatcher::SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2,
   const double ey = epipole_valid ? kf2->camera.fy * c1_in_2.y() / c1_in_2.z() + kf2->camera.cy : 0;
   const ScalePyramid& pyr = *kf2->pyramid;
 
-  std::vector<int> free2;
-  for (int j = 0; j < kf2->N(); ++j) {
-    if (!kf2->MapPointAt(j)) free2.push_back(j);
-  }
+  // Widest epipolar band of any level: sqrt(3.84 sigma2(top level)).
+  const double band = std::sqrt(3.84 * pyr.sigma2.back()) + 1.0;
   std::vector<bool> matched2(kf2->N(), false);
   std::vector<float> diffs;
   std::vector<int> ids;
@@ -332,8 +330,8 @@ int OrbMatcher::SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2,
     const double inv_den = 1.0 / den;
     const uint8_t* d1 = Row(kf1->descriptors, i);
     int best = kThLow + 1, second = 256, best_j = -1;
-    for (int j : free2) {
-      if (matched2[j]) continue;
+    for (int j : kf2->grid.NearLine(a, b, c, band)) {
+      if (matched2[j] || kf2->MapPointAt(j)) continue;
       const cv::KeyPoint& kp2 = kf2->keypoints_un[j];
       const double num = a * kp2.pt.x + b * kp2.pt.y + c;
       if (num * num * inv_den >= 3.84 * pyr.sigma2[kp2.octave]) continue;

@@ -48,7 +48,10 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
 SlamSystem::~SlamSystem() { Finish(); }
 
 bool SlamSystem::MappingIdle() const {
-  if (options_.deterministic) return true;
+  if (options_.deterministic) {
+    return !last_kf_timestamp_ns_ ||
+           current_timestamp_ns_ - *last_kf_timestamp_ns_ >= static_cast<int64_t>(options_.modeled_mapping_s * 1e9);
+  }
   return !mapping_busy_.load() && queue_.Empty();
 }
 
@@ -77,6 +80,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
     spdlog::warn("frame {}: image is {}x{}, calibration says {}x{}: skipped", timestamp_ns, image->cols,
                  image->rows, camera_.width, camera_.height);
   }
+  current_timestamp_ns_ = timestamp_ns;
   if (usable) {
     const auto t0 = std::chrono::steady_clock::now();
     out = tracker_->Track(*image, timestamp_ns, rgb);
@@ -84,6 +88,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   } else {
     out = tracker_->SkipFrame(timestamp_ns);
   }
+  if (!out.new_keyframes.empty()) last_kf_timestamp_ns_ = timestamp_ns;
   for (KeyFrame* kf : out.new_keyframes) {
     if (options_.deterministic) {
       mapper_.ProcessKeyFrame(kf, nullptr);

@@ -28,6 +28,12 @@ struct SystemOptions {
   MappingOptions mapping;
   bool deterministic = false;
   int queue_capacity = 4;  // keyframes waiting for mapping (threaded runner)
+  // Deterministic runner: mapping finishes instantly there, so ORB-SLAM's "mapping idle" term
+  // would hold on every frame and nearly every frame became a keyframe (KITTI clip: 139 of 160,
+  // synthetic 30 fps: 295 of 301; local BA then dominates the run). Instead mapping counts as
+  // busy for this long (timestamps) after each keyframe, about what one keyframe costs the
+  // real-time mapper; the threaded runner uses the real state.
+  double modeled_mapping_s = 0.15;
   void Check() const;
 };
 
@@ -89,6 +95,8 @@ class SlamSystem {
   std::atomic<bool> abort_ba_{false};
   std::atomic<bool> mapping_busy_{false};
   bool finished_ = false;
+  int64_t current_timestamp_ns_ = 0;
+  std::optional<int64_t> last_kf_timestamp_ns_;
 };
 
 struct RunSummary {

@@ -48,6 +48,7 @@ const std::map<std::string, Setter>& ProjectKeys() {
       {"Flow.adaptive", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.adaptive = AsBool(k, v); }},
       {"Flow.rotationCheck", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_rotation_check = AsBool(k, v); }},
       {"Flow.assistInit", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_init = AsBool(k, v); }},
+      {"Tracking.modeledMappingTime", [](auto& k, auto& v, SystemOptions* o) { o->modeled_mapping_s = AsReal(k, v); }},
       {"Tracking.seed", [](auto& k, auto& v, SystemOptions* o) {
          const int s = AsInt(k, v);
          Require(s >= 0, k + ": expected an integer >= 0");
@@ -65,6 +66,7 @@ void SystemOptions::Check() const {
   tracking.Check();
   mapping.Check();
   Require(queue_capacity >= 1, "System.queueCapacity: expected >= 1");
+  Require(modeled_mapping_s >= 0, "Tracking.modeledMappingTime: expected a number of seconds >= 0");
 }
 
 SystemOptions MakeSystemOptions(const Sequence& sequence, const Settings* settings, bool ab_mode) {

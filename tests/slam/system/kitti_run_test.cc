@@ -63,7 +63,8 @@ std::string TrajectoryText(const std::vector<StampedPose>& poses) {
 
 class KittiClip : public ::testing::TestWithParam<bool> {};
 
-TEST_P(KittiClip, CompletesWithAteUnderOnePercent) {
+// One test per mode: two deterministic runs (identical), the first evaluated.
+TEST_P(KittiClip, CompletesWithAteUnderOnePercentAndIsDeterministic) {
   if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
   const RunResult r = RunClip(GetParam());
   const eval::EvalResult e = Evaluate(r.trajectory);
@@ -74,15 +75,10 @@ TEST_P(KittiClip, CompletesWithAteUnderOnePercent) {
               r.summary.track_ms_median);
   EXPECT_GE(e.completion, 0.95);
   EXPECT_LE(e.ate_pct, 1.0);
-}
-
-TEST_P(KittiClip, TwoDeterministicRunsAreIdentical) {
-  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
-  const RunResult a = RunClip(GetParam());
-  const RunResult b = RunClip(GetParam());
-  ASSERT_FALSE(a.trajectory.empty());
-  EXPECT_EQ(TrajectoryText(a.trajectory), TrajectoryText(b.trajectory));
-  EXPECT_EQ(StatsWithoutTiming(a.stats), StatsWithoutTiming(b.stats));
+  const RunResult again = RunClip(GetParam());
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_EQ(TrajectoryText(r.trajectory), TrajectoryText(again.trajectory));
+  EXPECT_EQ(StatsWithoutTiming(r.stats), StatsWithoutTiming(again.stats));
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, KittiClip, ::testing::Values(false, true),

@@ -1,0 +1,124 @@
+// Map data: the 64x48 grid search against brute force, the epipolar-band cell walk, covisibility
+// weights (edges at >= 15 shared points), point replacement and keyframe removal.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "slam/map/map.h"
+
+namespace abslam {
+namespace {
+
+Frame MakeFrame(EntityId id, const std::vector<cv::Point2f>& pts, const PinholeCamera& cam) {
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat desc(static_cast<int>(pts.size()), 32, CV_8U, cv::Scalar(0));
+  for (size_t i = 0; i < pts.size(); ++i) kps.emplace_back(pts[i], 31.f, 0.f, 1.f, static_cast<int>(i % 3));
+  return Frame(id, 0, kps, desc, cam, ScalePyramid::Make(8, 1.2), ImageBounds::Of(cam));
+}
+
+std::vector<cv::Point2f> RandomPoints(int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> ux(0.f, 639.f), uy(0.f, 479.f);
+  std::vector<cv::Point2f> pts;
+  for (int i = 0; i < n; ++i) pts.emplace_back(ux(rng), uy(rng));
+  return pts;
+}
+
+TEST(FeatureGrid, InAreaMatchesBruteForce) {
+  const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
+  const std::vector<cv::Point2f> pts = RandomPoints(2000, 1);
+  const Frame f = MakeFrame(1, pts, cam);
+  for (const auto& [x, y, r] : std::vector<std::tuple<double, double, double>>{{100, 100, 15}, {320, 240, 40}, {5, 470, 30}}) {
+    std::vector<int> expect;
+    for (int i = 0; i < f.N(); ++i) {
+      // The rounding grid drops the last half cell on the right and bottom (ORB-SLAM's quirk).
+      if (std::abs(pts[i].x - x) < r && std::abs(pts[i].y - y) < r && pts[i].x < 640 - 5 && pts[i].y < 480 - 5 &&
+          f.keypoints[i].octave >= 1 && f.keypoints[i].octave <= 2) {
+        expect.push_back(i);
+      }
+    }
+    const std::vector<int> got = f.GetFeaturesInArea(x, y, r, 1, 2);
+    std::vector<int> got_inner;
+    for (int i : got) {
+      if (pts[i].x < 640 - 5 && pts[i].y < 480 - 5) got_inner.push_back(i);
+    }
+    EXPECT_EQ(got_inner, expect);
+  }
+}
+
+TEST(FeatureGrid, NearLineCoversTheBand) {
+  const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
+  const std::vector<cv::Point2f> pts = RandomPoints(3000, 2);
+  const Frame f = MakeFrame(1, pts, cam);
+  for (const auto& [a, b, c] : std::vector<std::tuple<double, double, double>>{{0.3, 1.0, -200}, {1.0, 0.1, -300}, {1, -1, 10}}) {
+    std::vector<int> got = f.grid.NearLine(a, b, c, 6.0);
+    std::sort(got.begin(), got.end());
+    const double n = std::hypot(a, b);
+    int inside = 0;
+    for (int i = 0; i < f.N(); ++i) {
+      if (pts[i].x >= 640 - 5 || pts[i].y >= 480 - 5) continue;
+      if (std::abs(a * pts[i].x + b * pts[i].y + c) / n <= 6.0) {
+        ++inside;
+        EXPECT_TRUE(std::binary_search(got.begin(), got.end(), i)) << "point " << i << " missed";
+      }
+    }
+    EXPECT_GT(inside, 10);
+    EXPECT_LT(got.size(), pts.size() / 4);  // a band, not the image
+  }
+}
+
+TEST(Covisibility, EdgesAtFifteenSharedPointsAndReplacement) {
+  const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
+  Map map(0);
+  const std::vector<cv::Point2f> pts = RandomPoints(100, 3);
+  KeyFrame* a = map.CreateKeyFrame(MakeFrame(1, pts, cam));
+  KeyFrame* b = map.CreateKeyFrame(MakeFrame(2, pts, cam));
+  KeyFrame* c = map.CreateKeyFrame(MakeFrame(3, pts, cam));
+  std::vector<MapPoint*> points;
+  for (int i = 0; i < 30; ++i) {
+    MapPoint* p = map.CreateMapPoint(Eigen::Vector3d(i, 0, 10), a);
+    p->AddObservation(a, i);
+    a->SetMapPoint(i, p);
+    p->AddObservation(b, i);
+    b->SetMapPoint(i, p);
+    if (i < 10) {  // c shares only 10 points with a and b
+      p->AddObservation(c, i);
+      c->SetMapPoint(i, p);
+    }
+    points.push_back(p);
+  }
+  a->UpdateConnections();
+  b->UpdateConnections();
+  c->UpdateConnections();
+  EXPECT_EQ(a->Weight(b), 30);
+  EXPECT_EQ(b->Weight(a), 30);
+  EXPECT_EQ(a->GetCovisiblesByWeight(15), std::vector<KeyFrame*>{b});
+  // Below 15 everywhere: c links only to its best keyframe (the lower id on a tie).
+  EXPECT_EQ(c->GetCovisibles().size(), 1u);
+  EXPECT_EQ(c->parent(), a);
+
+  // Replace point 0 by point 1's twin: observations move, the old point is bad.
+  MapPoint* twin = map.CreateMapPoint(Eigen::Vector3d(0, 0, 10), a);
+  twin->AddObservation(a, 50);
+  a->SetMapPoint(50, twin);
+  points[0]->Replace(twin);
+  EXPECT_TRUE(points[0]->bad());
+  EXPECT_EQ(points[0]->Resolve(), twin);
+  EXPECT_EQ(b->MapPointAt(0), twin);
+  EXPECT_EQ(a->MapPointAt(0), nullptr);  // a already saw the twin elsewhere
+  EXPECT_EQ(twin->NumObservations(), 3);  // a (50), b (0), c (0)
+
+  // Removing b: its observations go, c's parent stays valid.
+  b->SetBadFlag();
+  EXPECT_TRUE(b->bad());
+  EXPECT_EQ(map.NumKeyFrames(), 2);
+  EXPECT_EQ(a->Weight(b), 0);
+  for (MapPoint* p : points) {
+    if (!p->bad()) {
+      EXPECT_FALSE(p->IsInKeyFrame(b));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace abslam
