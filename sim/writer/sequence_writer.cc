@@ -274,6 +274,52 @@ std::string CalibYaml(const SequenceMeta& m) {
   return s;
 }
 
+std::string ImuCsv(const SequenceMeta& m) {
+  std::string imu_csv =
+      "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+      "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
+  for (const ImuSample& s : m.imu) {
+    imu_csv += Fmt("%" PRId64 ",%.12f,%.12f,%.12f,%.12f,%.12f,%.12f\n", s.timestamp_ns, s.gyro.x(),
+                   s.gyro.y(), s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z());
+  }
+  return imu_csv;
+}
+
+std::string BodyGroundTruthCsv(const SequenceMeta& m) {
+  std::string gt_csv =
+      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
+      "q_RS_z [], "
+      "v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y "
+      "[rad s^-1], "
+      "b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n";
+  for (const BodyGroundTruth& g : m.body_gt) {
+    const Eigen::Quaterniond& q = g.world_from_body.rotation;
+    const Eigen::Vector3d& p = g.world_from_body.translation;
+    gt_csv += Fmt("%" PRId64 ",%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,", g.timestamp_ns, p.x(),
+                  p.y(), p.z(), q.w(), q.x(), q.y(), q.z()) +
+              Fmt("%.9f,%.9f,%.9f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", g.velocity_world.x(),
+                  g.velocity_world.y(), g.velocity_world.z(), g.gyro_bias.x(), g.gyro_bias.y(),
+                  g.gyro_bias.z(), g.accel_bias.x(), g.accel_bias.y(), g.accel_bias.z());
+  }
+  return gt_csv;
+}
+
+std::string ImuSensorYaml(const SequenceMeta& m) {
+  std::string imu_yaml =
+      "# General sensor definitions.\nsensor_type: imu\ncomment: abslam simulated IMU (";
+  imu_yaml += m.imu_noise.enabled ? "white noise and bias random walk applied"
+                                  : "noise-free; densities nominal";
+  imu_yaml +=
+      ")\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [" +
+      Matrix4Row(Eigen::Matrix4d::Identity(), ", ") + "]\n";
+  imu_yaml += Fmt("rate_hz: %d\n\n", m.imu_rate_hz);
+  imu_yaml += Fmt("gyroscope_noise_density: %.9g\ngyroscope_random_walk: %.9g\n",
+                  m.imu_noise.gyro_noise_density, m.imu_noise.gyro_random_walk);
+  imu_yaml += Fmt("accelerometer_noise_density: %.9g\naccelerometer_random_walk: %.9g\n",
+                  m.imu_noise.accel_noise_density, m.imu_noise.accel_random_walk);
+  return imu_yaml;
+}
+
 void SequenceWriter::Finish(const SequenceMeta& m) {
   Require(!finished_ && !aborted_, "SequenceWriter: already finished or aborted");
   StopEncoders();
@@ -295,45 +341,11 @@ void SequenceWriter::Finish(const SequenceMeta& m) {
     gt += TumSeconds(f.timestamp_ns) + Fmt(" %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", t.x(), t.y(),
                                            t.z(), q.x(), q.y(), q.z(), q.w());
   }
-  std::string imu_csv =
-      "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-      "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
-  for (const ImuSample& s : m.imu) {
-    imu_csv += Fmt("%" PRId64 ",%.12f,%.12f,%.12f,%.12f,%.12f,%.12f\n", s.timestamp_ns, s.gyro.x(),
-                   s.gyro.y(), s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z());
-  }
-  std::string gt_csv =
-      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
-      "q_RS_z [], "
-      "v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y "
-      "[rad s^-1], "
-      "b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n";
-  for (const BodyGroundTruth& g : m.body_gt) {
-    const Eigen::Quaterniond& q = g.world_from_body.rotation;
-    const Eigen::Vector3d& p = g.world_from_body.translation;
-    gt_csv += Fmt("%" PRId64 ",%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,", g.timestamp_ns, p.x(),
-                  p.y(), p.z(), q.w(), q.x(), q.y(), q.z()) +
-              Fmt("%.9f,%.9f,%.9f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", g.velocity_world.x(),
-                  g.velocity_world.y(), g.velocity_world.z(), g.gyro_bias.x(), g.gyro_bias.y(),
-                  g.gyro_bias.z(), g.accel_bias.x(), g.accel_bias.y(), g.accel_bias.z());
-  }
-  std::string imu_yaml =
-      "# General sensor definitions.\nsensor_type: imu\ncomment: abslam simulated IMU (";
-  imu_yaml += m.imu_noise.enabled ? "white noise and bias random walk applied"
-                                  : "noise-free; densities nominal";
-  imu_yaml +=
-      ")\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [" +
-      Matrix4Row(Eigen::Matrix4d::Identity(), ", ") + "]\n";
-  imu_yaml += Fmt("rate_hz: %d\n\n", m.imu_rate_hz);
-  imu_yaml += Fmt("gyroscope_noise_density: %.9g\ngyroscope_random_walk: %.9g\n",
-                  m.imu_noise.gyro_noise_density, m.imu_noise.gyro_random_walk);
-  imu_yaml += Fmt("accelerometer_noise_density: %.9g\naccelerometer_random_walk: %.9g\n",
-                  m.imu_noise.accel_noise_density, m.imu_noise.accel_random_walk);
   WriteText("mav0/cam0/data.csv", cam_csv);
   WriteText("mav0/cam0/sensor.yaml", CameraSensorYaml(m));
-  WriteText("mav0/imu0/data.csv", imu_csv);
-  WriteText("mav0/imu0/sensor.yaml", imu_yaml);
-  WriteText("mav0/state_groundtruth_estimate0/data.csv", gt_csv);
+  WriteText("mav0/imu0/data.csv", ImuCsv(m));
+  WriteText("mav0/imu0/sensor.yaml", ImuSensorYaml(m));
+  WriteText("mav0/state_groundtruth_estimate0/data.csv", BodyGroundTruthCsv(m));
   WriteText("mav0/state_groundtruth_estimate0/sensor.yaml",
             "# General sensor definitions.\nsensor_type: visual-inertial\ncomment: exact simulator "
             "ground truth of "

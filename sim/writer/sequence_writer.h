@@ -103,5 +103,8 @@ class SequenceWriter {
 // Text of the individual files (exposed for tests).
 std::string CalibYaml(const SequenceMeta& meta);
 std::string CameraSensorYaml(const SequenceMeta& meta);
+std::string ImuCsv(const SequenceMeta& meta);
+std::string ImuSensorYaml(const SequenceMeta& meta);
+std::string BodyGroundTruthCsv(const SequenceMeta& meta);
 
 }  // namespace abslam::sim

@@ -142,6 +142,30 @@ cv::Mat RollingShutterExposure(ImageSource& source, const sim::StateHistory& his
   return out;
 }
 
+// Everything the writer needs besides the frames and IMU samples already collected.
+void FillMeta(const sim::Scenario& scenario, const sim::SamplingPlan& plan,
+              const PinholeCamera& camera, const Rigid3d& body_from_cam, bool depth,
+              sim::SequenceMeta* meta) {
+  double path_length = 0.0;
+  for (size_t i = 1; i < meta->frames.size(); ++i) {
+    path_length += (meta->frames[i].world_from_cam.translation -
+                    meta->frames[i - 1].world_from_cam.translation)
+                       .norm();
+  }
+  meta->camera = camera;
+  meta->fps = scenario.camera.fps;
+  meta->body_from_cam = body_from_cam;
+  meta->imu_rate_hz = scenario.imu.rate_hz;
+  meta->imu_noise = sim::ImuNoiseFromScenario(scenario);
+  meta->scenario_yaml = sim::ScenarioToYaml(scenario);
+  meta->scenario_name = scenario.name;
+  meta->seed = scenario.seed;
+  meta->physics_hz = plan.physics_hz;
+  meta->path_length_m = path_length;
+  meta->simulated_s = meta->frames.empty() ? 0.0 : double(meta->frames.back().timestamp_ns) * 1e-9;
+  meta->has_depth = depth;
+}
+
 int RunGenerate(const GenerateArgs& args) {
   const auto wall0 = Clock::now();
   sim::Scenario scenario = sim::LoadScenario(args.scenario);
@@ -230,24 +254,8 @@ int RunGenerate(const GenerateArgs& args) {
   while (!meta.body_gt.empty() && meta.body_gt.back().timestamp_ns > last_ns)
     meta.body_gt.pop_back();
 
-  double path_length = 0.0;
-  for (size_t i = 1; i < meta.frames.size(); ++i) {
-    path_length +=
-        (meta.frames[i].world_from_cam.translation - meta.frames[i - 1].world_from_cam.translation)
-            .norm();
-  }
-  meta.camera = camera;
-  meta.fps = scenario.camera.fps;
-  meta.body_from_cam = vehicle.body_from_cam_nominal();
-  meta.imu_rate_hz = scenario.imu.rate_hz;
-  meta.imu_noise = sim::ImuNoiseFromScenario(scenario);
-  meta.scenario_yaml = sim::ScenarioToYaml(scenario);
-  meta.scenario_name = scenario.name;
-  meta.seed = scenario.seed;
-  meta.physics_hz = plan.physics_hz;
-  meta.path_length_m = path_length;
-  meta.simulated_s = double(last_ns) * 1e-9;
-  meta.has_depth = args.depth;
+  FillMeta(scenario, plan, camera, vehicle.body_from_cam_nominal(), args.depth, &meta);
+  const double path_length = meta.path_length_m;
   writer.Finish(meta);
   const double wall = Since(wall0);
   const double n = double(meta.frames.size());
