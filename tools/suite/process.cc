@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <chrono>
@@ -19,6 +20,34 @@ namespace abslam::suite {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Process groups of running children, so that a suite killed with SIGINT/SIGTERM takes its
+// jobs with it (async-signal-safe: fixed slots of atomics).
+constexpr int kMaxChildren = 256;
+std::atomic<pid_t> g_children[kMaxChildren];
+
+void RegisterChild(pid_t pgid) {
+  for (auto& slot : g_children) {
+    pid_t expected = 0;
+    if (slot.compare_exchange_strong(expected, pgid)) return;
+  }
+}
+
+void UnregisterChild(pid_t pgid) {
+  for (auto& slot : g_children) {
+    pid_t expected = pgid;
+    if (slot.compare_exchange_strong(expected, 0)) return;
+  }
+}
+
+extern "C" void KillChildrenAndDie(int sig) {
+  for (auto& slot : g_children) {
+    const pid_t pgid = slot.load();
+    if (pgid > 0) ::kill(-pgid, SIGKILL);
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -96,6 +125,13 @@ std::string QuoteForLog(const std::vector<std::string>& argv) {
 
 }  // namespace
 
+void KillChildrenOnTermination() {
+  struct sigaction sa {};
+  sa.sa_handler = KillChildrenAndDie;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+}
+
 std::string ProcessResult::Describe() const {
   std::ostringstream s;
   if (!started) {
@@ -144,6 +180,7 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::filesy
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // also in the parent: no race with kill() below
+  RegisterChild(pid);
   ::close(log_fd);
   result.started = true;
   const bool ended = WaitForExit(pid, start, timeout_s);
@@ -152,6 +189,7 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::filesy
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  UnregisterChild(pid);
   result.wall_s = SecondsSince(start);
   result.timed_out = !ended;
   if (WIFEXITED(status)) {

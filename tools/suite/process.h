@@ -28,6 +28,10 @@ struct ProcessResult {
 ProcessResult RunProcess(const std::vector<std::string>& argv, const std::filesystem::path& log_path,
                          double timeout_s);
 
+// Installs SIGINT/SIGTERM/SIGHUP handlers that kill the process groups of running children
+// before the program dies of the signal (finished results are already on disk).
+void KillChildrenOnTermination();
+
 // Runs a command and returns its stdout (for `git rev-parse`); empty on any failure.
 std::string CaptureOutput(const std::vector<std::string>& argv, double timeout_s = 10.0);
 

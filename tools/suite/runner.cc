@@ -224,6 +224,7 @@ fs::path JobDir(const Job& job) { return fs::path("jobs") / job.Id(); }
 
 std::vector<Record> RunJobs(const std::vector<Job>& jobs, const RunnerOptions& o) {
   o.Check();
+  KillChildrenOnTermination();
   fs::create_directories(o.report_dir / "jobs");
   fs::create_directories(o.cache_dir);
   std::vector<std::optional<Record>> records(jobs.size());

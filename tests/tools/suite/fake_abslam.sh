@@ -33,7 +33,7 @@ case "$cmd" in
   run)
     seq=$1; mode=$(opt --mode "$@"); traj=$(opt -o "$@"); stats=$(opt --stats "$@")
     grep -q "fake: crash" "$seq/fake.txt" && [[ $mode == ab ]] && kill -SEGV $$
-    grep -q "fake: hang" "$seq/fake.txt" && { sleep 300 & sleep 300; }
+    grep -q "fake: hang" "$seq/fake.txt" && { echo $$ > "$traj.pgid"; sleep 300 & sleep 300; }
     n=$(grep -vc '^#' "$seq/groundtruth.txt"); keep=$n
     grep -q "fake: lose" "$seq/fake.txt" && keep=$((n / 2))
     amp=$(cat "$seq/amplitude.txt"); limit=2; [[ $mode == ab ]] && limit=8

@@ -2,7 +2,10 @@
 // shards and baselines, the cache, resume, regressions, shards + merge, stress summary and the
 // report files. Does not depend on the real generate/run/eval.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -86,6 +89,45 @@ TEST(Process, TimeLimitKillsTheWholeGroupAndCrashesAreReported) {
   EXPECT_NE(text.find("timed out"), std::string::npos);
   EXPECT_EQ(CaptureOutput({"/bin/echo", "hello"}), "hello");
   fs::remove(log);
+}
+
+TEST_F(SuiteTest, KilledSuiteTakesItsRunningJobsWithIt) {
+  Scenario("hangs", "hang");
+  const pid_t suite_pid = ::fork();
+  if (suite_pid == 0) {
+    SuiteOptions o = Options();
+    o.runner.job_timeout_s = 100;
+    o.modes = "ab";
+    RunSuite(o);
+    ::_exit(0);
+  }
+  const fs::path pgid_file = root_ / "rep/jobs/hangs__ab/traj.txt.pgid";
+  for (int i = 0; i < 200 && !(fs::exists(pgid_file) && fs::file_size(pgid_file) > 0); ++i) ::usleep(50000);
+  ASSERT_TRUE(fs::exists(pgid_file));
+  const pid_t job_group = std::stoi(ReadFileToString(pgid_file));
+  EXPECT_EQ(::kill(-job_group, 0), 0);  // the job runs
+  ::kill(suite_pid, SIGTERM);
+  int status = 0;
+  ::waitpid(suite_pid, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  // Gone with the suite: no live (non-zombie) process left in the job's group.
+  auto live_in_group = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      std::ifstream stat(e.path() / "stat");
+      std::string line;
+      if (!std::getline(stat, line) || line.rfind(')') == std::string::npos) continue;
+      std::istringstream rest(line.substr(line.rfind(')') + 2));
+      char state = 0;
+      int ppid = 0, pgrp = 0;
+      rest >> state >> ppid >> pgrp;
+      n += pgrp == job_group && state != 'Z';
+    }
+    return n;
+  };
+  for (int i = 0; i < 40 && live_in_group() > 0; ++i) ::usleep(50000);
+  EXPECT_EQ(live_in_group(), 0);
+  ::kill(-job_group, SIGKILL);
 }
 
 TEST(Parsing, ModesShardsAmplitudes) {
