@@ -105,6 +105,48 @@ TEST(Physics, RobotShakesMoreOnRoughGround) {
   EXPECT_GT(robot, 3.0 * car);
 }
 
+TEST(Physics, MountVibrationHasTheAmplitudeAndIsSeeded) {
+  MountVibrationOptions o;
+  o.amplitude_rad = 0.3 / kRadToDeg;
+  o.freq_hz = 12.0;
+  o.seed = 5;
+  MountVibration a(o), b(o);
+  o.seed = 6;
+  MountVibration c(o);
+  const double h = 1.0 / 600.0;
+  double sum2 = 0.0;
+  int n = 0, crossings = 0;
+  double prev = 0.0;
+  bool differs = false;
+  for (int k = 0; k < 600 * 120; ++k) {
+    a.Step(h, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    b.Step(h, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    c.Step(h, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    ASSERT_EQ(a.angles(), b.angles());
+    differs |= a.angles() != c.angles();
+    const double p = a.angles().y();
+    if (k > 600) {
+      sum2 += p * p;
+      ++n;
+      crossings += (p > 0) != (prev > 0);
+    }
+    prev = p;
+  }
+  const double amplitude_deg = std::sqrt(sum2 / n) * std::sqrt(2.0) * kRadToDeg;
+  const double freq_hz = 0.5 * crossings / (n * h);
+  std::printf("mount vibration: amplitude %.3f deg, zero-crossing frequency %.1f Hz\n",
+              amplitude_deg, freq_hz);
+  EXPECT_NEAR(amplitude_deg, 0.3, 0.06);
+  EXPECT_NEAR(freq_hz, 12.0, 2.0);
+  EXPECT_TRUE(differs);
+  // shake.scale multiplies it.
+  Scenario s;
+  s.name = "t";
+  s.shake.vibration_amplitude_deg = 0.3;
+  s.shake.scale = 2.0;
+  EXPECT_NEAR(VehicleSimOptionsFromScenario(s, h).vibration.amplitude_rad * kRadToDeg, 0.6, 1e-12);
+}
+
 TEST(Physics, DriverFollowsSharpTurns) {
   const Scenario s = LoadScenario(std::string(ABSLAM_SOURCE_DIR) + "/scenarios/sharp-turns.yaml");
   const Road road(s.road.route, RoadOptionsFromScenario(s));
