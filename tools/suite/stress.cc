@@ -64,10 +64,14 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
         ++runs;
         const double c = std::isfinite(Num(r, "completion")) ? Num(r, "completion") : 0.0;
         completion.push_back(c);
-        const double e = r.value("status", "") == "failed" ? std::nan("") : Num(r, "ate_pct");
+        // Error figures of a failed run cover its tracked part; shown, and it counts as not holding.
+        const double e = Num(r, "ate_pct");
         ate.push_back(e);
-        rpe.push_back(r.value("status", "") == "failed" ? std::nan("") : Num(r, "rpe_trans", "rmse"));
-        if (c >= kMinCompletion && std::isfinite(e) && e <= kBreakdownAtePct) ++ok;
+        rpe.push_back(Num(r, "rpe_trans", "rmse"));
+        if (r.value("status", "") != "failed" && c >= kMinCompletion && std::isfinite(e) &&
+            e <= kBreakdownAtePct) {
+          ++ok;
+        }
       }
       double mean_c = 0;
       for (double c : completion) mean_c += c;
@@ -173,13 +177,14 @@ std::string StressSvg(const json& summary, const std::vector<std::string>& modes
     }
   }
   std::ostringstream s;
+  ate_max = std::ceil(ate_max / 2.0) * 2.0;  // ticks at quarters: multiples of 0.5
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='960' height='360' viewBox='0 0 960 360' "
        "font-family='DejaVu Sans,Arial,sans-serif'><rect width='960' height='360' fill='white'/>";
   if (!xs.empty()) {
     const std::string unit = summary.value("unit", "");
     Panel(s, 60, 40, 380, 260, "completion", xs, completion, 1.0, modes, kMinCompletion, "0.9",
           "amplitude (" + unit + ")");
-    Panel(s, 540, 40, 380, 260, "ATE % of path (failed runs absent)", xs, ate, ate_max, modes,
+    Panel(s, 540, 40, 380, 260, "ATE % of path (tracked part)", xs, ate, ate_max, modes,
           kBreakdownAtePct, "3 %", "amplitude (" + unit + ")");
   }
   s << "</svg>";
