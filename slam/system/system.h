@@ -75,6 +75,9 @@ class SlamSystem {
   // Frames of the map with the most keyframes (ORB-SLAM3's EuRoC saver), world = its first keyframe.
   std::vector<StampedPose> Trajectory() const;
   const std::vector<FrameStats>& stats() const { return stats_; }
+  // Per tracked frame: ORB extraction time and the tracking thread's CPU time, in ms.
+  const std::vector<double>& extract_ms() const { return extract_ms_; }
+  const std::vector<double>& track_cpu_ms() const { return track_cpu_ms_; }
   int NumKeyFrames() const;  // of the trajectory's map
   int NumMapPoints() const;
   int NumMaps() const { return static_cast<int>(atlas_.maps().size()); }
@@ -89,6 +92,7 @@ class SlamSystem {
   LocalMapper mapper_;
   std::unique_ptr<Tracker> tracker_;
   std::vector<FrameStats> stats_;
+  std::vector<double> extract_ms_, track_cpu_ms_;
   // Threaded runner.
   KeyFrameQueue queue_;
   std::thread mapping_thread_;
@@ -102,6 +106,9 @@ class SlamSystem {
 struct RunSummary {
   int frames = 0, tracked = 0, keyframes = 0, map_points = 0, maps = 0;
   double track_ms_median = 0, track_ms_p95 = 0, fps = 0, wall_s = 0;
+  // Diagnostics beside track_ms: ORB extraction alone, and the tracking thread's CPU time (a
+  // one-core figure that holds on a loaded machine).
+  double extract_ms_median = 0, track_cpu_ms_median = 0, track_cpu_ms_p95 = 0;
 };
 
 // Runs the whole sequence (images read lazily, one at a time) and returns the summary.

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 
 #include "slam/feature/preprocess.h"
@@ -94,9 +95,13 @@ TrackOutput Tracker::SkipFrame(int64_t timestamp_ns) {
 TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb) {
   StartNewMapIfLost(timestamp_ns);
   const cv::Mat grey = ToGrey(image, rgb);
+  const auto t0 = std::chrono::steady_clock::now();
   Frame frame = MakeFrame(grey, timestamp_ns);
+  const double extract_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (flow_) flow_->PushFrame(grey);
-  return TrackPrepared(&frame);
+  TrackOutput out = TrackPrepared(&frame);
+  out.extract_ms = extract_ms;
+  return out;
 }
 
 TrackOutput Tracker::TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors,

@@ -41,6 +41,7 @@ enum class TrackState { kNotInitialized, kOk, kRecentlyLost, kLost };
 struct TrackOutput {
   std::string state = "init";  // init | ok | lost | relocalized
   int n_features = 0, n_orb_matches = 0, n_flow_matches = 0, n_inliers = 0, flow_budget = 0;
+  double extract_ms = 0.0;             // ORB extraction's share of the frame's tracking time
   Map* map = nullptr;                  // the map the frame was tracked in (active map)
   std::vector<KeyFrame*> new_keyframes;  // to be processed by mapping, in order
 };

@@ -47,6 +47,8 @@ int RunMain(const RunArgs& a) {
   std::printf("keyframes     %d\n", s.keyframes);
   std::printf("map points    %d\n", s.map_points);
   std::printf("track_ms      median %.2f  p95 %.2f\n", s.track_ms_median, s.track_ms_p95);
+  std::printf("              (cpu median %.2f  p95 %.2f; ORB extraction median %.2f)\n", s.track_cpu_ms_median,
+              s.track_cpu_ms_p95, s.extract_ms_median);
   std::printf("fps           %.1f (wall %.1f s, mode %s%s)\n", s.fps, s.wall_s, a.mode.c_str(),
               a.deterministic ? ", deterministic" : "");
   return 0;

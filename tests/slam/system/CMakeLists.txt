@@ -1,2 +1,3 @@
 abslam_test(NAME test_slam_kitti SOURCES kitti_run_test.cc DEPS slam_system slam_eval LABELS scenario)
 abslam_test(NAME test_slam_scenarios SOURCES scenario_run_test.cc DEPS slam_system slam_eval LABELS scenario)
+abslam_test(NAME test_slam_faults SOURCES fault_test.cc DEPS slam_system opencv_imgcodecs LABELS scenario)
