@@ -251,3 +251,24 @@ TEST(BadInput, MissingDescriptionIsNamed) {
 
 }  // namespace
 }  // namespace abslam::sim
+
+namespace abslam::sim {
+namespace {
+
+TEST(Output, ColourFramesAreBgrWithABlueSky) {
+  const RoadGeometry road = TestRoute();
+  RendererOptions o = testing::Options("town");
+  o.grey = false;
+  SceneRenderer renderer(o, road);
+  for (int blur = 0; blur < 2; ++blur) {
+    const cv::Mat img = renderer.RenderExposure(blur ? ExposurePoses(PoseAlong(road, 40.0), 8.0, 8)
+                                                     : std::vector<Rigid3d>{PoseAlong(road, 40.0)},
+                                                1);
+    ASSERT_EQ(img.type(), CV_8UC3);
+    const cv::Scalar sky = cv::mean(img(cv::Rect(280, 5, 80, 30)));
+    EXPECT_GT(sky[0], sky[2] + 10) << "blue " << sky[0] << " red " << sky[2];
+  }
+}
+
+}  // namespace
+}  // namespace abslam::sim
