@@ -90,7 +90,7 @@ struct GlRenderer::Impl {
   std::vector<Material> materials;
   std::vector<GLuint> textures;
   Appearance appearance;
-  bool programs_night = false;
+  bool programs_night = false, programs_wet = false;
   std::vector<PointLight> lamps;
   Eigen::Matrix4d projection;
   float max_distance_m = 400.f;
@@ -103,7 +103,7 @@ struct GlRenderer::Impl {
         w(cam.width),
         h(cam.height) {
     projection = ProjectionFromPinhole(camera, kNearM, kFarM);
-    MakePrograms(false);
+    MakePrograms(false, false);
     accum.Make(Defines(), shaders::kFullscreenVertex, shaders::kAccumulateFragment);
     resolve.Make(Defines(), shaders::kFullscreenVertex, shaders::kResolveFragment);
     depth.Make(Defines(), shaders::kDepthVertex, shaders::kDepthFragment);
@@ -135,8 +135,9 @@ struct GlRenderer::Impl {
     }
   }
 
-  void MakePrograms(bool night) {
-    const std::string lights = Defines() + (night ? "#define PIXEL_LIGHTS 1\n" : "");
+  void MakePrograms(bool night, bool wet) {
+    const std::string lights =
+        Defines() + (night ? "#define PIXEL_LIGHTS 1\n" : "") + (wet ? "#define WET 1\n" : "");
     for (int fused = 0; fused < 2; ++fused) {
       const std::string f = fused ? "#define FUSED 1\n" : "";
       for (int alpha = 0; alpha < 2; ++alpha) {
@@ -147,6 +148,7 @@ struct GlRenderer::Impl {
       particle[fused].Make(Defines() + f, shaders::kParticleVertex, shaders::kParticleFragment);
     }
     programs_night = night;
+    programs_wet = wet;
   }
 
   // Standard normal values (own Box-Muller on a fixed mt19937: identical on every build),
@@ -670,7 +672,10 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
   Impl& d = *impl_;
   d.context.MakeCurrent();
   d.appearance = appearance;
-  if (appearance.night != d.programs_night) d.MakePrograms(appearance.night);
+  const bool wet = appearance.wetness > 0.f;
+  if (appearance.night != d.programs_night || wet != d.programs_wet) {
+    d.MakePrograms(appearance.night, wet);
+  }
   d.UploadParticles();
 }
 

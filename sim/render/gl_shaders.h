@@ -4,6 +4,7 @@
 //   PIXEL_LIGHTS  headlights and street lamps per pixel (night); day lighting is per vertex
 //   FUSED         write the final 8-bit sensor value directly (no blur: one pass, no resolve)
 //   ALPHA_TEST    cut-out textures (leaves, fences)
+//   WET           specular highlights of headlights and lamps (rain); dry nights skip them
 #pragma once
 
 namespace abslam::sim::shaders {
@@ -183,9 +184,11 @@ void main() {
     float cone = clamp((dot(-l, u_spot_dir[i]) - u_spot_cos[i]) / (1.0 - u_spot_cos[i]) * 2.0, 0.0, 1.0);
     float att = cone * cone / (1.0 + r2);
     light += u_spot_color[i] * (att * max(dot(n, l), 0.0));
+#ifdef WET
     float h = max(dot(n, normalize(l + view)), 0.0);
     h *= h; h *= h; h *= h; h *= h; h *= h;  // ^32
     spec += u_spot_color[i] * (ks * att * h);
+#endif
   }
   for (int i = 0; i < u_num_points; ++i) {
     vec3 d = u_point_pos[i] - v_pos;
@@ -194,9 +197,11 @@ void main() {
     float fade = clamp(1.0 - r2 * u_point_inv_range2[i], 0.0, 1.0);
     float att = fade * fade / (1.0 + r2);
     light += u_point_color[i] * (att * max(dot(n, l), 0.0));
+#ifdef WET
     float h = max(dot(n, normalize(l + view)), 0.0);
     h *= h; h *= h; h *= h; h *= h; h *= h;
     spec += u_point_color[i] * (ks * att * h);
+#endif
   }
 #endif
   C col = albedo * light + spec + u_emissive;
