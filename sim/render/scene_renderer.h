@@ -40,10 +40,10 @@ struct RoadGeometry {
 struct RendererOptions {
   PinholeCamera camera;               // exactly the pinhole written to calib.yaml
   std::filesystem::path scenes_root;  // folder holding scenes/<name>/
-  std::string scene = "town";
-  std::string time_of_day = "day";  // day | night
-  std::string weather = "clear";    // clear | rain | snow
-  double noise_sigma = 1.0;         // additive Gaussian, grey levels
+  std::string scene = "town";         // scenes_root/<scene>/scene.yaml; "none" = road only
+  std::string time_of_day = "day";    // day | night
+  std::string weather = "clear";      // clear | rain | snow
+  double noise_sigma = 1.0;           // additive Gaussian, grey levels
   uint64_t seed = 0;
   bool grey = true;              // write 8-bit grey (else 8-bit BGR)
   double fps = 30.0;             // frame_index / fps = time of falling rain and snow
