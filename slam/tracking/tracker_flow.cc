@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "slam/map/descriptor.h"
 #include "slam/match/orb_matcher.h"
 #include "slam/match/rotation_histogram.h"
 #include "slam/solve/pnp.h"
@@ -76,7 +77,14 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   for (const FlowMatch& m : tracks) {
     const int li = query_last[m.query];
     FlowPair fp{li, last.map_points[li], m.keypoint, m.uv_cur, {}};
-    if (m.keypoint >= 0) {
+    // A snap is trusted only when the descriptors agree (TH_HIGH): a nearby corner that is not
+    // the tracked one would otherwise pass as a match with a small, biasing error. Such tracks
+    // stay flow-only, at the tracked position.
+    if (fp.keypoint >= 0 && HammingDistance256(fp.point->descriptor().ptr<uint8_t>(),
+                                               frame->descriptors.ptr<uint8_t>(fp.keypoint)) > kThHigh) {
+      fp.keypoint = -1;
+    }
+    if (fp.keypoint >= 0) {
       const cv::Point2f& k = frame->keypoints_un[m.keypoint].pt;
       fp.uv_un = Eigen::Vector2d(k.x, k.y);
       auto it = by_keypoint.find(m.keypoint);
