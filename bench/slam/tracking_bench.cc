@@ -20,7 +20,8 @@ void BM_TrackKitti(benchmark::State& state) {
   const Sequence seq = OpenSequence(kClip);
   SystemOptions options = MakeSystemOptions(seq, nullptr, ab);
   Atlas atlas;
-  Tracker tracker(options.tracking, seq.camera, &atlas, [] { return true; }, [] {});
+  Tracker tracker(
+      options.tracking, seq.camera, &atlas, [] { return true; }, [] {});
   LocalMapper mapper(options.mapping);
   size_t next = 0;
   double extract_ms = 0;
@@ -29,7 +30,8 @@ void BM_TrackKitti(benchmark::State& state) {
     state.PauseTiming();
     if (next == seq.frames.size()) next = 0;  // wraps: the timestamps jump back, a new map starts
     const std::optional<cv::Mat> image = LoadImage(seq.frames[next]);
-    const int64_t t = seq.frames[next].timestamp_ns + int64_t(frames / seq.frames.size()) * 1000000000000LL;
+    const int64_t t =
+        seq.frames[next].timestamp_ns + int64_t(frames / seq.frames.size()) * 1000000000000LL;
     ++next;
     state.ResumeTiming();
     const TrackOutput out = tracker.Track(*image, t);

@@ -66,14 +66,16 @@ void FeatureGrid::Add(int index, const cv::Point2f& pt_un) {
   if (CellOf(pt_un, &cx, &cy)) cells_[cy * kGridCols + cx].push_back(index);
 }
 
-std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_un, double x, double y,
-                                     double r, int min_level, int max_level) const {
+std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_un, double x,
+                                     double y, double r, int min_level, int max_level) const {
   std::vector<int> out;
   if (cells_.empty()) return out;
-  const int min_cx = std::max(0, static_cast<int>(std::floor((x - bounds_.min_x - r) * inv_cell_w_)));
+  const int min_cx =
+      std::max(0, static_cast<int>(std::floor((x - bounds_.min_x - r) * inv_cell_w_)));
   const int max_cx =
       std::min(kGridCols - 1, static_cast<int>(std::ceil((x - bounds_.min_x + r) * inv_cell_w_)));
-  const int min_cy = std::max(0, static_cast<int>(std::floor((y - bounds_.min_y - r) * inv_cell_h_)));
+  const int min_cy =
+      std::max(0, static_cast<int>(std::floor((y - bounds_.min_y - r) * inv_cell_h_)));
   const int max_cy =
       std::min(kGridRows - 1, static_cast<int>(std::ceil((y - bounds_.min_y + r) * inv_cell_h_)));
   if (min_cx >= kGridCols || max_cx < 0 || min_cy >= kGridRows || max_cy < 0) return out;
@@ -114,8 +116,10 @@ std::vector<int> FeatureGrid::NearLine(double a, double b, double c, double band
       const double ya = -(a * x0 + c) / b, yb = -(a * x1 + c) / b;
       const double pad = band / std::abs(b);
       const double lo = std::min(ya, yb) - pad, hi = std::max(ya, yb) + pad;
-      const int cy0 = std::max(0, static_cast<int>(std::floor((lo - bounds_.min_y) * inv_cell_h_ + 0.5)));
-      const int cy1 = std::min(kGridRows - 1, static_cast<int>(std::floor((hi - bounds_.min_y) * inv_cell_h_ + 0.5)));
+      const int cy0 =
+          std::max(0, static_cast<int>(std::floor((lo - bounds_.min_y) * inv_cell_h_ + 0.5)));
+      const int cy1 = std::min(
+          kGridRows - 1, static_cast<int>(std::floor((hi - bounds_.min_y) * inv_cell_h_ + 0.5)));
       for (int cy = cy0; cy <= cy1; ++cy) take(cx, cy);
     }
   } else {
@@ -124,8 +128,10 @@ std::vector<int> FeatureGrid::NearLine(double a, double b, double c, double band
       const double xa = -(b * y0 + c) / a, xb = -(b * y1 + c) / a;
       const double pad = band / std::abs(a);
       const double lo = std::min(xa, xb) - pad, hi = std::max(xa, xb) + pad;
-      const int cx0 = std::max(0, static_cast<int>(std::floor((lo - bounds_.min_x) * inv_cell_w_ + 0.5)));
-      const int cx1 = std::min(kGridCols - 1, static_cast<int>(std::floor((hi - bounds_.min_x) * inv_cell_w_ + 0.5)));
+      const int cx0 =
+          std::max(0, static_cast<int>(std::floor((lo - bounds_.min_x) * inv_cell_w_ + 0.5)));
+      const int cx1 = std::min(
+          kGridCols - 1, static_cast<int>(std::floor((hi - bounds_.min_x) * inv_cell_w_ + 0.5)));
       for (int cx = cx0; cx <= cx1; ++cx) take(cx, cy);
     }
   }
@@ -155,9 +161,10 @@ Frame::Frame(EntityId id_in, int64_t timestamp_ns_in, std::vector<cv::KeyPoint> 
   grid.Build(keypoints_un, bounds);
 }
 
-int Frame::AddFlowOnlyKeypoint(const cv::Point2f& uv_measured, const cv::Mat& descriptor_row, int octave,
-                               float angle) {
-  cv::KeyPoint kp(uv_measured, 31.f * static_cast<float>(pyramid->scale[octave]), angle, 0.f, octave);
+int Frame::AddFlowOnlyKeypoint(const cv::Point2f& uv_measured, const cv::Mat& descriptor_row,
+                               int octave, float angle) {
+  cv::KeyPoint kp(uv_measured, 31.f * static_cast<float>(pyramid->scale[octave]), angle, 0.f,
+                  octave);
   keypoints.push_back(kp);
   const Eigen::Vector2d u = camera.Undistort({uv_measured.x, uv_measured.y});
   kp.pt = cv::Point2f(static_cast<float>(u.x()), static_cast<float>(u.y()));

@@ -35,7 +35,9 @@ struct ScalePyramid {
 struct ImageBounds {
   double min_x = 0, max_x = 0, min_y = 0, max_y = 0;
   static ImageBounds Of(const PinholeCamera& camera);
-  bool Contains(double x, double y) const { return x >= min_x && x < max_x && y >= min_y && y < max_y; }
+  bool Contains(double x, double y) const {
+    return x >= min_x && x < max_x && y >= min_y && y < max_y;
+  }
 };
 
 constexpr int kGridCols = 64;
@@ -48,8 +50,8 @@ class FeatureGrid {
   void Add(int index, const cv::Point2f& pt_un);
   // Indices of keypoints inside the square window of half-side r around (x, y) whose octave is
   // in [min_level, max_level] (negative = no limit on that side).
-  std::vector<int> InArea(const std::vector<cv::KeyPoint>& keypoints_un, double x, double y, double r,
-                          int min_level = -1, int max_level = -1) const;
+  std::vector<int> InArea(const std::vector<cv::KeyPoint>& keypoints_un, double x, double y,
+                          double r, int min_level = -1, int max_level = -1) const;
   // Indices of keypoints in the cells crossed by the band |a x + b y + c| / |(a, b)| <= band
   // (a superset: callers test the exact distance), in a deterministic cell order.
   std::vector<int> NearLine(double a, double b, double c, double band) const;
@@ -65,7 +67,8 @@ class Frame {
  public:
   Frame() = default;
   Frame(EntityId id, int64_t timestamp_ns, std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors,
-        const PinholeCamera& camera, std::shared_ptr<const ScalePyramid> pyramid, const ImageBounds& bounds);
+        const PinholeCamera& camera, std::shared_ptr<const ScalePyramid> pyramid,
+        const ImageBounds& bounds);
 
   int N() const { return static_cast<int>(keypoints.size()); }
   std::vector<int> GetFeaturesInArea(double x, double y, double r, int min_level = -1,

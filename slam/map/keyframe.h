@@ -77,9 +77,9 @@ class KeyFrame {
   FeatureGrid grid;
 
   // Scratch fields (written under the map mutex by the stage named).
-  EntityId track_reference_for_frame = 0;  // tracking: local keyframes
-  EntityId reloc_query = 0;                // tracking: relocalisation candidates
-  EntityId fuse_target_for_kf = 0;         // mapping
+  EntityId track_reference_for_frame = 0;             // tracking: local keyframes
+  EntityId reloc_query = 0;                           // tracking: relocalisation candidates
+  EntityId fuse_target_for_kf = 0;                    // mapping
   EntityId ba_local_for_kf = 0, ba_fixed_for_kf = 0;  // mapping
 
  private:

@@ -11,7 +11,8 @@ KeyFrame* Map::CreateKeyFrame(const Frame& frame) {
 }
 
 MapPoint* Map::CreateMapPoint(const Eigen::Vector3d& p_in_world, KeyFrame* reference_kf) {
-  point_storage_.push_back(std::make_unique<MapPoint>(next_point_id_++, p_in_world, reference_kf, this));
+  point_storage_.push_back(
+      std::make_unique<MapPoint>(next_point_id_++, p_in_world, reference_kf, this));
   MapPoint* p = point_storage_.back().get();
   points_.insert(p);
   return p;

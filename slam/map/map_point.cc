@@ -21,7 +21,8 @@ bool MapPoint::EraseObservation(KeyFrame* kf) {
   auto it = observations_.find(kf);
   if (it == observations_.end()) return false;
   observations_.erase(it);
-  if (reference_kf_ == kf) reference_kf_ = observations_.empty() ? nullptr : observations_.begin()->first;
+  if (reference_kf_ == kf)
+    reference_kf_ = observations_.empty() ? nullptr : observations_.begin()->first;
   if (observations_.size() <= 2) {
     SetBadFlag();
     return true;

@@ -61,8 +61,10 @@ void LocalMapper::LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mute
       auto it = pose_index.find(okf);
       if (it == pose_index.end()) continue;
       const cv::KeyPoint& kp = okf->keypoints_un[idx];
-      problem.observations.push_back(
-          {it->second, static_cast<int>(pi), {kp.pt.x, kp.pt.y}, okf->pyramid->inv_sigma2[kp.octave]});
+      problem.observations.push_back({it->second,
+                                      static_cast<int>(pi),
+                                      {kp.pt.x, kp.pt.y},
+                                      okf->pyramid->inv_sigma2[kp.octave]});
       obs_refs.push_back({okf, p});
     }
   }

@@ -107,8 +107,10 @@ void LocalMapper::MapPointCulling(KeyFrame* kf, MappingStats* stats) {
   recent_points_.swap(kept);
 }
 
-void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abort, MappingStats* stats) {
-  const std::vector<KeyFrame*> neighbours = kf->GetBestCovisibles(options_.triangulation_neighbours);
+void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abort,
+                                     MappingStats* stats) {
+  const std::vector<KeyFrame*> neighbours =
+      kf->GetBestCovisibles(options_.triangulation_neighbours);
   const OrbMatcher matcher(0.6, false);
   const ScalePyramid& pyr = *kf->pyramid;
   const double ratio_factor = 1.5 * pyr.scale_factor;
@@ -146,14 +148,17 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
       if (pc1.z() <= 0 || pc2.z() <= 0) continue;
       const Eigen::Vector2d u1 = kf->camera.ProjectUnchecked(pc1);
       const Eigen::Vector2d u2 = kf2->camera.ProjectUnchecked(pc2);
-      if ((u1 - Eigen::Vector2d(kp1.pt.x, kp1.pt.y)).squaredNorm() > 5.991 * pyr.sigma2[kp1.octave]) continue;
-      if ((u2 - Eigen::Vector2d(kp2.pt.x, kp2.pt.y)).squaredNorm() > 5.991 * pyr.sigma2[kp2.octave]) continue;
+      if ((u1 - Eigen::Vector2d(kp1.pt.x, kp1.pt.y)).squaredNorm() > 5.991 * pyr.sigma2[kp1.octave])
+        continue;
+      if ((u2 - Eigen::Vector2d(kp2.pt.x, kp2.pt.y)).squaredNorm() > 5.991 * pyr.sigma2[kp2.octave])
+        continue;
       const double dist1 = (*x - o1).norm();
       const double dist2 = (*x - o2).norm();
       if (dist1 == 0 || dist2 == 0) continue;
       const double ratio_dist = dist2 / dist1;
       const double ratio_octave = pyr.scale[kp1.octave] / pyr.scale[kp2.octave];
-      if (ratio_dist * ratio_factor < ratio_octave || ratio_dist > ratio_octave * ratio_factor) continue;
+      if (ratio_dist * ratio_factor < ratio_octave || ratio_dist > ratio_octave * ratio_factor)
+        continue;
       MapPoint* p = map->CreateMapPoint(*x, kf);
       p->AddObservation(kf, i1);
       p->AddObservation(kf2, i2);

@@ -164,7 +164,8 @@ int OrbMatcher::SearchByProjection(Frame* cur, const Frame& last, double th) con
 }
 
 ABSLAM_POPCNT_CLONES
-int OrbMatcher::SearchByProjection(Frame* cur, const std::vector<MapPoint*>& points, double th) const {
+int OrbMatcher::SearchByProjection(Frame* cur, const std::vector<MapPoint*>& points,
+                                   double th) const {
   int n = 0;
   const ScalePyramid& pyr = *cur->pyramid;
   for (MapPoint* point : points) {
@@ -172,8 +173,9 @@ int OrbMatcher::SearchByProjection(Frame* cur, const std::vector<MapPoint*>& poi
     const int level = point->track_scale_level;
     double r = RadiusByViewingCos(point->track_view_cos);
     if (th != 1.0) r *= th;
-    const std::vector<int> candidates = cur->GetFeaturesInArea(
-        point->track_proj_x, point->track_proj_y, r * pyr.scale[level], std::max(0, level - 1), level);
+    const std::vector<int> candidates =
+        cur->GetFeaturesInArea(point->track_proj_x, point->track_proj_y, r * pyr.scale[level],
+                               std::max(0, level - 1), level);
     if (candidates.empty()) continue;
     const uint8_t* d_point = point->descriptor().ptr<uint8_t>();
     int best = 256, second = 256, best_level = -1, second_level = -1, best_idx = -1;

@@ -32,8 +32,9 @@ class OrbMatcher {
 
   // Octave-0 keypoints of f1 against f2 within `window` px of prev_matched[i1] (updated with the
   // matched positions). matches12[i1] = index in f2 or -1. Returns the number of matches.
-  int SearchForInitialization(const Frame& f1, const Frame& f2, std::vector<cv::Point2f>* prev_matched,
-                              std::vector<int>* matches12, int window) const;
+  int SearchForInitialization(const Frame& f1, const Frame& f2,
+                              std::vector<cv::Point2f>* prev_matched, std::vector<int>* matches12,
+                              int window) const;
 
   // Motion model: the last frame's map points projected with cur->cam_from_world, radius
   // th * scale(last octave), octaves [o-1, o+1], best <= TH_HIGH, no ratio test.
@@ -44,13 +45,15 @@ class OrbMatcher {
   int SearchByProjection(Frame* cur, const std::vector<MapPoint*>& points, double th) const;
 
   // Relocalisation: the keyframe's points not in already_found, projected with cur's pose.
-  int SearchByProjection(Frame* cur, const KeyFrame* kf, const std::set<MapPoint*, ById>& already_found,
-                         double th, int orb_dist) const;
+  int SearchByProjection(Frame* cur, const KeyFrame* kf,
+                         const std::set<MapPoint*, ById>& already_found, double th,
+                         int orb_dist) const;
 
   // Brute force (the BoW replacement): every good map point of kf against every keypoint of f,
   // best <= TH_LOW and best < nn_ratio * second, one point per keypoint (the closer wins), then
   // the rotation histogram. matches[i] = map point for keypoint i of f, or nullptr.
-  int SearchByDescriptors(const KeyFrame* kf, const Frame& f, std::vector<MapPoint*>* matches) const;
+  int SearchByDescriptors(const KeyFrame* kf, const Frame& f,
+                          std::vector<MapPoint*>* matches) const;
 
   // Keypoints without map points in both keyframes, matched under the epipolar constraint
   // (distance^2 < 3.84 sigma2 in kf2, away from the epipole), best <= TH_LOW with the ratio,

@@ -50,8 +50,8 @@ SlamSystem::~SlamSystem() { Finish(); }
 
 bool SlamSystem::MappingIdle() const {
   if (options_.deterministic) {
-    return !last_kf_timestamp_ns_ ||
-           current_timestamp_ns_ - *last_kf_timestamp_ns_ >= static_cast<int64_t>(options_.modeled_mapping_s * 1e9);
+    return !last_kf_timestamp_ns_ || current_timestamp_ns_ - *last_kf_timestamp_ns_ >=
+                                         static_cast<int64_t>(options_.modeled_mapping_s * 1e9);
   }
   return !mapping_busy_.load() && queue_.Empty();
 }
@@ -73,13 +73,15 @@ void SlamSystem::Finish() {
   if (mapping_thread_.joinable()) mapping_thread_.join();
 }
 
-FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns, bool rgb) {
+FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
+                                    bool rgb) {
   TrackOutput out;
   double track_ms = 0.0;
-  const bool usable = image && !image->empty() && image->cols == camera_.width && image->rows == camera_.height;
+  const bool usable =
+      image && !image->empty() && image->cols == camera_.width && image->rows == camera_.height;
   if (image && !image->empty() && !usable) {
-    spdlog::warn("frame {}: image is {}x{}, calibration says {}x{}: skipped", timestamp_ns, image->cols,
-                 image->rows, camera_.width, camera_.height);
+    spdlog::warn("frame {}: image is {}x{}, calibration says {}x{}: skipped", timestamp_ns,
+                 image->cols, image->rows, camera_.width, camera_.height);
   }
   current_timestamp_ns_ = timestamp_ns;
   if (usable) {
@@ -87,7 +89,8 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     const auto t0 = std::chrono::steady_clock::now();
     out = tracker_->Track(*image, timestamp_ns, rgb);
-    track_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    track_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
     track_cpu_ms_.push_back((c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6);
     extract_ms_.push_back(out.extract_ms);

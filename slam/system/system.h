@@ -68,11 +68,13 @@ class SlamSystem {
   SlamSystem& operator=(const SlamSystem&) = delete;
 
   // One input frame; `image` empty = unreadable (skipped, recorded). Returns its stats row.
-  FrameStats ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns, bool rgb = false);
+  FrameStats ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
+                          bool rgb = false);
   // Waits for mapping to finish the queued keyframes and stops the mapping thread.
   void Finish();
 
-  // Frames of the map with the most keyframes (ORB-SLAM3's EuRoC saver), world = its first keyframe.
+  // Frames of the map with the most keyframes (ORB-SLAM3's EuRoC saver), world = its first
+  // keyframe.
   std::vector<StampedPose> Trajectory() const;
   const std::vector<FrameStats>& stats() const { return stats_; }
   // Per tracked frame: ORB extraction time and the tracking thread's CPU time, in ms.

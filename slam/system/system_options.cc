@@ -30,32 +30,64 @@ using Setter = std::function<void(const std::string&, const SettingsValue&, Syst
 
 const std::map<std::string, Setter>& ProjectKeys() {
   static const std::map<std::string, Setter> keys = {
-      {"Flow.gaussian", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.gaussian_enabled = AsBool(k, v); }},
-      {"Flow.gaussianKernel", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.gaussian_kernel = AsInt(k, v); }},
-      {"Flow.gaussianSigma", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.gaussian_sigma = AsReal(k, v); }},
-      {"Flow.window", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.window = AsInt(k, v); }},
-      {"Flow.levels", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.pyramid_levels = AsInt(k, v); }},
-      {"Flow.maxIterations", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.max_iterations = AsInt(k, v); }},
-      {"Flow.epsilon", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.epsilon = AsReal(k, v); }},
-      {"Flow.fbThreshold", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.fb_threshold_px = AsReal(k, v); }},
-      {"Flow.snapRadius", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.snap_radius_px = AsReal(k, v); }},
-      {"Flow.budget", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.initial = AsInt(k, v); }},
-      {"Flow.minBudget", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.min_budget = AsInt(k, v); }},
-      {"Flow.maxBudget", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.max_budget = AsInt(k, v); }},
-      {"Flow.shortageThreshold", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.shortage_threshold = AsInt(k, v); }},
-      {"Flow.comfortMargin", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.comfort_margin = AsInt(k, v); }},
-      {"Flow.calmFrames", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.calm_frames = AsInt(k, v); }},
-      {"Flow.adaptive", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.adaptive = AsBool(k, v); }},
-      {"Flow.rotationCheck", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_rotation_check = AsBool(k, v); }},
-      {"Flow.assistInit", [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_init = AsBool(k, v); }},
-      {"Tracking.modeledMappingTime", [](auto& k, auto& v, SystemOptions* o) { o->modeled_mapping_s = AsReal(k, v); }},
-      {"Tracking.seed", [](auto& k, auto& v, SystemOptions* o) {
+      {"Flow.gaussian", [](auto& k, auto& v,
+                           SystemOptions* o) { o->tracking.flow.gaussian_enabled = AsBool(k, v); }},
+      {"Flow.gaussianKernel",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.gaussian_kernel = AsInt(k, v); }},
+      {"Flow.gaussianSigma",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.gaussian_sigma = AsReal(k, v); }},
+      {"Flow.window",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.window = AsInt(k, v); }},
+      {"Flow.levels",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.pyramid_levels = AsInt(k, v); }},
+      {"Flow.maxIterations",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.max_iterations = AsInt(k, v); }},
+      {"Flow.epsilon",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.epsilon = AsReal(k, v); }},
+      {"Flow.fbThreshold",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.fb_threshold_px = AsReal(k, v); }},
+      {"Flow.snapRadius",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.snap_radius_px = AsReal(k, v); }},
+      {"Flow.budget",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.initial = AsInt(k, v); }},
+      {"Flow.minBudget",
+       [](auto& k, auto& v, SystemOptions* o) {
+         o->tracking.flow_budget.min_budget = AsInt(k, v);
+       }},
+      {"Flow.maxBudget",
+       [](auto& k, auto& v, SystemOptions* o) {
+         o->tracking.flow_budget.max_budget = AsInt(k, v);
+       }},
+      {"Flow.shortageThreshold",
+       [](auto& k, auto& v, SystemOptions* o) {
+         o->tracking.flow_budget.shortage_threshold = AsInt(k, v);
+       }},
+      {"Flow.comfortMargin",
+       [](auto& k, auto& v, SystemOptions* o) {
+         o->tracking.flow_budget.comfort_margin = AsInt(k, v);
+       }},
+      {"Flow.calmFrames",
+       [](auto& k, auto& v, SystemOptions* o) {
+         o->tracking.flow_budget.calm_frames = AsInt(k, v);
+       }},
+      {"Flow.adaptive",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.adaptive = AsBool(k, v); }},
+      {"Flow.rotationCheck",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_rotation_check = AsBool(k, v); }},
+      {"Flow.assistInit",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_init = AsBool(k, v); }},
+      {"Tracking.modeledMappingTime",
+       [](auto& k, auto& v, SystemOptions* o) { o->modeled_mapping_s = AsReal(k, v); }},
+      {"Tracking.seed",
+       [](auto& k, auto& v, SystemOptions* o) {
          const int s = AsInt(k, v);
          Require(s >= 0, k + ": expected an integer >= 0");
          o->tracking.seed = static_cast<uint64_t>(s);
        }},
-      {"Tracking.lostTimeout", [](auto& k, auto& v, SystemOptions* o) { o->tracking.lost_timeout_s = AsReal(k, v); }},
-      {"Tracking.initFeatureFactor", [](auto& k, auto& v, SystemOptions* o) { o->tracking.init_feature_factor = AsInt(k, v); }},
+      {"Tracking.lostTimeout",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.lost_timeout_s = AsReal(k, v); }},
+      {"Tracking.initFeatureFactor",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.init_feature_factor = AsInt(k, v); }},
   };
   return keys;
 }
@@ -82,7 +114,8 @@ SystemOptions MakeSystemOptions(const Sequence& sequence, const Settings* settin
   const int n = o.tracking.extractor.n_features;
   o.tracking.flow_budget.initial = std::max(1, n / 2);
   o.tracking.flow_budget.max_budget = std::max(o.tracking.flow_budget.initial, n);
-  o.tracking.flow_budget.min_budget = std::min(o.tracking.flow_budget.min_budget, o.tracking.flow_budget.initial);
+  o.tracking.flow_budget.min_budget =
+      std::min(o.tracking.flow_budget.min_budget, o.tracking.flow_budget.initial);
   if (settings) {
     for (const auto& [key, value] : settings->project_keys) {
       auto it = ProjectKeys().find(key);

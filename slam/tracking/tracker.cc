@@ -53,8 +53,8 @@ Frame Tracker::MakeFrame(const cv::Mat& grey, int64_t timestamp_ns) {
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
   (use_init ? init_extractor_ : extractor_)->Extract(grey, &keypoints, &descriptors);
-  return Frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors), camera_,
-               pyramid_, bounds_);
+  return Frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors),
+               camera_, pyramid_, bounds_);
 }
 
 void Tracker::StartNewMapIfLost(int64_t timestamp_ns) {
@@ -62,7 +62,8 @@ void Tracker::StartNewMapIfLost(int64_t timestamp_ns) {
   {
     std::lock_guard<std::mutex> lock(map_->mutex());
     if (map_->NumKeyFrames() <= 10) {
-      spdlog::warn("tracking lost with {} keyframes: map {} reset", map_->NumKeyFrames(), map_->id());
+      spdlog::warn("tracking lost with {} keyframes: map {} reset", map_->NumKeyFrames(),
+                   map_->id());
       map_->SetDiscarded();
     } else {
       spdlog::warn("tracking lost: map {} kept, starting a new map", map_->id());
@@ -97,7 +98,8 @@ TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb)
   const cv::Mat grey = ToGrey(image, rgb);
   const auto t0 = std::chrono::steady_clock::now();
   Frame frame = MakeFrame(grey, timestamp_ns);
-  const double extract_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double extract_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (flow_) flow_->PushFrame(grey);
   TrackOutput out = TrackPrepared(&frame);
   out.extract_ms = extract_ms;
@@ -108,8 +110,8 @@ TrackOutput Tracker::TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat
                                     int64_t timestamp_ns) {
   StartNewMapIfLost(timestamp_ns);
   if (flow_) flow_->ResetPrevious();
-  Frame frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors), camera_, pyramid_,
-              bounds_);
+  Frame frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors), camera_,
+              pyramid_, bounds_);
   return TrackPrepared(&frame);
 }
 
@@ -158,7 +160,8 @@ int Tracker::DiscardOutliers(Frame* frame) {
 }
 
 bool Tracker::TrackReferenceKeyFrame(Frame* frame, TrackOutput* out) {
-  if (!reference_kf_ || reference_kf_->bad() || !last_frame_ || !last_frame_->cam_from_world) return false;
+  if (!reference_kf_ || reference_kf_->bad() || !last_frame_ || !last_frame_->cam_from_world)
+    return false;
   std::vector<MapPoint*> matches;
   const int n = OrbMatcher(0.7, true).SearchByDescriptors(reference_kf_, *frame, &matches);
   out->n_orb_matches = std::max(out->n_orb_matches, n);
@@ -302,12 +305,13 @@ bool Tracker::TrackLocalMap(Frame* frame, TrackOutput* out) {
 bool Tracker::NeedNewKeyFrame(const Frame& frame) const {
   const EntityId max_frames = static_cast<EntityId>(options_.fps);
   const int n_kfs = map_->NumKeyFrames();
-  if (frame.id < last_reloc_frame_id_ + max_frames && n_kfs > static_cast<int>(max_frames)) return false;
+  if (frame.id < last_reloc_frame_id_ + max_frames && n_kfs > static_cast<int>(max_frames))
+    return false;
   const int min_obs = n_kfs <= 2 ? 2 : 3;
   const int ref_matches = reference_kf_ ? reference_kf_->TrackedMapPoints(min_obs) : 0;
   const bool idle = mapping_idle_ ? mapping_idle_() : true;
   const bool c1a = frame.id >= last_kf_frame_id_ + max_frames;
-  const bool c1b = idle;  // mMinFrames = 0
+  const bool c1b = idle;             // mMinFrames = 0
   constexpr double kRefRatio = 0.9;  // mono
   const bool c2 = last_inliers_ < kRefRatio * ref_matches && last_inliers_ > 15;
   if (!((c1a || c1b) && c2)) return false;
@@ -357,7 +361,8 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
   } else if (state_ == TrackState::kRecentlyLost) {
     ok = Relocalize(frame, out);
     relocalized = ok;
-    if (!ok && frame->timestamp_ns - lost_timestamp_ns_ > static_cast<int64_t>(options_.lost_timeout_s * 1e9)) {
+    if (!ok && frame->timestamp_ns - lost_timestamp_ns_ >
+                   static_cast<int64_t>(options_.lost_timeout_s * 1e9)) {
       state_ = TrackState::kLost;
     }
   }
@@ -388,7 +393,8 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
   }
   out->state = !ok ? "lost" : (relocalized ? "relocalized" : "ok");
   Record(*frame, ok);
-  if (ok && frame->reference_kf) last_cam_from_ref_ = *frame->cam_from_world * frame->reference_kf->world_from_cam();
+  if (ok && frame->reference_kf)
+    last_cam_from_ref_ = *frame->cam_from_world * frame->reference_kf->world_from_cam();
   last_frame_ = std::move(*frame);
   if (!ok) last_frame_.reset();
 }

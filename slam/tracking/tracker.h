@@ -41,8 +41,8 @@ enum class TrackState { kNotInitialized, kOk, kRecentlyLost, kLost };
 struct TrackOutput {
   std::string state = "init";  // init | ok | lost | relocalized
   int n_features = 0, n_orb_matches = 0, n_flow_matches = 0, n_inliers = 0, flow_budget = 0;
-  double extract_ms = 0.0;             // ORB extraction's share of the frame's tracking time
-  Map* map = nullptr;                  // the map the frame was tracked in (active map)
+  double extract_ms = 0.0;               // ORB extraction's share of the frame's tracking time
+  Map* map = nullptr;                    // the map the frame was tracked in (active map)
   std::vector<KeyFrame*> new_keyframes;  // to be processed by mapping, in order
 };
 
@@ -67,7 +67,8 @@ class Tracker {
   TrackOutput Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb = false);
   // A prepared frame: keypoints (measured pixels) and descriptors from any source, e.g. a
   // simulator's ground-truth correspondences. The flow path is unavailable for such frames.
-  TrackOutput TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors, int64_t timestamp_ns);
+  TrackOutput TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors,
+                             int64_t timestamp_ns);
   // A frame that could not be read: recorded as not tracked; the flow chain is broken.
   TrackOutput SkipFrame(int64_t timestamp_ns);
 
@@ -95,8 +96,9 @@ class Tracker {
   // tracker_init.cc
   void Initialize(Frame* frame, TrackOutput* out);
   bool CreateInitialMap(Frame* frame, const std::vector<int>& matches12,
-                        const std::vector<Eigen::Vector3d>& p_in_cam1, const std::vector<bool>& triangulated,
-                        const Rigid3d& cam2_from_cam1, TrackOutput* out);
+                        const std::vector<Eigen::Vector3d>& p_in_cam1,
+                        const std::vector<bool>& triangulated, const Rigid3d& cam2_from_cam1,
+                        TrackOutput* out);
   int FlowInitMatches(Frame* frame, std::vector<int>* matches12);
   void ResetInitialization();
   // tracker_reloc.cc
@@ -136,7 +138,8 @@ class Tracker {
   std::optional<Frame> init_ref_;
   size_t init_ref_record_ = 0;
   std::vector<cv::Point2f> init_prev_matched_;
-  std::vector<cv::Point2f> init_flow_pos_;   // current (measured) position of each reference keypoint
+  std::vector<cv::Point2f>
+      init_flow_pos_;  // current (measured) position of each reference keypoint
   std::vector<bool> init_flow_alive_;
 
   std::vector<FrameRecord> records_;

@@ -20,14 +20,15 @@ namespace abslam {
 namespace {
 
 struct FlowPair {
-  int last_index;   // keypoint in the last frame
+  int last_index;  // keypoint in the last frame
   MapPoint* point;
-  int keypoint;     // snapped current keypoint, -1 = flow-only
-  cv::Point2f uv;   // tracked (measured) position
+  int keypoint;           // snapped current keypoint, -1 = flow-only
+  cv::Point2f uv;         // tracked (measured) position
   Eigen::Vector2d uv_un;  // undistorted position used for geometry
 };
 
-double ReprojError2(const PinholeCamera& cam, const Rigid3d& pose, const MapPoint* p, const Eigen::Vector2d& uv) {
+double ReprojError2(const PinholeCamera& cam, const Rigid3d& pose, const MapPoint* p,
+                    const Eigen::Vector2d& uv) {
   const Eigen::Vector3d pc = pose * p->position();
   if (pc.z() <= 0) return 1e18;
   return (cam.ProjectUnchecked(pc) - uv).squaredNorm();
@@ -50,11 +51,12 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     if (!p || last.outlier[i] || p->bad()) continue;
     cand_index.push_back(i);
     cand_uv.push_back(last.keypoints[i].pt);
-    cand_score.push_back(static_cast<float>(p->NumObservations()) + 0.01f * std::min(p->n_found(), 1000));
+    cand_score.push_back(static_cast<float>(p->NumObservations()) +
+                         0.01f * std::min(p->n_found(), 1000));
   }
   const int n_available = static_cast<int>(cand_index.size());
-  const std::vector<int> chosen = SelectSpreadPoints(cand_uv, cand_score, cv::Size(camera_.width, camera_.height),
-                                                     budget_->budget());
+  const std::vector<int> chosen = SelectSpreadPoints(
+      cand_uv, cand_score, cv::Size(camera_.width, camera_.height), budget_->budget());
   // 3. KLT seeded with the motion-model prediction.
   std::vector<FlowQuery> queries;
   std::vector<int> query_last;
@@ -64,7 +66,8 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     const Eigen::Vector3d pc = predicted * last.map_points[i]->position();
     if (pc.z() > 0) {
       const Eigen::Vector2d uv = camera_.Distort(camera_.ProjectUnchecked(pc));
-      if (camera_.InImage(uv)) q.uv_predicted = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+      if (camera_.InImage(uv))
+        q.uv_predicted = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
     }
     queries.push_back(q);
     query_last.push_back(i);
@@ -80,8 +83,9 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     // A snap is trusted only when the descriptors agree (TH_HIGH): a nearby corner that is not
     // the tracked one would otherwise pass as a match with a small, biasing error. Such tracks
     // stay flow-only, at the tracked position.
-    if (fp.keypoint >= 0 && HammingDistance256(fp.point->descriptor().ptr<uint8_t>(),
-                                               frame->descriptors.ptr<uint8_t>(fp.keypoint)) > kThHigh) {
+    if (fp.keypoint >= 0 &&
+        HammingDistance256(fp.point->descriptor().ptr<uint8_t>(),
+                           frame->descriptors.ptr<uint8_t>(fp.keypoint)) > kThHigh) {
       fp.keypoint = -1;
     }
     if (fp.keypoint >= 0) {
@@ -100,7 +104,8 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     }
     pairs.push_back(fp);
   }
-  pairs.erase(std::remove_if(pairs.begin(), pairs.end(), [](const FlowPair& p) { return p.keypoint == -2; }),
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                             [](const FlowPair& p) { return p.keypoint == -2; }),
               pairs.end());
   // 5a. Rotation consistency on the snapped pairs.
   if (options_.flow_rotation_check) {
@@ -108,7 +113,8 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     std::vector<size_t> ids;
     for (size_t k = 0; k < pairs.size(); ++k) {
       if (pairs[k].keypoint < 0) continue;
-      diffs.push_back(last.keypoints[pairs[k].last_index].angle - frame->keypoints[pairs[k].keypoint].angle);
+      diffs.push_back(last.keypoints[pairs[k].last_index].angle -
+                      frame->keypoints[pairs[k].keypoint].angle);
       ids.push_back(k);
     }
     const std::vector<bool> keep = RotationConsistency(diffs, kHistoLength, false);

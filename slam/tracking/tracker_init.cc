@@ -95,8 +95,8 @@ void Tracker::Initialize(Frame* frame, TrackOutput* out) {
     return;
   }
   std::vector<int> matches12;
-  int n = OrbMatcher(0.9, true)
-              .SearchForInitialization(*init_ref_, *frame, &init_prev_matched_, &matches12, 100);
+  int n = OrbMatcher(0.9, true).SearchForInitialization(*init_ref_, *frame, &init_prev_matched_,
+                                                        &matches12, 100);
   out->n_orb_matches = n;
   if (flow_ && options_.flow_init) {
     std::vector<int> flow_matches;
@@ -182,8 +182,8 @@ bool Tracker::CreateInitialMap(Frame* frame, const std::vector<int>& matches12,
 
   const double median_depth = kf1->ComputeSceneMedianDepth(2);
   if (median_depth <= 0 || kf2->TrackedMapPoints(1) < 50) {
-    spdlog::info("initialisation too weak ({} points, median depth {:.3f}): reset", kf2->TrackedMapPoints(1),
-                 median_depth);
+    spdlog::info("initialisation too weak ({} points, median depth {:.3f}): reset",
+                 kf2->TrackedMapPoints(1), median_depth);
     map_->SetDiscarded();
     map_ = atlas_->CreateMap();
     out->map = map_;

@@ -99,7 +99,8 @@ bool Tracker::Relocalize(Frame* frame, TrackOutput* out) {
       last_reloc_frame_id_ = frame->id;
       reference_kf_ = kf;
       frame->reference_kf = kf;
-      spdlog::info("relocalised frame {} against keyframe {} ({} inliers)", frame->id, kf->id(), good);
+      spdlog::info("relocalised frame {} against keyframe {} ({} inliers)", frame->id, kf->id(),
+                   good);
       return true;
     }
   }

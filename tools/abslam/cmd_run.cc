@@ -43,12 +43,13 @@ int RunMain(const RunArgs& a) {
   if (!a.stats.empty()) WriteStatsCsv(a.stats, stats);
   std::printf("frames        %d\n", s.frames);
   std::printf("tracked       %.1f %%\n", s.frames ? 100.0 * s.tracked / s.frames : 0.0);
-  std::printf("trajectory    %zu poses (map with the most keyframes; %d maps)\n", trajectory.size(), s.maps);
+  std::printf("trajectory    %zu poses (map with the most keyframes; %d maps)\n", trajectory.size(),
+              s.maps);
   std::printf("keyframes     %d\n", s.keyframes);
   std::printf("map points    %d\n", s.map_points);
   std::printf("track_ms      median %.2f  p95 %.2f\n", s.track_ms_median, s.track_ms_p95);
-  std::printf("              (cpu median %.2f  p95 %.2f; ORB extraction median %.2f)\n", s.track_cpu_ms_median,
-              s.track_cpu_ms_p95, s.extract_ms_median);
+  std::printf("              (cpu median %.2f  p95 %.2f; ORB extraction median %.2f)\n",
+              s.track_cpu_ms_median, s.track_cpu_ms_p95, s.extract_ms_median);
   std::printf("fps           %.1f (wall %.1f s, mode %s%s)\n", s.fps, s.wall_s, a.mode.c_str(),
               a.deterministic ? ", deterministic" : "");
   return 0;
@@ -67,7 +68,8 @@ Command AddRun(CLI::App& parent) {
   cmd.app->add_option("-o,--output", args->traj, "trajectory file (TUM), default TRAJ.txt");
   cmd.app->add_option("--stats", args->stats, "per-frame statistics CSV");
   cmd.app->add_option("--settings", args->settings, "ORB-SLAM3 settings YAML (v1.0 or legacy)");
-  cmd.app->add_flag("--deterministic", args->deterministic, "mapping in the tracking thread; byte-identical output");
+  cmd.app->add_flag("--deterministic", args->deterministic,
+                    "mapping in the tracking thread; byte-identical output");
   cmd.app->add_flag("--quiet", args->quiet, "only warnings and the summary");
   cmd.run = [args] { return RunMain(*args); };
   return cmd;

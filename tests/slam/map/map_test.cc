@@ -12,7 +12,8 @@ namespace {
 Frame MakeFrame(EntityId id, const std::vector<cv::Point2f>& pts, const PinholeCamera& cam) {
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc(static_cast<int>(pts.size()), 32, CV_8U, cv::Scalar(0));
-  for (size_t i = 0; i < pts.size(); ++i) kps.emplace_back(pts[i], 31.f, 0.f, 1.f, static_cast<int>(i % 3));
+  for (size_t i = 0; i < pts.size(); ++i)
+    kps.emplace_back(pts[i], 31.f, 0.f, 1.f, static_cast<int>(i % 3));
   return Frame(id, 0, kps, desc, cam, ScalePyramid::Make(8, 1.2), ImageBounds::Of(cam));
 }
 
@@ -28,12 +29,13 @@ TEST(FeatureGrid, InAreaMatchesBruteForce) {
   const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
   const std::vector<cv::Point2f> pts = RandomPoints(2000, 1);
   const Frame f = MakeFrame(1, pts, cam);
-  for (const auto& [x, y, r] : std::vector<std::tuple<double, double, double>>{{100, 100, 15}, {320, 240, 40}, {5, 470, 30}}) {
+  for (const auto& [x, y, r] : std::vector<std::tuple<double, double, double>>{
+           {100, 100, 15}, {320, 240, 40}, {5, 470, 30}}) {
     std::vector<int> expect;
     for (int i = 0; i < f.N(); ++i) {
       // The rounding grid drops the last half cell on the right and bottom (ORB-SLAM's quirk).
-      if (std::abs(pts[i].x - x) < r && std::abs(pts[i].y - y) < r && pts[i].x < 640 - 5 && pts[i].y < 480 - 5 &&
-          f.keypoints[i].octave >= 1 && f.keypoints[i].octave <= 2) {
+      if (std::abs(pts[i].x - x) < r && std::abs(pts[i].y - y) < r && pts[i].x < 640 - 5 &&
+          pts[i].y < 480 - 5 && f.keypoints[i].octave >= 1 && f.keypoints[i].octave <= 2) {
         expect.push_back(i);
       }
     }
@@ -50,7 +52,8 @@ TEST(FeatureGrid, NearLineCoversTheBand) {
   const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
   const std::vector<cv::Point2f> pts = RandomPoints(3000, 2);
   const Frame f = MakeFrame(1, pts, cam);
-  for (const auto& [a, b, c] : std::vector<std::tuple<double, double, double>>{{0.3, 1.0, -200}, {1.0, 0.1, -300}, {1, -1, 10}}) {
+  for (const auto& [a, b, c] : std::vector<std::tuple<double, double, double>>{
+           {0.3, 1.0, -200}, {1.0, 0.1, -300}, {1, -1, 10}}) {
     std::vector<int> got = f.grid.NearLine(a, b, c, 6.0);
     std::sort(got.begin(), got.end());
     const double n = std::hypot(a, b);
@@ -105,7 +108,7 @@ TEST(Covisibility, EdgesAtFifteenSharedPointsAndReplacement) {
   EXPECT_TRUE(points[0]->bad());
   EXPECT_EQ(points[0]->Resolve(), twin);
   EXPECT_EQ(b->MapPointAt(0), twin);
-  EXPECT_EQ(a->MapPointAt(0), nullptr);  // a already saw the twin elsewhere
+  EXPECT_EQ(a->MapPointAt(0), nullptr);   // a already saw the twin elsewhere
   EXPECT_EQ(twin->NumObservations(), 3);  // a (50), b (0), c (0)
 
   // Removing b: its observations go, c's parent stays valid.

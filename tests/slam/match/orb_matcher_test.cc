@@ -30,7 +30,8 @@ Scene MakeScene(int n) {
 }
 
 // Keypoints at the projections; index i of the frame = index into `visible`.
-Frame Observe(const Scene& s, const Rigid3d& cam_from_world, EntityId id, std::vector<int>* visible) {
+Frame Observe(const Scene& s, const Rigid3d& cam_from_world, EntityId id,
+              std::vector<int>* visible) {
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc;
   visible->clear();
@@ -64,10 +65,12 @@ TEST(OrbMatcher, MotionModelProjectionFindsTheSamePoints) {
     last.map_points[i] = p;
     by_point[vis_last[i]] = p;
   }
-  const Rigid3d truth(Eigen::Matrix3d(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.05, 0, -0.3));
+  const Rigid3d truth(Eigen::Matrix3d(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY())),
+                      Eigen::Vector3d(0.05, 0, -0.3));
   Frame cur = Observe(s, truth, 2, &vis_cur);
   // A prediction off by a few pixels, as a constant-velocity guess would be.
-  cur.cam_from_world = Rigid3d(Eigen::Matrix3d(Eigen::AngleAxisd(0.025, Eigen::Vector3d::UnitY())), truth.translation);
+  cur.cam_from_world = Rigid3d(Eigen::Matrix3d(Eigen::AngleAxisd(0.025, Eigen::Vector3d::UnitY())),
+                               truth.translation);
   const int n = OrbMatcher(0.9, true).SearchByProjection(&cur, last, 15);
   int correct = 0, wrong = 0;
   for (int j = 0; j < cur.N(); ++j) {
@@ -83,7 +86,8 @@ TEST(OrbMatcher, SearchForTriangulationRespectsEpipolarGeometry) {
   const Scene s = MakeScene(600);
   Map map(0);
   std::vector<int> vis1, vis2;
-  const Rigid3d pose2(Eigen::Matrix3d(Eigen::AngleAxisd(-0.05, Eigen::Vector3d::UnitY())), Eigen::Vector3d(-0.8, 0, 0));
+  const Rigid3d pose2(Eigen::Matrix3d(Eigen::AngleAxisd(-0.05, Eigen::Vector3d::UnitY())),
+                      Eigen::Vector3d(-0.8, 0, 0));
   KeyFrame* kf1 = map.CreateKeyFrame(Observe(s, Rigid3d(), 1, &vis1));
   KeyFrame* kf2 = map.CreateKeyFrame(Observe(s, pose2, 2, &vis2));
   // F12 from the poses: x1^T F12 x2 = 0.

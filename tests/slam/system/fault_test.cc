@@ -3,11 +3,11 @@
 // the real clip. The run goes on, every input frame has a STATS row, and tracking resumes.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
-#include <unistd.h>
 
 #include "slam/io/sequence.h"
 #include "slam/system/system.h"
@@ -26,7 +26,8 @@ std::string Name(int i) {
 
 TEST(Faults, BadFramesKeepTheRunGoing) {
   if (!fs::exists(kClip)) GTEST_SKIP() << "clip not found";
-  const fs::path dir = fs::temp_directory_path() / ("abslam-slamcore-faults-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("abslam-slamcore-faults-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "image_0");
   fs::copy_file(kClip / "calib.txt", dir / "calib.txt");
@@ -37,12 +38,14 @@ TEST(Faults, BadFramesKeepTheRunGoing) {
     std::string line;
     for (int i = 0; i < kFrames && std::getline(in, line); ++i) out << line << "\n";
   }
-  for (int i = 0; i < kFrames; ++i) fs::copy_file(kClip / "image_0" / Name(i), dir / "image_0" / Name(i));
+  for (int i = 0; i < kFrames; ++i)
+    fs::copy_file(kClip / "image_0" / Name(i), dir / "image_0" / Name(i));
   const cv::Mat like = cv::imread((kClip / "image_0" / Name(0)).string(), cv::IMREAD_GRAYSCALE);
   cv::imwrite((dir / "image_0" / Name(20)).string(), cv::Mat(like.size(), CV_8U, cv::Scalar(0)));
   cv::imwrite((dir / "image_0" / Name(21)).string(), cv::Mat(like.size(), CV_8U, cv::Scalar(255)));
   { std::ofstream((dir / "image_0" / Name(22)).string(), std::ios::binary) << "not a png at all"; }
-  fs::copy_file(dir / "image_0" / Name(23), dir / "image_0" / Name(24), fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / "image_0" / Name(23), dir / "image_0" / Name(24),
+                fs::copy_options::overwrite_existing);
   fs::remove(dir / "image_0" / Name(30));
 
   const Sequence seq = OpenSequence(dir);

@@ -43,8 +43,8 @@ std::string StatsWithoutTiming(const std::vector<FrameStats>& rows) {
   std::ostringstream s;
   for (const auto& r : rows) {
     s << r.timestamp_ns << ',' << r.state << ',' << r.n_features << ',' << r.n_orb_matches << ','
-      << r.n_flow_matches << ',' << r.n_inliers << ',' << r.flow_budget << ',' << r.map_points << ','
-      << r.keyframes << ',' << r.map_id << '\n';
+      << r.n_flow_matches << ',' << r.n_inliers << ',' << r.flow_budget << ',' << r.map_points
+      << ',' << r.keyframes << ',' << r.map_id << '\n';
   }
   return s.str();
 }
@@ -55,8 +55,8 @@ std::string TrajectoryText(const std::vector<StampedPose>& poses) {
   for (const auto& p : poses) {
     const auto& q = p.world_from_cam.rotation;
     const auto& t = p.world_from_cam.translation;
-    s << p.timestamp_ns << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y()
-      << ' ' << q.z() << ' ' << q.w() << '\n';
+    s << p.timestamp_ns << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' '
+      << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
   }
   return s.str();
 }

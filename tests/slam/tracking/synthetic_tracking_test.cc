@@ -52,10 +52,12 @@ void Observe(const World& w, const Rigid3d& cam_from_world, std::mt19937* rng,
   for (size_t i = 0; i < w.points.size(); ++i) {
     const Eigen::Vector3d pc = cam_from_world * w.points[i];
     if (pc.z() < 0.5 || pc.z() > 80) continue;
-    const Eigen::Vector2d uv = w.camera.ProjectUnchecked(pc) + Eigen::Vector2d(noise(*rng), noise(*rng));
+    const Eigen::Vector2d uv =
+        w.camera.ProjectUnchecked(pc) + Eigen::Vector2d(noise(*rng), noise(*rng));
     if (!w.camera.InImage(uv, 20)) continue;
     // Closer points look bigger: detected at coarser pyramid levels.
-    const int octave = std::clamp(static_cast<int>(std::floor(std::log(30.0 / pc.norm()) / std::log(1.2))), 0, 7);
+    const int octave =
+        std::clamp(static_cast<int>(std::floor(std::log(30.0 / pc.norm()) / std::log(1.2))), 0, 7);
     kps->emplace_back(cv::Point2f(uv.x(), uv.y()), 31.f, 0.f, 1.f, octave);
     desc->push_back(w.descriptors[i]);
   }
@@ -67,7 +69,8 @@ TEST(SyntheticTracking, RecoversTrajectoryFromProjectedPoints) {
   TrackingOptions options;
   options.flow_enabled = false;
   options.fps = 10;
-  Tracker tracker(options, w.camera, &atlas, [] { return true; }, [] {});
+  Tracker tracker(
+      options, w.camera, &atlas, [] { return true; }, [] {});
   LocalMapper mapper;
   std::mt19937 rng(3);
   const int n_frames = 60;
@@ -103,8 +106,8 @@ TEST(SyntheticTracking, RecoversTrajectoryFromProjectedPoints) {
   for (size_t i = 0; i < est.size(); ++i) sq += (gt_from_est * est[i] - gt[i]).squaredNorm();
   const double rmse = std::sqrt(sq / est.size());
   const double path = 0.25 * (n_frames - 1);
-  std::printf("synthetic: %zu poses, ATE rmse %.4f m over %.1f m (%.3f %%)\n", est.size(), rmse, path,
-              100 * rmse / path);
+  std::printf("synthetic: %zu poses, ATE rmse %.4f m over %.1f m (%.3f %%)\n", est.size(), rmse,
+              path, 100 * rmse / path);
   EXPECT_LT(rmse, 0.005 * path);
 }
 
