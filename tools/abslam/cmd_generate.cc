@@ -6,6 +6,9 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -24,6 +27,7 @@
 #include "slam/util/error.h"
 #include "tools/abslam/command.h"
 #ifdef ABSLAM_HAVE_SIM_RENDER
+#include "sim/render/contact_sheet.h"
 #include "sim/render/scene_renderer.h"
 #endif
 
@@ -42,6 +46,7 @@ struct GenerateArgs {
   std::optional<uint64_t> seed;
   bool quiet = false, force = false, depth = false, placeholder = false;
   std::string scenes_root;
+  std::string preview;  // contact sheet PNG, written beside the sequence (not inside: the manifest covers the folder)
 };
 
 // Where the images come from: the OSMesa scene renderer, or flat placeholders (tests of the
@@ -202,6 +207,10 @@ int RunGenerate(const GenerateArgs& args) {
   const int64_t max_frames =
       int64_t(std::floor(scenario.duration_s * scenario.camera.fps + 1e-9)) + 1;
   const bool show = !args.quiet && ::isatty(2);
+  // Preview: keep a thumbnail of every stride-th frame; the sheet picks evenly among them.
+  const int64_t preview_stride = std::max<int64_t>(1, max_frames / 48);
+  std::vector<cv::Mat> preview_images;
+  std::vector<int64_t> preview_stamps;
   for (int64_t k = 0; k < max_frames; ++k) {
     if (g_signal.load()) break;
     const int64_t mid_step = k * plan.steps_per_frame;
@@ -233,6 +242,12 @@ int RunGenerate(const GenerateArgs& args) {
     if (args.depth) depth = source.Depth(frame.world_from_cam);
     costs.render_s += Since(t0);
     costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
+    if (!args.preview.empty() && k % preview_stride == 0) {
+      cv::Mat thumb;
+      cv::resize(image, thumb, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+      preview_images.push_back(thumb);
+      preview_stamps.push_back(frame.timestamp_ns);
+    }
     writer.AddImage(frame.timestamp_ns, image);
     if (args.depth) writer.AddDepth(frame.timestamp_ns, depth);
     meta.frames.push_back(std::move(frame));
@@ -257,6 +272,15 @@ int RunGenerate(const GenerateArgs& args) {
   FillMeta(scenario, plan, camera, vehicle.body_from_cam_nominal(), args.depth, &meta);
   const double path_length = meta.path_length_m;
   writer.Finish(meta);
+  if (!args.preview.empty()) {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    sim::ContactSheetOptions sheet;
+    sheet.title = scenario.name + " (" + scenario.time_of_day + ", " + scenario.weather + ")";
+    sheet.thumb_width = std::min(320, camera.width / 2);
+    sim::WriteContactSheet(preview_images, preview_stamps, args.preview, sheet);
+    if (!args.quiet) std::printf("generate: preview -> %s\n", args.preview.c_str());
+#endif
+  }
   const double wall = Since(wall0);
   const double n = double(meta.frames.size());
   timespec cpu{};
@@ -292,12 +316,25 @@ Command AddGenerate(CLI::App& parent) {
   cmd.app->add_flag("--force", args->force, "replace an existing output folder");
   cmd.app->add_flag("--depth", args->depth,
                     "also write metric depth (16-bit PNG, mm) under mav0/depth0");
+  CLI::Option* preview =
+      cmd.app
+          ->add_option("--preview", args->preview,
+                       "also write a contact sheet PNG of evenly spaced frames (default file: "
+                       "SEQ_DIR-preview.png, beside the folder)")
+          ->expected(0, 1);
   cmd.app->add_option("--scenes", args->scenes_root,
                       "folder holding scenes/<name> (default: the source tree's)");
   cmd.app->add_flag(
       "--placeholder-images", args->placeholder,
       "write flat placeholder images instead of rendering (tests of the non-visual outputs)");
-  cmd.run = [args] { return RunGenerate(*args); };
+  cmd.run = [args, preview] {
+    if (preview->count() > 0 && args->preview.empty()) {
+      std::string dir = args->out;
+      while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+      args->preview = dir + "-preview.png";
+    }
+    return RunGenerate(*args);
+  };
   return cmd;
 }
 
