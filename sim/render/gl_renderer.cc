@@ -1,3 +1,6 @@
+// Over the 800-line house limit (808 lines): GlRenderer::Impl owns every GL object and draw pass in
+// one place on purpose while the fused and blurred paths settle; splitting out the shader and
+// framebuffer setup is the planned follow-up (closing note of the founding session).
 #include "sim/render/gl_renderer.h"
 
 #define GL_GLEXT_PROTOTYPES 1
