@@ -28,15 +28,78 @@ std::string Where(const fs::path& file, int line) {
   return file.string() + ":" + std::to_string(line);
 }
 
-// Appends a frame after checking that its timestamp is after the previous one.
-void AddFrame(const fs::path& index, int line, int64_t timestamp_ns, fs::path image,
-              std::vector<SequenceFrame>* frames) {
-  if (!frames->empty() && timestamp_ns <= frames->back().timestamp_ns) {
-    throw InputError(Where(index, line) + ": timestamp " + FormatSeconds(timestamp_ns) +
-                     " s is not after the previous one (" +
-                     FormatSeconds(frames->back().timestamp_ns) + " s): timestamps must increase");
+// One index row before the order check.
+struct Row {
+  int line = 0;
+  int64_t timestamp_ns = 0;
+  fs::path image;
+};
+
+std::string NotAfter(int64_t timestamp_ns, int64_t previous_ns) {
+  return "timestamp " + FormatSeconds(timestamp_ns) + " s is not after the previous one (" +
+         FormatSeconds(previous_ns) + " s)";
+}
+
+// Keeps the rows in strictly increasing timestamp order. At an inversion (row i not after the
+// kept row before it) the reader leaves out row i when the row after it continues the order
+// from the kept one, else the kept predecessor when row i continues the order from the row
+// before that; the left-out row goes to `skipped` with a warning. An inversion that neither
+// repairs, or one within kIsolationRows rows of the previous one, is not isolated: InputError
+// naming the first inverted line of the file.
+std::vector<SequenceFrame> OrderedFrames(const fs::path& index, std::vector<Row> rows,
+                                         std::vector<SkippedRow>* skipped) {
+  std::vector<Row> kept;
+  std::vector<SkippedRow> left_out;
+  int first_bad_line = 0;
+  std::string first_bad_what;
+  int last_inversion = -kIsolationRows - 1;  // index into rows
+  bool fatal = false;
+  for (size_t i = 0; i < rows.size() && !fatal; ++i) {
+    const Row& row = rows[i];
+    if (kept.empty() || row.timestamp_ns > kept.back().timestamp_ns) {
+      kept.push_back(row);
+      continue;
+    }
+    const std::string what = NotAfter(row.timestamp_ns, kept.back().timestamp_ns);
+    if (first_bad_line == 0) {
+      first_bad_line = row.line;
+      first_bad_what = what;
+    }
+    const bool isolated = static_cast<int>(i) - last_inversion > kIsolationRows;
+    last_inversion = static_cast<int>(i);
+    const bool next_continues =
+        i + 1 == rows.size() || rows[i + 1].timestamp_ns > kept.back().timestamp_ns;
+    const bool row_continues =
+        kept.size() < 2 || row.timestamp_ns > kept[kept.size() - 2].timestamp_ns;
+    if (!isolated) {
+      fatal = true;
+    } else if (next_continues) {
+      left_out.push_back({index, row.line, row.timestamp_ns, row.image, what});
+    } else if (row_continues &&
+               (i + 1 == rows.size() || rows[i + 1].timestamp_ns > row.timestamp_ns)) {
+      const Row& prev = kept.back();
+      left_out.push_back({index, prev.line, prev.timestamp_ns, prev.image,
+                          "timestamp " + FormatSeconds(prev.timestamp_ns) +
+                              " s is after the next one (" + FormatSeconds(row.timestamp_ns) +
+                              " s)"});
+      kept.back() = row;
+    } else {
+      fatal = true;
+    }
   }
-  frames->push_back({timestamp_ns, std::move(image)});
+  if (fatal) {
+    throw InputError(Where(index, first_bad_line) + ": " + first_bad_what +
+                     ": timestamps must increase (only an isolated out-of-order row is skipped)");
+  }
+  for (const SkippedRow& s : left_out) {
+    spdlog::warn("{}: {}; frame {} skipped (out of order)", Where(s.index, s.line), s.reason,
+                 s.image_path.filename().string());
+    skipped->push_back(s);
+  }
+  std::vector<SequenceFrame> frames;
+  frames.reserve(kept.size());
+  for (Row& row : kept) frames.push_back({row.timestamp_ns, std::move(row.image)});
+  return frames;
 }
 
 void RequireFrames(const fs::path& index, const std::vector<SequenceFrame>& frames) {
@@ -44,8 +107,9 @@ void RequireFrames(const fs::path& index, const std::vector<SequenceFrame>& fram
 }
 
 // EuRoC mav0/cam0/data.csv: "#timestamp [ns],filename", then "<ns>,<file>" rows.
-std::vector<SequenceFrame> ReadEurocIndex(const fs::path& csv, const fs::path& image_dir) {
-  std::vector<SequenceFrame> frames;
+std::vector<SequenceFrame> ReadEurocIndex(const fs::path& csv, const fs::path& image_dir,
+                                          std::vector<SkippedRow>* skipped) {
+  std::vector<Row> rows;
   for (const NumberedLine& line : ReadLines(csv)) {
     const std::string text = Trim(line.text);
     if (text.empty() || text[0] == '#') continue;
@@ -57,15 +121,17 @@ std::vector<SequenceFrame> ReadEurocIndex(const fs::path& csv, const fs::path& i
       throw InputError(Where(csv, line.number) + ": expected '<timestamp_ns>,<filename>', got '" +
                        text.substr(0, 100) + (text.size() > 100 ? "...'" : "'"));
     }
-    AddFrame(csv, line.number, *ns, image_dir / name, &frames);
+    rows.push_back({line.number, *ns, image_dir / name});
   }
+  std::vector<SequenceFrame> frames = OrderedFrames(csv, std::move(rows), skipped);
   RequireFrames(csv, frames);
   return frames;
 }
 
 // TUM rgb.txt: '#' comments, then "<seconds> <path relative to the folder>".
-std::vector<SequenceFrame> ReadTumIndex(const fs::path& rgb_txt, const fs::path& root) {
-  std::vector<SequenceFrame> frames;
+std::vector<SequenceFrame> ReadTumIndex(const fs::path& rgb_txt, const fs::path& root,
+                                        std::vector<SkippedRow>* skipped) {
+  std::vector<Row> rows;
   for (const NumberedLine& line : ReadLines(rgb_txt)) {
     const std::string text = Trim(line.text);
     if (text.empty() || text[0] == '#') continue;
@@ -76,15 +142,17 @@ std::vector<SequenceFrame> ReadTumIndex(const fs::path& rgb_txt, const fs::path&
       throw InputError(Where(rgb_txt, line.number) + ": expected '<seconds> <image path>', got '" +
                        text.substr(0, 100) + (text.size() > 100 ? "...'" : "'"));
     }
-    AddFrame(rgb_txt, line.number, *ns, root / fields[1], &frames);
+    rows.push_back({line.number, *ns, root / fields[1]});
   }
+  std::vector<SequenceFrame> frames = OrderedFrames(rgb_txt, std::move(rows), skipped);
   RequireFrames(rgb_txt, frames);
   return frames;
 }
 
 // KITTI times.txt: one time in seconds per line; line i goes with image_0/%06d.png.
-std::vector<SequenceFrame> ReadKittiIndex(const fs::path& times_txt, const fs::path& image_dir) {
-  std::vector<SequenceFrame> frames;
+std::vector<SequenceFrame> ReadKittiIndex(const fs::path& times_txt, const fs::path& image_dir,
+                                          std::vector<SkippedRow>* skipped) {
+  std::vector<Row> rows;
   for (const NumberedLine& line : ReadLines(times_txt)) {
     const std::string text = Trim(line.text);
     if (text.empty()) continue;
@@ -94,9 +162,10 @@ std::vector<SequenceFrame> ReadKittiIndex(const fs::path& times_txt, const fs::p
                        text.substr(0, 100) + (text.size() > 100 ? "...'" : "'"));
     }
     char name[32];
-    std::snprintf(name, sizeof(name), "%06zu.png", frames.size());
-    AddFrame(times_txt, line.number, *ns, image_dir / name, &frames);
+    std::snprintf(name, sizeof(name), "%06zu.png", rows.size());  // row i: image i
+    rows.push_back({line.number, *ns, image_dir / name});
   }
+  std::vector<SequenceFrame> frames = OrderedFrames(times_txt, std::move(rows), skipped);
   RequireFrames(times_txt, frames);
   return frames;
 }
@@ -117,7 +186,7 @@ std::optional<Settings> RootSettings(const fs::path& root) {
 void OpenEuroc(Sequence* seq) {
   const fs::path cam0 = seq->root / "mav0" / "cam0";
   seq->layout = "euroc";
-  seq->frames = ReadEurocIndex(cam0 / "data.csv", cam0 / "data");
+  seq->frames = ReadEurocIndex(cam0 / "data.csv", cam0 / "data", &seq->skipped);
   const std::optional<Settings> settings = RootSettings(seq->root);
   const fs::path sensor_yaml = cam0 / "sensor.yaml";
   std::optional<SensorYaml> sensor;
@@ -136,7 +205,7 @@ void OpenEuroc(Sequence* seq) {
 
 void OpenTum(Sequence* seq) {
   seq->layout = "tum";
-  seq->frames = ReadTumIndex(seq->root / "rgb.txt", seq->root);
+  seq->frames = ReadTumIndex(seq->root / "rgb.txt", seq->root, &seq->skipped);
   seq->fps = FpsFromTimestamps(seq->frames);
   const std::optional<Settings> settings = RootSettings(seq->root);
   const fs::path camera_txt = seq->root / "camera.txt";
@@ -154,7 +223,7 @@ void OpenTum(Sequence* seq) {
 
 void OpenKitti(Sequence* seq) {
   seq->layout = "kitti";
-  seq->frames = ReadKittiIndex(seq->root / "times.txt", seq->root / "image_0");
+  seq->frames = ReadKittiIndex(seq->root / "times.txt", seq->root / "image_0", &seq->skipped);
   seq->fps = FpsFromTimestamps(seq->frames);
   const std::optional<Settings> settings = RootSettings(seq->root);
   const fs::path calib_txt = seq->root / "calib.txt";

@@ -1,6 +1,9 @@
 #include "slam/io/trajectory_io.h"
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "slam/io/text_util.h"
@@ -20,6 +23,10 @@ std::string Fixed9(double v) {
 }  // namespace
 
 void WriteTumTrajectory(const std::filesystem::path& path, const std::vector<StampedPose>& poses) {
+  WriteFileAtomic(path, TumTrajectoryText(poses));
+}
+
+std::string TumTrajectoryText(const std::vector<StampedPose>& poses) {
   std::string out;
   out.reserve(poses.size() * 120);
   for (const StampedPose& pose : poses) {
@@ -32,7 +39,7 @@ void WriteTumTrajectory(const std::filesystem::path& path, const std::vector<Sta
     }
     out += '\n';
   }
-  WriteFileAtomic(path, out);
+  return out;
 }
 
 std::vector<StampedPose> ReadTumTrajectory(const std::filesystem::path& path) {
@@ -59,6 +66,10 @@ std::vector<StampedPose> ReadTumTrajectory(const std::filesystem::path& path) {
 }
 
 void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows) {
+  WriteFileAtomic(path, StatsCsvText(rows));
+}
+
+std::string StatsCsvText(const std::vector<FrameStats>& rows) {
   std::string out =
       "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,map_points,"
       "keyframes,track_ms,map_id\n";
@@ -71,7 +82,78 @@ void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameSta
                   r.keyframes, r.track_ms, r.map_id);
     out += buffer;
   }
-  WriteFileAtomic(path, out);
+  return out;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempSibling(const fs::path& path, const char* tag) {
+  return path.parent_path() /
+         ("." + path.filename().string() + "." + tag + "-" + std::to_string(::getpid()));
+}
+
+fs::path FolderOf(const fs::path& path) {
+  return path.parent_path().empty() ? fs::path(".") : path.parent_path();
+}
+
+// Writes `content` to `tmp`; false (with `error` set) when the file cannot be written fully.
+bool WriteWhole(const fs::path& tmp, const std::string& content, std::string* error) {
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    *error = "cannot create a file in '" + FolderOf(tmp).string() + "'";
+    return false;
+  }
+  out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  out.close();
+  if (!out) {
+    *error = "write failed (disk full?)";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void CheckWritable(const fs::path& path, const std::string& what) {
+  const std::string name = (what.empty() ? "" : what + " ") + path.string();
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(name + ": is a folder, expected a file path");
+  const fs::path folder = FolderOf(path);
+  if (!fs::is_directory(folder, ec)) {
+    throw InputError(name + ": folder '" + folder.string() + "' does not exist" +
+                     (fs::exists(folder, ec) ? " (it is a file)" : ""));
+  }
+  const fs::path probe = TempSibling(path, "probe");
+  std::string error;
+  const bool ok = WriteWhole(probe, "", &error);
+  fs::remove(probe, ec);
+  if (!ok) throw InputError(name + ": not writable: " + error);
+}
+
+void WriteFilesAtomic(const std::vector<std::pair<fs::path, std::string>>& files) {
+  std::vector<fs::path> temps;
+  auto cleanup = [&temps] {
+    std::error_code ec;
+    for (const fs::path& t : temps) fs::remove(t, ec);
+  };
+  for (const auto& [path, content] : files) {
+    temps.push_back(TempSibling(path, "tmp"));
+    std::string error;
+    if (!WriteWhole(temps.back(), content, &error)) {
+      cleanup();
+      throw InputError(path.string() + ": " + error);
+    }
+  }
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::error_code ec;
+    fs::rename(temps[i], files[i].first, ec);
+    if (ec) {
+      cleanup();  // earlier outputs are complete files already; the rest never appear
+      throw InputError(files[i].first.string() + ": cannot write: " + ec.message());
+    }
+  }
 }
 
 }  // namespace abslam

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "slam/geometry/rigid3.h"
@@ -18,6 +19,7 @@ struct StampedPose {
 
 // Written atomically; timestamps in seconds with 9 decimals, pose with 9 decimals.
 void WriteTumTrajectory(const std::filesystem::path& path, const std::vector<StampedPose>& poses);
+std::string TumTrajectoryText(const std::vector<StampedPose>& poses);  // the file's content
 
 // Reads a TUM trajectory ('#' comments allowed); timestamps parsed exactly to nanoseconds.
 // Throws InputError naming the file and line on a malformed line.
@@ -36,5 +38,16 @@ struct FrameStats {
 // Header: SPEC.md section 4 columns then map_id; timestamp in seconds (9 decimals), track_ms with
 // 3 decimals. Written atomically.
 void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows);
+std::string StatsCsvText(const std::vector<FrameStats>& rows);  // the file's content
+
+// Throws InputError naming `path` (and `what`, e.g. "-o") unless a file can be created there:
+// its folder exists and takes a new file, and `path` is not a folder. Probes with a temporary
+// sibling that is removed again; `path` itself is not touched. Call before long work.
+void CheckWritable(const std::filesystem::path& path, const std::string& what);
+
+// Several outputs, all or nothing: every content goes to a temporary sibling first; only when
+// all are written are they renamed onto their paths. On failure the temporaries are removed,
+// no final path is touched, and InputError names the path that failed.
+void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 
 }  // namespace abslam

@@ -3,13 +3,17 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "slam/io/sequence.h"
 #include "slam/io/settings.h"
 #include "slam/io/trajectory_io.h"
 #include "slam/system/system.h"
+#include "slam/util/error.h"
 #include "tools/abslam/command.h"
 
 namespace abslam::cli {
@@ -28,6 +32,15 @@ struct RunArgs {
 
 int RunMain(const RunArgs& a) {
   if (a.quiet) spdlog::set_level(spdlog::level::warn);
+  // Outputs are checked before the run and written together afterwards: a run never leaves one
+  // of them behind when the other cannot be written.
+  CheckWritable(a.traj, "-o");
+  if (!a.stats.empty()) {
+    Require(std::filesystem::absolute(a.stats).lexically_normal() !=
+                std::filesystem::absolute(a.traj).lexically_normal(),
+            "--stats " + a.stats + ": the same file as -o");
+    CheckWritable(a.stats, "--stats");
+  }
   Sequence seq = OpenSequence(a.seq_dir);
   std::optional<Settings> settings;
   if (!a.settings.empty()) {
@@ -39,9 +52,19 @@ int RunMain(const RunArgs& a) {
   std::vector<StampedPose> trajectory;
   std::vector<FrameStats> stats;
   const RunSummary s = RunSequence(seq, options, &trajectory, &stats);
-  WriteTumTrajectory(a.traj, trajectory);
-  if (!a.stats.empty()) WriteStatsCsv(a.stats, stats);
+  std::vector<std::pair<std::filesystem::path, std::string>> outputs = {
+      {a.traj, TumTrajectoryText(trajectory)}};
+  if (!a.stats.empty()) outputs.emplace_back(a.stats, StatsCsvText(stats));
+  WriteFilesAtomic(outputs);
   std::printf("frames        %d\n", s.frames);
+  if (!seq.skipped.empty()) {
+    std::string where;
+    for (const SkippedRow& r : seq.skipped) {
+      where += " " + r.index.filename().string() + ":" + std::to_string(r.line);
+    }
+    std::printf("skipped       %zu index row(s) out of order (not run):%s\n", seq.skipped.size(),
+                where.c_str());
+  }
   std::printf("tracked       %.1f %%\n", s.frames ? 100.0 * s.tracked / s.frames : 0.0);
   std::printf("trajectory    %zu poses (map with the most keyframes; %d maps)\n", trajectory.size(),
               s.maps);

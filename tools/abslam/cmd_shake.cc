@@ -10,6 +10,7 @@
 #include "sim/shake/shake.h"
 #include "slam/util/error.h"
 #include "tools/abslam/command.h"
+#include "tools/abslam/output_paths.h"
 
 namespace abslam::cli {
 
@@ -38,7 +39,8 @@ Command AddShake(CLI::App& parent) {
   cmd.run = [a] {
     if (a->quiet) spdlog::set_level(spdlog::level::warn);
     Require(!std::filesystem::exists(a->out), "-o " + a->out + ": already exists (shake never overwrites)");
-    const ShakeSummary s = ShakeSequence(a->in, a->out, a->options);
+    RequireCreatableFolder(a->out, "-o");
+    const ShakeSummary s = MapFilesystemErrors("shake -o " + a->out, [&] { return ShakeSequence(a->in, a->out, a->options); });
     if (!a->quiet) {
       std::printf("shaken %d frames (%s) -> %s: peak pitch %.3f deg, yaw %.3f, roll %.3f; crop %d x %d px, %dx%d\n",
                   s.frames, s.layout.c_str(), a->out.c_str(), s.peak_pitch_deg, s.peak_yaw_deg, s.peak_roll_deg,

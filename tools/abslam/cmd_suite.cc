@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "tools/abslam/command.h"
+#include "tools/abslam/output_paths.h"
 #include "tools/suite/suite.h"
 
 namespace abslam::cli {
@@ -75,11 +76,15 @@ Command AddSuite(CLI::App& parent) {
     if (m->parsed()) {
       for (const auto& d : *merge_dirs) merge->shard_dirs.emplace_back(d);
       merge->command_line = line;
-      return suite::MergeReports(*merge);
+      RequireCreatableFolder(merge->report_dir, "--report");
+      return MapFilesystemErrors("suite merge", [&] { return suite::MergeReports(*merge); });
     }
     if (opts->runner.abslam_exe == "/proc/self/exe") opts->runner.abslam_exe = SelfExe();
     opts->command_line = line;
-    return suite::RunSuite(*opts);
+    // Before any job: an output folder that cannot be made is bad input, not a failed run.
+    RequireCreatableFolder(opts->runner.report_dir, "--report");
+    RequireCreatableFolder(opts->runner.cache_dir, "--cache");
+    return MapFilesystemErrors("suite", [&] { return suite::RunSuite(*opts); });
   };
   return cmd;
 }

@@ -135,7 +135,7 @@ Baseline LoadBaseline(const fs::path& path) {
   json root;
   try {
     root = json::parse(ReadFileToString(path));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e4002
     throw InputError(path.string() + ": not valid JSON: " + e.what());
   }
   s.OnlyKeys(root, "", {"abslam_baseline", "default_tolerance", "runs"});

@@ -13,10 +13,28 @@ namespace abslam::testing_io {
 
 namespace fs = std::filesystem;
 
+// One folder per test process, /tmp/abslam-io-<pid>/, removed when the process exits (also
+// after a failed assertion); a crashed process leaves it, and the next run of the same pid
+// starts it afresh.
+inline const fs::path& ProcessDir() {
+  struct Owner {
+    fs::path dir;
+    Owner() : dir(fs::temp_directory_path() / ("abslam-io-" + std::to_string(::getpid()))) {
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+    }
+    ~Owner() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  };
+  static const Owner owner;
+  return owner.dir;
+}
+
 inline fs::path FreshDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / ("abslam-io-" + std::to_string(::getpid()) +
-                                                    "-" + info->name() + "-" + name);
+  const fs::path dir = ProcessDir() / (std::string(info->name()) + "-" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -263,27 +263,101 @@ TEST(OpenSequence, EmptyMissingAndUnknownFolders) {
   EXPECT_NE(ErrorOf([&] { OpenSequence(root); }).find("no frames"), std::string::npos);
 }
 
-TEST(OpenSequence, NonMonotonicTimestampsNameFileAndLine) {
-  fs::path root = EurocFixture("order");
+// An isolated out-of-order row is a recoverable fault (issue 6, "swapped timestamps"): the row is
+// left out with a warning and listed in Sequence::skipped; the rest of the index is kept.
+TEST(OpenSequence, IsolatedOutOfOrderRowIsSkippedAndRecorded) {
+  // KITTI: lines 3 and 4 swapped. Line 4 (image 3, stamp 0.2) is not after line 3 (0.3); the
+  // next line (0.4) continues from 0.3, so line 4 is the one left out.
+  fs::path root = FreshDir("kitti_swap");
+  WriteText(root / "calib.txt", "P0: 1 0 0 0 0 1 0 0 0 0 1 0\n");
+  WriteText(root / "times.txt", "0.0\n0.1\n0.3\n0.2\n0.4\n0.5\n");
+  for (int i = 0; i < 6; ++i)
+    WritePng(root / "image_0" / ("00000" + std::to_string(i) + ".png"), 8, 6);
+  Sequence seq = OpenSequence(root);
+  ASSERT_EQ(seq.frames.size(), 5u);
+  EXPECT_EQ(seq.frames[2].timestamp_ns, 300000000LL);
+  EXPECT_EQ(seq.frames[2].image_path, root / "image_0/000002.png");
+  EXPECT_EQ(seq.frames[3].timestamp_ns, 400000000LL);
+  EXPECT_EQ(seq.frames[3].image_path, root / "image_0/000004.png");  // image i stays with line i+1
+  ASSERT_EQ(seq.skipped.size(), 1u);
+  EXPECT_EQ(seq.skipped[0].line, 4);
+  EXPECT_EQ(seq.skipped[0].index, root / "times.txt");
+  EXPECT_EQ(seq.skipped[0].timestamp_ns, 200000000LL);
+  EXPECT_EQ(seq.skipped[0].image_path, root / "image_0/000003.png");
+  EXPECT_NE(seq.skipped[0].reason.find("0.200000000 s is not after the previous one (0.300000000"),
+            std::string::npos)
+      << seq.skipped[0].reason;
+
+  // EuRoC: a repeated stamp on the last row.
+  root = EurocFixture("order");
   WriteText(root / "mav0/cam0/data.csv",
             "#timestamp [ns],filename\n1000000000,a.png\n1050000000,b.png\n1050000000,c.png\n");
+  seq = OpenSequence(root);
+  ASSERT_EQ(seq.frames.size(), 2u);
+  ASSERT_EQ(seq.skipped.size(), 1u);
+  EXPECT_EQ(seq.skipped[0].line, 4);
+  EXPECT_EQ(seq.skipped[0].image_path.filename(), "c.png");
+
+  // TUM: one stamp far ahead (line 6 = 9.0) breaks the order at line 7; leaving out line 7 would
+  // not help (8 < 9), leaving out its predecessor does: line 6 is the skipped one.
+  root = FreshDir("tum_outlier");
+  WriteText(root / "camera.txt", "100 100 50 50 0\n100 100\n");
+  WriteText(root / "rgb.txt",
+            "# c\n# c\n1.0 a.png\n2.0 b.png\n3.0 c.png\n9.0 d.png\n4.0 e.png\n5.0 f.png\n");
+  WritePng(root / "a.png", 100, 100);
+  seq = OpenSequence(root);
+  ASSERT_EQ(seq.frames.size(), 5u);
+  EXPECT_EQ(seq.frames[3].timestamp_ns, 4000000000LL);
+  EXPECT_EQ(seq.frames[3].image_path, root / "e.png");
+  ASSERT_EQ(seq.skipped.size(), 1u);
+  EXPECT_EQ(seq.skipped[0].line, 6);
+  EXPECT_EQ(seq.skipped[0].image_path, root / "d.png");
+
+  // Two isolated inversions, kIsolationRows apart: both skipped.
+  root = FreshDir("kitti_two");
+  WriteText(root / "calib.txt", "P0: 1 0 0 0 0 1 0 0 0 0 1 0\n");
+  std::string times;
+  std::vector<int> order;
+  for (int i = 0; i < 2 * kIsolationRows + 4; ++i) order.push_back(i);
+  std::swap(order[2], order[3]);
+  std::swap(order[2 + kIsolationRows + 1], order[3 + kIsolationRows + 1]);
+  for (int i : order) times += std::to_string(i) + ".0\n";
+  WriteText(root / "times.txt", times);
+  WritePng(root / "image_0/000000.png", 8, 6);
+  seq = OpenSequence(root);
+  EXPECT_EQ(seq.frames.size(), order.size() - 2);
+  ASSERT_EQ(seq.skipped.size(), 2u);
+  EXPECT_EQ(seq.skipped[0].line, 4);
+  EXPECT_EQ(seq.skipped[1].line, 4 + kIsolationRows + 1);
+}
+
+// Beyond isolated inversions the index is broken: exit 2 naming the first line out of order.
+TEST(OpenSequence, NonMonotonicTimestampsNameFileAndFirstBadLine) {
+  fs::path root = EurocFixture("order");
+  // Two consecutive rows behind: not isolated.
+  WriteText(root / "mav0/cam0/data.csv",
+            "#timestamp [ns],filename\n1000000000,a.png\n1050000000,b.png\n1040000000,c.png\n"
+            "1030000000,d.png\n1100000000,e.png\n");
   std::string error = ErrorOf([&] { OpenSequence(root); });
-  EXPECT_NE(error.find("mav0/cam0/data.csv:4: timestamp 1.050000000 s is not after"),
+  EXPECT_NE(error.find("mav0/cam0/data.csv:4: timestamp 1.040000000 s is not after the previous "
+                       "one (1.050000000 s): timestamps must increase"),
             std::string::npos)
       << error;
 
+  // A reversed file.
   root = FreshDir("tum");
   WriteText(root / "camera.txt", "100 100 50 50 0\n100 100\n");
-  WriteText(root / "rgb.txt", "# c\n# c\n# c\n2.0 a.png\n1.5 b.png\n");
+  WriteText(root / "rgb.txt", "# c\n# c\n# c\n3.0 a.png\n2.0 b.png\n1.5 c.png\n1.0 d.png\n");
   error = ErrorOf([&] { OpenSequence(root); });
-  EXPECT_NE(error.find("rgb.txt:5:"), std::string::npos) << error;
+  EXPECT_NE(error.find("rgb.txt:5: timestamp 2.000000000 s"), std::string::npos) << error;
 
+  // Two inversions closer than kIsolationRows: the first one is the line named.
   root = FreshDir("kitti");
   WriteText(root / "calib.txt", "P0: 1 0 0 0 0 1 0 0 0 0 1 0\n");
-  WriteText(root / "times.txt", "0.0\n0.1\n0.1\n");
+  WriteText(root / "times.txt", "0.0\n0.1\n0.3\n0.2\n0.4\n0.6\n0.5\n0.7\n");
   fs::create_directories(root / "image_0");
   error = ErrorOf([&] { OpenSequence(root); });
-  EXPECT_NE(error.find("times.txt:3:"), std::string::npos) << error;
+  EXPECT_NE(error.find("times.txt:4: timestamp 0.200000000 s"), std::string::npos) << error;
 }
 
 TEST(OpenSequence, UnreadableIndexNamesTheLine) {

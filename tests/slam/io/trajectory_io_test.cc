@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "io_test_util.h"
 #include "slam/io/text_util.h"
 #include "slam/util/atomic_file.h"
@@ -81,6 +85,42 @@ TEST(TrajectoryIo, StatsCsvHeaderAndRows) {
             "map_points,keyframes,track_ms,map_id\n"
             "1.050000000,ok,1000,310,0,250,500,4000,12,12.346,1\n");
   EXPECT_THROW(WriteStatsCsv(dir / "no" / "such" / "STATS.csv", {row}), InputError);
+}
+
+std::vector<std::string> Names(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(TrajectoryIo, CheckWritableNamesThePathAndLeavesNothing) {
+  const fs::path dir = FreshDir("writable");
+  WriteText(dir / "plainfile", "x");
+  CheckWritable(dir / "TRAJ.txt", "-o");
+  EXPECT_EQ(Names(dir), std::vector<std::string>{"plainfile"});
+  std::string error = ErrorOf([&] { CheckWritable(dir / "plainfile" / "STATS.csv", "--stats"); });
+  EXPECT_NE(error.find("--stats " + (dir / "plainfile" / "STATS.csv").string()), std::string::npos)
+      << error;
+  error = ErrorOf([&] { CheckWritable(dir / "nope" / "TRAJ.txt", "-o"); });
+  EXPECT_NE(error.find("does not exist"), std::string::npos) << error;
+  error = ErrorOf([&] { CheckWritable(dir, "-o"); });
+  EXPECT_NE(error.find("is a folder"), std::string::npos) << error;
+  EXPECT_EQ(Names(dir), std::vector<std::string>{"plainfile"});
+}
+
+TEST(TrajectoryIo, WriteFilesAtomicIsAllOrNothing) {
+  const fs::path dir = FreshDir("together");
+  WriteText(dir / "plainfile", "x");
+  const std::string error = ErrorOf([&] {
+    WriteFilesAtomic({{dir / "TRAJ.txt", "traj\n"}, {dir / "plainfile" / "STATS.csv", "s\n"}});
+  });
+  EXPECT_NE(error.find("plainfile/STATS.csv"), std::string::npos) << error;
+  EXPECT_EQ(Names(dir), std::vector<std::string>{"plainfile"});  // no TRAJ.txt, no temporaries
+  WriteFilesAtomic({{dir / "TRAJ.txt", "traj\n"}, {dir / "STATS.csv", "s\n"}});
+  EXPECT_EQ(ReadFileToString(dir / "TRAJ.txt"), "traj\n");
+  EXPECT_EQ(ReadFileToString(dir / "STATS.csv"), "s\n");
+  EXPECT_EQ(Names(dir), (std::vector<std::string>{"STATS.csv", "TRAJ.txt", "plainfile"}));
 }
 
 }  // namespace

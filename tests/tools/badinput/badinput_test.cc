@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -45,7 +44,7 @@ road: {route: [[0, 0], [50, 0]], bumps: []}
 // written under a temporary name and renamed, so concurrent cases never see half of it.
 fs::path Inputs() {
   static const fs::path dir = [] {
-    const fs::path final_dir = fs::path(ABSLAM_BINARY_DIR) / "badinput-inputs-v2";
+    const fs::path final_dir = fs::path(ABSLAM_BINARY_DIR) / "badinput-inputs-v3";
     if (fs::exists(final_dir / "complete")) return final_dir;
     const fs::path tmp = final_dir.string() + ".tmp-" + std::to_string(::getpid());
     fs::remove_all(tmp);
@@ -86,6 +85,14 @@ fs::path Inputs() {
           "{\"results\": [{\"job_id\": 3, \"scenario\": [1], \"mode\": {}}], \"modes\": [1]}");
     Write(tmp / "shard_huge" / "results.json", huge);
     Write(tmp / "shard_empty" / "results.json", "");
+    Write(tmp / "shard_wrongtype_fields" / "results.json",
+          "{\"results\": [{\"job_id\": \"a\", \"scenario\": \"s\", \"mode\": \"ab\", "
+          "\"error\": 5}]}");
+    Write(tmp / "shard_ok" / "results.json", "{\"results\": []}");
+    Write(tmp / "baseline_wrongtype.json",
+          "{\"abslam_baseline\": 1, \"runs\": [{\"scenario\": \"a\", \"mode\": \"ab\", "
+          "\"completion\": \"high\", \"ate_pct\": 1, \"rpe\": 1}]}");
+    Write(tmp / "baseline_overflow.json", "{\"abslam_baseline\": 1e4002, \"runs\": []}");
     Write(tmp / "complete", "");
     std::error_code ec;
     fs::rename(tmp, final_dir, ec);
@@ -166,6 +173,15 @@ std::vector<Case> Cases() {
                 "--quiet"},
                {"plainfile", "stats.csv"},
                120.0});
+  c.push_back(
+      {"run_stats_is_traj",
+       {"run", in + "kitti3", "-o", out + "traj.txt", "--stats", out + "traj.txt", "--quiet"},
+       {"--stats", "-o"},
+       120.0});
+  c.push_back({"run_traj_is_folder",
+               {"run", in + "kitti3", "-o", out, "--stats", out + "stats.csv", "--quiet"},
+               {"folder"},
+               120.0});
   // eval GT EST [--json OUT] [--plot PNG]
   auto eval = [&](const std::string& name, const std::string& gt, const std::string& est,
                   std::vector<std::string> tokens, std::vector<std::string> extra = {}) {
@@ -222,6 +238,18 @@ std::vector<Case> Cases() {
   merge("wrongtype_record", in + "shard_wrongtype_record",
         {"shard_wrongtype_record", "job_id", "scenario"});
   merge("huge", in + "shard_huge", {"shard_huge"});
+  merge("wrongtype_fields", in + "shard_wrongtype_fields", {"shard_wrongtype_fields", "error"});
+  c.push_back({"merge_baseline_wrongtype",
+               {"suite", "merge", in + "shard_ok", "--report", out + "merged", "--baseline",
+                in + "baseline_wrongtype.json"},
+               {"runs[0].completion"}});
+  c.push_back({"merge_baseline_overflow",
+               {"suite", "merge", in + "shard_ok", "--report", out + "merged", "--baseline",
+                in + "baseline_overflow.json"},
+               {"baseline_overflow.json"}});
+  c.push_back({"merge_unwritable_report",
+               {"suite", "merge", in + "shard_ok", "--report", unwritable + "merged"},
+               {"plainfile", "merged"}});
   merge("file", in + "garbage.bin", {"garbage.bin"});
   // stress INPUT --report DIR
   auto stress = [&](const std::string& name, const std::string& input,
@@ -255,21 +283,6 @@ std::vector<Case> Cases() {
   shake("unwritable", in + "kitti3", {"plainfile", "shaken"}, "1", unwritable + "shaken");
   shake("exists", in + "kitti3", {"exists", "plainfile"}, "1", out + "plainfile");
   return c;
-}
-
-// Cases that fail today, with the module that owns the fix (issue 6 report). Such a case is
-// still run; while it fails it is reported as skipped with its problems, once fixed it passes.
-const std::map<std::string, std::string>& OpenCases() {
-  static const std::map<std::string, std::string> open = {
-      {"run_unwritable_stats",
-       "slamcore (tools/abslam/cmd_run.cc): TRAJ.txt is written before STATS.csv fails"},
-      {"suite_unwritable_report", "suite (tools/suite): filesystem_error escapes as exit 3"},
-      {"merge_wrongtype_record",
-       "suite (tools/suite/suite.cc, report.cc): mistyped record fields escape as "
-       "json::type_error, exit 3"},
-      {"shake_unwritable", "suite (sim/shake/shake.cc): filesystem_error escapes as exit 3"},
-  };
-  return open;
 }
 
 class BadInput : public ::testing::TestWithParam<Case> {};
@@ -318,9 +331,6 @@ TEST_P(BadInput, ExitsTwoNamesTheProblemLeavesNothing) {
   std::string text = cmd + "\n";
   for (const auto& p : problems) text += "  - " + p + "\n";
   text += r.Describe().substr(0, 1500);
-  const auto open = OpenCases().find(c.name);
-  if (open != OpenCases().end())
-    GTEST_SKIP() << "open finding, owner " << open->second << ":\n" << text;
   ADD_FAILURE() << text;
 }
 

@@ -52,8 +52,8 @@ struct Fault {
   // Applies the fault to a KITTI folder; returns the index (in the faulty folder's times.txt)
   // of the first clean frame after the fault, or -1 when no clean frame follows.
   int (*apply)(const fs::path& seq);
-  size_t missing_rows_allowed = 0;   // a reader may drop an out-of-order frame
-  const char* open_owner = nullptr;  // fails today: reported as skipped, with the owner of the fix
+  size_t missing_rows_allowed = 0;  // a reader may drop an out-of-order frame
+  const char* warning = nullptr;    // must be logged (the fault is reported, not hidden)
 };
 
 int DropFrames(const fs::path& seq) {  // frames 25..29 vanish: a 0.5 s gap
@@ -136,12 +136,11 @@ TEST_P(Faults, RunKeepsGoingRecordsStatesAndResumesWithinOneSecond) {
                  (dir / "traj.txt").string(), "--stats", (dir / "stats.csv").string()},
                 dir, 600.0);
   ASSERT_TRUE(r.exited) << r.Describe();
-  if (r.code != 0 && p.fault.open_owner != nullptr) {
-    GTEST_SKIP() << "open finding, owner " << p.fault.open_owner
-                 << ": run stopped on the fault: " << r.Describe();
-  }
   ASSERT_EQ(r.code, 0) << "run stopped on the fault: " << r.Describe();
   EXPECT_TRUE(fs::exists(dir / "traj.txt"));
+  if (p.fault.warning != nullptr) {
+    EXPECT_NE((r.err + r.out).find(p.fault.warning), std::string::npos) << r.Describe();
+  }
   const std::vector<StatsRow> rows = ReadStats((dir / "stats.csv").string());
   // One row per input frame: a skipped (unreadable, out-of-order) frame is recorded, not dropped.
   EXPECT_GE(rows.size() + p.fault.missing_rows_allowed, times.size())
@@ -177,10 +176,10 @@ TEST_P(Faults, RunKeepsGoingRecordsStatesAndResumesWithinOneSecond) {
 std::vector<Param> Params() {
   const std::vector<Fault> faults = {{"dropped_frames", DropFrames},
                                      {"repeated_frames", RepeatFrames},
+                                     // The reader skips the isolated out-of-order
+                                     // row (slam/io OpenSequence): one row fewer.
                                      {"swapped_timestamps", SwapTimestamps, 1,
-                                      "featio (slam/io/sequence.cc AddFrame): a timestamp out of "
-                                      "order ends run with exit 2; issue 6 "
-                                      "wants the frame skipped with a warning and run to go on"},
+                                      "times.txt:27: timestamp 2.593620000 s is not after"},
                                      {"black_frame", BlackFrame},
                                      {"exposure_jump", ExposureJump},
                                      {"corrupt_png", CorruptPng},
