@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/writer/png_encoder.h"
 #include "sim/writer/sha256.h"
 #include "slam/util/error.h"
 
@@ -123,10 +124,11 @@ void SequenceWriter::EncoderLoop() {
     std::exception_ptr error;
     try {
       std::vector<uchar> png;
-      // Huffman-only: sensor noise defeats LZ77 matching anyway; ~35% faster and smaller here.
-      if (!cv::imencode(".png", job.image, png,
-                        {cv::IMWRITE_PNG_COMPRESSION, options_.png_compression,
-                         cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY})) {
+      if (options_.fast_png) {
+        png = EncodePng(job.image);
+      } else if (!cv::imencode(".png", job.image, png,
+                               {cv::IMWRITE_PNG_COMPRESSION, options_.png_compression,
+                                cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY})) {
         throw std::runtime_error("PNG encoding failed for " + job.rel_path);
       }
       hash = Sha256Hex(png.data(), png.size());
