@@ -11,9 +11,12 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   libcairo2-dev libssl-dev
   parallel
+  # CI checks (tools/ci/checks.sh, run by tools/test.sh): the sanitizer + libFuzzer build (clang
+  # and its runtime libraries), clang-format and clang-tidy (version 14, pinned in .clang-format).
+  clang libclang-rt-14-dev clang-format clang-tidy
 )
-# Optional extras: pass --with-extras for the report screenshot check and fuzzing.
-EXTRAS=(chromium clang libclang-rt-14-dev clang-format clang-tidy)
+# Optional extras: pass --with-extras for the report screenshot check (headless browser).
+EXTRAS=(chromium)
 if [[ "${1:-}" == "--with-extras" ]]; then PACKAGES+=("${EXTRAS[@]}"); fi
 
 missing=()

@@ -1,13 +1,45 @@
 #!/usr/bin/env bash
-# One command for a fresh Debian 12 machine: install dependencies, build, run the tests.
-# Default labels: unit + scenario (short rendered runs). ABSLAM_TEST_LABELS overrides,
-# e.g. ABSLAM_TEST_LABELS=full for the long suite.
-set -euo pipefail
+# One command for a fresh Debian 12 machine (and CI, through .ci/run): install dependencies,
+# build, run the tests, then the hardening checks of tools/ci/checks.sh (include layering,
+# clang-format and clang-tidy on changed files, the ASan+UBSan build running the unit tests,
+# 20 s of fuzzing per target). Any failure fails the command (exit 1; 2 when setup fails).
+# Default test labels: unit + scenario (short rendered runs). ABSLAM_TEST_LABELS overrides,
+# e.g. ABSLAM_TEST_LABELS=full for the long suite. ABSLAM_CHECKS selects the checks
+# ("include format asan tidy fuzz" by default; "none" skips them). Per-step wall times and the
+# load average are printed at the end. docs/ci.md explains each step.
+set -uo pipefail
 cd "$(dirname "$0")/.."
-bash tools/install-deps.sh
+t_all=$SECONDS
+load_start=$(cut -d' ' -f1-3 /proc/loadavg)
+bash tools/install-deps.sh || { echo "test: installing the dependencies failed" >&2; exit 2; }
 BUILD_DIR=${BUILD_DIR:-build}
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${ABSLAM_CMAKE_ARGS:-} >/dev/null
-cmake --build "$BUILD_DIR" -j"$(nproc)"
-LABELS=${ABSLAM_TEST_LABELS:-'unit|scenario'}
-cd "$BUILD_DIR"
-ctest --output-on-failure -L "$LABELS" -j"$(nproc)" --timeout 1200
+JOBS=${ABSLAM_CI_JOBS:-$(nproc)}
+declare -a names times results
+failed=0
+step() {
+  local name=$1 t0=$SECONDS rc=0
+  shift
+  echo "=== test: $name"
+  "$@" || rc=$?
+  names+=("$name")
+  times+=($((SECONDS - t0)))
+  if [[ $rc -eq 0 ]]; then results+=("ok"); else results+=("FAILED ($rc)"); failed=1; fi
+  return $rc
+}
+configure_and_build() {
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${ABSLAM_CMAKE_ARGS:-} >/dev/null &&
+    cmake --build "$BUILD_DIR" -j"$JOBS"
+}
+run_tests() {
+  (cd "$BUILD_DIR" && ctest --output-on-failure -L "${ABSLAM_TEST_LABELS:-unit|scenario}" -j"$JOBS" --timeout 1200)
+}
+if step build configure_and_build; then
+  step ctest run_tests
+fi
+if [[ "${ABSLAM_CHECKS:-}" != "none" ]]; then
+  step checks bash tools/ci/checks.sh
+fi
+echo "=== test: summary ($(nproc) cores; load average at start $load_start, at end $(cut -d' ' -f1-3 /proc/loadavg))"
+for i in "${!names[@]}"; do printf '  %-8s %5d s  %s\n' "${names[$i]}" "${times[$i]}" "${results[$i]}"; done
+printf '  %-8s %5d s\n' total $((SECONDS - t_all))
+exit $failed

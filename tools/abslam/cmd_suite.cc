@@ -38,7 +38,8 @@ void AddRunnerFlags(CLI::App* app, suite::RunnerOptions* r) {
       ->capture_default_str();
   app->add_option("--cache", r->cache_dir, "cache folder for generated / shaken sequences")
       ->capture_default_str();
-  app->add_option("--timeout", r->job_timeout_s, "time limit per job step in seconds; a job over it is killed")
+  app->add_option("--timeout", r->job_timeout_s,
+                  "time limit per job step in seconds; a job over it is killed")
       ->capture_default_str();
   app->add_flag("--resume", r->resume, "keep the results of jobs that completed in an earlier run");
   app->add_option("--abslam", r->abslam_exe, "program whose generate/run/eval/shake are called")
@@ -52,18 +53,24 @@ Command AddSuite(CLI::App& parent) {
   auto merge = std::make_shared<suite::MergeOptions>();
   auto merge_dirs = std::make_shared<std::vector<std::string>>();
   Command cmd;
-  cmd.app = parent.add_subcommand(
-      "suite", "generate -> run -> eval for every scenario x mode, compare with the baseline, write the report");
+  cmd.app = parent.add_subcommand("suite",
+                                  "generate -> run -> eval for every scenario x mode, compare with "
+                                  "the baseline, write the report");
   CLI::App* app = cmd.app;
   opts->runner.parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app->add_option("scenarios", opts->inputs, "scenario files or folders (default: scenarios/)");
   app->add_option("--modes", opts->modes, "comma-separated SLAM modes")->capture_default_str();
-  app->add_option("--baseline", opts->baseline, "baseline file (default: scenarios/baseline.json if present)");
-  app->add_flag("--no-baseline", opts->no_baseline, "compare with no baseline (short or partial runs)");
-  app->add_flag("--update-baseline", opts->update_baseline, "rewrite the baseline from these results");
+  app->add_option("--baseline", opts->baseline,
+                  "baseline file (default: scenarios/baseline.json if present)");
+  app->add_flag("--no-baseline", opts->no_baseline,
+                "compare with no baseline (short or partial runs)");
+  app->add_flag("--update-baseline", opts->update_baseline,
+                "rewrite the baseline from these results");
   app->add_option("--shard", opts->shard, "run only share K of N of the jobs, e.g. 2/4");
-  app->add_option("--duration", opts->duration_s, "cut every scenario to this many seconds (generate --duration)");
-  app->add_flag("--keep-going", opts->keep_going, "run the valid scenarios when some fail validation (exit 2)");
+  app->add_option("--duration", opts->duration_s,
+                  "cut every scenario to this many seconds (generate --duration)");
+  app->add_flag("--keep-going", opts->keep_going,
+                "run the valid scenarios when some fail validation (exit 2)");
   AddRunnerFlags(app, &opts->runner);
 
   CLI::App* m = app->add_subcommand("merge", "combine shard reports into one report");

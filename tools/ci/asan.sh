@@ -1,27 +1,30 @@
 #!/usr/bin/env bash
-# ASan + UBSan build of the unit-labelled tests (and what they run, e.g. build-asan/abslam) in
-# build-asan, then `ctest -L unit` there. Any sanitizer report fails: UBSan halts on the first
-# error, ASan/LSan exit non-zero, and the log is also searched for reports a test swallowed.
-# BUILD_DIR (default build-asan) and ABSLAM_ASAN_TARGETS (default: tools/ci/unit-targets.sh) adjust it.
+# ASan + UBSan (clang) build in build-asan, ONE `cmake --build -jN` of: the unit-labelled test
+# executables (tools/ci/unit-targets.sh), the abslam program they drive, and the libFuzzer targets
+# (built here so that tools/ci/fuzz.sh only runs them). Then `ctest -L unit` there. Any sanitizer
+# report fails: UBSan and ASan halt on the first error, LSan exits non-zero, and the log is also
+# searched for reports from children whose exit status a test did not check.
+# BUILD_DIR (default build-asan), ABSLAM_CI_JOBS (default: cores) and ABSLAM_ASAN_TARGETS
+# (default: the unit tests) adjust it.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 BUILD_DIR=${BUILD_DIR:-build-asan}
 JOBS=${ABSLAM_CI_JOBS:-$(ci_cores)}
-# -O1: sanitizer builds compile and run faster than -O3 and keep usable stacks; asserts stay on.
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" \
-  -DCMAKE_C_FLAGS_RELEASE="-O1 -g1" -DABSLAM_SANITIZE=ON -DABSLAM_BUILD_BENCHMARKS=OFF \
-  -DABSLAM_BUILD_TESTS=ON >/dev/null
+ci_configure_sanitize "$BUILD_DIR"
 mapfile -t targets < <(if [[ -n "${ABSLAM_ASAN_TARGETS:-}" ]]; then tr ' ,' '\n\n' <<<"$ABSLAM_ASAN_TARGETS"; else bash tools/ci/unit-targets.sh; fi)
-echo "asan: building ${#targets[@]} test target(s) in $BUILD_DIR: ${targets[*]}"
-cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}"
+fuzz=()
+for t in $(ci_fuzz_targets); do fuzz+=("fuzz_$t"); done
+echo "asan: one build of ${#targets[@]} test target(s), abslam and ${#fuzz[@]} fuzz target(s) in $BUILD_DIR (-j$JOBS)"
+t0=$SECONDS
+cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}" abslam "${fuzz[@]}"
+echo "asan: build took $((SECONDS - t0)) s"
 
-export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
-export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-export LSAN_OPTIONS="suppressions=$ROOT/tools/ci/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+ci_sanitizer_env
 log="$BUILD_DIR/ctest-asan.log"
 status=0
+t0=$SECONDS
 (cd "$BUILD_DIR" && ctest --output-on-failure -L unit -j"$JOBS" --timeout 1200) 2>&1 | tee "$log" || status=1
-# Reports from children whose exit status a test did not check.
+echo "asan: ctest took $((SECONDS - t0)) s"
 if grep -E -q 'ERROR: (AddressSanitizer|LeakSanitizer)|runtime error: ' "$log"; then
   echo "asan: sanitizer report(s) in the test output:"
   grep -E -n 'ERROR: (AddressSanitizer|LeakSanitizer)|runtime error: ' "$log" | head -20

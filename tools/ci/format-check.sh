@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # clang-format check (the version pinned in .clang-format: 14) on C++ files changed vs the
 # merge base, or on every tracked file when there is no base (tools/ci/common.sh). Exit 1 when a
-# file would be reformatted; the fix is `clang-format -i FILE`.
+# file would be reformatted; the fix is `clang-format-14 -i FILE` (tools/ci/format-all.sh: all).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 FORMAT=${CLANG_FORMAT:-clang-format-14}

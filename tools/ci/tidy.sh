@@ -3,7 +3,7 @@
 # and sim/ changed vs the merge base; with no base, on every .cc there. At most
 # ABSLAM_TIDY_MAX_FILES files (default 40) and ABSLAM_TIDY_BUDGET_S seconds (default 420) so the
 # step fits in CI; files left out are listed. Needs a compile_commands.json: BUILD_DIR (default
-# build-asan, which tools/ci/asan.sh configures; configured here when missing).
+# build-asan, the clang tree tools/ci/asan.sh configures; configured here when missing).
 # Exit 1 on any bugprone-*/performance-* finding (WarningsAsErrors).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
@@ -13,9 +13,7 @@ command -v "$TIDY" >/dev/null || TIDY=clang-tidy
 MAX_FILES=${ABSLAM_TIDY_MAX_FILES:-40}
 BUDGET_S=${ABSLAM_TIDY_BUDGET_S:-420}
 JOBS=${ABSLAM_CI_JOBS:-$(ci_cores)}
-if [[ ! -f "$BUILD_DIR/compile_commands.json" ]]; then
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DABSLAM_BUILD_BENCHMARKS=OFF >/dev/null
-fi
+[[ -f "$BUILD_DIR/compile_commands.json" ]] || ci_configure_sanitize "$BUILD_DIR"
 mapfile -t files < <(ci_cxx_files slam sim | grep -E '\.cc$' || true)
 echo "tidy: $(ci_scope): ${#files[@]} .cc file(s) in slam/ and sim/"
 if [[ ${#files[@]} -gt $MAX_FILES ]]; then

@@ -1,9 +1,10 @@
 // Determinism (issue 6): `run --deterministic` twice gives byte-identical TRAJ.txt and STATS.csv
 // (all columns but the timing column track_ms) in both modes, on a real KITTI slice and on a
 // generated sequence; `generate` twice gives byte-identical sequence files; the threaded runner
-// stays within a tolerance of the deterministic one (completion and ATE against ground truth).
+// stays within margins of the deterministic one, both judged against ground truth (see below).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -68,10 +69,52 @@ nlohmann::json Eval(const fs::path& gt, const fs::path& traj, const fs::path& di
   return nlohmann::json::parse(ReadAll(json));
 }
 
-// Two deterministic runs per mode are identical (asserted); the threaded run is close to them
-// (returned: "" when it is, else what differs).
-std::string CheckSequence(const fs::path& seq, const fs::path& gt, const fs::path& dir,
-                          const std::string& mode) {
+// The threaded runner maps on its own thread, so which frames become keyframes depends on the
+// scheduler: its result is one sample of a distribution, never a fixed value, and no pose-by-pose
+// or byte comparison can hold. It is judged like any SLAM run, against ground truth (abslam eval,
+// Sim(3)-aligned), with margins wider than that spread:
+//   completion >= deterministic - kCompletionMargin  and  ATE % <= deterministic + kAteMargin,
+// and only where the deterministic run is itself healthy (completion >= kHealthyCompletion, the
+// suite's pass bar, tools/suite/results.h kMinCompletion): on a sequence the SLAM barely tracks,
+// the threaded result swings between lost and fine and says nothing about the runner.
+// Spread measured on 2026-12-12 with the machine at load 10 (6 threaded runs each): KITTI slice
+// ATE 0.79..0.89 % (deterministic 0.83 / 0.86 %), completion identical; generated sequence, ab,
+// ATE 1.1..2.1 % (deterministic 0.52 %), completion 1.0; orb is not healthy there (0.435 lost
+// half-way) and swung from 0.30 to 1.0. A miss is run once more: a real regression misses twice,
+// a one-in-N scheduling outlier does so with probability 1/N^2.
+constexpr double kHealthyCompletion = 0.9;
+constexpr double kCompletionMargin = 0.10;
+constexpr double kAteMargin = 2.5;  // percentage points of the path length
+
+struct Quality {
+  double completion = 0.0;
+  double ate_pct = 1e9;  // no figure = worst
+};
+
+Quality QualityOf(const nlohmann::json& j) {
+  Quality q;
+  q.completion = j.value("completion", 0.0);
+  if (j.contains("ate_pct") && j["ate_pct"].is_number()) q.ate_pct = j["ate_pct"].get<double>();
+  return q;
+}
+
+// "" when the threaded run is within the margins of the deterministic one, else what is not.
+std::string ThreadedMiss(const std::string& mode, const Quality& det, const Quality& thr) {
+  std::ostringstream miss;
+  if (thr.completion < det.completion - kCompletionMargin) {
+    miss << mode << ": threaded completion " << thr.completion << " < deterministic "
+         << det.completion << " - " << kCompletionMargin << "; ";
+  }
+  if (thr.ate_pct > det.ate_pct + kAteMargin) {
+    miss << mode << ": threaded ATE " << thr.ate_pct << " % > deterministic " << det.ate_pct
+         << " % + " << kAteMargin << "; ";
+  }
+  return miss.str();
+}
+
+// Two deterministic runs per mode are identical; the threaded run is within the margins above.
+void CheckSequence(const fs::path& seq, const fs::path& gt, const fs::path& dir,
+                   const std::string& mode) {
   SCOPED_TRACE(seq.string() + " mode " + mode);
   const RunOutput a = Run(seq, dir, mode, true, mode + "-det1");
   const RunOutput b = Run(seq, dir, mode, true, mode + "-det2");
@@ -79,34 +122,26 @@ std::string CheckSequence(const fs::path& seq, const fs::path& gt, const fs::pat
   EXPECT_EQ(a.traj, b.traj) << "TRAJ.txt differs between two --deterministic runs";
   EXPECT_EQ(a.stats, b.stats)
       << "STATS.csv (without track_ms) differs between two --deterministic runs";
-  (void)Run(seq, dir, mode, false, mode + "-threaded");
-  if (a.traj.empty()) return "";  // nothing tracked deterministically: nothing to compare with
-  const nlohmann::json det = Eval(gt, dir / ("traj-" + mode + "-det1.txt"), dir, mode + "-det");
-  const nlohmann::json thr = Eval(gt, dir / ("traj-" + mode + "-threaded.txt"), dir, mode + "-thr");
-  const double c_det = det.value("completion", 0.0), c_thr = thr.value("completion", 0.0);
-  // Tolerance: the threaded runner may map a little later (fewer keyframes at first), not worse.
-  std::ostringstream problems;
-  if (c_thr < c_det - 0.15) {
-    problems << mode << ": threaded completion " << c_thr << " vs deterministic " << c_det << "\n";
-  }
-  if (det.contains("ate_pct") && thr.contains("ate_pct")) {
-    const double e_det = det["ate_pct"].get<double>(), e_thr = thr["ate_pct"].get<double>();
-    if (e_thr > 2.0 * e_det + 1.0) {
-      problems << mode << ": threaded ATE " << e_thr << " % vs deterministic " << e_det << " %\n";
+  const Quality det = QualityOf(Eval(gt, dir / ("traj-" + mode + "-det1.txt"), dir, mode + "-det"));
+  ::testing::Test::RecordProperty(mode + "_det_completion", std::to_string(det.completion));
+  ::testing::Test::RecordProperty(mode + "_det_ate_pct", std::to_string(det.ate_pct));
+  std::string miss;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    const std::string tag = mode + "-threaded" + std::to_string(attempt);
+    const RunOutput t = Run(seq, dir, mode, false, tag);
+    EXPECT_FALSE(t.stats.empty()) << "the threaded run wrote no STATS.csv";
+    const Quality thr = QualityOf(Eval(gt, dir / ("traj-" + tag + ".txt"), dir, tag));
+    std::printf("%s: threaded run %d: completion %.3f, ATE %.3f %% (deterministic %.3f, %.3f %%)\n",
+                mode.c_str(), attempt, thr.completion, thr.ate_pct, det.completion, det.ate_pct);
+    if (det.completion < kHealthyCompletion) {
+      std::printf("%s: deterministic completion %.3f < %.2f: threaded run not judged\n",
+                  mode.c_str(), det.completion, kHealthyCompletion);
+      return;
     }
+    miss = ThreadedMiss(mode, det, thr);
+    if (miss.empty()) return;
   }
-  return problems.str();
-}
-
-// The threaded runner's distance from the deterministic one depends on scheduling (a loaded
-// machine starves the mapping thread): a miss is reported as an open finding (owner slamcore),
-// while the byte-identity checks above always fail hard.
-void ReportThreaded(const std::string& problems) {
-  if (!problems.empty()) {
-    GTEST_SKIP() << "open finding, owner slamcore (slam/system threaded runner): threaded run "
-                    "outside the tolerance of the deterministic one:\n"
-                 << problems;
-  }
+  ADD_FAILURE() << "the threaded runner missed the margins twice: " << miss;
 }
 
 class DeterminismKitti : public ::testing::TestWithParam<std::string> {};
@@ -114,10 +149,8 @@ class DeterminismKitti : public ::testing::TestWithParam<std::string> {};
 TEST_P(DeterminismKitti, TwoDeterministicRunsAreByteIdentical) {
   const fs::path dir = FreshDir("determinism-kitti-" + GetParam());
   CopyKittiSlice(dir / "seq", 0, 40);
-  const std::string threaded =
-      CheckSequence(dir / "seq", dir / "seq" / "groundtruth.txt", dir, GetParam());
+  CheckSequence(dir / "seq", dir / "seq" / "groundtruth.txt", dir, GetParam());
   if (!HasFailure()) fs::remove_all(dir);
-  ReportThreaded(threaded);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, DeterminismKitti, ::testing::Values("ab", "orb"));
@@ -155,12 +188,10 @@ TEST(DeterminismGenerated, GenerateTwiceThenRunTwiceInBothModes) {
       EXPECT_TRUE(it->second == bytes) << name << " differs between two generates";
     }
   }
-  std::string threaded;
   for (const char* mode : {"ab", "orb"}) {
-    threaded += CheckSequence(dir / "seq1", dir / "seq1" / "groundtruth.txt", dir, mode);
+    CheckSequence(dir / "seq1", dir / "seq1" / "groundtruth.txt", dir, mode);
   }
   if (!HasFailure()) fs::remove_all(dir);
-  ReportThreaded(threaded);
 }
 
 }  // namespace
