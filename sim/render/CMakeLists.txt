@@ -10,6 +10,7 @@ abslam_module(NAME sim_render
     procedural.cc
     scene_loader.cc
     scene_renderer.cc
+    sensor_encode.cc
     synthetic_road.cc
   DEPS PkgConfig::OSMESA assimp::assimp yaml-cpp ${OpenCV_LIBS} Eigen3::Eigen slam_geometry
        slam_util spdlog::spdlog)

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -36,17 +37,23 @@ constexpr float kCellM = 32.f;
 
 struct Batch {
   int material = 0;
+  int rank = 0;  // draw rank of the material (Material::draw_order, then index)
   int64_t cell = 0;
   GLsizei first_index = 0;  // in indices
   GLsizei count = 0;
   Eigen::Vector3f lo, hi;  // bounding box, world
 };
 
+struct DrawItem {
+  int ring;  // 0: nearer than near_ring_m, 1: beyond
+  int rank;
+  float dist;  // camera to the nearest point of the batch box, metres
+  int batch;
+};
+
 constexpr double kNearM = 0.05;
 constexpr double kFarM = 1500.0;
 constexpr int kMaxPointLights = 4;
-constexpr int kNoiseWidth = 1024;  // power of two, >= image width for no repeats
-constexpr int kNoiseHeight = 512;
 constexpr int kAeDownsample = 8;
 constexpr int kMaxGather = 16;  // sub-frames the reprojection blur traces
 
@@ -87,13 +94,19 @@ struct GlRenderer::Impl {
   Program sky[2], particle[2];  // [fused]
   Program accum, resolve, depth;
   std::map<int, Program> gather;  // by sub-frame count, compiled on first use
-  ColorTarget scene_target, accum_target, out_grey, out_rgba, depth_target, ae_target;
+  // out_linear (grey): linear radiance, encoded on the CPU (sensor_encode.h); out_rgba: the
+  // GLSL sensor's 8-bit BGR output.
+  ColorTarget scene_target, accum_target, out_linear, out_rgba, depth_target, ae_target;
   GLuint last_tex = 0;  // float texture holding the last linear exposure
   std::vector<Batch> batches;
+  std::vector<DrawItem> draw_items;  // per-frame scratch of DrawScene
+  std::vector<GLsizei> draw_counts;
+  std::vector<const void*> draw_offsets;
+  float near_ring_m = 0.f;
   std::vector<Material> materials;
   std::vector<GLuint> textures;
   Appearance appearance;
-  bool programs_night = false, programs_wet = false;
+  bool programs_night = false, programs_wet = false, programs_snow = false;
   std::vector<PointLight> lamps;
   Eigen::Matrix4d projection;
   float max_distance_m = 400.f;
@@ -106,7 +119,7 @@ struct GlRenderer::Impl {
         w(cam.width),
         h(cam.height) {
     projection = ProjectionFromPinhole(camera, kNearM, kFarM);
-    MakePrograms(false, false);
+    MakePrograms(false, false, false);
     accum.Make(Defines(), shaders::kFullscreenVertex, shaders::kAccumulateFragment);
     resolve.Make(Defines(), shaders::kFullscreenVertex, shaders::kResolveFragment);
     depth.Make(Defines(), shaders::kDepthVertex, shaders::kDepthFragment);
@@ -115,8 +128,11 @@ struct GlRenderer::Impl {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     accum_target = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
-    out_grey = MakeTarget(w, h, GL_R8, GL_RED, GL_UNSIGNED_BYTE, true);
-    out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, true);
+    if (grey) {
+      out_linear = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
+    } else {
+      out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, true);
+    }
     depth_target = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
     ae_target = MakeTarget(std::max(1, w / kAeDownsample), std::max(1, h / kAeDownsample),
                            GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
@@ -138,9 +154,9 @@ struct GlRenderer::Impl {
     }
   }
 
-  void MakePrograms(bool night, bool wet) {
-    const std::string lights =
-        Defines() + (night ? "#define PIXEL_LIGHTS 1\n" : "") + (wet ? "#define WET 1\n" : "");
+  void MakePrograms(bool night, bool wet, bool snow) {
+    const std::string lights = Defines() + (night ? "#define PIXEL_LIGHTS 1\n" : "") +
+                               (wet ? "#define WET 1\n" : "") + (snow ? "#define SNOW 1\n" : "");
     for (int fused = 0; fused < 2; ++fused) {
       const std::string f = fused ? "#define FUSED 1\n" : "";
       for (int alpha = 0; alpha < 2; ++alpha) {
@@ -152,25 +168,15 @@ struct GlRenderer::Impl {
     }
     programs_night = night;
     programs_wet = wet;
+    programs_snow = snow;
   }
 
-  // Standard normal values (own Box-Muller on a fixed mt19937: identical on every build),
-  // stored as 8-bit snorm in units of 1/32 (range +-3.97): 1 MB, cache friendly.
+  // The sensor's standard normal table (sensor_encode.h), for the GLSL sensor.
   void MakeNoise() {
-    std::mt19937 rng(20240607u);
-    std::vector<int8_t> values(static_cast<size_t>(kNoiseWidth) * kNoiseHeight * 2);
-    for (size_t i = 0; i < values.size(); i += 2) {
-      const double u1 = (rng() + 0.5) / 4294967296.0, u2 = (rng() + 0.5) / 4294967296.0;
-      const double r = std::sqrt(-2.0 * std::log(u1));
-      for (int k = 0; k < 2; ++k) {
-        const double g = r * (k == 0 ? std::cos(2 * M_PI * u2) : std::sin(2 * M_PI * u2));
-        values[i + k] = static_cast<int8_t>(std::clamp(std::lround(g * 32.0), -127L, 127L));
-      }
-    }
     glGenTextures(1, &noise_tex);
     glBindTexture(GL_TEXTURE_2D, noise_tex);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RG8_SNORM, kNoiseWidth, kNoiseHeight, 0, GL_RG, GL_BYTE,
-                 values.data());
+                 NoiseTable().data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
@@ -185,7 +191,7 @@ struct GlRenderer::Impl {
     glDeleteTextures(1, &noise_tex);
     if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     for (ColorTarget* t :
-         {&scene_target, &accum_target, &out_grey, &out_rgba, &depth_target, &ae_target}) {
+         {&scene_target, &accum_target, &out_linear, &out_rgba, &depth_target, &ae_target}) {
       glDeleteFramebuffers(1, &t->fbo);
       glDeleteTextures(1, &t->tex);
       if (t->depth_rb) glDeleteRenderbuffers(1, &t->depth_rb);
@@ -338,28 +344,51 @@ struct GlRenderer::Impl {
     }
   }
 
+  // Visible batches in draw order: near ring first (so that near surfaces hide what lies
+  // behind them before it is shaded: llvmpipe tests depth before shading), then by material
+  // rank, then near to far within a material.
+  void VisibleBatches(const Eigen::Matrix4f& clip_from_world, const Eigen::Vector3f& cam_pos,
+                      std::vector<DrawItem>* items) const {
+    items->clear();
+    for (size_t i = 0; i < batches.size(); ++i) {
+      const Batch& b = batches[i];
+      if (!BoxVisible(clip_from_world, b.lo, b.hi, cam_pos, max_distance_m)) continue;
+      const float dist = (cam_pos.cwiseMax(b.lo).cwiseMin(b.hi) - cam_pos).norm();
+      items->push_back({dist < near_ring_m ? 0 : 1, b.rank, dist, static_cast<int>(i)});
+    }
+    std::sort(items->begin(), items->end(), [](const DrawItem& a, const DrawItem& b) {
+      if (a.ring != b.ring) return a.ring < b.ring;
+      if (a.rank != b.rank) return a.rank < b.rank;
+      if (a.dist != b.dist) return a.dist < b.dist;
+      return a.batch < b.batch;
+    });
+  }
+
   void DrawScene(const Rigid3d& world_from_cam, const Eigen::Matrix4f& clip_from_world,
                  bool depth_only, bool fused) {
     const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
     glBindVertexArray(vao);
-    std::vector<GLsizei> counts;
-    std::vector<const void*> offsets;
+    VisibleBatches(clip_from_world, cam_pos, &draw_items);
+    std::vector<GLsizei>& counts = draw_counts;
+    std::vector<const void*>& offsets = draw_offsets;
     for (int pass = 0; pass < (depth_only ? 1 : 2); ++pass) {
       Program& prog = depth_only ? depth : scene[fused][pass];
       Uniforms& u = prog.u;
       bool used = false;
-      for (size_t i = 0; i < batches.size();) {
-        const int material = batches[i].material;
+      for (size_t i = 0; i < draw_items.size();) {
+        const int ring = draw_items[i].ring;
+        const int material = batches[draw_items[i].batch].material;
         counts.clear();
         offsets.clear();
-        for (; i < batches.size() && batches[i].material == material; ++i) {
-          const Batch& b = batches[i];
-          if (!BoxVisible(clip_from_world, b.lo, b.hi, cam_pos, max_distance_m)) continue;
+        for (; i < draw_items.size() && draw_items[i].ring == ring &&
+               batches[draw_items[i].batch].material == material;
+             ++i) {
+          const Batch& b = batches[draw_items[i].batch];
           counts.push_back(b.count);
           offsets.push_back(reinterpret_cast<const void*>(sizeof(uint32_t) * b.first_index));
         }
         const Material& m = materials[material];
-        if (counts.empty() || (!depth_only && m.alpha_test != (pass == 1))) continue;
+        if (!depth_only && m.alpha_test != (pass == 1)) continue;
         if (!used) {
           glUseProgram(prog.id);
           glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
@@ -505,16 +534,17 @@ struct GlRenderer::Impl {
                     int row1);
 
   // Traces every sub-frame back into the rendered middle pose (kGatherFragment) and encodes.
-  void Gather(const std::vector<Rigid3d>& poses, const ColorTarget& out) {
+  void Gather(const std::vector<Rigid3d>& poses, const ColorTarget& out, bool fused) {
     const Rigid3d& mid = poses[poses.size() / 2];
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
     glViewport(0, 0, w, h);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     const int count = std::min<int>(kMaxGather, static_cast<int>(poses.size()));
-    Program& prog = gather[count];
+    Program& prog = gather[2 * count + (fused ? 1 : 0)];
     if (prog.id == 0) {
-      prog.Make(Defines() + "#define FUSED 1\n#define GATHER_COUNT " + std::to_string(count) + "\n",
+      prog.Make(Defines() + (fused ? "#define FUSED 1\n" : "") + "#define GATHER_COUNT " +
+                    std::to_string(count) + "\n",
                 shaders::kFullscreenVertex, shaders::kGatherFragment);
     }
     glUseProgram(prog.id);
@@ -544,7 +574,7 @@ struct GlRenderer::Impl {
     glUniform2f(u["u_near_far"], float(kNearM), float(kFarM));
     glUniform1i(u["u_src"], 0);
     glUniform1i(u["u_depth"], 2);
-    SetSensor(u);
+    if (fused) SetSensor(u);
     glActiveTexture(GL_TEXTURE2);
     glBindTexture(GL_TEXTURE_2D, scene_target.depth_tex);
     glActiveTexture(GL_TEXTURE1);
@@ -555,12 +585,14 @@ struct GlRenderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
 
-  cv::Mat ReadOutput(bool grey) {
+  cv::Mat ReadOutput() {
     if (grey) {
-      cv::Mat img(h, w, CV_8UC1);
-      glReadPixels(0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, img.data);
-      return img;
+      glBindFramebuffer(GL_FRAMEBUFFER, out_linear.fbo);
+      cv::Mat linear(h, w, CV_32F);
+      glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, linear.data);
+      return EncodeSensorGrey(linear, sensor, camera.cx, camera.cy);
     }
+    glBindFramebuffer(GL_FRAMEBUFFER, out_rgba.fbo);
     cv::Mat img(h, w, CV_8UC4);
     glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, img.data);
     cv::Mat bgr(h, w, CV_8UC3);
@@ -630,6 +662,7 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
         d.batches.back().cell != t.cell) {
       Batch b;
       b.material = t.material;
+      b.rank = rank[t.material];
       b.cell = t.cell;
       b.first_index = static_cast<GLsizei>(indices.size());
       b.lo = Eigen::Vector3f::Constant(1e30f);
@@ -675,9 +708,9 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
   Impl& d = *impl_;
   d.context.MakeCurrent();
   d.appearance = appearance;
-  const bool wet = appearance.wetness > 0.f;
-  if (appearance.night != d.programs_night || wet != d.programs_wet) {
-    d.MakePrograms(appearance.night, wet);
+  const bool wet = appearance.wetness > 0.f, snow = appearance.snow_cover > 0.f;
+  if (appearance.night != d.programs_night || wet != d.programs_wet || snow != d.programs_snow) {
+    d.MakePrograms(appearance.night, wet, snow);
   }
   d.UploadParticles();
 }
@@ -686,7 +719,11 @@ void GlRenderer::SetLamps(const std::vector<PointLight>& lamps) { impl_->lamps =
 
 void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double time_s,
                                     bool reproject, int row0, int row1) {
-  const ColorTarget& out = grey ? out_grey : out_rgba;
+  // Grey: linear radiance into out_linear, the sensor runs on the CPU after read-back (once
+  // per pixel; per fragment it cost a third of the frame on llvmpipe). Colour: the GLSL
+  // sensor writes 8-bit values.
+  const bool cpu_sensor = grey;
+  const ColorTarget& out = cpu_sensor ? out_linear : out_rgba;
   // Rows [row0, row1) only (GL row = image row). The reprojection reads neighbours: its
   // rendered frame covers a margin of rows around the band.
   const bool band = row0 > 0 || row1 < h;
@@ -699,15 +736,15 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
   };
   if (poses.size() == 1) {
     scissor(0);
-    // One pass: scene, sky and particles write the final 8-bit value.
-    RenderSubframe(poses[0], time_s, out, true);
+    // One pass: scene, sky and particles write the output value.
+    RenderSubframe(poses[0], time_s, out, !cpu_sensor);
     last_tex = 0;
   } else if (reproject) {
     scissor(margin);
     RenderSubframe(poses[poses.size() / 2], time_s, scene_target, false);
     last_tex = scene_target.tex;
     scissor(0);
-    Gather(poses, out);
+    Gather(poses, out, !cpu_sensor);
   } else {
     scissor(0);
     RenderLinear(poses, time_s);
@@ -715,9 +752,14 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
     glViewport(0, 0, w, h);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
-    glUseProgram(resolve.id);
-    glUniform1i(resolve.u["u_src"], 0);
-    SetSensor(resolve.u);
+    Program& prog = cpu_sensor ? accum : resolve;  // linear copy, or the GLSL sensor
+    glUseProgram(prog.id);
+    glUniform1i(prog.u["u_src"], 0);
+    if (cpu_sensor) {
+      glUniform1f(prog.u["u_weight"], 1.0f);
+    } else {
+      SetSensor(prog.u);
+    }
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, noise_tex);
     glActiveTexture(GL_TEXTURE0);
@@ -744,7 +786,7 @@ cv::Mat GlRenderer::RenderRows(const std::vector<std::vector<Rigid3d>>& poses_pe
     if (poses_per_band[b].empty()) throw std::invalid_argument("RenderRows: band without poses");
     d.DrawExposure(poses_per_band[b], time_s, reproject, b * d.h / bands, (b + 1) * d.h / bands);
   }
-  return d.ReadOutput(d.grey);
+  return d.ReadOutput();
 }
 
 void GlRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s) {

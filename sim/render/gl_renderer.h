@@ -11,20 +11,11 @@
 
 #include "sim/render/appearance.h"
 #include "sim/render/render_types.h"
+#include "sim/render/sensor_encode.h"
 #include "slam/geometry/camera.h"
 #include "slam/geometry/rigid3.h"
 
 namespace abslam::sim {
-
-struct SensorSettings {
-  float gain = 1.0f;
-  float contrast = 1.0f;
-  float contrast_mean = 0.18f;  // linear level the contrast pulls towards
-  float vignetting = 0.0f;
-  float full_well_electrons = 0.0f;  // 0 = no shot noise
-  float read_sigma = 0.0f;           // grey levels
-  uint32_t seed = 0;
-};
 
 // Clip-from-camera matrix for an OpenCV pinhole: window = (u + 0.5, v + 0.5), w = z.
 Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m, double far_m);

@@ -5,6 +5,10 @@
 //   FUSED         write the final 8-bit sensor value directly (no blur: one pass, no resolve)
 //   ALPHA_TEST    cut-out textures (leaves, fences)
 //   WET           specular highlights of headlights and lamps (rain); dry nights skip them
+//   SNOW          snow cover on up-facing surfaces (per-pixel albedo blend)
+//   Without PIXEL_LIGHTS and SNOW the scene shading is albedo * v_mul + v_add with both terms
+//   (light, specular, emissive, fog, wet darkening) folded per vertex: fewer varyings and
+//   less per-pixel work (fragment shading dominates on llvmpipe).
 #pragma once
 
 namespace abslam::sim::shaders {
@@ -93,12 +97,22 @@ uniform float u_specular;
 uniform float u_mat_snow;
 uniform float u_mat_wet;
 uniform bool u_double_sided;
+#if defined(PIXEL_LIGHTS) || defined(SNOW)
+#define PER_PIXEL_ALBEDO 1
+#endif
 out vec2 v_uv;
+#ifdef PER_PIXEL_ALBEDO
 out C v_light;
 out C v_spec;
 out float v_fog;
 out float v_snow;
 out float v_wet;
+#else
+uniform C u_emissive;
+uniform C u_fog_color;
+out C v_mul;  // shaded = albedo * v_mul + v_add
+out C v_add;
+#endif
 #ifdef PIXEL_LIGHTS
 out vec3 v_pos;
 out vec3 v_normal;
@@ -113,14 +127,23 @@ void main() {
   float wet = u_wetness * u_mat_wet * (1.0 - snow);
   float ks = u_specular + 0.7 * wet;
   float ndl = max(dot(n, u_sun_dir), 0.0);
-  v_light = u_ambient * (0.65 + 0.35 * n.z) + u_sun_color * ndl;
-  v_spec = C(0.0);
+  C light = u_ambient * (0.65 + 0.35 * n.z) + u_sun_color * ndl;
+  C spec = C(0.0);
   if (ks > 0.0 && ndl > 0.0) {
-    v_spec = ks * u_sun_color * pow(max(dot(n, normalize(u_sun_dir + view)), 0.0), mix(20.0, 80.0, wet));
+    spec = ks * u_sun_color * pow(max(dot(n, normalize(u_sun_dir + view)), 0.0), mix(20.0, 80.0, wet));
   }
-  v_fog = exp(-u_fog_density * dist);
+  float fog = exp(-u_fog_density * dist);
+#ifdef PER_PIXEL_ALBEDO
+  v_light = light;
+  v_spec = spec;
+  v_fog = fog;
   v_snow = snow;
   v_wet = wet;
+#else
+  // mix(fog_color, albedo * (1 - 0.45 wet) * light + spec + emissive, fog), expanded.
+  v_mul = light * ((1.0 - 0.45 * wet) * fog);
+  v_add = (spec + u_emissive) * fog + u_fog_color * (1.0 - fog);
+#endif
   v_uv = a_uv * u_uv_scale;
 #ifdef PIXEL_LIGHTS
   v_pos = a_pos;
@@ -131,12 +154,20 @@ void main() {
 )";
 
 inline constexpr const char* kSceneFragment = R"(
+#if defined(PIXEL_LIGHTS) || defined(SNOW)
+#define PER_PIXEL_ALBEDO 1
+#endif
 in vec2 v_uv;
+#ifdef PER_PIXEL_ALBEDO
 in C v_light;
 in C v_spec;
 in float v_fog;
 in float v_snow;
 in float v_wet;
+#else
+in C v_mul;
+in C v_add;
+#endif
 #ifdef PIXEL_LIGHTS
 in vec3 v_pos;
 in vec3 v_normal;
@@ -169,7 +200,12 @@ void main() {
 #endif
     albedo *= TEXC(t);
   }
+#ifndef PER_PIXEL_ALBEDO
+  o_color = OUTPUT(albedo * v_mul + v_add);
+#else
+#ifdef SNOW
   albedo = mix(albedo, C(0.80) * (0.75 + 0.6 * Luma(albedo)), v_snow);
+#endif
   albedo *= 1.0 - 0.45 * v_wet;
   C light = v_light;
   C spec = v_spec;
@@ -206,6 +242,7 @@ void main() {
 #endif
   C col = albedo * light + spec + u_emissive;
   o_color = OUTPUT(mix(u_fog_color, col, v_fog));
+#endif
 }
 )";
 

@@ -1,0 +1,124 @@
+// CPU twin of SensorOut in gl_shaders.h (grey). Four pixels at a time with SSE2 (x86-64
+// baseline, so no -march flags); a scalar loop elsewhere gives the same values.
+#include "sim/render/sensor_encode.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+namespace abslam::sim {
+namespace {
+
+// sRGB encoding, as in the shader: exact toe, three-square-root fit above it.
+inline float Srgb(float x) {
+  x = std::clamp(x, 0.0f, 1.0f);
+  const float s1 = std::sqrt(x), s2 = std::sqrt(s1), s3 = std::sqrt(s2);
+  return x <= 0.0031308f ? 12.92f * x : 0.585122381f * s1 + 0.783140355f * s2 - 0.368262736f * s3;
+}
+
+struct Constants {
+  float gain_contrast, offset, vig_scale, shot_scale, read_sigma;
+};
+
+inline uint8_t EncodeOne(float linear, float vig, float n_shot, float n_read, const Constants& k) {
+  float x = (linear * k.gain_contrast + k.offset) * vig;
+  x = std::max(x, 0.0f);
+  x += n_shot * std::sqrt(x * k.shot_scale);
+  const float e = Srgb(x) * 255.0f + n_read * k.read_sigma + 0.5f;
+  return static_cast<uint8_t>(std::clamp(e, 0.0f, 255.5f));
+}
+
+}  // namespace
+
+const std::vector<int8_t>& NoiseTable() {
+  static const std::vector<int8_t> table = [] {
+    std::mt19937 rng(20240607u);
+    std::vector<int8_t> values(static_cast<size_t>(kNoiseWidth) * kNoiseHeight * 2);
+    for (size_t i = 0; i < values.size(); i += 2) {
+      const double u1 = (rng() + 0.5) / 4294967296.0, u2 = (rng() + 0.5) / 4294967296.0;
+      const double r = std::sqrt(-2.0 * std::log(u1));
+      for (int k = 0; k < 2; ++k) {
+        const double g = r * (k == 0 ? std::cos(2 * M_PI * u2) : std::sin(2 * M_PI * u2));
+        values[i + k] = static_cast<int8_t>(std::clamp(std::lround(g * 32.0), -127L, 127L));
+      }
+    }
+    return values;
+  }();
+  return table;
+}
+
+cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double center_x,
+                         double center_y) {
+  if (linear.type() != CV_32FC1) throw std::invalid_argument("EncodeSensorGrey: expected CV_32F");
+  const int w = linear.cols, h = linear.rows;
+  cv::Mat out(h, w, CV_8UC1);
+  // mix(mean, c * gain, contrast) = c * gain * contrast + mean * (1 - contrast)
+  Constants k;
+  k.gain_contrast = s.gain * s.contrast;
+  k.offset = s.contrast_mean * (1.0f - s.contrast);
+  const double r2 = std::pow(std::max(center_x, w - 1 - center_x), 2) +
+                    std::pow(std::max(center_y, h - 1 - center_y), 2);
+  k.vig_scale = static_cast<float>(s.vignetting / r2);
+  k.shot_scale = s.full_well_electrons > 0 ? s.gain / s.full_well_electrons : 0.0f;
+  k.read_sigma = s.read_sigma;
+  const std::vector<int8_t>& noise = NoiseTable();
+  const int ox = static_cast<int>(s.seed & (kNoiseWidth - 1));
+  const int oy = static_cast<int>((s.seed >> 10) & (kNoiseHeight - 1));
+  std::vector<float> dx2(w);
+  for (int x = 0; x < w; ++x) dx2[x] = static_cast<float>((x - center_x) * (x - center_x));
+  std::vector<float> vig(w), n_shot(w), n_read(w);
+  for (int y = 0; y < h; ++y) {
+    const float dy2 = static_cast<float>((y - center_y) * (y - center_y));
+    const int8_t* nrow = noise.data() + static_cast<size_t>((y + oy) & (kNoiseHeight - 1)) * kNoiseWidth * 2;
+    for (int x = 0; x < w; ++x) {
+      vig[x] = 1.0f - k.vig_scale * (dx2[x] + dy2);
+      const int8_t* n = nrow + 2 * ((x + ox) & (kNoiseWidth - 1));
+      n_shot[x] = n[0] * (1.0f / 32.0f);
+      n_read[x] = n[1] * (1.0f / 32.0f);
+    }
+    const float* src = linear.ptr<float>(y);
+    uint8_t* dst = out.ptr<uint8_t>(y);
+    int x = 0;
+#ifdef __SSE2__
+    const __m128 gc = _mm_set1_ps(k.gain_contrast), off = _mm_set1_ps(k.offset);
+    const __m128 shot = _mm_set1_ps(k.shot_scale), read = _mm_set1_ps(k.read_sigma);
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), toe = _mm_set1_ps(0.0031308f);
+    const __m128 c_toe = _mm_set1_ps(12.92f), c1 = _mm_set1_ps(0.585122381f);
+    const __m128 c2 = _mm_set1_ps(0.783140355f), c3 = _mm_set1_ps(0.368262736f);
+    const __m128 c255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f), top = _mm_set1_ps(255.5f);
+    for (; x + 4 <= w; x += 4) {
+      __m128 v = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(src + x), gc), off),
+                            _mm_loadu_ps(vig.data() + x));
+      v = _mm_max_ps(v, zero);
+      v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(n_shot.data() + x),
+                                   _mm_sqrt_ps(_mm_mul_ps(v, shot))));
+      v = _mm_min_ps(_mm_max_ps(v, zero), one);
+      const __m128 s1 = _mm_sqrt_ps(v), s2 = _mm_sqrt_ps(s1), s3 = _mm_sqrt_ps(s2);
+      const __m128 fit = _mm_sub_ps(_mm_add_ps(_mm_mul_ps(c1, s1), _mm_mul_ps(c2, s2)),
+                                    _mm_mul_ps(c3, s3));
+      const __m128 is_toe = _mm_cmple_ps(v, toe);
+      const __m128 enc = _mm_or_ps(_mm_and_ps(is_toe, _mm_mul_ps(c_toe, v)),
+                                   _mm_andnot_ps(is_toe, fit));
+      __m128 e = _mm_add_ps(_mm_add_ps(_mm_mul_ps(enc, c255),
+                                       _mm_mul_ps(_mm_loadu_ps(n_read.data() + x), read)),
+                            half);
+      e = _mm_min_ps(_mm_max_ps(e, zero), top);
+      const __m128i q = _mm_cvttps_epi32(e);
+      const __m128i q16 = _mm_packs_epi32(q, q);
+      const __m128i q8 = _mm_packus_epi16(q16, q16);
+      const int packed = _mm_cvtsi128_si32(q8);
+      std::memcpy(dst + x, &packed, 4);
+    }
+#endif
+    for (; x < w; ++x) dst[x] = EncodeOne(src[x], vig[x], n_shot[x], n_read[x], k);
+  }
+  return out;
+}
+
+}  // namespace abslam::sim
