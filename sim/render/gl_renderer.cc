@@ -559,15 +559,7 @@ struct GlRenderer::Impl {
       SetVec3(u[("u_trans" + idx).c_str()], mid_from_sub.translation.cast<float>());
     }
     // Sub-frame parameters in [0, 1]; the rendered pose sits at tm.
-    const double tm = double(n / 2) / double(n - 1);
-    for (int k = 0; k < count; ++k) {
-      const double t = count == 1 ? tm : double(k) / double(count - 1);
-      const double l0 = (t - tm) * (t - 1.0) / tm;  // / ((0 - tm) (0 - 1))
-      const double l1 = t * (t - 1.0) / (tm * (tm - 1.0));
-      const double l2 = t * (t - tm) / (1.0 - tm);
-      glUniform3f(u[("u_basis[" + std::to_string(k) + "]").c_str()], float(l0), float(l1),
-                  float(l2));
-    }
+    glUniform1f(u["u_tm"], static_cast<float>(double(n / 2) / double(n - 1)));
     glUniform4f(u["u_intrinsics"], float(camera.fx), float(camera.fy), float(camera.cx),
                 float(camera.cy));
     glUniform2f(u["u_size"], float(w), float(h));

@@ -302,6 +302,8 @@ void main() { o_color = SensorOut(FETCHC(texelFetch(u_src, ivec2(gl_FragCoord.xy
 // Exposure blur by reprojection: every sub-frame pixel is traced back into one rendered frame
 // with that frame's depth (exact camera motion, approximate at occlusion edges), averaged in
 // linear light and encoded. mid_from_sub maps sub-frame camera points into the rendered one.
+// The number of taps adapts to each pixel's image motion: spaced at most ~1 px along the path,
+// up to GATHER_COUNT (the sub-frame count); a still pixel reads itself once.
 inline constexpr const char* kGatherFragment = R"(
 in vec3 v_ray;
 uniform sampler2D u_src;    // rendered frame, linear
@@ -309,8 +311,8 @@ uniform sampler2D u_depth;  // its depth buffer, [0, 1]
 uniform mat3 u_rot[2];      // first and last sub-frame: rendered_from_sub
 uniform vec3 u_trans[2];
 // Each pixel's image path over the exposure is the quadratic through its positions in the
-// first, rendered and last sub-frames; u_basis[k] are the Lagrange weights of sub-frame k.
-uniform vec3 u_basis[GATHER_COUNT];  // GATHER_COUNT is a compile-time constant
+// first (t = 0), rendered (t = u_tm) and last (t = 1) sub-frames.
+uniform float u_tm;
 uniform vec4 u_intrinsics;  // fx, fy, cx, cy
 uniform vec2 u_size;
 uniform vec2 u_near_far;
@@ -333,12 +335,20 @@ void main() {
   vec2 q2 = Project(u_rot[1] * p + w * u_trans[1], uv) + 0.5;
   vec2 q1 = uv + 0.5;
   ivec2 hi = ivec2(u_size) - 1;
+  float path_px = distance(q0, q1) + distance(q1, q2);
+  int taps = clamp(int(ceil(path_px)) + 1, 1, GATHER_COUNT);
+  if (path_px < 0.5) taps = 1;
+  // Lagrange weights of the three positions at parameter t.
+  float tm = u_tm;
+  float step = taps > 1 ? 1.0 / float(taps - 1) : 0.0;
   C sum = C(0.0);
   for (int k = 0; k < GATHER_COUNT; ++k) {
-    vec3 b = u_basis[k];
+    if (k >= taps) break;
+    float t = taps > 1 ? float(k) * step : tm;
+    vec3 b = vec3((t - tm) * (t - 1.0) / tm, t * (t - 1.0) / (tm * (tm - 1.0)), t * (t - tm) / (1.0 - tm));
     sum += FETCHC(texelFetch(u_src, clamp(ivec2(b.x * q0 + b.y * q1 + b.z * q2), ivec2(0), hi), 0));
   }
-  o_color = OUTPUT(sum * (1.0 / float(GATHER_COUNT)));
+  o_color = OUTPUT(sum / float(taps));
 }
 )";
 
