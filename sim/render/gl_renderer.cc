@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -111,6 +112,16 @@ struct GlRenderer::Impl {
   Eigen::Matrix4d projection;
   float max_distance_m = 400.f;
   SensorSettings sensor;
+  RenderTimings timings;
+  std::chrono::steady_clock::time_point mark;  // start of the current timed stage
+
+  // Closes the current stage into *into; with finish, after the GL work queued so far is done.
+  void Lap(double* into, bool finish) {
+    if (finish) glFinish();
+    const auto now = std::chrono::steady_clock::now();
+    *into += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  }
 
   Impl(const PinholeCamera& cam, bool grey_output)
       : camera(cam),
@@ -514,6 +525,8 @@ struct GlRenderer::Impl {
     const float weight = 1.0f / static_cast<float>(poses.size());
     for (const Rigid3d& pose : poses) {
       RenderSubframe(pose, time_s, scene_target, false);
+      ++timings.subframes;
+      Lap(&timings.scene_s, true);
       glBindFramebuffer(GL_FRAMEBUFFER, accum_target.fbo);
       glDisable(GL_DEPTH_TEST);
       glEnable(GL_BLEND);
@@ -526,6 +539,7 @@ struct GlRenderer::Impl {
       glBindVertexArray(empty_vao);
       glDrawArrays(GL_TRIANGLES, 0, 3);
       glDisable(GL_BLEND);
+      Lap(&timings.blur_s, true);
     }
     last_tex = accum_target.tex;
   }
@@ -577,16 +591,21 @@ struct GlRenderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
 
+  // Read-back closes the blur stage (the scene stage was closed after its draws).
   cv::Mat ReadOutput() {
     if (grey) {
       glBindFramebuffer(GL_FRAMEBUFFER, out_linear.fbo);
       cv::Mat linear(h, w, CV_32F);
       glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, linear.data);
-      return EncodeSensorGrey(linear, sensor, camera.cx, camera.cy);
+      Lap(&timings.blur_s, false);
+      cv::Mat img = EncodeSensorGrey(linear, sensor, camera.cx, camera.cy);
+      Lap(&timings.sensor_s, false);
+      return img;
     }
     glBindFramebuffer(GL_FRAMEBUFFER, out_rgba.fbo);
     cv::Mat img(h, w, CV_8UC4);
     glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, img.data);
+    Lap(&timings.blur_s, false);
     cv::Mat bgr(h, w, CV_8UC3);
     const int from_to[] = {0, 0, 1, 1, 2, 2};
     cv::mixChannels(&img, 1, &bgr, 1, from_to, 3);
@@ -707,6 +726,8 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
   d.UploadParticles();
 }
 
+const RenderTimings& GlRenderer::timings() const { return impl_->timings; }
+
 void GlRenderer::SetLamps(const std::vector<PointLight>& lamps) { impl_->lamps = lamps; }
 
 void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double time_s,
@@ -730,10 +751,14 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
     scissor(0);
     // One pass: scene, sky and particles write the output value.
     RenderSubframe(poses[0], time_s, out, !cpu_sensor);
+    ++timings.subframes;
+    Lap(&timings.scene_s, true);
     last_tex = 0;
   } else if (reproject) {
     scissor(margin);
     RenderSubframe(poses[poses.size() / 2], time_s, scene_target, false);
+    ++timings.subframes;
+    Lap(&timings.scene_s, true);
     last_tex = scene_target.tex;
     scissor(0);
     Gather(poses, out, !cpu_sensor);
@@ -773,6 +798,8 @@ cv::Mat GlRenderer::RenderRows(const std::vector<std::vector<Rigid3d>>& poses_pe
   if (poses_per_band.empty()) throw std::invalid_argument("RenderRows: no bands");
   d.context.MakeCurrent();
   d.sensor = sensor;
+  d.mark = std::chrono::steady_clock::now();
+  ++d.timings.exposures;
   const int bands = static_cast<int>(poses_per_band.size());
   for (int b = 0; b < bands; ++b) {
     if (poses_per_band[b].empty()) throw std::invalid_argument("RenderRows: band without poses");
@@ -785,6 +812,7 @@ void GlRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam, double
   Impl& d = *impl_;
   if (world_from_cam.empty()) throw std::invalid_argument("RenderLinear: no sub-frame poses");
   d.context.MakeCurrent();
+  d.mark = std::chrono::steady_clock::now();
   d.RenderLinear(world_from_cam, time_s);
 }
 

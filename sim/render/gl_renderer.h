@@ -20,6 +20,14 @@ namespace abslam::sim {
 // Clip-from-camera matrix for an OpenCV pinhole: window = (u + 0.5, v + 0.5), w = z.
 Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m, double far_m);
 
+// Where exposure time goes, summed over frames (wall seconds of the calling thread, which
+// waits for llvmpipe's rasteriser threads): drawing the scene sub-frames, blurring them
+// (reprojection gather or accumulation, read-back included), and the CPU sensor model.
+struct RenderTimings {
+  double scene_s = 0.0, blur_s = 0.0, sensor_s = 0.0;
+  int64_t exposures = 0, subframes = 0;  // rendered sub-frames (reprojection: 1 per exposure)
+};
+
 class GlRenderer {
  public:
   // Creates the OSMesa context at the camera resolution. grey: 8-bit luminance output and
@@ -56,6 +64,7 @@ class GlRenderer {
   cv::Mat RenderDepth(const Rigid3d& world_from_cam);
 
   int triangle_count() const { return triangle_count_; }
+  const RenderTimings& timings() const;
 
  private:
   struct Impl;

@@ -214,6 +214,8 @@ cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& band
   return img;
 }
 
+const RenderTimings& SceneRenderer::timings() const { return impl_->gl->timings(); }
+
 double SceneRenderer::exposure_factor() const { return impl_->appearance.exposure_factor; }
 
 cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {

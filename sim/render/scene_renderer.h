@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/render/gl_renderer.h"
 #include "sim/render/render_types.h"
 #include "slam/geometry/camera.h"
 #include "slam/geometry/rigid3.h"
@@ -94,6 +95,8 @@ class SceneRenderer {
   double exposure_factor() const;
   // Sub-frames actually rendered for the last exposure (see max_subframe_step_px).
   int last_subframes() const { return last_subframes_; }
+  // Scene / blur / sensor time summed over every exposure so far (gl_renderer.h).
+  const RenderTimings& timings() const;
   // Linear radiance of an exposure before gain and noise, CV_32FC3 RGB (tests).
   cv::Mat RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
 

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -46,6 +47,8 @@ struct GenerateArgs {
   std::optional<uint64_t> seed;
   bool quiet = false, force = false, depth = false, placeholder = false;
   std::string scenes_root;
+  std::string blur = "reproject";  // exposure blur method (sim/render/scene_renderer.h)
+  std::optional<double> max_subframe_step_px;
   std::string preview;  // contact sheet PNG, written beside the sequence (not inside: the manifest covers the folder)
 };
 
@@ -68,6 +71,8 @@ class ImageSource {
       o.seed = s.seed;
       o.grey = true;
       o.fps = s.camera.fps;
+      o.blur = args.blur;
+      if (args.max_subframe_step_px) o.max_subframe_step_px = *args.max_subframe_step_px;
       renderer_ = std::make_unique<sim::SceneRenderer>(o, road.BuildGeometry());
     }
 #else
@@ -77,6 +82,18 @@ class ImageSource {
 #endif
   }
   bool renders() const { return renderer_ != nullptr; }
+  // Scene / blur / sensor seconds so far (zeros for placeholder images).
+  std::array<double, 3> StageSeconds(int64_t* subframes) const {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) {
+      const sim::RenderTimings& t = renderer_->timings();
+      *subframes = t.subframes;
+      return {t.scene_s, t.blur_s, t.sensor_s};
+    }
+#endif
+    *subframes = 0;
+    return {0.0, 0.0, 0.0};
+  }
 
   cv::Mat Exposure(const std::vector<Rigid3d>& poses, int64_t index) {
 #ifdef ABSLAM_HAVE_SIM_RENDER
@@ -285,15 +302,21 @@ int RunGenerate(const GenerateArgs& args) {
   const double n = double(meta.frames.size());
   timespec cpu{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+  int64_t subframes = 0;
+  const std::array<double, 3> stage = source.StageSeconds(&subframes);
+  // Cost split per frame: physics, render (scene sub-frames drawn), blur (gather or
+  // accumulation, read-back included), sensor (noise and encoding to 8 bits on the CPU), PNG
+  // encode (CPU of the writer thread); wall times of this thread unless marked cpu.
   std::printf(
       "generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps "
-      "(per frame: physics %.2f ms, render %.2f ms (%.2f ms cpu in this thread), encode %.2f ms "
-      "cpu "
-      "on the writer thread; process cpu %.2f s, set-up %.2f s%s) -> %s\n",
+      "(per frame: physics %.2f ms, render %.2f ms (%.2f sub-frames drawn), blur %.2f ms, "
+      "sensor %.2f ms, %.2f ms cpu in this thread; encode %.2f ms cpu on the writer thread; "
+      "process cpu %.2f s = %.2f ms per frame, set-up %.2f s%s) -> %s\n",
       meta.frames.size(), path_length, meta.simulated_s, wall, n / wall, 1e3 * costs.physics_s / n,
-      1e3 * costs.render_s / n, 1e3 * costs.render_cpu_s / n, 1e3 * writer.encode_seconds() / n,
-      double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec, costs.setup_s,
-      source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+      1e3 * stage[0] / n, double(subframes) / n, 1e3 * stage[1] / n, 1e3 * stage[2] / n,
+      1e3 * costs.render_cpu_s / n, 1e3 * writer.encode_seconds() / n,
+      double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec, 1e3 * (double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec) / n,
+      costs.setup_s, source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
   return 0;
 }
 
@@ -322,6 +345,15 @@ Command AddGenerate(CLI::App& parent) {
                        "also write a contact sheet PNG of evenly spaced frames (default file: "
                        "SEQ_DIR-preview.png, beside the folder)")
           ->expected(0, 1);
+  cmd.app
+      ->add_option("--blur", args->blur,
+                   "exposure blur: reproject (draw the mid-exposure pose, trace the other "
+                   "sub-frames through its depth; default) or render (draw every sub-frame)")
+      ->check(CLI::IsMember({"reproject", "render"}));
+  cmd.app->add_option("--max-subframe-step", args->max_subframe_step_px,
+                      "blur sub-frames are thinned until consecutive ones move the image by at "
+                      "most this many pixels (default 1.5; 0 = every one of the 9 poses)")
+      ->check(CLI::NonNegativeNumber);
   cmd.app->add_option("--scenes", args->scenes_root,
                       "folder holding scenes/<name> (default: the source tree's)");
   cmd.app->add_flag(
