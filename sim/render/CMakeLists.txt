@@ -6,6 +6,7 @@ abslam_module(NAME sim_render
     contact_sheet.cc
     gl_context.cc
     gl_renderer.cc
+    gl_setup.cc
     gl_util.cc
     procedural.cc
     scene_loader.cc

@@ -1,6 +1,6 @@
-// Over the 800-line house limit (808 lines): GlRenderer::Impl owns every GL object and draw pass in
-// one place on purpose while the fused and blurred paths settle; splitting out the shader and
-// framebuffer setup is the planned follow-up (closing note of the founding session).
+// Draw passes of the renderer: scene batches (frustum- and distance-culled cells), sky,
+// particles, exposure blur (accumulation or reprojection gather) and read-back. Shader
+// variants, render targets and texture upload are set up in gl_setup.cc.
 #include "sim/render/gl_renderer.h"
 
 #define GL_GLEXT_PROTOTYPES 1
@@ -19,6 +19,7 @@
 #include <string>
 
 #include "sim/render/gl_context.h"
+#include "sim/render/gl_setup.h"
 #include "sim/render/gl_shaders.h"
 #include "sim/render/gl_util.h"
 
@@ -27,8 +28,7 @@ namespace {
 
 using gl::BoxVisible;
 using gl::ColorTarget;
-using gl::Link;
-using gl::MakeTarget;
+using gl::Program;
 using gl::SetVec3;
 using gl::Uniforms;
 
@@ -73,16 +73,6 @@ Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m
   return p;
 }
 
-struct Program {
-  GLuint id = 0;
-  Uniforms u;
-  void Make(const std::string& defines, const char* vs, const char* fs) {
-    if (id) glDeleteProgram(id);
-    id = Link(defines, vs, fs);
-    u = Uniforms(id);
-  }
-};
-
 struct GlRenderer::Impl {
   PinholeCamera camera;
   bool grey;
@@ -91,13 +81,8 @@ struct GlRenderer::Impl {
   GLuint vao = 0, vbo = 0, ibo = 0, empty_vao = 0;
   GLuint particle_vao = 0, particle_vbo = 0, noise_tex = 0;
   GLsizei particle_vertices = 0;
-  Program scene[2][2];          // [fused][alpha test]
-  Program sky[2], particle[2];  // [fused]
-  Program accum, resolve, depth;
-  std::map<int, Program> gather;  // by sub-frame count, compiled on first use
-  // out_linear (grey): linear radiance, encoded on the CPU (sensor_encode.h); out_rgba: the
-  // GLSL sensor's 8-bit BGR output.
-  ColorTarget scene_target, accum_target, out_linear, out_rgba, depth_target, ae_target;
+  gl::Programs programs;
+  gl::Targets targets;
   GLuint last_tex = 0;  // float texture holding the last linear exposure
   std::vector<Batch> batches;
   std::vector<DrawItem> draw_items;  // per-frame scratch of DrawScene
@@ -107,7 +92,6 @@ struct GlRenderer::Impl {
   std::vector<Material> materials;
   std::vector<GLuint> textures;
   Appearance appearance;
-  bool programs_night = false, programs_wet = false, programs_snow = false;
   std::vector<PointLight> lamps;
   Eigen::Matrix4d projection;
   float max_distance_m = 400.f;
@@ -128,33 +112,16 @@ struct GlRenderer::Impl {
         grey(grey_output),
         context(cam.width, cam.height),
         w(cam.width),
-        h(cam.height) {
+        h(cam.height),
+        programs(grey_output),
+        targets(cam.width, cam.height, grey_output, kAeDownsample) {
     projection = ProjectionFromPinhole(camera, kNearM, kFarM);
-    MakePrograms(false, false, false);
-    accum.Make(Defines(), shaders::kFullscreenVertex, shaders::kAccumulateFragment);
-    resolve.Make(Defines(), shaders::kFullscreenVertex, shaders::kResolveFragment);
-    depth.Make(Defines(), shaders::kDepthVertex, shaders::kDepthFragment);
-    scene_target = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA16F, GL_RGBA, GL_FLOAT, true, true);
-    glBindTexture(GL_TEXTURE_2D, scene_target.tex);  // bilinear taps for the reprojection blur
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    accum_target = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
-    if (grey) {
-      out_linear = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
-    } else {
-      out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, true);
-    }
-    depth_target = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
-    ae_target = MakeTarget(std::max(1, w / kAeDownsample), std::max(1, h / kAeDownsample),
-                           GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
     glGenVertexArrays(1, &empty_vao);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glDisable(GL_CULL_FACE);
-    MakeNoise();
+    noise_tex = gl::MakeNoiseTexture();
   }
-
-  std::string Defines() const { return grey ? "#define GREY 1\n" : ""; }
 
   // Colour uniform: luminance in grey mode, linear RGB otherwise.
   void SetColor(GLint loc, const Eigen::Vector3f& c) const {
@@ -163,33 +130,6 @@ struct GlRenderer::Impl {
     } else {
       glUniform3f(loc, c.x(), c.y(), c.z());
     }
-  }
-
-  void MakePrograms(bool night, bool wet, bool snow) {
-    const std::string lights = Defines() + (night ? "#define PIXEL_LIGHTS 1\n" : "") +
-                               (wet ? "#define WET 1\n" : "") + (snow ? "#define SNOW 1\n" : "");
-    for (int fused = 0; fused < 2; ++fused) {
-      const std::string f = fused ? "#define FUSED 1\n" : "";
-      for (int alpha = 0; alpha < 2; ++alpha) {
-        const std::string a = alpha ? "#define ALPHA_TEST 1\n" : "";
-        scene[fused][alpha].Make(lights + f + a, shaders::kSceneVertex, shaders::kSceneFragment);
-      }
-      sky[fused].Make(Defines() + f, shaders::kFullscreenVertex, shaders::kSkyFragment);
-      particle[fused].Make(Defines() + f, shaders::kParticleVertex, shaders::kParticleFragment);
-    }
-    programs_night = night;
-    programs_wet = wet;
-    programs_snow = snow;
-  }
-
-  // The sensor's standard normal table (sensor_encode.h), for the GLSL sensor.
-  void MakeNoise() {
-    glGenTextures(1, &noise_tex);
-    glBindTexture(GL_TEXTURE_2D, noise_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RG8_SNORM, kNoiseWidth, kNoiseHeight, 0, GL_RG, GL_BYTE,
-                 NoiseTable().data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
 
   ~Impl() {
@@ -201,67 +141,10 @@ struct GlRenderer::Impl {
     glDeleteVertexArrays(1, &particle_vao);
     glDeleteTextures(1, &noise_tex);
     if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-    for (ColorTarget* t :
-         {&scene_target, &accum_target, &out_linear, &out_rgba, &depth_target, &ae_target}) {
-      glDeleteFramebuffers(1, &t->fbo);
-      glDeleteTextures(1, &t->tex);
-      if (t->depth_rb) glDeleteRenderbuffers(1, &t->depth_rb);
-      if (t->depth_tex) glDeleteTextures(1, &t->depth_tex);
-    }
-    for (Program* p : {&scene[0][0], &scene[0][1], &scene[1][0], &scene[1][1], &sky[0], &sky[1],
-                       &particle[0], &particle[1], &accum, &resolve, &depth}) {
-      glDeleteProgram(p->id);
-    }
-    for (auto& [count, p] : gather) glDeleteProgram(p.id);
-  }
-
-  // Grey textures: sqrt of linear luminance in 8 bits (the shader squares it), plus alpha.
-  static void UploadGreyTexture(const Texture& t) {
-    static const std::array<float, 256> lut = [] {
-      std::array<float, 256> v{};
-      for (int i = 0; i < 256; ++i) {
-        const double c = i / 255.0;
-        v[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-      }
-      return v;
-    }();
-    const size_t n = static_cast<size_t>(t.width) * t.height;
-    bool has_alpha = false;
-    for (size_t i = 0; i < n && !has_alpha; ++i) has_alpha = t.rgba[4 * i + 3] < 255;
-    std::vector<uint8_t> data(n * (has_alpha ? 2 : 1));
-    for (size_t i = 0; i < n; ++i) {
-      const uint8_t* p = &t.rgba[4 * i];
-      const float y = 0.2126f * lut[p[0]] + 0.7152f * lut[p[1]] + 0.0722f * lut[p[2]];
-      const uint8_t v = static_cast<uint8_t>(std::lround(std::sqrt(y) * 255.f));
-      if (has_alpha) {
-        data[2 * i] = v;
-        data[2 * i + 1] = p[3];
-      } else {
-        data[i] = v;
-      }
-    }
-    glTexImage2D(GL_TEXTURE_2D, 0, has_alpha ? GL_RG8 : GL_R8, t.width, t.height, 0,
-                 has_alpha ? GL_RG : GL_RED, GL_UNSIGNED_BYTE, data.data());
   }
 
   void UploadTextures(const std::vector<Texture>& texs) {
-    for (const Texture& t : texs) {
-      GLuint id = 0;
-      glGenTextures(1, &id);
-      glBindTexture(GL_TEXTURE_2D, id);
-      if (grey) {
-        UploadGreyTexture(t);
-      } else {
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA,
-                     GL_UNSIGNED_BYTE, t.rgba.data());
-      }
-      glGenerateMipmap(GL_TEXTURE_2D);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-      textures.push_back(id);
-    }
+    for (const Texture& t : texs) textures.push_back(gl::UploadTexture(t, grey));
   }
 
   void UploadParticles() {
@@ -333,7 +216,7 @@ struct GlRenderer::Impl {
     glUniform1f(u["u_snow"], appearance.snow_cover);
     const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
     SetVec3(u["u_cam_pos"], cam_pos);
-    if (!programs_night) return;
+    if (!programs.night) return;
     SetSpots(u, world_from_cam, true);
     // The nearest lamps that lie in front of (or just behind) the camera.
     const Eigen::Vector3f forward = world_from_cam.RotationMatrix().col(2).cast<float>();
@@ -383,7 +266,7 @@ struct GlRenderer::Impl {
     std::vector<GLsizei>& counts = draw_counts;
     std::vector<const void*>& offsets = draw_offsets;
     for (int pass = 0; pass < (depth_only ? 1 : 2); ++pass) {
-      Program& prog = depth_only ? depth : scene[fused][pass];
+      Program& prog = depth_only ? programs.depth : programs.scene[fused][pass];
       Uniforms& u = prog.u;
       bool used = false;
       for (size_t i = 0; i < draw_items.size();) {
@@ -441,7 +324,7 @@ struct GlRenderer::Impl {
 
   void DrawSky(const Rigid3d& world_from_cam, bool fused) {
     const Lighting& l = appearance.lighting;
-    Program& p = sky[fused];
+    Program& p = programs.sky[fused];
     glUseProgram(p.id);
     Uniforms& u = p.u;
     SetFullscreen(u, world_from_cam);
@@ -465,7 +348,7 @@ struct GlRenderer::Impl {
     if (particle_vertices == 0) return;
     const bool rain = appearance.particles == ParticleKind::kRain;
     const Lighting& l = appearance.lighting;
-    Program& p = particle[fused];
+    Program& p = programs.particle[fused];
     glUseProgram(p.id);
     Uniforms& u = p.u;
     glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
@@ -515,33 +398,33 @@ struct GlRenderer::Impl {
 
   void RenderLinear(const std::vector<Rigid3d>& poses, double time_s) {
     if (poses.size() == 1) {
-      RenderSubframe(poses[0], time_s, scene_target, false);
-      last_tex = scene_target.tex;
+      RenderSubframe(poses[0], time_s, targets.scene, false);
+      last_tex = targets.scene.tex;
       return;
     }
-    glBindFramebuffer(GL_FRAMEBUFFER, accum_target.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, targets.accum.fbo);
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT);
     const float weight = 1.0f / static_cast<float>(poses.size());
     for (const Rigid3d& pose : poses) {
-      RenderSubframe(pose, time_s, scene_target, false);
+      RenderSubframe(pose, time_s, targets.scene, false);
       ++timings.subframes;
       Lap(&timings.scene_s, true);
-      glBindFramebuffer(GL_FRAMEBUFFER, accum_target.fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, targets.accum.fbo);
       glDisable(GL_DEPTH_TEST);
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE);
-      glUseProgram(accum.id);
-      glUniform1f(accum.u["u_weight"], weight);
-      glUniform1i(accum.u["u_src"], 0);
+      glUseProgram(programs.accum.id);
+      glUniform1f(programs.accum.u["u_weight"], weight);
+      glUniform1i(programs.accum.u["u_src"], 0);
       glActiveTexture(GL_TEXTURE0);
-      glBindTexture(GL_TEXTURE_2D, scene_target.tex);
+      glBindTexture(GL_TEXTURE_2D, targets.scene.tex);
       glBindVertexArray(empty_vao);
       glDrawArrays(GL_TRIANGLES, 0, 3);
       glDisable(GL_BLEND);
       Lap(&timings.blur_s, true);
     }
-    last_tex = accum_target.tex;
+    last_tex = targets.accum.tex;
   }
 
   void DrawExposure(const std::vector<Rigid3d>& poses, double time_s, bool reproject, int row0,
@@ -555,12 +438,7 @@ struct GlRenderer::Impl {
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     const int count = std::min<int>(kMaxGather, static_cast<int>(poses.size()));
-    Program& prog = gather[2 * count + (fused ? 1 : 0)];
-    if (prog.id == 0) {
-      prog.Make(Defines() + (fused ? "#define FUSED 1\n" : "") + "#define GATHER_COUNT " +
-                    std::to_string(count) + "\n",
-                shaders::kFullscreenVertex, shaders::kGatherFragment);
-    }
+    Program& prog = programs.Gather(count, fused);
     glUseProgram(prog.id);
     Uniforms& u = prog.u;
     const Rigid3d mid_from_world = mid.Inverse();
@@ -582,11 +460,11 @@ struct GlRenderer::Impl {
     glUniform1i(u["u_depth"], 2);
     if (fused) SetSensor(u);
     glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_2D, scene_target.depth_tex);
+    glBindTexture(GL_TEXTURE_2D, targets.scene.depth_tex);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, noise_tex);
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, scene_target.tex);
+    glBindTexture(GL_TEXTURE_2D, targets.scene.tex);
     glBindVertexArray(empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
@@ -594,7 +472,7 @@ struct GlRenderer::Impl {
   // Read-back closes the blur stage (the scene stage was closed after its draws).
   cv::Mat ReadOutput() {
     if (grey) {
-      glBindFramebuffer(GL_FRAMEBUFFER, out_linear.fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, targets.out_linear.fbo);
       cv::Mat linear(h, w, CV_32F);
       glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, linear.data);
       Lap(&timings.blur_s, false);
@@ -602,7 +480,7 @@ struct GlRenderer::Impl {
       Lap(&timings.sensor_s, false);
       return img;
     }
-    glBindFramebuffer(GL_FRAMEBUFFER, out_rgba.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, targets.out_rgba.fbo);
     cv::Mat img(h, w, CV_8UC4);
     glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, img.data);
     Lap(&timings.blur_s, false);
@@ -720,8 +598,9 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
   d.context.MakeCurrent();
   d.appearance = appearance;
   const bool wet = appearance.wetness > 0.f, snow = appearance.snow_cover > 0.f;
-  if (appearance.night != d.programs_night || wet != d.programs_wet || snow != d.programs_snow) {
-    d.MakePrograms(appearance.night, wet, snow);
+  if (appearance.night != d.programs.night || wet != d.programs.wet ||
+      snow != d.programs.snow) {
+    d.programs.SetConditions(appearance.night, wet, snow);
   }
   d.UploadParticles();
 }
@@ -732,11 +611,11 @@ void GlRenderer::SetLamps(const std::vector<PointLight>& lamps) { impl_->lamps =
 
 void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double time_s,
                                     bool reproject, int row0, int row1) {
-  // Grey: linear radiance into out_linear, the sensor runs on the CPU after read-back (once
+  // Grey: linear radiance into targets.out_linear, the sensor runs on the CPU after read-back (once
   // per pixel; per fragment it cost a third of the frame on llvmpipe). Colour: the GLSL
   // sensor writes 8-bit values.
   const bool cpu_sensor = grey;
-  const ColorTarget& out = cpu_sensor ? out_linear : out_rgba;
+  const ColorTarget& out = cpu_sensor ? targets.out_linear : targets.out_rgba;
   // Rows [row0, row1) only (GL row = image row). The reprojection reads neighbours: its
   // rendered frame covers a margin of rows around the band.
   const bool band = row0 > 0 || row1 < h;
@@ -756,10 +635,10 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
     last_tex = 0;
   } else if (reproject) {
     scissor(margin);
-    RenderSubframe(poses[poses.size() / 2], time_s, scene_target, false);
+    RenderSubframe(poses[poses.size() / 2], time_s, targets.scene, false);
     ++timings.subframes;
     Lap(&timings.scene_s, true);
-    last_tex = scene_target.tex;
+    last_tex = targets.scene.tex;
     scissor(0);
     Gather(poses, out, !cpu_sensor);
   } else {
@@ -769,7 +648,7 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
     glViewport(0, 0, w, h);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
-    Program& prog = cpu_sensor ? accum : resolve;  // linear copy, or the GLSL sensor
+    Program& prog = cpu_sensor ? programs.accum : programs.resolve;  // linear copy, or the GLSL sensor
     glUseProgram(prog.id);
     glUniform1i(prog.u["u_src"], 0);
     if (cpu_sensor) {
@@ -821,11 +700,11 @@ float GlRenderer::MeanLuminance() {
   d.context.MakeCurrent();
   if (d.last_tex == 0) return 0.f;
   const int aw = std::max(1, d.w / kAeDownsample), ah = std::max(1, d.h / kAeDownsample);
-  const GLuint src_fbo = d.last_tex == d.accum_target.tex ? d.accum_target.fbo : d.scene_target.fbo;
+  const GLuint src_fbo = d.last_tex == d.targets.accum.tex ? d.targets.accum.fbo : d.targets.scene.fbo;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, src_fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.ae_target.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.targets.ae.fbo);
   glBlitFramebuffer(0, 0, d.w, d.h, 0, 0, aw, ah, GL_COLOR_BUFFER_BIT, GL_LINEAR);
-  glBindFramebuffer(GL_FRAMEBUFFER, d.ae_target.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, d.targets.ae.fbo);
   std::vector<float> px(static_cast<size_t>(aw) * ah * 4);
   glReadPixels(0, 0, aw, ah, GL_RGBA, GL_FLOAT, px.data());
   double sum = 0;
@@ -840,7 +719,7 @@ cv::Mat GlRenderer::ReadLinear() {
   d.context.MakeCurrent();
   cv::Mat img(d.h, d.w, CV_32FC3, cv::Scalar::all(0));
   if (d.last_tex == 0) return img;
-  const GLuint fbo = d.last_tex == d.accum_target.tex ? d.accum_target.fbo : d.scene_target.fbo;
+  const GLuint fbo = d.last_tex == d.targets.accum.tex ? d.targets.accum.fbo : d.targets.scene.fbo;
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   if (d.grey) {
     cv::Mat y(d.h, d.w, CV_32F);
@@ -857,7 +736,7 @@ cv::Mat GlRenderer::RenderDepth(const Rigid3d& world_from_cam) {
   d.context.MakeCurrent();
   const Eigen::Matrix4f clip_from_world =
       ToFloat(d.projection * world_from_cam.Inverse().ToMatrix());
-  glBindFramebuffer(GL_FRAMEBUFFER, d.depth_target.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, d.targets.depth.fbo);
   glViewport(0, 0, d.w, d.h);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);

@@ -1,0 +1,148 @@
+#include "sim/render/gl_setup.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "sim/render/gl_shaders.h"
+#include "sim/render/sensor_encode.h"
+
+namespace abslam::sim::gl {
+
+void Program::Make(const std::string& defines, const char* vs, const char* fs) {
+  if (id) glDeleteProgram(id);
+  id = Link(defines, vs, fs);
+  u = Uniforms(id);
+}
+
+Programs::Programs(bool grey) : base(grey ? "#define GREY 1\n" : "") {
+  SetConditions(false, false, false);
+  accum.Make(base, shaders::kFullscreenVertex, shaders::kAccumulateFragment);
+  resolve.Make(base, shaders::kFullscreenVertex, shaders::kResolveFragment);
+  depth.Make(base, shaders::kDepthVertex, shaders::kDepthFragment);
+}
+
+Programs::~Programs() {
+  for (Program* p : {&scene[0][0], &scene[0][1], &scene[1][0], &scene[1][1], &sky[0], &sky[1],
+                     &particle[0], &particle[1], &accum, &resolve, &depth}) {
+    glDeleteProgram(p->id);
+  }
+  for (auto& [key, p] : gather_) glDeleteProgram(p.id);
+}
+
+void Programs::SetConditions(bool night_lights, bool wet_road, bool snow_cover) {
+  const std::string lights = base + (night_lights ? "#define PIXEL_LIGHTS 1\n" : "") +
+                             (wet_road ? "#define WET 1\n" : "") +
+                             (snow_cover ? "#define SNOW 1\n" : "");
+  for (int fused = 0; fused < 2; ++fused) {
+    const std::string f = fused ? "#define FUSED 1\n" : "";
+    for (int alpha = 0; alpha < 2; ++alpha) {
+      const std::string a = alpha ? "#define ALPHA_TEST 1\n" : "";
+      scene[fused][alpha].Make(lights + f + a, shaders::kSceneVertex, shaders::kSceneFragment);
+    }
+    sky[fused].Make(base + f, shaders::kFullscreenVertex, shaders::kSkyFragment);
+    particle[fused].Make(base + f, shaders::kParticleVertex, shaders::kParticleFragment);
+  }
+  night = night_lights;
+  wet = wet_road;
+  snow = snow_cover;
+}
+
+Program& Programs::Gather(int count, bool fused) {
+  Program& prog = gather_[2 * count + (fused ? 1 : 0)];
+  if (prog.id == 0) {
+    prog.Make(base + (fused ? "#define FUSED 1\n" : "") + "#define GATHER_COUNT " +
+                  std::to_string(count) + "\n",
+              shaders::kFullscreenVertex, shaders::kGatherFragment);
+  }
+  return prog;
+}
+
+Targets::Targets(int w, int h, bool grey, int ae_downsample) {
+  scene = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA16F, GL_RGBA, GL_FLOAT, true, true);
+  glBindTexture(GL_TEXTURE_2D, scene.tex);  // bilinear taps for the reprojection blur
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  accum = MakeTarget(w, h, grey ? GL_R32F : GL_RGBA32F, GL_RGBA, GL_FLOAT, false);
+  if (grey) {
+    out_linear = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
+  } else {
+    out_rgba = MakeTarget(w, h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, true);
+  }
+  depth = MakeTarget(w, h, GL_R32F, GL_RED, GL_FLOAT, true);
+  ae = MakeTarget(std::max(1, w / ae_downsample), std::max(1, h / ae_downsample), GL_RGBA32F,
+                  GL_RGBA, GL_FLOAT, false);
+}
+
+Targets::~Targets() {
+  for (ColorTarget* t : {&scene, &accum, &out_linear, &out_rgba, &depth, &ae}) {
+    if (t->fbo) glDeleteFramebuffers(1, &t->fbo);
+    if (t->tex) glDeleteTextures(1, &t->tex);
+    if (t->depth_rb) glDeleteRenderbuffers(1, &t->depth_rb);
+    if (t->depth_tex) glDeleteTextures(1, &t->depth_tex);
+  }
+}
+
+GLuint MakeNoiseTexture() {
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RG8_SNORM, kNoiseWidth, kNoiseHeight, 0, GL_RG, GL_BYTE,
+               NoiseTable().data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return tex;
+}
+
+namespace {
+
+void UploadGreyTexture(const Texture& t) {
+  static const std::array<float, 256> lut = [] {
+    std::array<float, 256> v{};
+    for (int i = 0; i < 256; ++i) {
+      const double c = i / 255.0;
+      v[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return v;
+  }();
+  const size_t n = static_cast<size_t>(t.width) * t.height;
+  bool has_alpha = false;
+  for (size_t i = 0; i < n && !has_alpha; ++i) has_alpha = t.rgba[4 * i + 3] < 255;
+  std::vector<uint8_t> data(n * (has_alpha ? 2 : 1));
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t* p = &t.rgba[4 * i];
+    const float y = 0.2126f * lut[p[0]] + 0.7152f * lut[p[1]] + 0.0722f * lut[p[2]];
+    const uint8_t v = static_cast<uint8_t>(std::lround(std::sqrt(y) * 255.f));
+    if (has_alpha) {
+      data[2 * i] = v;
+      data[2 * i + 1] = p[3];
+    } else {
+      data[i] = v;
+    }
+  }
+  glTexImage2D(GL_TEXTURE_2D, 0, has_alpha ? GL_RG8 : GL_R8, t.width, t.height, 0,
+               has_alpha ? GL_RG : GL_RED, GL_UNSIGNED_BYTE, data.data());
+}
+
+}  // namespace
+
+GLuint UploadTexture(const Texture& t, bool grey) {
+  GLuint id = 0;
+  glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  if (grey) {
+    UploadGreyTexture(t);
+  } else {
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, t.rgba.data());
+  }
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  return id;
+}
+
+}  // namespace abslam::sim::gl
