@@ -3,6 +3,7 @@
 abslam_module(NAME sim_render
   SOURCES
     appearance.cc
+    closed_surfaces.cc
     contact_sheet.cc
     gl_context.cc
     gl_renderer.cc

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/render/closed_surfaces.h"
 #include "sim/render/gl_context.h"
 #include "sim/render/gl_setup.h"
 #include "sim/render/gl_shaders.h"
@@ -39,6 +40,7 @@ constexpr float kCellM = 32.f;
 struct Batch {
   int material = 0;
   int rank = 0;  // draw rank of the material (Material::draw_order, then index)
+  bool cull = false;  // closed surfaces (closed_surfaces.h): back faces culled
   int64_t cell = 0;
   GLsizei first_index = 0;  // in indices
   GLsizei count = 0;
@@ -48,6 +50,7 @@ struct Batch {
 struct DrawItem {
   int ring;  // 0: nearer than near_ring_m, 1: beyond
   int rank;
+  bool cull;
   float dist;  // camera to the nearest point of the batch box, metres
   int batch;
 };
@@ -120,6 +123,10 @@ struct GlRenderer::Impl {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glDisable(GL_CULL_FACE);
+    // Counter-clockwise seen from outside in the world appears clockwise in the window: the
+    // projection keeps image rows (y down) as GL rows.
+    glFrontFace(GL_CW);
+    glCullFace(GL_BACK);
     noise_tex = gl::MakeNoiseTexture();
   }
 
@@ -248,11 +255,12 @@ struct GlRenderer::Impl {
       const Batch& b = batches[i];
       if (!BoxVisible(clip_from_world, b.lo, b.hi, cam_pos, max_distance_m)) continue;
       const float dist = (cam_pos.cwiseMax(b.lo).cwiseMin(b.hi) - cam_pos).norm();
-      items->push_back({dist < near_ring_m ? 0 : 1, b.rank, dist, static_cast<int>(i)});
+      items->push_back({dist < near_ring_m ? 0 : 1, b.rank, b.cull, dist, static_cast<int>(i)});
     }
     std::sort(items->begin(), items->end(), [](const DrawItem& a, const DrawItem& b) {
       if (a.ring != b.ring) return a.ring < b.ring;
       if (a.rank != b.rank) return a.rank < b.rank;
+      if (a.cull != b.cull) return a.cull;
       if (a.dist != b.dist) return a.dist < b.dist;
       return a.batch < b.batch;
     });
@@ -272,10 +280,11 @@ struct GlRenderer::Impl {
       for (size_t i = 0; i < draw_items.size();) {
         const int ring = draw_items[i].ring;
         const int material = batches[draw_items[i].batch].material;
+        const bool cull = draw_items[i].cull;
         counts.clear();
         offsets.clear();
         for (; i < draw_items.size() && draw_items[i].ring == ring &&
-               batches[draw_items[i].batch].material == material;
+               batches[draw_items[i].batch].material == material && draw_items[i].cull == cull;
              ++i) {
           const Batch& b = batches[draw_items[i].batch];
           counts.push_back(b.count);
@@ -308,8 +317,10 @@ struct GlRenderer::Impl {
           glUniform1f(u["u_mat_wet"], m.wet_response);
           glUniform1i(u["u_double_sided"], m.double_sided);
         }
+        if (cull) glEnable(GL_CULL_FACE);
         glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
                             static_cast<GLsizei>(counts.size()));
+        if (cull) glDisable(GL_CULL_FACE);
       }
     }
   }
@@ -507,7 +518,8 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
   struct Tri {
     int material;
     int64_t cell;
-    uint32_t v[3];
+    std::array<uint32_t, 3> v;
+    bool cull;  // on a closed surface: back faces may be culled
   };
   std::vector<Tri> tris;
   for (const Mesh& m : scene.meshes) {
@@ -527,7 +539,17 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
       const int64_t cy = static_cast<int64_t>(std::floor(c.y() / kCellM));
       tris.push_back({material,
                       (cx + (1 << 20)) * (1 << 21) + (cy + (1 << 20)),
-                      {base + m.indices[i], base + m.indices[i + 1], base + m.indices[i + 2]}});
+                      {base + m.indices[i], base + m.indices[i + 1], base + m.indices[i + 2]},
+                      false});
+    }
+  }
+  {
+    std::vector<std::array<uint32_t, 3>> corners(tris.size());
+    for (size_t i = 0; i < tris.size(); ++i) corners[i] = tris[i].v;
+    const std::vector<uint8_t> closed = OrientClosedSurfaces(vertices, 8, &corners);
+    for (size_t i = 0; i < tris.size(); ++i) {
+      tris[i].v = corners[i];
+      tris[i].cull = closed[i] && !d.materials[tris[i].material].alpha_test;
     }
   }
   // Material order: by draw_order, then index, so that the ground is drawn after what hides it.
@@ -541,18 +563,20 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
     for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
   }
   std::stable_sort(tris.begin(), tris.end(), [&](const Tri& a, const Tri& b) {
-    return a.material != b.material ? rank[a.material] < rank[b.material] : a.cell < b.cell;
+    if (a.material != b.material) return rank[a.material] < rank[b.material];
+    return a.cull != b.cull ? a.cull : a.cell < b.cell;
   });
   std::vector<uint32_t> indices;
   indices.reserve(tris.size() * 3);
   d.batches.clear();
   for (const Tri& t : tris) {
     if (d.batches.empty() || d.batches.back().material != t.material ||
-        d.batches.back().cell != t.cell) {
+        d.batches.back().cell != t.cell || d.batches.back().cull != t.cull) {
       Batch b;
       b.material = t.material;
       b.rank = rank[t.material];
       b.cell = t.cell;
+      b.cull = t.cull;
       b.first_index = static_cast<GLsizei>(indices.size());
       b.lo = Eigen::Vector3f::Constant(1e30f);
       b.hi = Eigen::Vector3f::Constant(-1e30f);

@@ -3,3 +3,5 @@ abslam_test(NAME test_render_appearance SOURCES appearance_test.cc DEPS sim_rend
             LABELS scenario)
 abslam_test(NAME test_render_rolling_shutter SOURCES rolling_shutter_test.cc DEPS sim_render
             LABELS unit)
+abslam_test(NAME test_render_closed_surfaces SOURCES closed_surfaces_test.cc DEPS sim_render
+            LABELS unit)
