@@ -72,15 +72,17 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
   const int oy = static_cast<int>((s.seed >> 10) & (kNoiseHeight - 1));
   std::vector<float> dx2(w);
   for (int x = 0; x < w; ++x) dx2[x] = static_cast<float>((x - center_x) * (x - center_x));
-  std::vector<float> vig(w), n_shot(w), n_read(w);
+  std::vector<int8_t> nrow(2 * static_cast<size_t>(w) + 8);
   for (int y = 0; y < h; ++y) {
     const float dy2 = static_cast<float>((y - center_y) * (y - center_y));
-    const int8_t* nrow = noise.data() + static_cast<size_t>((y + oy) & (kNoiseHeight - 1)) * kNoiseWidth * 2;
-    for (int x = 0; x < w; ++x) {
-      vig[x] = 1.0f - k.vig_scale * (dx2[x] + dy2);
-      const int8_t* n = nrow + 2 * ((x + ox) & (kNoiseWidth - 1));
-      n_shot[x] = n[0] * (1.0f / 32.0f);
-      n_read[x] = n[1] * (1.0f / 32.0f);
+    // This row's noise pairs, unwrapped (the table row is at least as wide as the image).
+    const int8_t* table_row =
+        noise.data() + static_cast<size_t>((y + oy) & (kNoiseHeight - 1)) * kNoiseWidth * 2;
+    for (int x = 0; x < w;) {
+      const int tx = (x + ox) & (kNoiseWidth - 1);
+      const int run = std::min(w - x, kNoiseWidth - tx);
+      std::memcpy(nrow.data() + 2 * x, table_row + 2 * tx, 2 * static_cast<size_t>(run));
+      x += run;
     }
     const float* src = linear.ptr<float>(y);
     uint8_t* dst = out.ptr<uint8_t>(y);
@@ -92,12 +94,21 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
     const __m128 c_toe = _mm_set1_ps(12.92f), c1 = _mm_set1_ps(0.585122381f);
     const __m128 c2 = _mm_set1_ps(0.783140355f), c3 = _mm_set1_ps(0.368262736f);
     const __m128 c255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f), top = _mm_set1_ps(255.5f);
+    const __m128 vig_scale = _mm_set1_ps(k.vig_scale), vdy2 = _mm_set1_ps(dy2);
+    const __m128 inv32 = _mm_set1_ps(1.0f / 32.0f);
     for (; x + 4 <= w; x += 4) {
-      __m128 v = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(src + x), gc), off),
-                            _mm_loadu_ps(vig.data() + x));
+      // Noise pairs (shot, read) of 4 pixels: 8 int8 -> 8 int32 -> two float vectors.
+      __m128i n8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nrow.data() + 2 * x));
+      const __m128i n16 = _mm_srai_epi16(_mm_unpacklo_epi8(n8, n8), 8);
+      const __m128 p01 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(n16, n16), 16));
+      const __m128 p23 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(n16, n16), 16));
+      const __m128 n_shot = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(2, 0, 2, 0)), inv32);
+      const __m128 n_read = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(3, 1, 3, 1)), inv32);
+      const __m128 vig = _mm_sub_ps(
+          one, _mm_mul_ps(vig_scale, _mm_add_ps(_mm_loadu_ps(dx2.data() + x), vdy2)));
+      __m128 v = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(src + x), gc), off), vig);
       v = _mm_max_ps(v, zero);
-      v = _mm_add_ps(v, _mm_mul_ps(_mm_loadu_ps(n_shot.data() + x),
-                                   _mm_sqrt_ps(_mm_mul_ps(v, shot))));
+      v = _mm_add_ps(v, _mm_mul_ps(n_shot, _mm_sqrt_ps(_mm_mul_ps(v, shot))));
       v = _mm_min_ps(_mm_max_ps(v, zero), one);
       const __m128 s1 = _mm_sqrt_ps(v), s2 = _mm_sqrt_ps(s1), s3 = _mm_sqrt_ps(s2);
       const __m128 fit = _mm_sub_ps(_mm_add_ps(_mm_mul_ps(c1, s1), _mm_mul_ps(c2, s2)),
@@ -105,9 +116,7 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
       const __m128 is_toe = _mm_cmple_ps(v, toe);
       const __m128 enc = _mm_or_ps(_mm_and_ps(is_toe, _mm_mul_ps(c_toe, v)),
                                    _mm_andnot_ps(is_toe, fit));
-      __m128 e = _mm_add_ps(_mm_add_ps(_mm_mul_ps(enc, c255),
-                                       _mm_mul_ps(_mm_loadu_ps(n_read.data() + x), read)),
-                            half);
+      __m128 e = _mm_add_ps(_mm_add_ps(_mm_mul_ps(enc, c255), _mm_mul_ps(n_read, read)), half);
       e = _mm_min_ps(_mm_max_ps(e, zero), top);
       const __m128i q = _mm_cvttps_epi32(e);
       const __m128i q16 = _mm_packs_epi32(q, q);
@@ -116,7 +125,11 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
       std::memcpy(dst + x, &packed, 4);
     }
 #endif
-    for (; x < w; ++x) dst[x] = EncodeOne(src[x], vig[x], n_shot[x], n_read[x], k);
+    for (; x < w; ++x) {
+      const float vig = 1.0f - k.vig_scale * (dx2[x] + dy2);
+      dst[x] = EncodeOne(src[x], vig, nrow[2 * x] * (1.0f / 32.0f), nrow[2 * x + 1] * (1.0f / 32.0f),
+                         k);
+    }
   }
   return out;
 }
