@@ -261,8 +261,7 @@ struct GlRenderer::Impl {
       if (a.ring != b.ring) return a.ring < b.ring;
       if (a.rank != b.rank) return a.rank < b.rank;
       if (a.cull != b.cull) return a.cull;
-      if (a.dist != b.dist) return a.dist < b.dist;
-      return a.batch < b.batch;
+      return a.batch < b.batch;  // index-buffer order: neighbouring cells merge into one range
     });
   }
 
@@ -281,14 +280,20 @@ struct GlRenderer::Impl {
         const int ring = draw_items[i].ring;
         const int material = batches[draw_items[i].batch].material;
         const bool cull = draw_items[i].cull;
+        GLsizei last_end = -1;
         counts.clear();
         offsets.clear();
         for (; i < draw_items.size() && draw_items[i].ring == ring &&
                batches[draw_items[i].batch].material == material && draw_items[i].cull == cull;
              ++i) {
           const Batch& b = batches[draw_items[i].batch];
-          counts.push_back(b.count);
-          offsets.push_back(reinterpret_cast<const void*>(sizeof(uint32_t) * b.first_index));
+          if (!counts.empty() && last_end == b.first_index) {  // contiguous: extend the range
+            counts.back() += b.count;
+          } else {
+            counts.push_back(b.count);
+            offsets.push_back(reinterpret_cast<const void*>(sizeof(uint32_t) * b.first_index));
+          }
+          last_end = b.first_index + b.count;
         }
         const Material& m = materials[material];
         if (!depth_only && m.alpha_test != (pass == 1)) continue;

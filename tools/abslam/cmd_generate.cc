@@ -308,11 +308,12 @@ int RunGenerate(const GenerateArgs& args) {
   // accumulation, read-back included), sensor (noise and encoding to 8 bits on the CPU), PNG
   // encode (CPU of the writer thread); wall times of this thread unless marked cpu.
   std::printf(
-      "generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps "
+      "generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps (%.1f after set-up) "
       "(per frame: physics %.2f ms, render %.2f ms (%.2f sub-frames drawn), blur %.2f ms, "
       "sensor %.2f ms, %.2f ms cpu in this thread; encode %.2f ms cpu on the writer thread; "
       "process cpu %.2f s = %.2f ms per frame, set-up %.2f s%s) -> %s\n",
-      meta.frames.size(), path_length, meta.simulated_s, wall, n / wall, 1e3 * costs.physics_s / n,
+      meta.frames.size(), path_length, meta.simulated_s, wall, n / wall,
+      n / std::max(1e-9, wall - costs.setup_s), 1e3 * costs.physics_s / n,
       1e3 * stage[0] / n, double(subframes) / n, 1e3 * stage[1] / n, 1e3 * stage[2] / n,
       1e3 * costs.render_cpu_s / n, 1e3 * writer.encode_seconds() / n,
       double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec, 1e3 * (double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec) / n,
