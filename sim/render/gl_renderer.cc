@@ -9,8 +9,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <chrono>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -39,7 +39,7 @@ constexpr float kCellM = 32.f;
 
 struct Batch {
   int material = 0;
-  int rank = 0;  // draw rank of the material (Material::draw_order, then index)
+  int rank = 0;       // draw rank of the material (Material::draw_order, then index)
   bool cull = false;  // closed surfaces (closed_surfaces.h): back faces culled
   int64_t cell = 0;
   GLsizei first_index = 0;  // in indices
@@ -48,10 +48,8 @@ struct Batch {
 };
 
 struct DrawItem {
-  int ring;  // 0: nearer than near_ring_m, 1: beyond
-  int rank;
-  bool cull;
-  float dist;  // camera to the nearest point of the batch box, metres
+  int rank;   // material draw rank
+  bool cull;  // closed surface, back faces culled
   int batch;
 };
 
@@ -91,7 +89,6 @@ struct GlRenderer::Impl {
   std::vector<DrawItem> draw_items;  // per-frame scratch of DrawScene
   std::vector<GLsizei> draw_counts;
   std::vector<const void*> draw_offsets;
-  float near_ring_m = 0.f;
   std::vector<Material> materials;
   std::vector<GLuint> textures;
   Appearance appearance;
@@ -245,23 +242,21 @@ struct GlRenderer::Impl {
     }
   }
 
-  // Visible batches in draw order: near ring first (so that near surfaces hide what lies
-  // behind them before it is shaded: llvmpipe tests depth before shading), then by material
-  // rank, then near to far within a material.
+  // Visible batches in draw order: by material rank (ground last, for early depth
+  // rejection), culled ones first, then in index-buffer order so that neighbouring cells merge
+  // into one range. (Ordering near to far across materials measured no faster on llvmpipe.)
   void VisibleBatches(const Eigen::Matrix4f& clip_from_world, const Eigen::Vector3f& cam_pos,
                       std::vector<DrawItem>* items) const {
     items->clear();
     for (size_t i = 0; i < batches.size(); ++i) {
       const Batch& b = batches[i];
       if (!BoxVisible(clip_from_world, b.lo, b.hi, cam_pos, max_distance_m)) continue;
-      const float dist = (cam_pos.cwiseMax(b.lo).cwiseMin(b.hi) - cam_pos).norm();
-      items->push_back({dist < near_ring_m ? 0 : 1, b.rank, b.cull, dist, static_cast<int>(i)});
+      items->push_back({b.rank, b.cull, static_cast<int>(i)});
     }
     std::sort(items->begin(), items->end(), [](const DrawItem& a, const DrawItem& b) {
-      if (a.ring != b.ring) return a.ring < b.ring;
       if (a.rank != b.rank) return a.rank < b.rank;
       if (a.cull != b.cull) return a.cull;
-      return a.batch < b.batch;  // index-buffer order: neighbouring cells merge into one range
+      return a.batch < b.batch;
     });
   }
 
@@ -277,14 +272,13 @@ struct GlRenderer::Impl {
       Uniforms& u = prog.u;
       bool used = false;
       for (size_t i = 0; i < draw_items.size();) {
-        const int ring = draw_items[i].ring;
         const int material = batches[draw_items[i].batch].material;
         const bool cull = draw_items[i].cull;
         GLsizei last_end = -1;
         counts.clear();
         offsets.clear();
-        for (; i < draw_items.size() && draw_items[i].ring == ring &&
-               batches[draw_items[i].batch].material == material && draw_items[i].cull == cull;
+        for (; i < draw_items.size() && batches[draw_items[i].batch].material == material &&
+               draw_items[i].cull == cull;
              ++i) {
           const Batch& b = batches[draw_items[i].batch];
           if (!counts.empty() && last_end == b.first_index) {  // contiguous: extend the range
@@ -627,8 +621,7 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
   d.context.MakeCurrent();
   d.appearance = appearance;
   const bool wet = appearance.wetness > 0.f, snow = appearance.snow_cover > 0.f;
-  if (appearance.night != d.programs.night || wet != d.programs.wet ||
-      snow != d.programs.snow) {
+  if (appearance.night != d.programs.night || wet != d.programs.wet || snow != d.programs.snow) {
     d.programs.SetConditions(appearance.night, wet, snow);
   }
   d.UploadParticles();
@@ -677,7 +670,8 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
     glViewport(0, 0, w, h);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
-    Program& prog = cpu_sensor ? programs.accum : programs.resolve;  // linear copy, or the GLSL sensor
+    Program& prog =
+        cpu_sensor ? programs.accum : programs.resolve;  // linear copy, or the GLSL sensor
     glUseProgram(prog.id);
     glUniform1i(prog.u["u_src"], 0);
     if (cpu_sensor) {
@@ -729,7 +723,8 @@ float GlRenderer::MeanLuminance() {
   d.context.MakeCurrent();
   if (d.last_tex == 0) return 0.f;
   const int aw = std::max(1, d.w / kAeDownsample), ah = std::max(1, d.h / kAeDownsample);
-  const GLuint src_fbo = d.last_tex == d.targets.accum.tex ? d.targets.accum.fbo : d.targets.scene.fbo;
+  const GLuint src_fbo =
+      d.last_tex == d.targets.accum.tex ? d.targets.accum.fbo : d.targets.scene.fbo;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, src_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.targets.ae.fbo);
   glBlitFramebuffer(0, 0, d.w, d.h, 0, 0, aw, ah, GL_COLOR_BUFFER_BIT, GL_LINEAR);

@@ -134,8 +134,8 @@ GLuint UploadTexture(const Texture& t, bool grey) {
   if (grey) {
     UploadGreyTexture(t);
   } else {
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA,
-                 GL_UNSIGNED_BYTE, t.rgba.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 t.rgba.data());
   }
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);

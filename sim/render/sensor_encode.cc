@@ -104,18 +104,18 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
       const __m128 p23 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(n16, n16), 16));
       const __m128 n_shot = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(2, 0, 2, 0)), inv32);
       const __m128 n_read = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(3, 1, 3, 1)), inv32);
-      const __m128 vig = _mm_sub_ps(
-          one, _mm_mul_ps(vig_scale, _mm_add_ps(_mm_loadu_ps(dx2.data() + x), vdy2)));
+      const __m128 vig =
+          _mm_sub_ps(one, _mm_mul_ps(vig_scale, _mm_add_ps(_mm_loadu_ps(dx2.data() + x), vdy2)));
       __m128 v = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(src + x), gc), off), vig);
       v = _mm_max_ps(v, zero);
       v = _mm_add_ps(v, _mm_mul_ps(n_shot, _mm_sqrt_ps(_mm_mul_ps(v, shot))));
       v = _mm_min_ps(_mm_max_ps(v, zero), one);
       const __m128 s1 = _mm_sqrt_ps(v), s2 = _mm_sqrt_ps(s1), s3 = _mm_sqrt_ps(s2);
-      const __m128 fit = _mm_sub_ps(_mm_add_ps(_mm_mul_ps(c1, s1), _mm_mul_ps(c2, s2)),
-                                    _mm_mul_ps(c3, s3));
+      const __m128 fit =
+          _mm_sub_ps(_mm_add_ps(_mm_mul_ps(c1, s1), _mm_mul_ps(c2, s2)), _mm_mul_ps(c3, s3));
       const __m128 is_toe = _mm_cmple_ps(v, toe);
-      const __m128 enc = _mm_or_ps(_mm_and_ps(is_toe, _mm_mul_ps(c_toe, v)),
-                                   _mm_andnot_ps(is_toe, fit));
+      const __m128 enc =
+          _mm_or_ps(_mm_and_ps(is_toe, _mm_mul_ps(c_toe, v)), _mm_andnot_ps(is_toe, fit));
       __m128 e = _mm_add_ps(_mm_add_ps(_mm_mul_ps(enc, c255), _mm_mul_ps(n_read, read)), half);
       e = _mm_min_ps(_mm_max_ps(e, zero), top);
       const __m128i q = _mm_cvttps_epi32(e);
@@ -127,8 +127,8 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
 #endif
     for (; x < w; ++x) {
       const float vig = 1.0f - k.vig_scale * (dx2[x] + dy2);
-      dst[x] = EncodeOne(src[x], vig, nrow[2 * x] * (1.0f / 32.0f), nrow[2 * x + 1] * (1.0f / 32.0f),
-                         k);
+      dst[x] =
+          EncodeOne(src[x], vig, nrow[2 * x] * (1.0f / 32.0f), nrow[2 * x + 1] * (1.0f / 32.0f), k);
     }
   }
   return out;

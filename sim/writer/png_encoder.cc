@@ -36,8 +36,7 @@ void CodeLengths(std::vector<uint32_t> freq, int max_bits, uint8_t* lengths) {
       lengths[leaves[0]] = 1;
       return;
     }
-    std::stable_sort(leaves.begin(), leaves.end(),
-                     [&](int a, int b) { return freq[a] < freq[b]; });
+    std::stable_sort(leaves.begin(), leaves.end(), [&](int a, int b) { return freq[a] < freq[b]; });
     // Two-queue construction: leaves in order, internal nodes appended in creation order.
     const int num_leaves = static_cast<int>(leaves.size());
     std::vector<uint64_t> weight(2 * num_leaves);
@@ -45,7 +44,8 @@ void CodeLengths(std::vector<uint32_t> freq, int max_bits, uint8_t* lengths) {
     for (int i = 0; i < num_leaves; ++i) weight[i] = freq[leaves[i]];
     int next_leaf = 0, next_node = num_leaves, end_node = num_leaves;
     auto take = [&]() {
-      if (next_leaf < num_leaves && (next_node >= end_node || weight[next_leaf] <= weight[next_node]))
+      if (next_leaf < num_leaves &&
+          (next_node >= end_node || weight[next_leaf] <= weight[next_node]))
         return next_leaf++;
       return next_node++;
     };
@@ -101,12 +101,11 @@ class BitWriter {
     acc_ |= static_cast<uint64_t>(bits) << filled_;
     filled_ += count;
     if (filled_ >= 32) {
+      // Little-endian store of the low 32 bits (deflate packs bits LSB first).
       const uint32_t word = static_cast<uint32_t>(acc_);
-      uint8_t* p = out_->data() + pos_;
-      p[0] = uint8_t(word);
-      p[1] = uint8_t(word >> 8);
-      p[2] = uint8_t(word >> 16);
-      p[3] = uint8_t(word >> 24);
+      uint8_t bytes[4] = {uint8_t(word), uint8_t(word >> 8), uint8_t(word >> 16),
+                          uint8_t(word >> 24)};
+      std::memcpy(out_->data() + pos_, bytes, 4);
       pos_ += 4;
       acc_ >>= 32;
       filled_ -= 32;
@@ -174,14 +173,16 @@ void WriteBlock(const uint8_t* data, size_t size, bool final, BitWriter& bits) {
   bits.Put(kNumDist - 1, 5);
   bits.Put(static_cast<uint32_t>(hclen - 4), 4);
   for (int i = 0; i < hclen; ++i) bits.Put(cl_lengths[kClOrder[i]], 3);
-  for (int s = 0; s < kNumLit + kNumDist; ++s) bits.Put(cl_codes[lengths[s]], cl_lengths[lengths[s]]);
-  // Two literals per Put where they fit (codes are at most 15 bits each).
-  uint32_t pair_code[256];
-  for (int s = 0; s < 256; ++s) pair_code[s] = codes[s];
+  for (int s = 0; s < kNumLit + kNumDist; ++s)
+    bits.Put(cl_codes[lengths[s]], cl_lengths[lengths[s]]);
+  // Two literals per Put (codes are at most 15 bits each); code and length in one table entry.
+  uint32_t entry[256];
+  for (int s = 0; s < 256; ++s) entry[s] = uint32_t(codes[s]) | (uint32_t(lengths[s]) << 16);
   size_t i = 0;
   for (; i + 2 <= size; i += 2) {
-    const uint8_t a = data[i], b = data[i + 1];
-    bits.Put(pair_code[a] | (pair_code[b] << lengths[a]), lengths[a] + lengths[b]);
+    const uint32_t a = entry[data[i]], b = entry[data[i + 1]];
+    const int len_a = int(a >> 16);
+    bits.Put((a & 0xFFFF) | ((b & 0xFFFF) << len_a), len_a + int(b >> 16));
   }
   for (; i < size; ++i) bits.Put(codes[data[i]], lengths[data[i]]);
   bits.Put(codes[kEob], lengths[kEob]);
@@ -194,7 +195,8 @@ void FilterRow(PngFilter filter, const uint8_t* row, const uint8_t* prev, size_t
       std::memcpy(out, row, n);
       return;
     case PngFilter::kSub:
-      for (size_t i = 0; i < n; ++i) out[i] = uint8_t(row[i] - (i >= size_t(bpp) ? row[i - bpp] : 0));
+      for (size_t i = 0; i < n; ++i)
+        out[i] = uint8_t(row[i] - (i >= size_t(bpp) ? row[i - bpp] : 0));
       return;
     case PngFilter::kUp:
       for (size_t i = 0; i < n; ++i) out[i] = uint8_t(row[i] - (prev ? prev[i] : 0));
@@ -314,9 +316,9 @@ std::vector<uint8_t> EncodePng(const cv::Mat& image, const PngOptions& options) 
   for (int k = 0; k < 2; ++k) {
     for (int b = 0; b < 4; ++b) ihdr[4 * k + b] = uint8_t(dims[k] >> (24 - 8 * b));
   }
-  ihdr[8] = type == CV_16UC1 ? 16 : 8;    // bit depth
-  ihdr[9] = type == CV_8UC3 ? 2 : 0;      // colour type: truecolour or greyscale
-  ihdr[10] = ihdr[11] = ihdr[12] = 0;     // deflate, adaptive filtering, no interlace
+  ihdr[8] = type == CV_16UC1 ? 16 : 8;  // bit depth
+  ihdr[9] = type == CV_8UC3 ? 2 : 0;    // colour type: truecolour or greyscale
+  ihdr[10] = ihdr[11] = ihdr[12] = 0;   // deflate, adaptive filtering, no interlace
   PutChunk(png, "IHDR", ihdr, sizeof(ihdr));
   PutChunk(png, "IDAT", zdata.data(), zdata.size());
   PutChunk(png, "IEND", nullptr, 0);

@@ -49,7 +49,8 @@ struct GenerateArgs {
   std::string scenes_root;
   std::string blur = "reproject";  // exposure blur method (sim/render/scene_renderer.h)
   std::optional<double> max_subframe_step_px;
-  std::string preview;  // contact sheet PNG, written beside the sequence (not inside: the manifest covers the folder)
+  std::string preview;  // contact sheet PNG, written beside the sequence (not inside: the manifest
+                        // covers the folder)
 };
 
 // Where the images come from: the OSMesa scene renderer, or flat placeholders (tests of the
@@ -313,11 +314,11 @@ int RunGenerate(const GenerateArgs& args) {
       "sensor %.2f ms, %.2f ms cpu in this thread; encode %.2f ms cpu on the writer thread; "
       "process cpu %.2f s = %.2f ms per frame, set-up %.2f s%s) -> %s\n",
       meta.frames.size(), path_length, meta.simulated_s, wall, n / wall,
-      n / std::max(1e-9, wall - costs.setup_s), 1e3 * costs.physics_s / n,
-      1e3 * stage[0] / n, double(subframes) / n, 1e3 * stage[1] / n, 1e3 * stage[2] / n,
-      1e3 * costs.render_cpu_s / n, 1e3 * writer.encode_seconds() / n,
-      double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec, 1e3 * (double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec) / n,
-      costs.setup_s, source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+      n / std::max(1e-9, wall - costs.setup_s), 1e3 * costs.physics_s / n, 1e3 * stage[0] / n,
+      double(subframes) / n, 1e3 * stage[1] / n, 1e3 * stage[2] / n, 1e3 * costs.render_cpu_s / n,
+      1e3 * writer.encode_seconds() / n, double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec,
+      1e3 * (double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec) / n, costs.setup_s,
+      source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
   return 0;
 }
 
@@ -351,9 +352,10 @@ Command AddGenerate(CLI::App& parent) {
                    "exposure blur: reproject (draw the mid-exposure pose, trace the other "
                    "sub-frames through its depth; default) or render (draw every sub-frame)")
       ->check(CLI::IsMember({"reproject", "render"}));
-  cmd.app->add_option("--max-subframe-step", args->max_subframe_step_px,
-                      "blur sub-frames are thinned until consecutive ones move the image by at "
-                      "most this many pixels (default 1.5; 0 = every one of the 9 poses)")
+  cmd.app
+      ->add_option("--max-subframe-step", args->max_subframe_step_px,
+                   "blur sub-frames are thinned until consecutive ones move the image by at "
+                   "most this many pixels (default 1.5; 0 = every one of the 9 poses)")
       ->check(CLI::NonNegativeNumber);
   cmd.app->add_option("--scenes", args->scenes_root,
                       "folder holding scenes/<name> (default: the source tree's)");
