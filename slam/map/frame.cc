@@ -2,8 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace abslam {
+
+namespace {
+
+// First and last grid cell (of n) whose rounded span meets [v, ...) and (..., v]: cell k covers
+// [min + (k - 0.5) / inv, min + (k + 0.5) / inv). Infinite bounds give the whole range; results
+// outside [0, n - 1] make the caller's loop empty.
+int FirstCell(double v, double min, double inv, int n) {
+  if (!(v > -1e300)) return 0;
+  return std::clamp(static_cast<int>(std::floor(std::max(-1.0, (v - min) * inv + 0.5))), 0, n);
+}
+int LastCell(double v, double min, double inv, int n) {
+  if (!(v < 1e300)) return n - 1;
+  const double k = std::floor(std::min(static_cast<double>(n), (v - min) * inv + 0.5));
+  return std::clamp(static_cast<int>(k), -1, n - 1);
+}
+
+}  // namespace
 
 std::shared_ptr<const ScalePyramid> ScalePyramid::Make(int n_levels, double scale_factor) {
   auto p = std::make_shared<ScalePyramid>();
@@ -98,44 +116,83 @@ std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_
 
 std::vector<int> FeatureGrid::NearLine(double a, double b, double c, double band) const {
   std::vector<int> out;
-  if (cells_.empty()) return out;
+  NearLine(a, b, c, band, &out);
+  return out;
+}
+
+void FeatureGrid::NearLine(double a, double b, double c, double band, std::vector<int>* out) const {
+  out->clear();
   const double norm = std::hypot(a, b);
-  if (norm <= 0) return out;
-  a /= norm;
-  b /= norm;
-  c /= norm;
+  if (cells_.empty() || !(norm > 0)) return;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<int> cells;
+  WalkBand(a / norm, b / norm, c / norm, band, -kInf, kInf, &cells);
+  for (int cell : cells) out->insert(out->end(), cells_[cell].begin(), cells_[cell].end());
+}
+
+void FeatureGrid::NearSegment(double x0, double y0, double x1, double y1, double band,
+                              std::vector<int>* out) const {
+  out->clear();
+  std::vector<int> cells;
+  CellsNearSegment(x0, y0, x1, y1, band, &cells);
+  for (int cell : cells) out->insert(out->end(), cells_[cell].begin(), cells_[cell].end());
+}
+
+void FeatureGrid::CellsNearSegment(double x0, double y0, double x1, double y1, double band,
+                                   std::vector<int>* cells) const {
+  cells->clear();
+  if (cells_.empty()) return;
+  const double dx = x1 - x0, dy = y1 - y0;
+  const double len = std::hypot(dx, dy);
+  if (!(len > 1e-9)) {
+    // A point: the band is a square around it (callers test the exact distance).
+    const int cx0 = FirstCell(x0 - band, bounds_.min_x, inv_cell_w_, kGridCols);
+    const int cx1 = LastCell(x0 + band, bounds_.min_x, inv_cell_w_, kGridCols);
+    const int cy0 = FirstCell(y0 - band, bounds_.min_y, inv_cell_h_, kGridRows);
+    const int cy1 = LastCell(y0 + band, bounds_.min_y, inv_cell_h_, kGridRows);
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      for (int cx = cx0; cx <= cx1; ++cx) cells->push_back(cy * kGridCols + cx);
+    }
+    return;
+  }
+  // Normal (a, b) of the segment's line; c puts (x0, y0) on it.
+  const double a = -dy / len, b = dx / len, c = -(a * x0 + b * y0);
+  if (std::abs(b) >= std::abs(a)) {
+    WalkBand(a, b, c, band, std::min(x0, x1) - band, std::max(x0, x1) + band, cells);
+  } else {
+    WalkBand(a, b, c, band, std::min(y0, y1) - band, std::max(y0, y1) + band, cells);
+  }
+}
+
+void FeatureGrid::WalkBand(double a, double b, double c, double band, double lo, double hi,
+                           std::vector<int>* cells) const {
   const double cell_w = 1.0 / inv_cell_w_, cell_h = 1.0 / inv_cell_h_;
   // Cell (cx, cy) covers [min + (cx - 0.5) w, min + (cx + 0.5) w) because Add() rounds.
-  auto take = [&](int cx, int cy) {
-    const auto& cell = cells_[cy * kGridCols + cx];
-    out.insert(out.end(), cell.begin(), cell.end());
-  };
   if (std::abs(b) >= std::abs(a)) {
-    for (int cx = 0; cx < kGridCols; ++cx) {
+    const double pad = band / std::abs(b);
+    const int cx_begin = FirstCell(lo, bounds_.min_x, inv_cell_w_, kGridCols);
+    const int cx_end = LastCell(hi, bounds_.min_x, inv_cell_w_, kGridCols);
+    for (int cx = cx_begin; cx <= cx_end; ++cx) {
       const double x0 = bounds_.min_x + (cx - 0.5) * cell_w, x1 = x0 + cell_w;
       const double ya = -(a * x0 + c) / b, yb = -(a * x1 + c) / b;
-      const double pad = band / std::abs(b);
-      const double lo = std::min(ya, yb) - pad, hi = std::max(ya, yb) + pad;
-      const int cy0 =
-          std::max(0, static_cast<int>(std::floor((lo - bounds_.min_y) * inv_cell_h_ + 0.5)));
-      const int cy1 = std::min(
-          kGridRows - 1, static_cast<int>(std::floor((hi - bounds_.min_y) * inv_cell_h_ + 0.5)));
-      for (int cy = cy0; cy <= cy1; ++cy) take(cx, cy);
+      const double ylo = std::min(ya, yb) - pad, yhi = std::max(ya, yb) + pad;
+      const int cy0 = FirstCell(ylo, bounds_.min_y, inv_cell_h_, kGridRows);
+      const int cy1 = LastCell(yhi, bounds_.min_y, inv_cell_h_, kGridRows);
+      for (int cy = cy0; cy <= cy1; ++cy) cells->push_back(cy * kGridCols + cx);
     }
   } else {
-    for (int cy = 0; cy < kGridRows; ++cy) {
+    const double pad = band / std::abs(a);
+    const int cy_begin = FirstCell(lo, bounds_.min_y, inv_cell_h_, kGridRows);
+    const int cy_end = LastCell(hi, bounds_.min_y, inv_cell_h_, kGridRows);
+    for (int cy = cy_begin; cy <= cy_end; ++cy) {
       const double y0 = bounds_.min_y + (cy - 0.5) * cell_h, y1 = y0 + cell_h;
       const double xa = -(b * y0 + c) / a, xb = -(b * y1 + c) / a;
-      const double pad = band / std::abs(a);
-      const double lo = std::min(xa, xb) - pad, hi = std::max(xa, xb) + pad;
-      const int cx0 =
-          std::max(0, static_cast<int>(std::floor((lo - bounds_.min_x) * inv_cell_w_ + 0.5)));
-      const int cx1 = std::min(
-          kGridCols - 1, static_cast<int>(std::floor((hi - bounds_.min_x) * inv_cell_w_ + 0.5)));
-      for (int cx = cx0; cx <= cx1; ++cx) take(cx, cy);
+      const double xlo = std::min(xa, xb) - pad, xhi = std::max(xa, xb) + pad;
+      const int cx0 = FirstCell(xlo, bounds_.min_x, inv_cell_w_, kGridCols);
+      const int cx1 = LastCell(xhi, bounds_.min_x, inv_cell_w_, kGridCols);
+      for (int cx = cx0; cx <= cx1; ++cx) cells->push_back(cy * kGridCols + cx);
     }
   }
-  return out;
 }
 
 Frame::Frame(EntityId id_in, int64_t timestamp_ns_in, std::vector<cv::KeyPoint> keypoints_in,

@@ -55,9 +55,26 @@ class FeatureGrid {
   // Indices of keypoints in the cells crossed by the band |a x + b y + c| / |(a, b)| <= band
   // (a superset: callers test the exact distance), in a deterministic cell order.
   std::vector<int> NearLine(double a, double b, double c, double band) const;
+  // The same into a caller-owned buffer (cleared first), so hot loops do not allocate.
+  void NearLine(double a, double b, double c, double band, std::vector<int>* out) const;
+  // Indices of keypoints in the cells within `band` of the segment (x0, y0)-(x1, y1): the cells
+  // of NearLine limited to the segment's extent plus band (a superset, deterministic order).
+  void NearSegment(double x0, double y0, double x1, double y1, double band,
+                   std::vector<int>* out) const;
+  // The cells NearSegment reads (indices cy * kGridCols + cx, in its order), for callers that
+  // keep their own per-cell subsets (see Cell()).
+  void CellsNearSegment(double x0, double y0, double x1, double y1, double band,
+                        std::vector<int>* cells) const;
+  static constexpr int NumCells() { return kGridCols * kGridRows; }
+  const std::vector<int>& Cell(int index) const { return cells_[index]; }
+  bool empty() const { return cells_.empty(); }
 
  private:
   bool CellOf(const cv::Point2f& pt, int* cx, int* cy) const;
+  // Cells of the band around the normalised line a x + b y + c = 0, columns (or rows, for a
+  // steep line) limited to [lo, hi] in x (or y).
+  void WalkBand(double a, double b, double c, double band, double lo, double hi,
+                std::vector<int>* cells) const;
   ImageBounds bounds_;
   double inv_cell_w_ = 0, inv_cell_h_ = 0;
   std::vector<std::vector<int>> cells_;

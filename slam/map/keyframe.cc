@@ -196,4 +196,19 @@ double KeyFrame::ComputeSceneMedianDepth(int q) const {
   return depths[k];
 }
 
+std::optional<KeyFrame::DepthRange> KeyFrame::ComputeSceneDepthRange() const {
+  const Eigen::Vector3d r2 = cam_from_world_.RotationMatrix().row(2).transpose();
+  const double t2 = cam_from_world_.translation.z();
+  std::optional<DepthRange> range;
+  for (MapPoint* p : map_points_) {
+    if (!p || p->bad()) continue;
+    const double z = r2.dot(p->position()) + t2;
+    if (!(z > 0)) continue;
+    if (!range) range = DepthRange{z, z};
+    range->min_depth = std::min(range->min_depth, z);
+    range->max_depth = std::max(range->max_depth, z);
+  }
+  return range;
+}
+
 }  // namespace abslam

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -67,6 +68,12 @@ class KeyFrame {
 
   // Median depth of the observed points (q = 2: median).
   double ComputeSceneMedianDepth(int q = 2) const;
+  // Smallest and largest depth (z in this camera) of the good points in front of it; nullopt
+  // when there are none.
+  struct DepthRange {
+    double min_depth = 0, max_depth = 0;
+  };
+  std::optional<DepthRange> ComputeSceneDepthRange() const;
 
   // Immutable frame data.
   PinholeCamera camera;

@@ -73,6 +73,7 @@ void LocalMapper::LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mute
 
   BaOptions options;
   options.max_iterations = options_.ba_iterations;
+  options.function_tolerance = options_.ba_function_tolerance;
   options.abort = abort;
   lock->unlock();
   const BaSummary summary = SolveBundleAdjustment(camera, &problem, options);

@@ -37,7 +37,13 @@ void MappingOptions::Check() const {
   Require(triangulation_neighbours >= 1, "Mapping.triangulationNeighbours: expected >= 1");
   Require(fuse_neighbours >= 1, "Mapping.fuseNeighbours: expected >= 1");
   Require(ba_iterations >= 1, "Mapping.baIterations: expected >= 1");
+  Require(ba_function_tolerance >= 0 && ba_function_tolerance < 1,
+          "Mapping.baFunctionTolerance: expected a value in [0, 1)");
   Require(redundancy > 0 && redundancy <= 1, "Mapping.redundancy: expected a value in (0, 1]");
+  Require(scene_near_factor >= 0 && scene_near_factor <= 1,
+          "Mapping.sceneNearFactor: expected a value in [0, 1]");
+  Require(scene_far_factor >= 1, "Mapping.sceneFarFactor: expected >= 1");
+  Require(parallax_distance_margin >= 1, "Mapping.parallaxDistanceMargin: expected >= 1");
 }
 
 LocalMapper::LocalMapper(const MappingOptions& options) : options_(options) { options_.Check(); }
@@ -112,6 +118,7 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
   const std::vector<KeyFrame*> neighbours =
       kf->GetBestCovisibles(options_.triangulation_neighbours);
   const OrbMatcher matcher(0.6, false);
+  std::vector<std::pair<int, int>> matches;
   const ScalePyramid& pyr = *kf->pyramid;
   const double ratio_factor = 1.5 * pyr.scale_factor;
   const Eigen::Vector3d o1 = kf->CameraCenter();
@@ -120,6 +127,10 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
   const Eigen::Matrix<double, 3, 4> p1 = k * kf->cam_from_world().ToMatrix3x4();
   const Eigen::Matrix3d rwc1 = kf->world_from_cam().RotationMatrix();
   Map* map = kf->map();
+  // Where new points may lie (z in kf): the scene's depth range with margins, and the minimum
+  // parallax of the triangulation check below, which bounds the distance along each ray.
+  const std::optional<KeyFrame::DepthRange> scene = kf->ComputeSceneDepthRange();
+  constexpr double kMaxCosParallax = 0.9998;
   for (size_t n = 0; n < neighbours.size(); ++n) {
     if (n > 0 && Aborted(abort)) return;
     KeyFrame* kf2 = neighbours[n];
@@ -128,8 +139,16 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
     const double baseline = (o2 - o1).norm();
     const double median2 = kf2->ComputeSceneMedianDepth(2);
     if (median2 <= 0 || baseline / median2 < 0.01) continue;
-    std::vector<std::pair<int, int>> matches;
-    matcher.SearchForTriangulation(kf, kf2, FundamentalBetween(kf, kf2), &matches);
+    TriangulationLimits limits;
+    if (options_.restrict_epipolar_search) {
+      limits.max_cos_parallax = kMaxCosParallax;
+      limits.distance_margin = options_.parallax_distance_margin;
+      if (scene) {
+        limits.min_depth = scene->min_depth * options_.scene_near_factor;
+        limits.max_depth = scene->max_depth * options_.scene_far_factor;
+      }
+    }
+    matcher.SearchForTriangulation(kf, kf2, FundamentalBetween(kf, kf2), limits, &matches);
     const Eigen::Matrix<double, 3, 4> p2 = k * kf2->cam_from_world().ToMatrix3x4();
     const Eigen::Matrix3d rwc2 = kf2->world_from_cam().RotationMatrix();
     for (const auto& [i1, i2] : matches) {
@@ -139,7 +158,7 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
       const Eigen::Vector3d ray1 = rwc1 * (k_inv * Eigen::Vector3d(kp1.pt.x, kp1.pt.y, 1.0));
       const Eigen::Vector3d ray2 = rwc2 * (k_inv * Eigen::Vector3d(kp2.pt.x, kp2.pt.y, 1.0));
       const double cos_parallax = ray1.dot(ray2) / (ray1.norm() * ray2.norm());
-      if (!(cos_parallax > 0 && cos_parallax < 0.9998)) continue;
+      if (!(cos_parallax > 0 && cos_parallax < kMaxCosParallax)) continue;
       const std::optional<Eigen::Vector3d> x =
           TriangulateDlt(p1, p2, {kp1.pt.x, kp1.pt.y}, {kp2.pt.x, kp2.pt.y});
       if (!x || !x->allFinite()) continue;

@@ -17,8 +17,20 @@ struct MappingOptions {
   int fuse_neighbours = 30;           // first-level targets of SearchInNeighbors
   int fuse_second_neighbours = 20;    // covisibles of each target also fused
   int ba_iterations = 10;             // single optimize(10) of ORB-SLAM3
-  double redundancy = 0.9;            // keyframe culling: >90% points seen by 3+ others
+  // Local BA stops before ba_iterations once an LM step lowers the cost by less than 0.1%: the
+  // last iterations of optimize(10) mostly move the map by a fraction of a pixel. Measured on
+  // the KITTI clip: local BA CPU -25%, ATE within run-to-run noise (docs in the commit).
+  double ba_function_tolerance = 1e-3;
+  double redundancy = 0.9;  // keyframe culling: >90% points seen by 3+ others
   int max_culling_checks = 100;
+  // The search for triangulation walks only the epipolar segment where a new point may lie (not
+  // in ORB-SLAM3, whose BoW nodes bound the search instead): depths within the keyframe's scene
+  // depth range widened by the two factors, and distances along the ray at which the parallax
+  // check can pass, widened by parallax_distance_margin (slam/match/orb_matcher.h).
+  bool restrict_epipolar_search = true;
+  double scene_near_factor = 0.5;
+  double scene_far_factor = 2.0;
+  double parallax_distance_margin = 1.2;
   void Check() const;
 };
 

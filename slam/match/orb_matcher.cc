@@ -302,9 +302,81 @@ int OrbMatcher::SearchByDescriptors(const KeyFrame* kf, const Frame& f,
   return n;
 }
 
+int OrbMatcher::SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2,
+                                       const Eigen::Matrix3d& F12,
+                                       std::vector<std::pair<int, int>>* matches) const {
+  return SearchForTriangulation(kf1, kf2, F12, TriangulationLimits{}, matches);
+}
+
+namespace {
+
+// The part of kf1's viewing ray through pixel (x, y) allowed by the limits that lies in front of
+// kf2, projected into kf2: endpoints (u0, v0) and (u1, v1). False when nothing is left.
+class EpipolarSegment {
+ public:
+  EpipolarSegment(const KeyFrame* kf1, const KeyFrame* kf2, const TriangulationLimits& limits)
+      : cam2_(kf2->camera), limits_(limits) {
+    const Rigid3d c2_from_c1 = kf2->cam_from_world() * kf1->world_from_cam();
+    k1_inv_ = kf1->camera.K().inverse();
+    r21_ = c2_from_c1.RotationMatrix();
+    t21_ = c2_from_c1.translation;
+    c2_in_c1_ = c2_from_c1.Inverse().translation;
+    baseline_ = c2_in_c1_.norm();
+    const double c = std::clamp(limits.max_cos_parallax, 0.0, 1.0);
+    cot_min_parallax_ = c < 1.0 ? c / std::sqrt(1.0 - c * c) : -1.0;  // < 0: no limit
+    min_z2_ = 1e-6 * std::max(1.0, baseline_);
+  }
+
+  bool Project(double x, double y, double* u0, double* v0, double* u1, double* v1) const {
+    const Eigen::Vector3d ray1 = k1_inv_ * Eigen::Vector3d(x, y, 1.0);  // z = 1: depth units
+    double lo = std::max(0.0, limits_.min_depth), hi = limits_.max_depth;
+    if (cot_min_parallax_ >= 0 && baseline_ > 0) {
+      const double ray_norm = ray1.norm();
+      const double cos_a1 = std::clamp(ray1.dot(c2_in_c1_) / (ray_norm * baseline_), -1.0, 1.0);
+      const double sin_a1 = std::sqrt(1.0 - cos_a1 * cos_a1);
+      const double max_dist = baseline_ * (sin_a1 * cot_min_parallax_ + cos_a1);
+      const double min_dist = baseline_ * cos_a1;
+      hi = std::min(hi, max_dist * limits_.distance_margin / ray_norm);
+      lo = std::max(lo, min_dist / limits_.distance_margin / ray_norm);
+    }
+    // Depth in kf2: z2(d) = d a.z + t.z must stay above a small positive margin.
+    const Eigen::Vector3d a = r21_ * ray1;
+    if (a.z() > 0) {
+      lo = std::max(lo, (min_z2_ - t21_.z()) / a.z());
+    } else if (a.z() < 0) {
+      hi = std::min(hi, (min_z2_ - t21_.z()) / a.z());
+    } else if (t21_.z() <= min_z2_) {
+      return false;
+    }
+    if (!(lo <= hi)) return false;
+    ProjectAt(a, lo, u0, v0);
+    ProjectAt(a, hi, u1, v1);
+    return std::isfinite(*u0) && std::isfinite(*v0) && std::isfinite(*u1) && std::isfinite(*v1);
+  }
+
+ private:
+  // Projection of the ray point at depth d (a = R21 ray1); infinite d gives the vanishing point
+  // when the ray goes away from kf2 (a.z > 0), else a far point on it.
+  void ProjectAt(const Eigen::Vector3d& a, double d, double* u, double* v) const {
+    Eigen::Vector3d p = d * a + t21_;
+    if (std::isinf(d)) p = a.z() > 0 ? a : Eigen::Vector3d(1e12 * a + t21_);
+    *u = cam2_.fx * p.x() / p.z() + cam2_.cx;
+    *v = cam2_.fy * p.y() / p.z() + cam2_.cy;
+  }
+
+  const PinholeCamera& cam2_;
+  TriangulationLimits limits_;
+  Eigen::Matrix3d k1_inv_, r21_;
+  Eigen::Vector3d t21_, c2_in_c1_;
+  double baseline_ = 0, cot_min_parallax_ = -1, min_z2_ = 0;
+};
+
+}  // namespace
+
 ABSLAM_POPCNT_CLONES
 int OrbMatcher::SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2,
                                        const Eigen::Matrix3d& F12,
+                                       const TriangulationLimits& limits,
                                        std::vector<std::pair<int, int>>* matches) const {
   matches->clear();
   // Epipole of kf1's centre in kf2.
@@ -313,47 +385,86 @@ int OrbMatcher::SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2,
   const double ex = epipole_valid ? kf2->camera.fx * c1_in_2.x() / c1_in_2.z() + kf2->camera.cx : 0;
   const double ey = epipole_valid ? kf2->camera.fy * c1_in_2.y() / c1_in_2.z() + kf2->camera.cy : 0;
   const ScalePyramid& pyr = *kf2->pyramid;
+  const EpipolarSegment segment(kf1, kf2, limits);
 
   // Widest epipolar band of any level: sqrt(3.84 sigma2(top level)).
   const double band = std::sqrt(3.84 * pyr.sigma2.back()) + 1.0;
-  std::vector<bool> matched2(kf2->N(), false);
+  // Keypoints of kf2 still open (no map point, not matched yet in this call) and away from the
+  // epipole, gathered per grid cell (compressed rows) with what the tests below read, so the
+  // walks touch only them.
+  struct Candidate {
+    double x, y, tol2;  // undistorted position; epipolar tolerance 3.84 sigma2(octave)
+    int index;
+  };
+  std::vector<uint8_t> open2(kf2->N());
+  for (int j = 0; j < kf2->N(); ++j) open2[j] = kf2->MapPointAt(j) ? 0 : 1;
+  std::vector<int> cell_begin(FeatureGrid::NumCells() + 1, 0);
+  std::vector<Candidate> cell_items;
+  cell_items.reserve(kf2->N());
+  if (!kf2->grid.empty()) {
+    for (int cell = 0; cell < FeatureGrid::NumCells(); ++cell) {
+      for (int j : kf2->grid.Cell(cell)) {
+        if (!open2[j]) continue;
+        const cv::KeyPoint& kp2 = kf2->keypoints_un[j];
+        if (epipole_valid) {
+          const double dx = ex - kp2.pt.x, dy = ey - kp2.pt.y;
+          if (dx * dx + dy * dy < 100.0 * pyr.scale[kp2.octave]) continue;
+        }
+        cell_items.push_back({kp2.pt.x, kp2.pt.y, 3.84 * pyr.sigma2[kp2.octave], j});
+      }
+      cell_begin[cell + 1] = static_cast<int>(cell_items.size());
+    }
+  }
   std::vector<float> diffs;
   std::vector<int> ids;
   std::vector<std::pair<int, int>> raw;
+  std::vector<int> cells;
+  cells.reserve(512);
   for (int i = 0; i < kf1->N(); ++i) {
     if (kf1->MapPointAt(i)) continue;
     const cv::Point2f& p1 = kf1->keypoints_un[i].pt;
-    // Epipolar line in image 2: l = x1^T F12.
-    const double a = p1.x * F12(0, 0) + p1.y * F12(1, 0) + F12(2, 0);
-    const double b = p1.x * F12(0, 1) + p1.y * F12(1, 1) + F12(2, 1);
-    const double c = p1.x * F12(0, 2) + p1.y * F12(1, 2) + F12(2, 2);
-    const double den = a * a + b * b;
-    if (den <= 0) continue;
-    const double inv_den = 1.0 / den;
+    double u0, v0, u1, v1;
+    if (!segment.Project(p1.x, p1.y, &u0, &v0, &u1, &v1)) continue;
+    // Epipolar line in image 2: l = x1^T F12, normalised so that l . (x, y, 1) is a distance.
+    const double la = p1.x * F12(0, 0) + p1.y * F12(1, 0) + F12(2, 0);
+    const double lb = p1.x * F12(0, 1) + p1.y * F12(1, 1) + F12(2, 1);
+    const double lc = p1.x * F12(0, 2) + p1.y * F12(1, 2) + F12(2, 2);
+    const double norm = std::hypot(la, lb);
+    if (!(norm > 0)) continue;
+    const double a = la / norm, b = lb / norm, c = lc / norm;
+    // Position along the segment: s = (p - e0) . dir in [0, len] (plus the level's tolerance).
+    const double seg_len = std::hypot(u1 - u0, v1 - v0);
+    const double dir_x = seg_len > 1e-9 ? (u1 - u0) / seg_len : 0.0;
+    const double dir_y = seg_len > 1e-9 ? (v1 - v0) / seg_len : 0.0;
+    kf2->grid.CellsNearSegment(u0, v0, u1, v1, band, &cells);
     const uint8_t* d1 = Row(kf1->descriptors, i);
     int best = kThLow + 1, second = 256, best_j = -1;
-    for (int j : kf2->grid.NearLine(a, b, c, band)) {
-      if (matched2[j] || kf2->MapPointAt(j)) continue;
-      const cv::KeyPoint& kp2 = kf2->keypoints_un[j];
-      const double num = a * kp2.pt.x + b * kp2.pt.y + c;
-      if (num * num * inv_den >= 3.84 * pyr.sigma2[kp2.octave]) continue;
-      const int d = HammingDistance256(d1, Row(kf2->descriptors, j));
-      if (d > kThLow) continue;
-      if (epipole_valid) {
-        const double dx = ex - kp2.pt.x, dy = ey - kp2.pt.y;
-        if (dx * dx + dy * dy < 100.0 * pyr.scale[kp2.octave]) continue;
-      }
-      if (d < best) {
-        second = best;
-        best = d;
-        best_j = j;
-      } else if (d < second) {
-        second = d;
+    for (int cell : cells) {
+      for (int k = cell_begin[cell]; k < cell_begin[cell + 1]; ++k) {
+        const Candidate& cand = cell_items[k];
+        const double dist = a * cand.x + b * cand.y + c;
+        if (dist * dist >= cand.tol2) continue;
+        const double s = (cand.x - u0) * dir_x + (cand.y - v0) * dir_y;
+        if ((s < 0 && s * s >= cand.tol2) ||
+            (s > seg_len && (s - seg_len) * (s - seg_len) >= cand.tol2)) {
+          continue;
+        }
+        const int j = cand.index;
+        if (!open2[j]) continue;
+        const int d = HammingDistance256(d1, Row(kf2->descriptors, j));
+        if (d > kThLow) continue;
+        if (d < best) {
+          second = best;
+          best = d;
+          best_j = j;
+        } else if (d < second) {
+          second = d;
+        }
       }
     }
-    // Ratio test: without a BoW node the candidate band spans the image, so ambiguity is real.
+    // Ratio test: without a BoW node the segment can still hold look-alikes (repeated texture).
     if (best_j < 0 || best > nn_ratio_ * second) continue;
-    matched2[best_j] = true;
+    open2[best_j] = 0;
     raw.emplace_back(i, best_j);
     diffs.push_back(kf1->keypoints_un[i].angle - kf2->keypoints_un[best_j].angle);
     ids.push_back(static_cast<int>(raw.size()) - 1);

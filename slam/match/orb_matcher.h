@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <set>
 #include <utility>
 #include <vector>
@@ -24,6 +25,19 @@ constexpr int kHistoLength = 30;
 // scale-invariance range and viewing angle with cos >= view_cos_limit (0.5 = 60 degrees).
 // On success fills the point's track_* scratch fields (projection, level, view cos).
 bool IsInFrustum(const Frame& frame, MapPoint* point, double view_cos_limit);
+
+// Where a new point may lie, for the search for triangulation: its depth (z in the first
+// keyframe's camera, map units) and the least parallax its two rays must have. The parallax limit
+// bounds the distance along each ray exactly: in the triangle (c1, c2, X) with baseline b and
+// angle a1 at c1 between the ray and the baseline, parallax >= g means
+// b cos(a1) <= |X - c1| <= b (sin(a1) cot(g) + cos(a1)) (law of sines; the lower end from g < 90
+// degrees). distance_margin widens that range on both sides for measurement noise.
+struct TriangulationLimits {
+  double min_depth = 0.0;
+  double max_depth = std::numeric_limits<double>::infinity();
+  double max_cos_parallax = 1.0;  // 1: no parallax limit; ORB-SLAM3 triangulates below 0.9998
+  double distance_margin = 1.2;
+};
 
 class OrbMatcher {
  public:
@@ -59,6 +73,12 @@ class OrbMatcher {
   // (distance^2 < 3.84 sigma2 in kf2, away from the epipole), best <= TH_LOW with the ratio,
   // rotation histogram. F12: x1^T F12 x2 = 0 in undistorted pixels.
   int SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2, const Eigen::Matrix3d& F12,
+                             std::vector<std::pair<int, int>>* matches) const;
+  // The same, searching only the epipolar segment in kf2 that the ray of each kf1 keypoint
+  // projects to within `limits` (depth, parallax), clipped to positive depth in kf2. The default
+  // limits keep just that cheirality.
+  int SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2, const Eigen::Matrix3d& F12,
+                             const TriangulationLimits& limits,
                              std::vector<std::pair<int, int>>* matches) const;
 
   // Projects points into kf; replaces (more observations wins) or adds observations.

@@ -16,6 +16,8 @@ namespace abslam {
 void BaOptions::Check() const {
   Require(max_iterations >= 1, "BaOptions.max_iterations must be >= 1");
   Require(huber_delta > 0, "BaOptions.huber_delta must be > 0");
+  Require(function_tolerance >= 0 && function_tolerance < 1,
+          "BaOptions.function_tolerance must be in [0, 1)");
   Require(dense_schur_max_poses >= 0, "BaOptions.dense_schur_max_poses must be >= 0");
 }
 
@@ -144,6 +146,8 @@ BaSummary SolveBundleAdjustment(const PinholeCamera& camera, BaProblem* problem,
                                                                              : ceres::SPARSE_SCHUR;
   o.linear_solver_ordering = ordering;
   o.max_num_iterations = options.max_iterations;
+  // LM stops once an iteration lowers the cost by less than this fraction.
+  o.function_tolerance = options.function_tolerance;
   o.num_threads = 1;
   o.minimizer_progress_to_stdout = false;
   o.logging_type = ceres::SILENT;

@@ -34,6 +34,8 @@ struct BaProblem {
 
 struct BaOptions {
   int max_iterations = 10;
+  // Relative cost decrease below which LM stops early (Ceres' function_tolerance).
+  double function_tolerance = 1e-6;
   bool robust = true;
   double huber_delta = 2.447651936;  // sqrt(5.991)
   // Polled between iterations; when it turns true the solve stops early (a new keyframe came).

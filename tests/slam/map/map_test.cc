@@ -2,6 +2,7 @@
 // weights (edges at >= 15 shared points), point replacement and keyframe removal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "slam/map/map.h"
@@ -67,6 +68,38 @@ TEST(FeatureGrid, NearLineCoversTheBand) {
     }
     EXPECT_GT(inside, 10);
     EXPECT_LT(got.size(), pts.size() / 4);  // a band, not the image
+  }
+}
+
+TEST(FeatureGrid, NearSegmentCoversTheSegmentBandOnly) {
+  const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
+  const std::vector<cv::Point2f> pts = RandomPoints(3000, 3);
+  const Frame f = MakeFrame(1, pts, cam);
+  for (const auto& [x0, y0, x1, y1] :
+       std::vector<std::tuple<double, double, double, double>>{{100, 100, 300, 160},
+                                                               {400, 50, 380, 400},
+                                                               {-200, 240, 200, 260},
+                                                               {320, 240, 320, 240}}) {
+    std::vector<int> got;
+    f.grid.NearSegment(x0, y0, x1, y1, 6.0, &got);
+    std::sort(got.begin(), got.end());
+    const Eigen::Vector2d a(x0, y0), b(x1, y1);
+    int inside = 0;
+    for (int i = 0; i < f.N(); ++i) {
+      if (pts[i].x >= 640 - 5 || pts[i].y >= 480 - 5) continue;
+      const Eigen::Vector2d p(pts[i].x, pts[i].y);
+      const double len2 = (b - a).squaredNorm();
+      const double t = len2 > 0 ? std::clamp((p - a).dot(b - a) / len2, 0.0, 1.0) : 0.0;
+      if ((p - (a + t * (b - a))).norm() <= 6.0) {
+        ++inside;
+        EXPECT_TRUE(std::binary_search(got.begin(), got.end(), i)) << "point " << i << " missed";
+      }
+    }
+    std::vector<int> line;
+    f.grid.NearLine(a.y() - b.y(), b.x() - a.x(), a.x() * b.y() - b.x() * a.y(), 6.0, &line);
+    if ((b - a).norm() > 0) EXPECT_LE(got.size(), line.size());
+    EXPECT_LT(got.size(), pts.size() / 8);  // the segment's band, not the image
+    if ((b - a).norm() > 100) EXPECT_GT(inside, 5);
   }
 }
 

@@ -1,0 +1,142 @@
+// The search for triangulation restricted to the epipolar segment of the depths and parallax a
+// new point may have (slam/match/orb_matcher.h, TriangulationLimits): on a synthetic pair, the
+// true match is found, and a look-alike on the same epipolar line but beyond the depth range (or
+// with too little parallax) is not, while the unrestricted search takes the look-alike.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "slam/map/map.h"
+#include "slam/match/orb_matcher.h"
+
+namespace abslam {
+namespace {
+
+const PinholeCamera kCam = PinholeCamera::FromHfov(640, 480, 90);
+
+cv::Mat RandomDescriptor(std::mt19937* rng) {
+  cv::Mat d(1, 32, CV_8U);
+  for (int b = 0; b < 32; ++b) d.at<uint8_t>(b) = static_cast<uint8_t>((*rng)());
+  return d;
+}
+
+// The descriptor with its first `bits` bits flipped.
+cv::Mat Flip(const cv::Mat& d, int bits) {
+  cv::Mat out = d.clone();
+  for (int k = 0; k < bits; ++k) out.at<uint8_t>(k / 8) ^= static_cast<uint8_t>(1 << (k % 8));
+  return out;
+}
+
+KeyFrame* MakeKeyFrame(Map* map, EntityId id, const Rigid3d& cam_from_world,
+                       const std::vector<Eigen::Vector2d>& uv, const cv::Mat& descriptors) {
+  std::vector<cv::KeyPoint> kps;
+  for (const auto& p : uv) kps.emplace_back(cv::Point2f(p.x(), p.y()), 31.f, 0.f, 1.f, 0);
+  Frame f(id, 0, kps, descriptors, kCam, ScalePyramid::Make(8, 1.2), ImageBounds::Of(kCam));
+  f.cam_from_world = cam_from_world;
+  return map->CreateKeyFrame(f);
+}
+
+Eigen::Matrix3d Fundamental(const KeyFrame* kf1, const KeyFrame* kf2) {
+  const Rigid3d c1_from_c2 = kf1->cam_from_world() * kf2->world_from_cam();
+  const Eigen::Vector3d t = c1_from_c2.translation;
+  Eigen::Matrix3d tx;
+  tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+  const Eigen::Matrix3d kinv = kCam.K().inverse();
+  return kinv.transpose() * tx * c1_from_c2.RotationMatrix() * kinv;
+}
+
+struct Pair {
+  Map map{0};
+  KeyFrame* kf1 = nullptr;
+  KeyFrame* kf2 = nullptr;
+  int true_index = -1, distractor_index = -1;
+};
+
+// kf1 at the origin sees a point at depth 10 m; kf2 is 1 m to the side. In kf2 the true match
+// differs from kf1's descriptor by 12 bits; a look-alike (2 bits) sits on the same epipolar line
+// where the ray has depth 100 m (parallax 0.57 degrees). Other points fill both images.
+void MakePair(Pair* pair) {
+  std::mt19937 rng(3);
+  const Rigid3d pose2(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-1.0, 0, 0));
+  const Eigen::Vector3d x_true(0.5, 0.2, 10.0);
+  const Eigen::Vector3d x_far = x_true * 10.0;  // same ray of kf1, depth 100
+  std::vector<Eigen::Vector2d> uv1{kCam.ProjectUnchecked(x_true)};
+  std::vector<Eigen::Vector2d> uv2{kCam.ProjectUnchecked(pose2 * x_true),
+                                   kCam.ProjectUnchecked(pose2 * x_far)};
+  const cv::Mat d = RandomDescriptor(&rng);
+  cv::Mat desc1 = d.clone(), desc2 = Flip(d, 12);
+  desc2.push_back(Flip(d, 2));
+  std::uniform_real_distribution<double> ux(-4, 4), uz(6, 30);
+  while (uv1.size() < 200) {
+    const Eigen::Vector3d p(ux(rng), 0.6 * ux(rng), uz(rng));
+    const Eigen::Vector2d a = kCam.ProjectUnchecked(p), b = kCam.ProjectUnchecked(pose2 * p);
+    if (!kCam.InImage(a, 10) || !kCam.InImage(b, 10)) continue;
+    uv1.push_back(a);
+    uv2.push_back(b);
+    const cv::Mat dp = RandomDescriptor(&rng);
+    desc1.push_back(dp);
+    desc2.push_back(dp);
+  }
+  pair->kf1 = MakeKeyFrame(&pair->map, 1, Rigid3d(), uv1, desc1);
+  pair->kf2 = MakeKeyFrame(&pair->map, 2, pose2, uv2, desc2);
+  pair->true_index = 0;
+  pair->distractor_index = 1;
+}
+
+int MatchOf(const std::vector<std::pair<int, int>>& matches, int i1) {
+  for (const auto& [a, b] : matches) {
+    if (a == i1) return b;
+  }
+  return -1;
+}
+
+TEST(TriangulationSearch, UnrestrictedTakesTheLookAlike) {
+  Pair p;
+  MakePair(&p);
+  std::vector<std::pair<int, int>> matches;
+  OrbMatcher(0.6, false).SearchForTriangulation(p.kf1, p.kf2, Fundamental(p.kf1, p.kf2), &matches);
+  EXPECT_EQ(MatchOf(matches, 0), p.distractor_index);
+}
+
+TEST(TriangulationSearch, DepthRangeExcludesTheLookAlike) {
+  Pair p;
+  MakePair(&p);
+  TriangulationLimits limits;
+  limits.min_depth = 3.0;
+  limits.max_depth = 40.0;
+  std::vector<std::pair<int, int>> matches;
+  OrbMatcher(0.6, false)
+      .SearchForTriangulation(p.kf1, p.kf2, Fundamental(p.kf1, p.kf2), limits, &matches);
+  EXPECT_EQ(MatchOf(matches, 0), p.true_index);
+  // The background points (identical descriptors, all within the range) are all matched right.
+  int correct = 0;
+  for (const auto& [i1, i2] : matches) correct += (i1 > 0 && i2 == i1 + 1) ? 1 : 0;
+  EXPECT_EQ(correct + 1, static_cast<int>(matches.size()));
+  EXPECT_GT(correct, 150);
+}
+
+TEST(TriangulationSearch, ParallaxLimitExcludesTheLookAlike) {
+  Pair p;
+  MakePair(&p);
+  TriangulationLimits limits;  // no depth range: only the 1.15 degree parallax minimum
+  limits.max_cos_parallax = 0.9998;
+  std::vector<std::pair<int, int>> matches;
+  OrbMatcher(0.6, false)
+      .SearchForTriangulation(p.kf1, p.kf2, Fundamental(p.kf1, p.kf2), limits, &matches);
+  EXPECT_EQ(MatchOf(matches, 0), p.true_index);
+}
+
+TEST(TriangulationSearch, PointBeyondTheRangeIsNotMatchedAtAll) {
+  Pair p;
+  MakePair(&p);
+  TriangulationLimits limits;
+  limits.min_depth = 20.0;  // the true point (10 m) is nearer, the look-alike (100 m) farther
+  limits.max_depth = 60.0;
+  std::vector<std::pair<int, int>> matches;
+  OrbMatcher(0.6, false)
+      .SearchForTriangulation(p.kf1, p.kf2, Fundamental(p.kf1, p.kf2), limits, &matches);
+  EXPECT_EQ(MatchOf(matches, 0), -1);
+}
+
+}  // namespace
+}  // namespace abslam
