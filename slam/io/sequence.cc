@@ -69,22 +69,23 @@ std::vector<SequenceFrame> OrderedFrames(const fs::path& index, std::vector<Row>
     last_inversion = static_cast<int>(i);
     const bool next_continues =
         i + 1 == rows.size() || rows[i + 1].timestamp_ns > kept.back().timestamp_ns;
-    const bool row_continues =
-        kept.size() < 2 || row.timestamp_ns > kept[kept.size() - 2].timestamp_ns;
-    if (!isolated) {
+    // Leaving out the kept predecessor instead: this row continues from the one before it and
+    // the next row continues from this one.
+    const bool prev_is_outlier =
+        !next_continues &&  // so row i + 1 exists
+        (kept.size() < 2 || row.timestamp_ns > kept[kept.size() - 2].timestamp_ns) &&
+        rows[i + 1].timestamp_ns > row.timestamp_ns;
+    if (!isolated || !(next_continues || prev_is_outlier)) {
       fatal = true;
     } else if (next_continues) {
       left_out.push_back({index, row.line, row.timestamp_ns, row.image, what});
-    } else if (row_continues &&
-               (i + 1 == rows.size() || rows[i + 1].timestamp_ns > row.timestamp_ns)) {
+    } else {
       const Row& prev = kept.back();
       left_out.push_back({index, prev.line, prev.timestamp_ns, prev.image,
                           "timestamp " + FormatSeconds(prev.timestamp_ns) +
                               " s is after the next one (" + FormatSeconds(row.timestamp_ns) +
                               " s)"});
       kept.back() = row;
-    } else {
-      fatal = true;
     }
   }
   if (fatal) {
