@@ -11,6 +11,10 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define ABSLAM_SENSOR_AVX2 1
+#endif
 
 namespace abslam::sim {
 namespace {
@@ -33,6 +37,61 @@ inline uint8_t EncodeOne(float linear, float vig, float n_shot, float n_read, co
   const float e = Srgb(x) * 255.0f + n_read * k.read_sigma + 0.5f;
   return static_cast<uint8_t>(std::clamp(e, 0.0f, 255.5f));
 }
+
+#ifdef ABSLAM_SENSOR_AVX2
+// Eight pixels at a time on CPUs with AVX2 (chosen at run time). The same operations in the
+// same order as the SSE2 and scalar paths (no FMA), so the output bytes are identical.
+__attribute__((target("avx2"))) int EncodeRowAvx2(const float* src, const float* dx2, float dy2,
+                                                  const int8_t* nrow, int w, const Constants& k,
+                                                  uint8_t* dst) {
+  const __m256 gc = _mm256_set1_ps(k.gain_contrast), off = _mm256_set1_ps(k.offset);
+  const __m256 shot = _mm256_set1_ps(k.shot_scale), read = _mm256_set1_ps(k.read_sigma);
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  const __m256 toe = _mm256_set1_ps(0.0031308f), c_toe = _mm256_set1_ps(12.92f);
+  const __m256 c1 = _mm256_set1_ps(0.585122381f), c2 = _mm256_set1_ps(0.783140355f);
+  const __m256 c3 = _mm256_set1_ps(0.368262736f), c255 = _mm256_set1_ps(255.0f);
+  const __m256 half = _mm256_set1_ps(0.5f), top = _mm256_set1_ps(255.5f);
+  const __m256 vig_scale = _mm256_set1_ps(k.vig_scale), vdy2 = _mm256_set1_ps(dy2);
+  const __m256 inv32 = _mm256_set1_ps(1.0f / 32.0f);
+  int x = 0;
+  for (; x + 8 <= w; x += 8) {
+    // 16 int8 noise values (shot, read) x 8 -> two vectors of pairs -> shot and read vectors.
+    const __m128i n8 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(nrow + 2 * x));
+    const __m256 p03 = _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(n8));
+    const __m256 p47 = _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(_mm_srli_si128(n8, 8)));
+    // Within 128-bit lanes: [s0 s1 s4 s5 | s2 s3 s6 s7]; the 64-bit permute restores order.
+    const __m256 s_mixed = _mm256_shuffle_ps(p03, p47, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m256 r_mixed = _mm256_shuffle_ps(p03, p47, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m256 n_shot = _mm256_mul_ps(
+        _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(s_mixed), 0xD8)), inv32);
+    const __m256 n_read = _mm256_mul_ps(
+        _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(r_mixed), 0xD8)), inv32);
+    const __m256 vig =
+        _mm256_sub_ps(one, _mm256_mul_ps(vig_scale, _mm256_add_ps(_mm256_loadu_ps(dx2 + x), vdy2)));
+    __m256 v = _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(src + x), gc), off), vig);
+    v = _mm256_max_ps(v, zero);
+    v = _mm256_add_ps(v, _mm256_mul_ps(n_shot, _mm256_sqrt_ps(_mm256_mul_ps(v, shot))));
+    v = _mm256_min_ps(_mm256_max_ps(v, zero), one);
+    const __m256 s1 = _mm256_sqrt_ps(v), s2 = _mm256_sqrt_ps(s1), s3 = _mm256_sqrt_ps(s2);
+    const __m256 fit = _mm256_sub_ps(_mm256_add_ps(_mm256_mul_ps(c1, s1), _mm256_mul_ps(c2, s2)),
+                                     _mm256_mul_ps(c3, s3));
+    const __m256 is_toe = _mm256_cmp_ps(v, toe, _CMP_LE_OQ);
+    const __m256 enc = _mm256_blendv_ps(fit, _mm256_mul_ps(c_toe, v), is_toe);
+    __m256 e =
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(enc, c255), _mm256_mul_ps(n_read, read)), half);
+    e = _mm256_min_ps(_mm256_max_ps(e, zero), top);
+    const __m256i q = _mm256_cvttps_epi32(e);
+    const __m128i q16 = _mm_packs_epi32(_mm256_castsi256_si128(q), _mm256_extracti128_si256(q, 1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + x), _mm_packus_epi16(q16, q16));
+  }
+  return x;
+}
+
+bool HasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
 
 }  // namespace
 
@@ -87,6 +146,9 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
     const float* src = linear.ptr<float>(y);
     uint8_t* dst = out.ptr<uint8_t>(y);
     int x = 0;
+#ifdef ABSLAM_SENSOR_AVX2
+    if (HasAvx2()) x = EncodeRowAvx2(src, dx2.data(), dy2, nrow.data(), w, k, dst);
+#endif
 #ifdef __SSE2__
     const __m128 gc = _mm_set1_ps(k.gain_contrast), off = _mm_set1_ps(k.offset);
     const __m128 shot = _mm_set1_ps(k.shot_scale), read = _mm_set1_ps(k.read_sigma);
@@ -96,7 +158,7 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
     const __m128 c255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f), top = _mm_set1_ps(255.5f);
     const __m128 vig_scale = _mm_set1_ps(k.vig_scale), vdy2 = _mm_set1_ps(dy2);
     const __m128 inv32 = _mm_set1_ps(1.0f / 32.0f);
-    for (; x + 4 <= w; x += 4) {
+    for (x = x - x % 4; x + 4 <= w; x += 4) {
       // Noise pairs (shot, read) of 4 pixels: 8 int8 -> 8 int32 -> two float vectors.
       __m128i n8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nrow.data() + 2 * x));
       const __m128i n16 = _mm_srai_epi16(_mm_unpacklo_epi8(n8, n8), 8);
