@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgproc.hpp>
+#include <algorithm>
 #include <random>
 
 #include "slam/match/flow_matcher.h"
@@ -44,6 +45,39 @@ void BM_Track(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(flow.Track(q, {}));
 }
 BENCHMARK(BM_Track)->Arg(250)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The KLT settings that set the cost: window side, pyramid levels, iteration cap. Args: points,
+// window, maxLevel, iterations. Run with --benchmark_repetitions and read the min under load.
+void BM_TrackSettings(benchmark::State& state) {
+  abslam::FlowOptions opt;
+  opt.window = static_cast<int>(state.range(1));
+  opt.pyramid_levels = static_cast<int>(state.range(2));
+  opt.max_iterations = static_cast<int>(state.range(3));
+  const cv::Mat a = Texture(640, 480, 2);
+  cv::Mat b;
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 6.5, 0, 1, -3.2);
+  cv::warpAffine(a, b, m, a.size());
+  abslam::FlowMatcher flow(opt);
+  flow.PushFrame(a);
+  flow.PushFrame(b);
+  std::vector<abslam::FlowQuery> q;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> ux(30, 610), uy(30, 450);
+  for (int i = 0; i < state.range(0); ++i) {
+    const cv::Point2f p(ux(rng), uy(rng));
+    q.push_back({p, p});
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(flow.Track(q, {}));
+}
+BENCHMARK(BM_TrackSettings)
+    ->Args({500, 21, 3, 30})
+    ->Args({500, 21, 2, 30})
+    ->Args({500, 15, 3, 30})
+    ->Args({500, 21, 3, 10})
+    ->Args({500, 17, 2, 10})
+    ->ComputeStatistics("min",
+                        [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

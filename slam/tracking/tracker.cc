@@ -21,6 +21,11 @@ void TrackingOptions::Check() const {
   Require(lost_timeout_s > 0, "Tracking.lostTimeout: expected a positive number of seconds");
   flow.Check();
   flow_budget.Check();
+  Require(flow_gate_ratio >= 0.0 && flow_gate_ratio <= 1.0,
+          "Flow.gateRatio: expected a real in [0, 1], got " + std::to_string(flow_gate_ratio));
+  Require(flow_gate_min >= 0, "Flow.gateMin: expected an integer >= 0, got " + std::to_string(flow_gate_min));
+  Require(flow_max_chain >= 0 && flow_max_chain <= 1000,
+          "Flow.maxChain: expected an integer in [0, 1000], got " + std::to_string(flow_max_chain));
 }
 
 Tracker::Tracker(const TrackingOptions& options, const PinholeCamera& camera, Atlas* atlas,
@@ -78,6 +83,9 @@ void Tracker::StartNewMapIfLost(int64_t timestamp_ns) {
   local_points_.clear();
   ResetInitialization();
   if (budget_) budget_->Reset();
+  flow_active_ = false;
+  flow_calm_ = 0;
+  last_orb_matches_ = 0;
   (void)timestamp_ns;
 }
 
@@ -348,7 +356,7 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
     const bool near_reloc = frame->id < last_reloc_frame_id_ + 2;
     if (velocity_ && !near_reloc && last_frame_ && last_frame_->cam_from_world) {
       if (flow_ && flow_->HasPrevious()) {
-        ok = TrackWithFlow(frame, out);
+        ok = TrackWithFlowOnDemand(frame, out);
       } else {
         ok = TrackWithMotionModel(frame, out);
       }

@@ -32,6 +32,21 @@ struct TrackingOptions {
   FlowBudgetOptions flow_budget;
   bool flow_rotation_check = true;  // Flow.rotationCheck
   bool flow_init = true;            // Flow.assistInit: KLT tracks for the two-view matches
+  // Flow.flowOnly: keep tracks that found no ORB keypoint as observations at the tracked spot.
+  bool flow_only = true;
+  // Flow.maxChain: a flow-only observation is tracked on by flow at most this many frames in a
+  // row (KLT positions drift when chained; a snap to an ORB keypoint resets the chain).
+  int flow_max_chain = 4;
+  // Flow.onDemand: the flow path runs only while ORB tracking is in trouble (the paper: flow
+  // points "only with significant camera shake"). A frame whose ORB projection matches from the
+  // constant-velocity guess number at least flow_gate_min and at least flow_gate_ratio of the
+  // previous frame's is tracked exactly as in --mode orb; otherwise the flow path runs, and stays
+  // on until flow_budget.calm_frames frames in a row have ORB matches at the budget's comfort
+  // level (shortage_threshold + comfort_margin). 0 = flow on every frame.
+  bool flow_on_demand = true;
+  double flow_gate_ratio = 0.5;  // Flow.gateRatio
+  int flow_gate_min = 30;        // Flow.gateMin
+  int flow_calm_min = 100;       // Flow.calmMin: ORB matches that count as calm while active
   void Check() const;               // throws InputError naming the key
 };
 
@@ -105,6 +120,10 @@ class Tracker {
   bool Relocalize(Frame* frame, TrackOutput* out);
   // tracker_flow.cc
   bool TrackWithFlow(Frame* frame, TrackOutput* out);
+  // AB mode: ORB first when the flow is idle, the flow path when ORB is in trouble.
+  bool TrackWithFlowOnDemand(Frame* frame, TrackOutput* out);
+  bool OrbHealthy(int n_orb_matches, int n_features) const;
+  int NumFlowCandidates() const;
 
   TrackingOptions options_;
   PinholeCamera camera_;
@@ -117,6 +136,14 @@ class Tracker {
   std::unique_ptr<OrbExtractor> extractor_, init_extractor_;
   std::unique_ptr<FlowMatcher> flow_;
   std::unique_ptr<FlowBudget> budget_;
+  // Per keypoint of the frame `flow_chain_frame_`: frames in a row it has been a flow-only
+  // observation (0 = an ORB keypoint).
+  std::vector<int> flow_chain_;
+  EntityId flow_chain_frame_ = 0;
+  bool flow_active_ = false;  // on-demand flow: currently running the flow path
+  int flow_calm_ = 0;         // healthy frames in a row while active
+  int last_orb_matches_ = 0;  // ORB projection matches of the previous frame (either path)
+  int last_n_features_ = 0;   // keypoints of the previous frame (the init extractor has 5x)
 
   TrackState state_ = TrackState::kNotInitialized;
   EntityId next_frame_id_ = 1;

@@ -5,6 +5,8 @@
 // rotation check and PnP RANSAC reject outliers; the survivors are fused with the ORB projection
 // matches (one observation per point and per keypoint, the lower reprojection error wins), then
 // pose optimisation runs on the union. Measured pixels for KLT, undistorted for geometry.
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <unordered_map>
 
@@ -36,6 +38,75 @@ double ReprojError2(const PinholeCamera& cam, const Rigid3d& pose, const MapPoin
 
 }  // namespace
 
+bool Tracker::OrbHealthy(int n_orb_matches, int n_features) const {
+  if (n_orb_matches < options_.flow_gate_min) return false;
+  // A sudden drop against the previous frame is the signature of a bump or of blur; a change of
+  // extractor (5x features during initialisation) is not.
+  const bool comparable = last_n_features_ > 0 && n_features <= 2 * last_n_features_ &&
+                          last_n_features_ <= 2 * n_features;
+  return !comparable ||
+         n_orb_matches >= options_.flow_gate_ratio * static_cast<double>(last_orb_matches_);
+}
+
+int Tracker::NumFlowCandidates() const {
+  int n = 0;
+  for (int i = 0; i < last_frame_->N(); ++i) {
+    const MapPoint* p = last_frame_->map_points[i];
+    n += (p && !last_frame_->outlier[i] && !p->bad()) ? 1 : 0;
+  }
+  return n;
+}
+
+bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
+  if (!options_.flow_on_demand) return TrackWithFlow(frame, out);
+  bool ok = false;
+  bool done = false;
+  if (!flow_active_) {
+    // ORB-SLAM3's motion-model step on a trial copy: if it is short, the frame and the map
+    // points are untouched (no outliers discarded) and the flow path starts from scratch.
+    const int n_available = NumFlowCandidates();
+    UpdateLastFrame();
+    Frame trial = *frame;
+    trial.cam_from_world = *velocity_ * *last_frame_->cam_from_world;
+    std::fill(trial.map_points.begin(), trial.map_points.end(), nullptr);
+    const OrbMatcher matcher(0.9, true);
+    constexpr double kTh = 15.0;  // mono, as TrackWithMotionModel
+    out->n_orb_matches = matcher.SearchByProjection(&trial, *last_frame_, kTh);
+    if (OrbHealthy(out->n_orb_matches, trial.N())) {
+      OptimizeFramePose(&trial);
+      int n_good = 0;
+      for (int i = 0; i < trial.N(); ++i) {
+        const MapPoint* p = trial.map_points[i];
+        n_good += (p && !trial.outlier[i] && p->NumObservations() > 0) ? 1 : 0;
+      }
+      if (n_good >= options_.flow_gate_min) {
+        *frame = std::move(trial);
+        DiscardOutliers(frame);
+        budget_->Update(n_good, std::max(1, n_available));
+        ok = done = true;
+      }
+    }
+    if (!done) {
+      spdlog::debug("frame {}: ORB tracking short ({} matches after {}), flow path on", frame->id,
+                    out->n_orb_matches, last_orb_matches_);
+      flow_active_ = true;
+      flow_calm_ = 0;
+    }
+  }
+  if (!done) {
+    ok = TrackWithFlow(frame, out);
+    // Off again only when ORB alone is comfortable (the budget's notion), not merely healthy:
+    // the hysteresis band keeps a struggling ORB from switching the flow off and on.
+    const bool calm = OrbHealthy(out->n_orb_matches, frame->N()) &&
+                      out->n_orb_matches >= options_.flow_calm_min;
+    flow_calm_ = calm ? flow_calm_ + 1 : 0;
+    if (flow_calm_ >= options_.flow_budget.calm_frames) flow_active_ = false;
+  }
+  last_orb_matches_ = out->n_orb_matches;
+  last_n_features_ = frame->N();
+  return ok;
+}
+
 bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   UpdateLastFrame();
   const Frame& last = *last_frame_;
@@ -46,9 +117,13 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   std::vector<int> cand_index;
   std::vector<cv::Point2f> cand_uv;
   std::vector<float> cand_score;
+  // Chain length of the last frame's flow-only observations (unknown = as if just started).
+  const bool chain_known = flow_chain_frame_ == last.id && flow_chain_.size() == last.flow_only.size();
+  auto chain_of = [&](int i) { return chain_known ? flow_chain_[i] : (last.flow_only[i] ? 1 : 0); };
   for (int i = 0; i < last.N(); ++i) {
     MapPoint* p = last.map_points[i];
     if (!p || last.outlier[i] || p->bad()) continue;
+    if (chain_of(i) >= options_.flow_max_chain && last.flow_only[i]) continue;
     cand_index.push_back(i);
     cand_uv.push_back(last.keypoints[i].pt);
     cand_score.push_back(static_cast<float>(p->NumObservations()) +
@@ -100,6 +175,7 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
       }
       by_keypoint[m.keypoint] = pairs.size();
     } else {
+      if (!options_.flow_only) continue;
       fp.uv_un = camera_.Undistort({m.uv_cur.x, m.uv_cur.y});
     }
     pairs.push_back(fp);
@@ -169,6 +245,7 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     return ReprojError2(camera_, ref_pose, p, {k.x, k.y});
   };
   int n_flow = 0;
+  std::unordered_map<int, int> chain_at;  // flow-only keypoint of this frame -> chain length
   for (const FlowPair& fp : pairs) {
     auto it = point_at.find(fp.point);
     if (it != point_at.end() && it->second == fp.keypoint) {
@@ -197,7 +274,11 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     frame->outlier[idx] = false;
     point_at[fp.point] = idx;
     ++n_flow;
+    if (fp.keypoint < 0) chain_at[idx] = chain_of(fp.last_index) + 1;
   }
+  flow_chain_.assign(frame->flow_only.size(), 0);
+  for (const auto& [idx, chain] : chain_at) flow_chain_[idx] = chain;
+  flow_chain_frame_ = frame->id;
   out->n_orb_matches = n_orb;
   out->n_flow_matches = n_flow;
   int total = 0;

@@ -1,4 +1,5 @@
 abslam_test(NAME test_slam_kitti SOURCES kitti_run_test.cc DEPS slam_system slam_eval LABELS scenario)
-# Generates two 10 s sequences (rendering ~1-5 min each on this machine): label full, not in the default run.
-abslam_test(NAME test_slam_scenarios SOURCES scenario_run_test.cc DEPS slam_system slam_eval LABELS full)
+# Generate 10 s sequences (a few seconds each at the generator's measured speed) and run them.
+abslam_test(NAME test_slam_scenarios SOURCES scenario_run_test.cc DEPS slam_system slam_eval LABELS scenario)
+abslam_test(NAME test_slam_ab_vs_orb SOURCES ab_vs_orb_test.cc DEPS slam_system slam_eval LABELS scenario)
 abslam_test(NAME test_slam_faults SOURCES fault_test.cc DEPS slam_system opencv_imgcodecs LABELS scenario)
