@@ -30,7 +30,7 @@ struct MappingOptions {
   bool restrict_epipolar_search = true;
   double scene_near_factor = 0.5;
   double scene_far_factor = 2.0;
-  double parallax_distance_margin = 1.2;
+  double parallax_distance_margin = 1.3;
   void Check() const;
 };
 
