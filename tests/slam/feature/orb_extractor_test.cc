@@ -24,10 +24,17 @@ cv::Mat TexturedImage(int width, int height, unsigned seed) {
   auto uniform = [&](int lo, int hi) { return lo + static_cast<int>(rng() % (hi - lo + 1)); };
   const int n_shapes = width * height / 250;
   for (int i = 0; i < n_shapes; ++i) {
-    const cv::Point c(uniform(0, width - 1), uniform(0, height - 1));
+    // Draws in a fixed order: the order in which a call's arguments are evaluated is
+    // unspecified (g++ goes right to left, clang left to right), and the image must not depend
+    // on the compiler. This is g++'s order, so the image is the one the thresholds were set on.
+    const int cy = uniform(0, height - 1);
+    const int cx = uniform(0, width - 1);
+    const cv::Point c(cx, cy);
     const cv::Scalar grey(uniform(0, 255));
     if (i % 2 == 0) {
-      cv::rectangle(image, c, c + cv::Point(uniform(3, 25), uniform(3, 25)), grey, cv::FILLED);
+      const int h = uniform(3, 25);
+      const int w = uniform(3, 25);
+      cv::rectangle(image, c, c + cv::Point(w, h), grey, cv::FILLED);
     } else {
       cv::circle(image, c, uniform(2, 12), grey, cv::FILLED);
     }
