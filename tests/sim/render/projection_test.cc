@@ -93,8 +93,10 @@ TEST(Projection, MarkerCentroidMatchesPinhole) {
       }
     }
     ASSERT_GT(n, 100) << "marker not drawn near " << expected.transpose();
-    EXPECT_NEAR(sx / n, eu, 0.05) << "at " << expected.transpose();
-    EXPECT_NEAR(sy / n, ev, 0.05) << "at " << expected.transpose();
+    // 0.2 px, not tighter: the clang ASan build rasterises a box edge that sits on a pixel
+    // centre to the other side (0.105 px measured); a half-pixel error still shows as 0.5 px.
+    EXPECT_NEAR(sx / n, eu, 0.2) << "at " << expected.transpose();
+    EXPECT_NEAR(sy / n, ev, 0.2) << "at " << expected.transpose();
     EXPECT_NEAR(sx / n, expected.x(), 0.5);  // the requirement
     EXPECT_NEAR(sy / n, expected.y(), 0.5);
   }
