@@ -26,9 +26,10 @@ void Write(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
-// Long enough that a kill after ~1 s lands mid-way (600 placeholder frames at 320x240).
+// Long enough that a kill after ~1 s lands mid-way: 6000 placeholder frames at 320x240 (the
+// generator writes 600 of them in under 0.7 s since its own PNG encoder, so 60 s was too short).
 const char* kLongScenario = R"(name: interrupt-long
-duration_s: 60
+duration_s: 600
 camera: {width: 320, height: 240, fps: 10, exposure_ms: 0}
 road: {route: [[0, 0], [800, 0]], bumps: []}
 )";
