@@ -26,10 +26,10 @@ void Write(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
-// Long enough that a kill after ~1 s lands mid-way: 6000 placeholder frames at 320x240 (the
-// generator writes 600 of them in under 0.7 s since its own PNG encoder, so 60 s was too short).
+// Long enough that a kill after ~1 s lands mid-way: 60000 placeholder frames at 320x240 (the
+// generator writes thousands of them per second on an idle machine since its own PNG encoder).
 const char* kLongScenario = R"(name: interrupt-long
-duration_s: 600
+duration_s: 6000
 camera: {width: 320, height: 240, fps: 10, exposure_ms: 0}
 road: {route: [[0, 0], [800, 0]], bumps: []}
 )";
