@@ -65,21 +65,42 @@ std::vector<StampedPose> ReadTumTrajectory(const std::filesystem::path& path) {
   return poses;
 }
 
-void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows) {
-  WriteFileAtomic(path, StatsCsvText(rows));
+void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows,
+                   bool timings) {
+  WriteFileAtomic(path, StatsCsvText(rows, timings));
 }
 
-std::string StatsCsvText(const std::vector<FrameStats>& rows) {
+std::string StatsCsvText(const std::vector<FrameStats>& rows, bool timings) {
   std::string out =
       "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,map_points,"
       "keyframes,track_ms,map_id\n";
   out.reserve(out.size() + rows.size() * 80);
   char buffer[256];
+  char ms[32];
   for (const FrameStats& r : rows) {
-    std::snprintf(buffer, sizeof(buffer), "%s,%s,%d,%d,%d,%d,%d,%d,%d,%.3f,%d\n",
+    ms[0] = '\0';
+    if (timings) std::snprintf(ms, sizeof(ms), "%.3f", r.track_ms);
+    std::snprintf(buffer, sizeof(buffer), "%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d\n",
                   FormatSeconds(r.timestamp_ns).c_str(), r.state.c_str(), r.n_features,
                   r.n_orb_matches, r.n_flow_matches, r.n_inliers, r.flow_budget, r.map_points,
-                  r.keyframes, r.track_ms, r.map_id);
+                  r.keyframes, ms, r.map_id);
+    out += buffer;
+  }
+  return out;
+}
+
+std::filesystem::path TimingSidecarPath(const std::filesystem::path& stats_path) {
+  std::filesystem::path p = stats_path;
+  return p.replace_extension(".timing.csv");
+}
+
+std::string TimingCsvText(const std::vector<FrameStats>& rows) {
+  std::string out = "timestamp,track_ms,track_cpu_ms\n";
+  out.reserve(out.size() + rows.size() * 36);
+  char buffer[96];
+  for (const FrameStats& r : rows) {
+    std::snprintf(buffer, sizeof(buffer), "%s,%.3f,%.3f\n", FormatSeconds(r.timestamp_ns).c_str(),
+                  r.track_ms, r.track_cpu_ms);
     out += buffer;
   }
   return out;

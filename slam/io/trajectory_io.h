@@ -33,12 +33,23 @@ struct FrameStats {
   int map_points = 0, keyframes = 0;
   double track_ms = 0.0;
   int map_id = 0;
+  double track_cpu_ms = 0.0;  // the tracking thread's CPU time for the frame (timing sidecar only)
 };
 
 // Header: SPEC.md section 4 columns then map_id; timestamp in seconds (9 decimals), track_ms with
-// 3 decimals. Written atomically.
-void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows);
-std::string StatsCsvText(const std::vector<FrameStats>& rows);  // the file's content
+// 3 decimals. Written atomically. With `timings` false the track_ms cells are left empty, so that
+// the file depends on the input alone (`run --deterministic`); the timings then go to the sidecar
+// below.
+void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows,
+                   bool timings = true);
+std::string StatsCsvText(const std::vector<FrameStats>& rows, bool timings = true);
+
+// The timing sidecar of a STATS file: STATS.csv -> STATS.timing.csv. Columns
+// `timestamp,track_ms,track_cpu_ms` (wall and thread-CPU milliseconds, 3 decimals), one row per
+// input frame in STATS order. It is the one output of a --deterministic run that differs between
+// runs.
+std::filesystem::path TimingSidecarPath(const std::filesystem::path& stats_path);
+std::string TimingCsvText(const std::vector<FrameStats>& rows);
 
 // Throws InputError naming `path` (and `what`, e.g. "-o") unless a file can be created there:
 // its folder exists and takes a new file, and `path` is not a folder. Probes with a temporary

@@ -76,7 +76,7 @@ void SlamSystem::Finish() {
 FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
                                     bool rgb) {
   TrackOutput out;
-  double track_ms = 0.0;
+  double track_ms = 0.0, track_cpu_ms = 0.0;
   const bool usable =
       image && !image->empty() && image->cols == camera_.width && image->rows == camera_.height;
   if (image && !image->empty() && !usable) {
@@ -92,7 +92,8 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
     track_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
-    track_cpu_ms_.push_back((c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6);
+    track_cpu_ms = (c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6;
+    track_cpu_ms_.push_back(track_cpu_ms);
     extract_ms_.push_back(out.extract_ms);
   } else {
     out = tracker_->SkipFrame(timestamp_ns);
@@ -115,6 +116,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   row.n_inliers = out.n_inliers;
   row.flow_budget = out.flow_budget;
   row.track_ms = track_ms;
+  row.track_cpu_ms = track_cpu_ms;
   if (out.map) {
     std::lock_guard<std::mutex> lock(out.map->mutex());
     row.map_points = out.map->NumMapPoints();

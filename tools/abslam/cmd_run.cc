@@ -40,6 +40,7 @@ int RunMain(const RunArgs& a) {
                 std::filesystem::absolute(a.traj).lexically_normal(),
             "--stats " + a.stats + ": the same file as -o");
     CheckWritable(a.stats, "--stats");
+    if (a.deterministic) CheckWritable(TimingSidecarPath(a.stats), "--stats (timing sidecar)");
   }
   Sequence seq = OpenSequence(a.seq_dir);
   std::optional<Settings> settings;
@@ -54,7 +55,11 @@ int RunMain(const RunArgs& a) {
   const RunSummary s = RunSequence(seq, options, &trajectory, &stats);
   std::vector<std::pair<std::filesystem::path, std::string>> outputs = {
       {a.traj, TumTrajectoryText(trajectory)}};
-  if (!a.stats.empty()) outputs.emplace_back(a.stats, StatsCsvText(stats));
+  // --deterministic promises byte-identical outputs, so the wall-clock column moves to a sidecar.
+  if (!a.stats.empty()) {
+    outputs.emplace_back(a.stats, StatsCsvText(stats, !a.deterministic));
+    if (a.deterministic) outputs.emplace_back(TimingSidecarPath(a.stats), TimingCsvText(stats));
+  }
   WriteFilesAtomic(outputs);
   std::printf("frames        %d\n", s.frames);
   if (!seq.skipped.empty()) {

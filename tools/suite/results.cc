@@ -7,6 +7,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "slam/io/trajectory_io.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 
@@ -14,41 +15,67 @@ namespace abslam::suite {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
+namespace {
+
+// The cells of a CSV file by column name, header first; empty when the file cannot be read or a
+// row is shorter than the header.
+std::optional<std::vector<std::vector<std::string>>> ReadColumns(
+    const fs::path& path, const std::vector<std::string>& names) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
-  std::string header;
-  if (!std::getline(in, header)) return std::nullopt;
-  std::vector<std::string> cols;
-  {
-    std::stringstream ss(header);
-    std::string c;
-    while (std::getline(ss, c, ',')) {
-      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-      cols.push_back(c);
-    }
-  }
-  const auto ms_it = std::find(cols.begin(), cols.end(), "track_ms");
-  const auto state_it = std::find(cols.begin(), cols.end(), "state");
-  if (ms_it == cols.end()) return std::nullopt;
-  const size_t ms_col = static_cast<size_t>(ms_it - cols.begin());
-  const size_t state_col = static_cast<size_t>(state_it - cols.begin());
-  TrackStats stats;
-  std::vector<double> ms;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line == "\r") continue;
+  auto split = [](const std::string& line) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
     std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    if (cells.size() <= ms_col) return std::nullopt;
-    ++stats.frames;
-    ms.push_back(std::strtod(cells[ms_col].c_str(), nullptr));
-    if (state_col < cells.size() &&
-        (cells[state_col] == "ok" || cells[state_col] == "relocalized")) {
-      ++stats.tracked;
+    while (std::getline(ss, c, ',')) {
+      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+      cells.push_back(c);
     }
+    if (!line.empty() && line.back() == ',') cells.emplace_back();  // a trailing empty cell
+    return cells;
+  };
+  std::string line;
+  if (!std::getline(in, line)) return std::nullopt;
+  const std::vector<std::string> header = split(line);
+  std::vector<size_t> index;
+  for (const std::string& name : names) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) return std::nullopt;
+    index.push_back(static_cast<size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<std::string>> columns(names.size());
+  while (std::getline(in, line)) {
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> cells = split(line);
+    for (size_t k = 0; k < index.size(); ++k) {
+      if (index[k] >= cells.size()) return std::nullopt;
+      columns[k].push_back(cells[index[k]]);
+    }
+  }
+  return columns;
+}
+
+}  // namespace
+
+std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
+  auto cols = ReadColumns(path, {"state", "track_ms"});
+  if (!cols) return std::nullopt;
+  const std::vector<std::string>& state = (*cols)[0];
+  std::vector<std::string> ms_cells = (*cols)[1];
+  // A --deterministic run leaves track_ms empty and writes its timings to the sidecar.
+  const bool empty = std::any_of(ms_cells.begin(), ms_cells.end(),
+                                 [](const std::string& c) { return c.empty(); });
+  if (empty) {
+    auto timing = ReadColumns(TimingSidecarPath(path), {"track_ms"});
+    if (!timing || (*timing)[0].size() != ms_cells.size()) return std::nullopt;
+    ms_cells = (*timing)[0];
+  }
+  TrackStats stats;
+  std::vector<double> ms;
+  for (size_t i = 0; i < state.size(); ++i) {
+    ++stats.frames;
+    ms.push_back(std::strtod(ms_cells[i].c_str(), nullptr));
+    if (state[i] == "ok" || state[i] == "relocalized") ++stats.tracked;
   }
   stats.track_ms_median = Percentile(ms, 50);
   stats.track_ms_p95 = Percentile(ms, 95);

@@ -24,7 +24,9 @@ struct TrackStats {
   int tracked = 0;           // rows with state ok or relocalized
 };
 
-// Reads run's STATS.csv (header with a `track_ms` column). Empty when missing or malformed.
+// Reads run's STATS.csv (header with `state` and `track_ms` columns); when its track_ms cells are
+// empty (a --deterministic run) the timings come from the sidecar (TimingSidecarPath). Empty when
+// missing or malformed.
 std::optional<TrackStats> ReadStatsCsv(const std::filesystem::path& path);
 
 // Linear-interpolated percentile, p in [0, 100]; NaN for an empty list.

@@ -124,7 +124,7 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
   const fs::path rel = JobDir(job);
   const fs::path dir = o.report_dir / rel;
   fs::create_directories(dir);
-  for (const char* f : {"log.txt", "traj.txt", "stats.csv", "eval.json", "traj.png"}) {
+  for (const char* f : {"log.txt", "traj.txt", "stats.csv", "stats.timing.csv", "eval.json", "traj.png"}) {
     std::error_code ec;
     fs::remove(dir / f, ec);
   }

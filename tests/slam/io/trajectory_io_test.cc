@@ -85,6 +85,16 @@ TEST(TrajectoryIo, StatsCsvHeaderAndRows) {
             "map_points,keyframes,track_ms,map_id\n"
             "1.050000000,ok,1000,310,0,250,500,4000,12,12.346,1\n");
   EXPECT_THROW(WriteStatsCsv(dir / "no" / "such" / "STATS.csv", {row}), InputError);
+
+  // --deterministic: the timing cell is empty and the timings go to the sidecar.
+  row.track_cpu_ms = 11.0004;
+  EXPECT_EQ(StatsCsvText({row}, false),
+            "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,"
+            "map_points,keyframes,track_ms,map_id\n"
+            "1.050000000,ok,1000,310,0,250,500,4000,12,,1\n");
+  EXPECT_EQ(TimingCsvText({row}), "timestamp,track_ms,track_cpu_ms\n1.050000000,12.346,11.000\n");
+  EXPECT_EQ(TimingSidecarPath("out/STATS.csv"), fs::path("out/STATS.timing.csv"));
+  EXPECT_EQ(TimingSidecarPath("stats"), fs::path("stats.timing.csv"));
 }
 
 std::vector<std::string> Names(const fs::path& dir) {

@@ -1,10 +1,11 @@
-// Determinism (issue 6): `run --deterministic` twice gives byte-identical TRAJ.txt and STATS.csv
-// (all columns but the timing column track_ms) in both modes, on a real KITTI slice and on a
+// Determinism (issues 6, 7): `run --deterministic` twice gives byte-identical TRAJ.txt and
+// STATS.csv in both modes (the wall-clock timings go to the STATS.timing.csv sidecar), on a real KITTI slice and on a
 // generated sequence; `generate` twice gives byte-identical sequence files; the threaded runner
 // stays within margins of the deterministic one, both judged against ground truth (see below).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,28 +21,29 @@ namespace {
 namespace fs = std::filesystem;
 using namespace abslam::testing_cli;
 
-// STATS.csv without the track_ms column (wall-clock time, the only column allowed to differ).
-std::string StatsWithoutTiming(const fs::path& p) {
+// Lines of a file.
+std::vector<std::string> Lines(const fs::path& p) {
   std::ifstream in(p);
-  std::string line, out;
-  int skip = -1;
-  bool header = true;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cols;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) cols.push_back(c);
-    if (header) {
-      for (size_t i = 0; i < cols.size(); ++i) {
-        if (cols[i] == "track_ms") skip = static_cast<int>(i);
-      }
-      header = false;
-    }
-    for (size_t i = 0; i < cols.size(); ++i) {
-      if (static_cast<int>(i) != skip) out += cols[i] + ",";
-    }
-    out += "\n";
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// A --deterministic run's timing sidecar: one row per STATS row, same timestamps, and timings
+// that were measured (every tracked frame costs some time).
+void CheckTimingSidecar(const fs::path& stats) {
+  const fs::path timing = stats.parent_path() / (stats.stem().string() + ".timing.csv");
+  const std::vector<std::string> s = Lines(stats), t = Lines(timing);
+  ASSERT_FALSE(t.empty()) << timing << " missing";
+  EXPECT_EQ(t[0], "timestamp,track_ms,track_cpu_ms");
+  ASSERT_EQ(t.size(), s.size()) << timing << ": one row per STATS row";
+  int timed = 0;
+  for (size_t i = 1; i < t.size(); ++i) {
+    EXPECT_EQ(t[i].substr(0, t[i].find(',')), s[i].substr(0, s[i].find(','))) << "row " << i;
+    const double ms = std::strtod(t[i].c_str() + t[i].find(',') + 1, nullptr);
+    timed += ms > 0.0;
   }
-  return out;
+  EXPECT_GT(timed, static_cast<int>(t.size()) / 2) << timing << ": most frames carry a timing";
 }
 
 struct RunOutput {
@@ -57,7 +59,8 @@ RunOutput Run(const fs::path& seq, const fs::path& dir, const std::string& mode,
   if (deterministic) args.push_back("--deterministic");
   const CliResult r = RunAbslam(args, dir, 900.0);
   EXPECT_TRUE(r.exited && r.code == 0) << r.Describe();
-  return {ReadAll(traj), StatsWithoutTiming(stats)};
+  if (deterministic) CheckTimingSidecar(stats);
+  return {ReadAll(traj), ReadAll(stats)};
 }
 
 nlohmann::json Eval(const fs::path& gt, const fs::path& traj, const fs::path& dir,
@@ -120,8 +123,7 @@ void CheckSequence(const fs::path& seq, const fs::path& gt, const fs::path& dir,
   const RunOutput b = Run(seq, dir, mode, true, mode + "-det2");
   EXPECT_FALSE(a.stats.empty());
   EXPECT_EQ(a.traj, b.traj) << "TRAJ.txt differs between two --deterministic runs";
-  EXPECT_EQ(a.stats, b.stats)
-      << "STATS.csv (without track_ms) differs between two --deterministic runs";
+  EXPECT_EQ(a.stats, b.stats) << "STATS.csv differs between two --deterministic runs";
   const Quality det = QualityOf(Eval(gt, dir / ("traj-" + mode + "-det1.txt"), dir, mode + "-det"));
   ::testing::Test::RecordProperty(mode + "_det_completion", std::to_string(det.completion));
   ::testing::Test::RecordProperty(mode + "_det_ate_pct", std::to_string(det.ate_pct));

@@ -39,8 +39,16 @@ case "$cmd" in
     amp=$(cat "$seq/amplitude.txt"); limit=2; [[ $mode == ab ]] && limit=8
     awk -v a="$amp" -v l="$limit" 'BEGIN { exit !(a >= l) }' && keep=$((n / 3))
     grep -v '^#' "$seq/groundtruth.txt" | head -n "$keep" > "$traj"
-    { echo "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,map_points,keyframes,track_ms"
-      for ((i = 0; i < n; i++)); do echo "$i,ok,1000,300,0,250,0,500,5,$((10 + i % 10))"; done; } > "$stats"
+    # Like the real run: --deterministic leaves track_ms empty and writes the timing sidecar.
+    if [[ " $* " == *" --deterministic "* ]]; then
+      { echo "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,map_points,keyframes,track_ms,map_id"
+        for ((i = 0; i < n; i++)); do echo "$i,ok,1000,300,0,250,0,500,5,,1"; done; } > "$stats"
+      { echo "timestamp,track_ms,track_cpu_ms"
+        for ((i = 0; i < n; i++)); do echo "$i,$((10 + i % 10)),1"; done; } > "${stats%.csv}.timing.csv"
+    else
+      { echo "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,map_points,keyframes,track_ms"
+        for ((i = 0; i < n; i++)); do echo "$i,ok,1000,300,0,250,0,500,5,$((10 + i % 10))"; done; } > "$stats"
+    fi
     echo "run $mode: $keep of $n frames tracked"
     ;;
   eval)
