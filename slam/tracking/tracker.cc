@@ -380,7 +380,11 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
     if (ok) {
       state_ = TrackState::kOk;
     } else if (state_ == TrackState::kOk) {
-      state_ = TrackState::kRecentlyLost;
+      // ORB-SLAM3 always goes to RECENTLY_LOST here. A young map (<= 10 keyframes) is reset
+      // instead, as after a failed motion-model step: relocalising a 2-keyframe map lost 0.1 s
+      // after initialisation cost 3 s of frames (high-speed-bumps-snowy-day --seed 1: completion
+      // orb 0.376 -> 0.834, ab 0.334 -> 0.714), while a fresh initialisation takes a few frames.
+      state_ = map_->NumKeyFrames() > 10 ? TrackState::kRecentlyLost : TrackState::kLost;
       lost_timestamp_ns_ = frame->timestamp_ns;
     }
   }
