@@ -19,6 +19,10 @@ struct OrbExtractorOptions {
   void Check() const;    // throws InputError naming the field when out of range
 };
 
+// nFeatures for an image width, as ORB-SLAM3's shipped settings choose it: 1000 (EuRoC, TUM),
+// 2000 for images 1200 px wide or more (KITTI).
+inline int DefaultFeatureCount(int image_width) { return image_width >= 1200 ? 2000 : 1000; }
+
 class OrbExtractor {
  public:
   explicit OrbExtractor(const OrbExtractorOptions& options);

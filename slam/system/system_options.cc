@@ -115,7 +115,7 @@ void SystemOptions::Check() const {
 
 SystemOptions MakeSystemOptions(const Sequence& sequence, const Settings* settings, bool ab_mode) {
   SystemOptions o;
-  o.tracking.extractor.n_features = sequence.camera.width >= 1200 ? 2000 : 1000;
+  o.tracking.extractor.n_features = DefaultFeatureCount(sequence.camera.width);
   o.tracking.fps = sequence.fps > 0 ? sequence.fps : 30.0;
   if (settings) {
     settings->ApplyTo(&o.tracking.extractor);

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <thread>
 
+#include "slam/feature/orb_extractor.h"
+#include "slam/io/sequence.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 #include "tools/suite/process.h"
@@ -119,12 +121,32 @@ Record BaseRecord(const Job& job) {
   return r;
 }
 
+// Settings for a run on a shaken copy of a recorded sequence: the original's nFeatures. `shake`
+// crops a margin that grows with the amplitude, and a crop can move the image below the 1200 px
+// width at which the default doubles (KITTI: 1226 px, 1194 at 2 degrees, 1164 at 4), so the curve
+// would compare different extractors across amplitudes instead of one SLAM under more shake.
+// Empty path when the original cannot be opened (run then uses its own defaults).
+fs::path ShakenRunSettings(const Job& job, const fs::path& dir) {
+  int width = 0;
+  try {
+    width = OpenSequence(job.input.path).camera.width;
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: {}; the shaken copy runs with default settings", job.Id(), e.what());
+    return {};
+  }
+  const fs::path path = dir / "settings.yaml";
+  WriteFileAtomic(path, "%YAML:1.0\n# the unshaken original's feature count (" +
+                            std::to_string(width) + " px wide)\nORBextractor.nFeatures: " +
+                            std::to_string(DefaultFeatureCount(width)) + "\n");
+  return path;
+}
+
 // run + eval for one job; the sequence is ready.
 Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
   const fs::path rel = JobDir(job);
   const fs::path dir = o.report_dir / rel;
   fs::create_directories(dir);
-  for (const char* f : {"log.txt", "traj.txt", "stats.csv", "stats.timing.csv", "eval.json", "traj.png"}) {
+  for (const char* f : {"log.txt", "traj.txt", "stats.csv", "stats.timing.csv", "settings.yaml", "eval.json", "traj.png"}) {
     std::error_code ec;
     fs::remove(dir / f, ec);
   }
@@ -141,10 +163,14 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
     return r;
   }
   const auto start = std::chrono::steady_clock::now();
-  const ProcessResult run = RunProcess(
-      {o.abslam_exe, "run", seq_dir.string(), "--mode", job.mode, "--deterministic", "--quiet", "-o",
-       (dir / "traj.txt").string(), "--stats", (dir / "stats.csv").string()},
-      log, o.job_timeout_s);
+  std::vector<std::string> run_argv = {
+      o.abslam_exe, "run", seq_dir.string(), "--mode", job.mode, "--deterministic", "--quiet", "-o",
+      (dir / "traj.txt").string(), "--stats", (dir / "stats.csv").string()};
+  if (job.input.is_sequence) {
+    const fs::path settings = ShakenRunSettings(job, dir);
+    if (!settings.empty()) run_argv.insert(run_argv.end(), {"--settings", settings.string()});
+  }
+  const ProcessResult run = RunProcess(run_argv, log, o.job_timeout_s);
   r["run_wall_s"] = run.wall_s;
   if (!run.Ok()) {
     r["error"] = "run " + run.Describe();

@@ -14,6 +14,7 @@
 
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
+#include "tests/tools/badinput/cli_run.h"
 #include "tools/suite/process.h"
 #include "tools/suite/stress.h"
 #include "tools/suite/suite.h"
@@ -347,11 +348,7 @@ TEST_F(SuiteTest, StressFindsTheBreakdownAmplitudePerMode) {
 
 TEST_F(SuiteTest, StressOnARecordedSequenceShakesEachAmplitudeAndSeed) {
   const fs::path seq = root_ / "kitti-like";
-  fs::create_directories(seq / "image_0");
-  {
-    std::ofstream gt(seq / "groundtruth.txt");
-    for (int i = 0; i < 20; ++i) gt << i << ".0 " << i << " 0 0 0 0 0 1\n";
-  }
+  testing_cli::CopyKittiSlice(seq, 0, 20);  // real KITTI layout, 1226 px wide
   StressOptions o;
   o.input = seq.string();
   o.amplitudes = "0,2";
@@ -371,6 +368,10 @@ TEST_F(SuiteTest, StressOnARecordedSequenceShakesEachAmplitudeAndSeed) {
   EXPECT_EQ(res["stress"]["rows"][1]["modes"]["orb"]["runs_ok"], 0);
   EXPECT_NE(res["stress"]["unit"].get<std::string>().find("degrees"), std::string::npos);
   EXPECT_TRUE(Find(res, "kitti-like__a2__s1__ab").is_object());
+  // Every run on a shaken copy (cropped below 1200 px) keeps the original's 2000 features.
+  const fs::path settings = root_ / "stress" / "jobs" / "kitti-like__a2__s1__ab" / "settings.yaml";
+  EXPECT_NE(ReadFileToString(settings).find("ORBextractor.nFeatures: 2000\n"), std::string::npos)
+      << settings;
 }
 
 }  // namespace
