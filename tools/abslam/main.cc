@@ -1,4 +1,5 @@
 // abslam: one program, subcommands generate, run, eval, suite, stress, shake (SPEC.md section 1).
+#include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   spdlog::set_pattern("%^[%l]%$ %v");
+  spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug shows the SLAM's per-frame decisions
   try {
     for (auto& c : commands) {
       if (c.app->parsed()) return c.run();
