@@ -10,9 +10,10 @@ abslam_module(NAME sim_render
     gl_setup.cc
     gl_util.cc
     procedural.cc
+    render_lane.cc
     scene_loader.cc
     scene_renderer.cc
     sensor_encode.cc
     synthetic_road.cc
   DEPS PkgConfig::OSMESA assimp::assimp yaml-cpp ${OpenCV_LIBS} Eigen3::Eigen slam_geometry
-       slam_util spdlog::spdlog)
+       slam_util spdlog::spdlog Threads::Threads)

@@ -317,6 +317,9 @@ struct GlRenderer::Impl {
           glUniform1i(u["u_double_sided"], m.double_sided);
         }
         if (cull) glEnable(GL_CULL_FACE);
+        if (!depth_only) {
+          for (GLsizei c : counts) timings.triangles += c / 3;
+        }
         glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
                             static_cast<GLsizei>(counts.size()));
         if (cull) glDisable(GL_CULL_FACE);
@@ -479,13 +482,34 @@ struct GlRenderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
 
+  // Grey: linear luminance of the last exposure; the read-back closes the blur stage.
+  cv::Mat ReadLinearGrey() {
+    glBindFramebuffer(GL_FRAMEBUFFER, targets.out_linear.fbo);
+    cv::Mat linear(h, w, CV_32F);
+    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, linear.data);
+    Lap(&timings.blur_s, false);
+    return linear;
+  }
+
+  void DrawBands(const std::vector<std::vector<Rigid3d>>& poses_per_band, double time_s,
+                 bool reproject) {
+    if (poses_per_band.empty()) throw std::invalid_argument("RenderRows: no bands");
+    context.MakeCurrent();
+    mark = std::chrono::steady_clock::now();
+    ++timings.exposures;
+    const int bands = static_cast<int>(poses_per_band.size());
+    for (int b = 0; b < bands; ++b) {
+      if (poses_per_band[b].empty()) {
+        throw std::invalid_argument("RenderRows: band without poses");
+      }
+      DrawExposure(poses_per_band[b], time_s, reproject, b * h / bands, (b + 1) * h / bands);
+    }
+  }
+
   // Read-back closes the blur stage (the scene stage was closed after its draws).
   cv::Mat ReadOutput() {
     if (grey) {
-      glBindFramebuffer(GL_FRAMEBUFFER, targets.out_linear.fbo);
-      cv::Mat linear(h, w, CV_32F);
-      glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, linear.data);
-      Lap(&timings.blur_s, false);
+      const cv::Mat linear = ReadLinearGrey();
       cv::Mat img = EncodeSensorGrey(linear, sensor, camera.cx, camera.cy);
       Lap(&timings.sensor_s, false);
       return img;
@@ -697,17 +721,27 @@ cv::Mat GlRenderer::RenderExposure(const std::vector<Rigid3d>& world_from_cam, d
 cv::Mat GlRenderer::RenderRows(const std::vector<std::vector<Rigid3d>>& poses_per_band,
                                double time_s, const SensorSettings& sensor, bool reproject) {
   Impl& d = *impl_;
-  if (poses_per_band.empty()) throw std::invalid_argument("RenderRows: no bands");
-  d.context.MakeCurrent();
   d.sensor = sensor;
-  d.mark = std::chrono::steady_clock::now();
-  ++d.timings.exposures;
-  const int bands = static_cast<int>(poses_per_band.size());
-  for (int b = 0; b < bands; ++b) {
-    if (poses_per_band[b].empty()) throw std::invalid_argument("RenderRows: band without poses");
-    d.DrawExposure(poses_per_band[b], time_s, reproject, b * d.h / bands, (b + 1) * d.h / bands);
-  }
+  d.DrawBands(poses_per_band, time_s, reproject);
   return d.ReadOutput();
+}
+
+cv::Mat GlRenderer::RenderRowsLinear(const std::vector<std::vector<Rigid3d>>& poses_per_band,
+                                     double time_s, bool reproject) {
+  Impl& d = *impl_;
+  if (!d.grey) throw std::logic_error("RenderRowsLinear: grey renderers only");
+  d.DrawBands(poses_per_band, time_s, reproject);
+  return d.ReadLinearGrey();
+}
+
+RenderTimings& RenderTimings::operator+=(const RenderTimings& o) {
+  scene_s += o.scene_s;
+  blur_s += o.blur_s;
+  sensor_s += o.sensor_s;
+  exposures += o.exposures;
+  subframes += o.subframes;
+  triangles += o.triangles;
+  return *this;
 }
 
 void GlRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s) {

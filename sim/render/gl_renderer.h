@@ -26,6 +26,8 @@ Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m
 struct RenderTimings {
   double scene_s = 0.0, blur_s = 0.0, sensor_s = 0.0;
   int64_t exposures = 0, subframes = 0;  // rendered sub-frames (reprojection: 1 per exposure)
+  int64_t triangles = 0;                 // submitted to GL after culling, over all sub-frames
+  RenderTimings& operator+=(const RenderTimings& o);
 };
 
 class GlRenderer {
@@ -54,6 +56,10 @@ class GlRenderer {
   // exposed with its own sub-frame poses (rows [b*H/B, (b+1)*H/B)).
   cv::Mat RenderRows(const std::vector<std::vector<Rigid3d>>& poses_per_band, double time_s,
                      const SensorSettings& sensor, bool reproject = false);
+  // Grey renderers: the exposure of RenderRows before the sensor model, linear luminance
+  // (CV_32F); EncodeSensorGrey (sensor_encode.h) turns it into RenderRows' bytes.
+  cv::Mat RenderRowsLinear(const std::vector<std::vector<Rigid3d>>& poses_per_band, double time_s,
+                           bool reproject = false);
   // The same exposure in linear light only (metering, tests); read it with ReadLinear.
   void RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s);
   // Mean linear luminance of the last RenderLinear (from a 1/8 downsample).

@@ -4,11 +4,17 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <deque>
+#include <functional>
+#include <future>
+#include <memory>
 
 #include "sim/render/appearance.h"
 #include "sim/render/gl_renderer.h"
 #include "sim/render/procedural.h"
+#include "sim/render/render_lane.h"
 #include "sim/render/scene_loader.h"
 #include "slam/util/error.h"
 
@@ -128,8 +134,38 @@ void RendererOptions::Check() const {
 
 struct SceneRenderer::Impl {
   Appearance appearance;
-  std::unique_ptr<GlRenderer> gl;
+  std::vector<PointLight> lamps;
+  // Two GL renderers on threads of their own (render_lane.h). Lane 0 serves the synchronous
+  // calls; pipelined exposures alternate between the lanes. Lane 1 is made on the first
+  // SubmitExposure, from the scene kept until then.
+  std::unique_ptr<RenderLane> lanes[2];
+  std::shared_ptr<const SceneGeometry> scene;
+  int next_lane = 0;
   float ae_gain = -1.f;  // auto exposure state, < 0 before the first frame
+  struct Queued {
+    int64_t frame_index = 0;
+    std::future<cv::Mat> image;  // grey: linear luminance; colour: the finished image
+    bool linear = false;
+  };
+  std::deque<Queued> queued;  // submitted, not yet retrieved (oldest first)
+  double sensor_s = 0.0;      // CPU sensor model of pipelined exposures
+  RenderTimings timings;      // sum over the lanes, refreshed by SceneRenderer::timings()
+
+  std::unique_ptr<RenderLane> MakeLane(const RendererOptions& o) const {
+    return std::make_unique<RenderLane>(
+        [camera = o.camera, grey = o.grey, scene = scene, appearance = appearance, lamps = lamps] {
+          auto gl = std::make_unique<GlRenderer>(camera, grey);
+          gl->Upload(*scene);
+          gl->SetAppearance(appearance);
+          if (appearance.street_lamps) gl->SetLamps(lamps);
+          return gl;
+        });
+  }
+  // Runs fn on lane 0 and waits for it.
+  template <typename T>
+  T OnLane0(std::function<T(GlRenderer&)> fn) {
+    return lanes[0]->Run<T>(std::move(fn)).get();
+  }
 };
 
 SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry& road)
@@ -146,13 +182,13 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
     lamps = std::move(placed.lamps);
   }
   AppendGeometry(options_.extra_geometry, scene);
-  d.gl = std::make_unique<GlRenderer>(options_.camera, options_.grey);
-  d.gl->Upload(scene);
-  d.gl->SetAppearance(d.appearance);
-  if (d.appearance.street_lamps) d.gl->SetLamps(lamps);
+  const size_t textures = scene.textures.size();
+  d.lamps = std::move(lamps);
+  d.scene = std::make_shared<const SceneGeometry>(std::move(scene));
+  d.lanes[0] = d.MakeLane(options_);
+  const int triangles = d.OnLane0<int>([](GlRenderer& gl) { return gl.triangle_count(); });
   spdlog::info("render: scene '{}' ({} / {}), {} triangles, {} textures", options_.scene,
-               options_.time_of_day, options_.weather, d.gl->triangle_count(),
-               scene.textures.size());
+               options_.time_of_day, options_.weather, triangles, textures);
 }
 
 SceneRenderer::~SceneRenderer() = default;
@@ -174,23 +210,34 @@ cv::Mat SceneRenderer::RenderRollingShutter(
   return RenderBands(world_from_cam_per_band, frame_index);
 }
 
-cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& bands,
-                                   int64_t frame_index) {
+std::vector<std::vector<Rigid3d>> SceneRenderer::PrepareBands(
+    const std::vector<std::vector<Rigid3d>>& bands, double time_s) {
   Impl& d = *impl_;
-  const Appearance& a = d.appearance;
-  const double time_s = static_cast<double>(frame_index) / options_.fps;
-  SensorSettings s;
-  s.gain = a.lighting.exposure_gain;
-  if (a.auto_exposure) {
+  if (d.appearance.auto_exposure && d.ae_gain <= 0.f) {
     // Like a real camera, the gain comes from the frames before; the first frame is metered.
-    if (d.ae_gain <= 0.f) {
-      const std::vector<Rigid3d>& mid = bands[bands.size() / 2];
-      d.gl->RenderLinear({mid[mid.size() / 2]}, time_s);
-      d.ae_gain =
-          std::clamp(a.target_mean / std::max(d.gl->MeanLuminance(), 1e-6f), 0.5f, a.max_gain);
-    }
-    s.gain = d.ae_gain;
+    const std::vector<Rigid3d>& mid = bands[bands.size() / 2];
+    const Rigid3d pose = mid[mid.size() / 2];
+    const float mean = d.OnLane0<float>([&](GlRenderer& gl) {
+      gl.RenderLinear({pose}, time_s);
+      return gl.MeanLuminance();
+    });
+    d.ae_gain =
+        std::clamp(d.appearance.target_mean / std::max(mean, 1e-6f), 0.5f, d.appearance.max_gain);
   }
+  std::vector<std::vector<Rigid3d>> thinned;
+  last_subframes_ = 0;
+  for (const auto& band : bands) {
+    thinned.push_back(AdaptSubframes(band, options_.camera, options_.max_subframe_step_px));
+    last_subframes_ = std::max(last_subframes_, static_cast<int>(thinned.back().size()));
+  }
+  return thinned;
+}
+
+SensorSettings SceneRenderer::SensorFor(int64_t frame_index) {
+  const Impl& d = *impl_;
+  const Appearance& a = d.appearance;
+  SensorSettings s;
+  s.gain = a.auto_exposure ? d.ae_gain : a.lighting.exposure_gain;
   last_gain_ = s.gain;
   s.contrast = a.contrast;
   s.contrast_mean = 0.5f * a.target_mean;
@@ -198,35 +245,104 @@ cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& band
   s.full_well_electrons = options_.shot_noise ? a.full_well_electrons : 0.f;
   s.read_sigma = static_cast<float>(options_.noise_sigma);
   s.seed = FrameSeed(options_.seed, frame_index);
-  std::vector<std::vector<Rigid3d>> thinned;
-  last_subframes_ = 0;
-  for (const auto& band : bands) {
-    thinned.push_back(AdaptSubframes(band, options_.camera, options_.max_subframe_step_px));
-    last_subframes_ = std::max(last_subframes_, static_cast<int>(thinned.back().size()));
-  }
-  cv::Mat img = d.gl->RenderRows(thinned, time_s, s, options_.blur == "reproject");
-  if (a.auto_exposure) {
-    const double mean = MeanLinear(img) / s.gain;
-    const float proposed =
-        std::clamp(a.target_mean / std::max(static_cast<float>(mean), 1e-6f), 0.5f, a.max_gain);
-    d.ae_gain = std::sqrt(d.ae_gain * proposed);  // half a step in log gain per frame
-  }
+  return s;
+}
+
+void SceneRenderer::UpdateAutoExposure(const cv::Mat& img, const SensorSettings& s) {
+  Impl& d = *impl_;
+  const Appearance& a = d.appearance;
+  if (!a.auto_exposure) return;
+  const double mean = MeanLinear(img) / s.gain;
+  const float proposed =
+      std::clamp(a.target_mean / std::max(static_cast<float>(mean), 1e-6f), 0.5f, a.max_gain);
+  d.ae_gain = std::sqrt(d.ae_gain * proposed);  // half a step in log gain per frame
+}
+
+cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& bands,
+                                   int64_t frame_index) {
+  Impl& d = *impl_;
+  // Colour frames in the queue are finished images (SubmitExposure renders them at once).
+  Require(d.queued.empty() || !options_.grey, "RenderExposure: pipelined exposures in flight");
+  const double time_s = static_cast<double>(frame_index) / options_.fps;
+  const std::vector<std::vector<Rigid3d>> thinned = PrepareBands(bands, time_s);
+  const SensorSettings s = SensorFor(frame_index);
+  const bool reproject = options_.blur == "reproject";
+  cv::Mat img = d.OnLane0<cv::Mat>(
+      [&](GlRenderer& gl) { return gl.RenderRows(thinned, time_s, s, reproject); });
+  UpdateAutoExposure(img, s);
   return img;
 }
 
-const RenderTimings& SceneRenderer::timings() const { return impl_->gl->timings(); }
+void SceneRenderer::SubmitExposure(const std::vector<Rigid3d>& world_from_cam_subframes,
+                                   int64_t frame_index) {
+  Impl& d = *impl_;
+  Require(!world_from_cam_subframes.empty(), "SubmitExposure: no sub-frame poses");
+  Require(static_cast<int>(d.queued.size()) < kMaxInFlight,
+          "SubmitExposure: too many frames in flight");
+  Impl::Queued q;
+  q.frame_index = frame_index;
+  if (!options_.grey) {  // the GLSL sensor needs the gain while drawing: render now
+    std::promise<cv::Mat> done;
+    done.set_value(RenderBands({world_from_cam_subframes}, frame_index));
+    q.image = done.get_future();
+  } else {
+    const double time_s = static_cast<double>(frame_index) / options_.fps;
+    std::vector<std::vector<Rigid3d>> bands = PrepareBands({world_from_cam_subframes}, time_s);
+    if (!d.lanes[1]) {
+      d.lanes[1] = d.MakeLane(options_);
+      d.scene.reset();
+    }
+    const bool reproject = options_.blur == "reproject";
+    q.image = d.lanes[d.next_lane]->Run<cv::Mat>(
+        [bands = std::move(bands), time_s, reproject](GlRenderer& gl) {
+          return gl.RenderRowsLinear(bands, time_s, reproject);
+        });
+    q.linear = true;
+    d.next_lane ^= 1;
+  }
+  d.queued.push_back(std::move(q));
+}
+
+cv::Mat SceneRenderer::RetrieveExposure() {
+  Impl& d = *impl_;
+  Require(!d.queued.empty(), "RetrieveExposure: no frame in flight");
+  Impl::Queued q = std::move(d.queued.front());
+  d.queued.pop_front();
+  const cv::Mat result = q.image.get();
+  if (!q.linear) return result;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SensorSettings s = SensorFor(q.frame_index);
+  cv::Mat img = EncodeSensorGrey(result, s, options_.camera.cx, options_.camera.cy);
+  d.sensor_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  UpdateAutoExposure(img, s);
+  return img;
+}
+
+int SceneRenderer::exposures_in_flight() const { return static_cast<int>(impl_->queued.size()); }
+
+const RenderTimings& SceneRenderer::timings() const {
+  Impl& d = *impl_;
+  d.timings = d.lanes[0]->timings();
+  if (d.lanes[1]) d.timings += d.lanes[1]->timings();
+  d.timings.sensor_s += d.sensor_s;
+  return d.timings;
+}
 
 double SceneRenderer::exposure_factor() const { return impl_->appearance.exposure_factor; }
 
 cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {
-  return impl_->gl->RenderDepth(world_from_cam);
+  Require(impl_->queued.empty() || !options_.grey, "RenderDepth: pipelined exposures in flight");
+  return impl_->OnLane0<cv::Mat>([&](GlRenderer& gl) { return gl.RenderDepth(world_from_cam); });
 }
 
 cv::Mat SceneRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes,
                                     int64_t frame_index) {
-  impl_->gl->RenderLinear(world_from_cam_subframes,
-                          static_cast<double>(frame_index) / options_.fps);
-  return impl_->gl->ReadLinear();
+  Require(impl_->queued.empty() || !options_.grey, "RenderLinear: pipelined exposures in flight");
+  const double time_s = static_cast<double>(frame_index) / options_.fps;
+  return impl_->OnLane0<cv::Mat>([&](GlRenderer& gl) {
+    gl.RenderLinear(world_from_cam_subframes, time_s);
+    return gl.ReadLinear();
+  });
 }
 
 }  // namespace abslam::sim

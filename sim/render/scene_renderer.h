@@ -84,6 +84,17 @@ class SceneRenderer {
   cv::Mat RenderRollingShutter(const std::vector<std::vector<Rigid3d>>& world_from_cam_per_band,
                                int64_t frame_index);
 
+  // Pipelined exposures: SubmitExposure queues frame `frame_index` and returns before it is
+  // drawn (grey output: llvmpipe's rasteriser threads draw it while the caller goes on);
+  // RetrieveExposure returns the oldest submitted frame. At most kMaxInFlight in flight. A sequence
+  // of Submit/Retrieve calls gives the same bytes as RenderExposure on the same frames in the same
+  // order (the auto-exposure gain is applied at read-back, from the frames before). Do not mix with
+  // the other Render calls while frames are in flight.
+  static constexpr int kMaxInFlight = 2;
+  void SubmitExposure(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
+  cv::Mat RetrieveExposure();
+  int exposures_in_flight() const;
+
   // Metric depth along the optical axis (CV_32F, metres, 0 where nothing was hit).
   cv::Mat RenderDepth(const Rigid3d& world_from_cam);
 
@@ -102,6 +113,11 @@ class SceneRenderer {
 
  private:
   cv::Mat RenderBands(const std::vector<std::vector<Rigid3d>>& bands, int64_t frame_index);
+  // Thins each band's sub-frames (max_subframe_step_px); meters the first frame's gain.
+  std::vector<std::vector<Rigid3d>> PrepareBands(const std::vector<std::vector<Rigid3d>>& bands,
+                                                 double time_s);
+  SensorSettings SensorFor(int64_t frame_index);
+  void UpdateAutoExposure(const cv::Mat& img, const SensorSettings& s);
 
   struct Impl;
   RendererOptions options_;

@@ -1,6 +1,9 @@
 // abslam generate SCENARIO.yaml -o SEQ_DIR: scenario -> road -> physics -> sensors -> render ->
 // writer (SPEC.md sections 1-3). Simulation and rendering run on this thread; PNG encoding on
 // the writer's thread behind a bounded queue. SIGINT/SIGTERM remove the partial output.
+// Frames are pipelined: frame k is queued to the renderer (llvmpipe's rasteriser threads draw
+// it) before frame k-1 is read back, so that simulation, read-back, sensor model and encoding
+// overlap with drawing (not with --depth or a rolling shutter: those render one frame at a time).
 // camera.rolling_shutter_ms > 0: rows are read out top to bottom over that time; the frame
 // timestamp and its ground-truth pose are those of the middle row.
 #include <spdlog/spdlog.h>
@@ -16,9 +19,14 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <deque>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "sim/physics/vehicle_sim.h"
 #include "sim/road/road.h"
@@ -53,6 +61,35 @@ struct GenerateArgs {
                         // covers the folder)
 };
 
+struct StageTimes {
+  double scene_s = 0.0, blur_s = 0.0, sensor_s = 0.0;
+  int64_t subframes = 0, triangles = 0;
+};
+
+// CPU seconds of this process's threads whose name starts with `prefix` (llvmpipe's
+// rasteriser threads are "llvmpipe-N"), from /proc; 0 where /proc is not available.
+double ThreadsCpuSeconds(const std::string& prefix) {
+  std::error_code ec;
+  double ticks = 0.0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::ifstream in(task.path() / "stat");
+    std::string line;
+    if (!std::getline(in, line)) continue;
+    const size_t open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    if (line.compare(open + 1, prefix.size(), prefix) != 0) continue;
+    std::istringstream rest(line.substr(close + 2));
+    std::string field;
+    double utime = 0.0, stime = 0.0;
+    for (int i = 0; i < 13 && rest >> field; ++i) {  // fields 3..15 of proc(5)
+      if (i == 11) utime = std::atof(field.c_str());
+      if (i == 12) stime = std::atof(field.c_str());
+    }
+    ticks += utime + stime;
+  }
+  return ticks / double(sysconf(_SC_CLK_TCK));
+}
+
 // Where the images come from: the OSMesa scene renderer, or flat placeholders (tests of the
 // non-visual outputs, builds without sim_render).
 class ImageSource {
@@ -83,17 +120,16 @@ class ImageSource {
 #endif
   }
   bool renders() const { return renderer_ != nullptr; }
-  // Scene / blur / sensor seconds so far (zeros for placeholder images).
-  std::array<double, 3> StageSeconds(int64_t* subframes) const {
+  // Renderer stage times so far (sim/render/gl_renderer.h; zeros for placeholder images).
+  StageTimes Stages() const {
+    StageTimes st;
 #ifdef ABSLAM_HAVE_SIM_RENDER
     if (renderer_) {
       const sim::RenderTimings& t = renderer_->timings();
-      *subframes = t.subframes;
-      return {t.scene_s, t.blur_s, t.sensor_s};
+      st = {t.scene_s, t.blur_s, t.sensor_s, t.subframes, t.triangles};
     }
 #endif
-    *subframes = 0;
-    return {0.0, 0.0, 0.0};
+    return st;
   }
 
   cv::Mat Exposure(const std::vector<Rigid3d>& poses, int64_t index) {
@@ -102,6 +138,25 @@ class ImageSource {
 #endif
     cv::Mat img(camera_.height, camera_.width, CV_8UC1, cv::Scalar(128));
     img.at<uint8_t>(0, 0) = uint8_t(index & 0xFF);
+    return img;
+  }
+  // Pipelined exposures: Submit queues frame `index`, Retrieve returns the oldest queued one
+  // (at most 2 in flight); the same images as Exposure, in the same order.
+  void Submit(const std::vector<Rigid3d>& poses, int64_t index) {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) {
+      renderer_->SubmitExposure(poses, index);
+      return;
+    }
+#endif
+    placeholders_.push_back(Exposure(poses, index));
+  }
+  cv::Mat Retrieve() {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) return renderer_->RetrieveExposure();
+#endif
+    cv::Mat img = placeholders_.front();
+    placeholders_.pop_front();
     return img;
   }
   cv::Mat Depth(const Rigid3d& pose) {
@@ -114,6 +169,7 @@ class ImageSource {
 
  private:
   PinholeCamera camera_;
+  std::deque<cv::Mat> placeholders_;  // submitted placeholder images
 #ifdef ABSLAM_HAVE_SIM_RENDER
   std::unique_ptr<sim::SceneRenderer> renderer_;
 #else
@@ -123,6 +179,7 @@ class ImageSource {
 
 struct Costs {
   double physics_s = 0.0, render_s = 0.0, render_cpu_s = 0.0, setup_s = 0.0;
+  double wait_s = 0.0;  // pipelined: this thread waiting for a frame from the render lanes
 };
 
 double Since(Clock::time_point t0) {
@@ -229,6 +286,27 @@ int RunGenerate(const GenerateArgs& args) {
   const int64_t preview_stride = std::max<int64_t>(1, max_frames / 48);
   std::vector<cv::Mat> preview_images;
   std::vector<int64_t> preview_stamps;
+  // An image is handed on (writer, preview) once it is back from the renderer.
+  auto emit = [&](const cv::Mat& image, int64_t index, int64_t timestamp_ns) {
+    if (!args.preview.empty() && index % preview_stride == 0) {
+      cv::Mat thumb;
+      cv::resize(image, thumb, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+      preview_images.push_back(thumb);
+      preview_stamps.push_back(timestamp_ns);
+    }
+    writer.AddImage(timestamp_ns, image);
+  };
+  const bool pipelined = !args.depth && readout_s <= 0.0;
+  std::deque<std::pair<int64_t, int64_t>> in_flight;  // (index, timestamp_ns), oldest first
+  auto retrieve_oldest = [&] {
+    const auto t_render = Clock::now();
+    const double cpu0 = ThreadCpuSeconds();
+    const cv::Mat image = source.Retrieve();
+    costs.wait_s += Since(t_render);
+    costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
+    emit(image, in_flight.front().first, in_flight.front().second);
+    in_flight.pop_front();
+  };
   for (int64_t k = 0; k < max_frames; ++k) {
     if (g_signal.load()) break;
     const int64_t mid_step = k * plan.steps_per_frame;
@@ -252,26 +330,29 @@ int RunGenerate(const GenerateArgs& args) {
     }
     t0 = Clock::now();
     const double cpu0 = ThreadCpuSeconds();
-    const cv::Mat image =
-        readout_s > 0.0
-            ? RollingShutterExposure(source, history, camera, mid->t_s, exposure_s, readout_s, k)
-            : source.Exposure(frame.exposure_poses, k);
-    cv::Mat depth;
-    if (args.depth) depth = source.Depth(frame.world_from_cam);
-    costs.render_s += Since(t0);
-    costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
-    if (!args.preview.empty() && k % preview_stride == 0) {
-      cv::Mat thumb;
-      cv::resize(image, thumb, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-      preview_images.push_back(thumb);
-      preview_stamps.push_back(frame.timestamp_ns);
+    if (pipelined) {
+      source.Submit(frame.exposure_poses, k);
+      in_flight.emplace_back(k, frame.timestamp_ns);
+      costs.render_s += Since(t0);
+      costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
+      if (in_flight.size() > 1) retrieve_oldest();
+    } else {
+      const cv::Mat image =
+          readout_s > 0.0
+              ? RollingShutterExposure(source, history, camera, mid->t_s, exposure_s, readout_s, k)
+              : source.Exposure(frame.exposure_poses, k);
+      cv::Mat depth;
+      if (args.depth) depth = source.Depth(frame.world_from_cam);
+      costs.render_s += Since(t0);
+      costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
+      emit(image, k, frame.timestamp_ns);
+      if (args.depth) writer.AddDepth(frame.timestamp_ns, depth);
     }
-    writer.AddImage(frame.timestamp_ns, image);
-    if (args.depth) writer.AddDepth(frame.timestamp_ns, depth);
     meta.frames.push_back(std::move(frame));
     history.TrimBefore(mid->t_s - 0.5 * exposure_s - 2 * h);
     Progress(show, k, max_frames, meta.frames.back().s_m);
   }
+  while (!in_flight.empty() && !g_signal.load()) retrieve_oldest();
   if (show) std::fprintf(stderr, "\n");
   if (const int sig = g_signal.load()) {
     writer.Abort();
@@ -303,22 +384,28 @@ int RunGenerate(const GenerateArgs& args) {
   const double n = double(meta.frames.size());
   timespec cpu{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
-  int64_t subframes = 0;
-  const std::array<double, 3> stage = source.StageSeconds(&subframes);
-  // Cost split per frame: physics, render (scene sub-frames drawn), blur (gather or
-  // accumulation, read-back included), sensor (noise and encoding to 8 bits on the CPU), PNG
-  // encode (CPU of the writer thread); wall times of this thread unless marked cpu.
+  const StageTimes st = source.Stages();
+  const double raster_cpu_s = ThreadsCpuSeconds("llvmpipe");
+  const double lanes_cpu_s = ThreadsCpuSeconds("render-lane");
+  // Cost split per frame. Wall times of the stages: physics (this thread); render (scene
+  // sub-frames: GL calls, llvmpipe's vertex processing and binning, waiting for its rasteriser
+  // threads) and blur (gather or accumulation, read-back included), on the render lanes when
+  // frames are pipelined; sensor (noise, 8-bit encoding). Then CPU per thread group: this thread
+  // (physics, sensor, and the time it waited for frames), the render lanes (GL calls, vertex
+  // work, binning), llvmpipe's rasteriser threads (pixels), the writer's PNG encoder.
   std::printf(
       "generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps (%.1f after set-up) "
-      "(per frame: physics %.2f ms, render %.2f ms (%.2f sub-frames drawn), blur %.2f ms, "
-      "sensor %.2f ms, %.2f ms cpu in this thread; encode %.2f ms cpu on the writer thread; "
+      "(per frame: physics %.2f ms, render %.2f ms (%.2f sub-frames, %.0f triangles drawn), "
+      "blur %.2f ms, sensor %.2f ms; cpu: %.2f ms in this thread (waited %.2f ms for frames), "
+      "render lanes %.2f ms, rasteriser threads %.2f ms, encode %.2f ms on the writer thread; "
       "process cpu %.2f s = %.2f ms per frame, set-up %.2f s%s) -> %s\n",
       meta.frames.size(), path_length, meta.simulated_s, wall, n / wall,
-      n / std::max(1e-9, wall - costs.setup_s), 1e3 * costs.physics_s / n, 1e3 * stage[0] / n,
-      double(subframes) / n, 1e3 * stage[1] / n, 1e3 * stage[2] / n, 1e3 * costs.render_cpu_s / n,
-      1e3 * writer.encode_seconds() / n, double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec,
-      1e3 * (double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec) / n, costs.setup_s,
-      source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+      n / std::max(1e-9, wall - costs.setup_s), 1e3 * costs.physics_s / n, 1e3 * st.scene_s / n,
+      double(st.subframes) / n, double(st.triangles) / n, 1e3 * st.blur_s / n,
+      1e3 * st.sensor_s / n, 1e3 * ThreadCpuSeconds() / n, 1e3 * costs.wait_s / n,
+      1e3 * lanes_cpu_s / n, 1e3 * raster_cpu_s / n, 1e3 * writer.encode_seconds() / n,
+      double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec, 1e3 * (double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec) / n,
+      costs.setup_s, source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
   return 0;
 }
 

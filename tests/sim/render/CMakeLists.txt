@@ -5,3 +5,5 @@ abslam_test(NAME test_render_rolling_shutter SOURCES rolling_shutter_test.cc DEP
             LABELS unit)
 abslam_test(NAME test_render_closed_surfaces SOURCES closed_surfaces_test.cc DEPS sim_render
             LABELS unit)
+abslam_test(NAME test_render_pipeline SOURCES pipeline_test.cc DEPS sim_render ${OpenCV_LIBS}
+            LABELS unit)
