@@ -222,8 +222,13 @@ std::optional<TwoViewResult> ReconstructF(const ModelFit& fit, const Eigen::Matr
   const int min_good = std::max(static_cast<int>(0.9 * n_inliers), o.min_triangulated);
   int num_similar = 0;
   for (const auto& c : checks) num_similar += c.num_good > 0.7 * max_good ? 1 : 0;
-  spdlog::debug("two-view F: inliers {} good {} {} {} {} similar {}", n_inliers, checks[0].num_good,
-                checks[1].num_good, checks[2].num_good, checks[3].num_good, num_similar);
+  double best_parallax = 0.0;
+  for (const auto& c : checks) {
+    if (c.num_good == max_good) best_parallax = c.parallax_deg;
+  }
+  spdlog::debug("two-view F: inliers {} good {} {} {} {} similar {} parallax {:.2f}", n_inliers,
+                checks[0].num_good, checks[1].num_good, checks[2].num_good, checks[3].num_good,
+                num_similar, best_parallax);
   if (max_good < min_good || num_similar > 1) return std::nullopt;
   for (int i = 0; i < 4; ++i) {
     if (checks[i].num_good != max_good) continue;

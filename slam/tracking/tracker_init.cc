@@ -122,6 +122,7 @@ void Tracker::Initialize(Frame* frame, TrackOutput* out) {
     uv2.emplace_back(frame->keypoints_un[i2].pt.x, frame->keypoints_un[i2].pt.y);
     index1.push_back(i1);
   }
+  spdlog::debug("init: frame {} against reference {}: {} matches", frame->id, init_ref_->id, n);
   TwoViewOptions tv;
   tv.seed = options_.seed;
   const std::optional<TwoViewResult> rec = ReconstructTwoView(camera_.K(), uv1, uv2, tv);
