@@ -181,17 +181,16 @@ bool Tracker::TrackReferenceKeyFrame(Frame* frame, TrackOutput* out) {
   return DiscardOutliers(frame) >= 10;
 }
 
-bool Tracker::TrackWithMotionModel(Frame* frame, TrackOutput* out) {
-  UpdateLastFrame();
+int Tracker::MotionModelSearch(Frame* frame, double th) {
   frame->cam_from_world = *velocity_ * *last_frame_->cam_from_world;
   std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);
-  const OrbMatcher matcher(0.9, true);
-  constexpr double kTh = 15.0;  // mono
-  int n = matcher.SearchByProjection(frame, *last_frame_, kTh);
-  if (n < 20) {
-    std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);
-    n = matcher.SearchByProjection(frame, *last_frame_, 2 * kTh);
-  }
+  return OrbMatcher(0.9, true).SearchByProjection(frame, *last_frame_, th);
+}
+
+bool Tracker::TrackWithMotionModel(Frame* frame, TrackOutput* out) {
+  UpdateLastFrame();
+  int n = MotionModelSearch(frame, kMotionModelTh);
+  if (n < 20) n = MotionModelSearch(frame, 2 * kMotionModelTh);
   out->n_orb_matches = n;
   if (n < 20) return false;
   OptimizeFramePose(frame);

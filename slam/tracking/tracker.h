@@ -98,6 +98,11 @@ class Tracker {
   void TrackFrame(Frame* frame, TrackOutput* out);
   bool TrackReferenceKeyFrame(Frame* frame, TrackOutput* out);
   bool TrackWithMotionModel(Frame* frame, TrackOutput* out);
+  // ORB-SLAM3's motion-model projection search: pose = velocity * last pose, map points
+  // cleared, then projection matches against the last frame within `th` pixels (x scale).
+  // Returns the number of matches. Shared by TrackWithMotionModel and the AB trial step.
+  int MotionModelSearch(Frame* frame, double th);
+  static constexpr double kMotionModelTh = 15.0;  // monocular window
   bool TrackLocalMap(Frame* frame, TrackOutput* out);
   void UpdateLocalKeyFrames(Frame* frame);
   void UpdateLocalPoints(Frame* frame);

@@ -67,11 +67,7 @@ bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
     const int n_available = NumFlowCandidates();
     UpdateLastFrame();
     Frame trial = *frame;
-    trial.cam_from_world = *velocity_ * *last_frame_->cam_from_world;
-    std::fill(trial.map_points.begin(), trial.map_points.end(), nullptr);
-    const OrbMatcher matcher(0.9, true);
-    constexpr double kTh = 15.0;  // mono, as TrackWithMotionModel
-    out->n_orb_matches = matcher.SearchByProjection(&trial, *last_frame_, kTh);
+    out->n_orb_matches = MotionModelSearch(&trial, kMotionModelTh);
     if (OrbHealthy(out->n_orb_matches, trial.N())) {
       OptimizeFramePose(&trial);
       int n_good = 0;
