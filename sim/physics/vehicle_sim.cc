@@ -244,10 +244,9 @@ void VehicleSim::Drive() {
       std::clamp(1.5 * error + 0.4 * speed_integral_, -p.max_decel_mps2, p.max_accel_mps2);
   const double force = p.mass_kg * accel;
   for (int i = 0; i < 4; ++i) {
+    // Braking acts on all four wheels, so does all-wheel drive; else the rear pair drives.
     double f = 0.0;
-    if (force < 0.0) {
-      f = force / 4.0;
-    } else if (p.all_wheel_drive) {
+    if (force < 0.0 || p.all_wheel_drive) {
       f = force / 4.0;
     } else if (i >= 2) {
       f = force / 2.0;

@@ -11,6 +11,7 @@ abslam_module(NAME sim_render
     gl_util.cc
     procedural.cc
     render_lane.cc
+    road_lod.cc
     scene_loader.cc
     scene_renderer.cc
     sensor_encode.cc

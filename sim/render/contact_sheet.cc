@@ -81,6 +81,7 @@ void WriteContactSheet(const std::vector<cv::Mat>& images,
                        const std::vector<int64_t>& timestamps_ns,
                        const std::filesystem::path& out_png, const ContactSheetOptions& options) {
   std::vector<std::string> labels;
+  labels.reserve(timestamps_ns.size());
   for (int64_t t : timestamps_ns) labels.push_back(Seconds(t));
   WritePng(MakeContactSheet(images, labels, options), out_png);
 }

@@ -42,7 +42,8 @@ struct Batch {
   int rank = 0;       // draw rank of the material (Material::draw_order, then index)
   bool cull = false;  // closed surfaces (closed_surfaces.h): back faces culled
   int64_t cell = 0;
-  GLsizei first_index = 0;  // in indices
+  int lod_group = -1, lod_level = 0;  // Mesh::lod_group / lod_level
+  GLsizei first_index = 0;            // in indices
   GLsizei count = 0;
   Eigen::Vector3f lo, hi;  // bounding box, world
 };
@@ -86,6 +87,10 @@ struct GlRenderer::Impl {
   gl::Targets targets;
   GLuint last_tex = 0;  // float texture holding the last linear exposure
   std::vector<Batch> batches;
+  // Level-of-detail groups: bounding box of level 0, and the level drawn this frame.
+  std::vector<Eigen::Vector3f> group_lo, group_hi;
+  std::vector<int> group_level;
+  std::vector<float> lod_distance_m;
   std::vector<DrawItem> draw_items;  // per-frame scratch of DrawScene
   std::vector<GLsizei> draw_counts;
   std::vector<const void*> draw_offsets;
@@ -246,10 +251,17 @@ struct GlRenderer::Impl {
   // rejection), culled ones first, then in index-buffer order so that neighbouring cells merge
   // into one range. (Ordering near to far across materials measured no faster on llvmpipe.)
   void VisibleBatches(const Eigen::Matrix4f& clip_from_world, const Eigen::Vector3f& cam_pos,
-                      std::vector<DrawItem>* items) const {
+                      std::vector<DrawItem>* items) {
     items->clear();
+    for (size_t g = 0; g < group_level.size(); ++g) {
+      const float d = (cam_pos.cwiseMax(group_lo[g]).cwiseMin(group_hi[g]) - cam_pos).norm();
+      group_level[g] =
+          static_cast<int>(std::upper_bound(lod_distance_m.begin(), lod_distance_m.end(), d) -
+                           lod_distance_m.begin());
+    }
     for (size_t i = 0; i < batches.size(); ++i) {
       const Batch& b = batches[i];
+      if (b.lod_group >= 0 && b.lod_level != group_level[b.lod_group]) continue;
       if (!BoxVisible(clip_from_world, b.lo, b.hi, cam_pos, max_distance_m)) continue;
       items->push_back({b.rank, b.cull, static_cast<int>(i)});
     }
@@ -464,7 +476,8 @@ struct GlRenderer::Impl {
       SetVec3(u[("u_trans" + idx).c_str()], mid_from_sub.translation.cast<float>());
     }
     // Sub-frame parameters in [0, 1]; the rendered pose sits at tm.
-    glUniform1f(u["u_tm"], static_cast<float>(double(n / 2) / double(n - 1)));
+    const size_t rendered = n / 2;  // index of the rendered (middle) sub-frame
+    glUniform1f(u["u_tm"], static_cast<float>(double(rendered) / double(n - 1)));
     glUniform4f(u["u_intrinsics"], float(camera.fx), float(camera.fy), float(camera.cx),
                 float(camera.cy));
     glUniform2f(u["u_size"], float(w), float(h));
@@ -543,6 +556,7 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
     int64_t cell;
     std::array<uint32_t, 3> v;
     bool cull;  // on a closed surface: back faces may be culled
+    int lod_group, lod_level;
   };
   std::vector<Tri> tris;
   for (const Mesh& m : scene.meshes) {
@@ -563,7 +577,9 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
       tris.push_back({material,
                       (cx + (1 << 20)) * (1 << 21) + (cy + (1 << 20)),
                       {base + m.indices[i], base + m.indices[i + 1], base + m.indices[i + 2]},
-                      false});
+                      false,
+                      m.lod_group,
+                      m.lod_level});
     }
   }
   {
@@ -587,19 +603,24 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
   }
   std::stable_sort(tris.begin(), tris.end(), [&](const Tri& a, const Tri& b) {
     if (a.material != b.material) return rank[a.material] < rank[b.material];
-    return a.cull != b.cull ? a.cull : a.cell < b.cell;
+    if (a.cull != b.cull) return a.cull;
+    if (a.cell != b.cell) return a.cell < b.cell;
+    return a.lod_group != b.lod_group ? a.lod_group < b.lod_group : a.lod_level < b.lod_level;
   });
   std::vector<uint32_t> indices;
   indices.reserve(tris.size() * 3);
   d.batches.clear();
   for (const Tri& t : tris) {
     if (d.batches.empty() || d.batches.back().material != t.material ||
-        d.batches.back().cell != t.cell || d.batches.back().cull != t.cull) {
+        d.batches.back().cell != t.cell || d.batches.back().cull != t.cull ||
+        d.batches.back().lod_group != t.lod_group || d.batches.back().lod_level != t.lod_level) {
       Batch b;
       b.material = t.material;
       b.rank = rank[t.material];
       b.cell = t.cell;
       b.cull = t.cull;
+      b.lod_group = t.lod_group;
+      b.lod_level = t.lod_level;
       b.first_index = static_cast<GLsizei>(indices.size());
       b.lo = Eigen::Vector3f::Constant(1e30f);
       b.hi = Eigen::Vector3f::Constant(-1e30f);
@@ -614,7 +635,19 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
     }
     b.count += 3;
   }
-  triangle_count_ = static_cast<int>(indices.size() / 3);
+  triangle_count_ = static_cast<int>(
+      std::count_if(tris.begin(), tris.end(), [](const Tri& t) { return t.lod_level == 0; }));
+  int groups = 0;
+  for (const Batch& b : d.batches) groups = std::max(groups, b.lod_group + 1);
+  d.group_lo.assign(groups, Eigen::Vector3f::Constant(1e30f));
+  d.group_hi.assign(groups, Eigen::Vector3f::Constant(-1e30f));
+  d.group_level.assign(groups, 0);
+  for (const Batch& b : d.batches) {
+    if (b.lod_group < 0 || b.lod_level != 0) continue;
+    d.group_lo[b.lod_group] = d.group_lo[b.lod_group].cwiseMin(b.lo);
+    d.group_hi[b.lod_group] = d.group_hi[b.lod_group].cwiseMax(b.hi);
+  }
+  d.lod_distance_m = scene.lod_distance_m;
   if (d.vao == 0) {
     glGenVertexArrays(1, &d.vao);
     glGenBuffers(1, &d.vbo);

@@ -35,12 +35,19 @@ struct Mesh {
   std::vector<Eigen::Vector2f> uvs;        // texture coordinates (repeat wrap)
   std::vector<uint32_t> indices;           // triangles, counter-clockwise seen from outside
   int material = 0;                        // index into SceneGeometry::materials
+  // Level of detail: the meshes of one group (>= 0) are alternatives of one piece of surface;
+  // each frame draws only those of the level its distance selects (SceneGeometry::lod_distance_m).
+  int lod_group = -1;  // -1: always drawn
+  int lod_level = 0;
 };
 
 struct SceneGeometry {
   std::vector<Mesh> meshes;
   std::vector<Material> materials;
   std::vector<Texture> textures;
+  // A LOD group is drawn at level l when the nearest point of its bounding box is at least
+  // lod_distance_m[l - 1] from the camera (and less than lod_distance_m[l]); level 0 nearer.
+  std::vector<float> lod_distance_m;
 };
 
 struct SpotLight {

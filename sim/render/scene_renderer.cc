@@ -15,6 +15,7 @@
 #include "sim/render/gl_renderer.h"
 #include "sim/render/procedural.h"
 #include "sim/render/render_lane.h"
+#include "sim/render/road_lod.h"
 #include "sim/render/scene_loader.h"
 #include "slam/util/error.h"
 
@@ -111,6 +112,10 @@ SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
             "road mesh: material must be a RoadMaterial, got " + std::to_string(m.material));
     g.meshes.push_back(m);
   }
+  // Distant chunks of carriageway and shoulder with rows at least 2 m, then 6 m apart: at
+  // 20 m a 0.5 m row is under a pixel tall (camera 1.6 m up), and the slivers cost llvmpipe
+  // per triangle. Beyond 20 m 2 m rows are ~2.5 px and beyond 60 m 6 m rows ~0.9 px.
+  AddRoadLevels({kRoadSurface, kShoulder}, {2.0, 6.0}, {20.f, 60.f}, &g);
   return g;
 }
 
@@ -216,7 +221,7 @@ std::vector<std::vector<Rigid3d>> SceneRenderer::PrepareBands(
   if (d.appearance.auto_exposure && d.ae_gain <= 0.f) {
     // Like a real camera, the gain comes from the frames before; the first frame is metered.
     const std::vector<Rigid3d>& mid = bands[bands.size() / 2];
-    const Rigid3d pose = mid[mid.size() / 2];
+    const Rigid3d& pose = mid[mid.size() / 2];
     const float mean = d.OnLane0<float>([&](GlRenderer& gl) {
       gl.RenderLinear({pose}, time_s);
       return gl.MeanLuminance();
@@ -308,7 +313,7 @@ cv::Mat SceneRenderer::RetrieveExposure() {
   Require(!d.queued.empty(), "RetrieveExposure: no frame in flight");
   Impl::Queued q = std::move(d.queued.front());
   d.queued.pop_front();
-  const cv::Mat result = q.image.get();
+  cv::Mat result = q.image.get();
   if (!q.linear) return result;
   const auto t0 = std::chrono::steady_clock::now();
   const SensorSettings s = SensorFor(q.frame_index);

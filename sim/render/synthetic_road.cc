@@ -15,7 +15,7 @@ void AddStrip(const std::vector<CenterlineSample>& c, double a, double b, double
       const double off = k == 0 ? a : b;
       const double z = k == 0 ? za : zb;
       const Eigen::Vector3d p = s.position + left * off + Eigen::Vector3d(0, 0, z);
-      mesh.positions.push_back(p.cast<float>());
+      mesh.positions.emplace_back(p.cast<float>());
       Eigen::Vector3d n(0, 0, 1);
       if (std::abs(zb - za) > 1e-9) {
         // Sloped (kerb face): normal across.
@@ -23,7 +23,7 @@ void AddStrip(const std::vector<CenterlineSample>& c, double a, double b, double
         n = (s.tangent.cross(across)).normalized();
         if (n.z() < 0) n = -n;
       }
-      mesh.normals.push_back(n.cast<float>());
+      mesh.normals.emplace_back(n.cast<float>());
       // Carriageway: uv.x 0 at the left edge -> 1 at the right edge (left is +offset).
       const double u = uv_across_unit ? (width_m / 2 - off) / width_m : -off;
       mesh.uvs.emplace_back(static_cast<float>(u), static_cast<float>(s.s_m));
@@ -44,7 +44,8 @@ RoadGeometry MakeSyntheticRoad(const std::vector<Eigen::Vector2d>& route, double
   road.lanes = lanes;
   double s_total = 0.0;
   for (size_t i = 0; i + 1 < route.size(); ++i) {
-    const Eigen::Vector2d a = route[i], b = route[i + 1];
+    const Eigen::Vector2d& a = route[i];
+    const Eigen::Vector2d& b = route[i + 1];
     const double len = (b - a).norm();
     const int n = std::max(1, static_cast<int>(std::ceil(len)));
     for (int k = 0; k < n || (i + 2 == route.size() && k == n); ++k) {

@@ -198,8 +198,8 @@ void Progress(bool show, int64_t frame, int64_t total, double s_m) {
   const int filled = total > 0 ? int(width * std::min<int64_t>(frame + 1, total) / total) : 0;
   std::fprintf(stderr, "\rgenerate [%s%s] frame %lld/%lld  %.0f m",
                std::string(size_t(filled), '=').c_str(),
-               std::string(size_t(width - filled), ' ').c_str(), (long long)(frame + 1),
-               (long long)total, s_m);
+               std::string(size_t(width - filled), ' ').c_str(), static_cast<long long>(frame) + 1,
+               static_cast<long long>(total), s_m);
   std::fflush(stderr);
 }
 

@@ -7,3 +7,4 @@ abslam_test(NAME test_render_closed_surfaces SOURCES closed_surfaces_test.cc DEP
             LABELS unit)
 abslam_test(NAME test_render_pipeline SOURCES pipeline_test.cc DEPS sim_render ${OpenCV_LIBS}
             LABELS unit)
+abslam_test(NAME test_render_road_lod SOURCES road_lod_test.cc DEPS sim_render LABELS unit)

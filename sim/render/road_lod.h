@@ -1,0 +1,23 @@
+// Coarser copies of the road's strip meshes for distant chunks. sim/road builds the carriageway
+// and the shoulders as rows of vertices across the road (one row per station s, stored as
+// uv.y), with triangles joining neighbouring rows; far away its 0.5 m rows are sub-pixel slivers.
+#pragma once
+
+#include "sim/render/render_types.h"
+
+namespace abslam::sim {
+
+// The mesh with only every row at least step_m (in uv.y) after the last kept one, plus its
+// first and last rows, so that neighbouring chunks at any two levels share their boundary
+// rows (no cracks). Triangles keep their column pattern and orientation. Returns an empty mesh
+// when `mesh` is not such a strip (rows of equal size, each triangle joining two neighbours).
+Mesh ThinRows(const Mesh& mesh, double step_m);
+
+// Adds levels 1.. (ThinRows with each of steps_m) of every mesh of the given materials to
+// `scene`, groups each level-0 mesh with its copies and with the other meshes spanning the same
+// stations (the carriageway and shoulders of one chunk switch together), and sets
+// scene.lod_distance_m = distances_m (one per step).
+void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>& steps_m,
+                   const std::vector<float>& distances_m, SceneGeometry* scene);
+
+}  // namespace abslam::sim

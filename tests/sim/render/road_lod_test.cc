@@ -1,0 +1,76 @@
+// Row thinning of the road's strip meshes (road_lod.h): kept rows, shared boundary rows,
+// triangle pattern and orientation, refusal of meshes that are not strips.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "sim/render/road_lod.h"
+
+namespace abslam::sim {
+namespace {
+
+// rows x cols vertices, row r at station s = 0.5 r (uv.y), quads split as sim/road does.
+Mesh Strip(int rows, int cols) {
+  Mesh m;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      m.positions.emplace_back(0.5f * r, float(c), 0.f);
+      m.normals.emplace_back(0.f, 0.f, 1.f);
+      m.uvs.emplace_back(float(c), 0.5f * r);
+    }
+  }
+  for (int r = 0; r + 1 < rows; ++r) {
+    for (int c = 0; c + 1 < cols; ++c) {
+      const uint32_t a = r * cols + c, b = a + 1, cc = a + cols, d = cc + 1;
+      m.indices.insert(m.indices.end(), {a, b, d, a, d, cc});
+    }
+  }
+  return m;
+}
+
+TEST(RoadLod, KeepsEveryStepAndTheLastRow) {
+  const Mesh fine = Strip(52, 4);  // stations 0 .. 25.5 m
+  const Mesh coarse = ThinRows(fine, 2.0);
+  // Kept rows at 0, 2, ..., 24 m and the last one (25.5 m): 13 strips of 3 quads.
+  ASSERT_EQ(coarse.indices.size(), size_t(13 * 3 * 6));
+  std::vector<int> rows_used(52, 0);
+  for (uint32_t v : coarse.indices) rows_used[v / 4] = 1;
+  for (int r = 0; r < 52; ++r) {
+    EXPECT_EQ(rows_used[r], (r % 4 == 0 || r == 51) ? 1 : 0) << "row " << r;
+  }
+  // Same orientation: every triangle still faces +z.
+  for (size_t i = 0; i < coarse.indices.size(); i += 3) {
+    const Eigen::Vector3f& p0 = coarse.positions[coarse.indices[i]];
+    const Eigen::Vector3f& p1 = coarse.positions[coarse.indices[i + 1]];
+    const Eigen::Vector3f& p2 = coarse.positions[coarse.indices[i + 2]];
+    EXPECT_LT((p1 - p0).cross(p2 - p0).z(), 0.f);  // as the fine strip's (clockwise from +z)
+  }
+}
+
+TEST(RoadLod, RefusesMeshesThatAreNotStrips) {
+  Mesh skip = Strip(6, 3);
+  skip.indices.insert(skip.indices.end(), {0, 1, 6});  // joins rows 0 and 2
+  EXPECT_TRUE(ThinRows(skip, 2.0).indices.empty());
+  Mesh ragged = Strip(6, 3);
+  ragged.positions.pop_back();
+  ragged.normals.pop_back();
+  ragged.uvs.pop_back();
+  EXPECT_TRUE(ThinRows(ragged, 2.0).indices.empty());
+}
+
+TEST(RoadLod, GroupsChunksAndAddsLevels) {
+  SceneGeometry scene;
+  scene.meshes = {Strip(52, 4), Strip(52, 3), Strip(4, 2)};
+  scene.meshes[2].material = 7;  // not a road material: untouched
+  AddRoadLevels({0}, {2.0, 6.0}, {20.f, 60.f}, &scene);
+  ASSERT_EQ(scene.meshes.size(), size_t(7));
+  EXPECT_EQ(scene.meshes[0].lod_group, scene.meshes[1].lod_group);  // same stations
+  EXPECT_EQ(scene.meshes[2].lod_group, -1);
+  for (size_t i = 3; i < 7; ++i) EXPECT_EQ(scene.meshes[i].lod_group, scene.meshes[0].lod_group);
+  EXPECT_EQ(scene.meshes[3].lod_level, 1);
+  EXPECT_EQ(scene.meshes[4].lod_level, 2);
+  EXPECT_EQ(scene.lod_distance_m, (std::vector<float>{20.f, 60.f}));
+}
+
+}  // namespace
+}  // namespace abslam::sim
