@@ -58,7 +58,8 @@ constexpr double kNearM = 0.05;
 constexpr double kFarM = 1500.0;
 constexpr int kMaxPointLights = 4;
 constexpr int kAeDownsample = 8;
-constexpr int kMaxGather = 16;  // sub-frames the reprojection blur traces
+constexpr int kMaxGather = 16;      // sub-frames the reprojection blur traces
+constexpr float kSkyDipDeg = 15.f;  // the sky pass covers rays at most this far below level
 
 }  // namespace
 
@@ -360,12 +361,24 @@ struct GlRenderer::Impl {
     SetColor(u["u_fog_color"], l.fog_color);
     glUniform1f(u["u_haze"], std::clamp(l.fog_density * 35.f, 0.f, 0.9f));
     if (fused) SetSensor(u);
+    // Sky can only show above the plane through the camera that dips kSkyDipDeg below the
+    // horizon straight ahead (and less to the sides): every ray further down meets the ground
+    // within 1.6 m / tan(15 deg) = 6 m, and the ground always reaches that far.
+    const Eigen::Vector3f forward = world_from_cam.RotationMatrix().col(2).cast<float>();
+    const Eigen::Vector3f ahead(forward.x(), forward.y(), 0.f);
+    const float dip = kSkyDipDeg * static_cast<float>(M_PI) / 180.f;
+    const bool clip = ahead.norm() > 1e-3f;
+    SetVec3(u["u_sky_normal"], clip ? Eigen::Vector3f(std::sin(dip) * ahead.normalized() +
+                                                      std::cos(dip) * Eigen::Vector3f::UnitZ())
+                                    : Eigen::Vector3f(0.f, 0.f, 0.f));
+    glEnable(GL_CLIP_DISTANCE0);
     glBindVertexArray(empty_vao);
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
+    glDisable(GL_CLIP_DISTANCE0);
   }
 
   void DrawParticles(const Rigid3d& world_from_cam, const Eigen::Matrix4f& clip_from_world,
@@ -412,7 +425,10 @@ struct GlRenderer::Impl {
     glViewport(0, 0, w, h);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glClear(GL_DEPTH_BUFFER_BIT);  // every pixel is covered by the scene or the sky
+    // The scene and the (clipped) sky cover every pixel in any scene with ground around the
+    // camera; the colour clear keeps frames deterministic where a test scene has none.
+    glClearColor(0.f, 0.f, 0.f, 0.f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, noise_tex);
     glActiveTexture(GL_TEXTURE0);

@@ -41,7 +41,8 @@ void Programs::SetConditions(bool night_lights, bool wet_road, bool snow_cover) 
       const std::string a = alpha ? "#define ALPHA_TEST 1\n" : "";
       scene[fused][alpha].Make(lights + f + a, shaders::kSceneVertex, shaders::kSceneFragment);
     }
-    sky[fused].Make(base + f, shaders::kFullscreenVertex, shaders::kSkyFragment);
+    sky[fused].Make(base + f + "#define SKY_CLIP 1\n", shaders::kFullscreenVertex,
+                    shaders::kSkyFragment);
     particle[fused].Make(base + f, shaders::kParticleVertex, shaders::kParticleFragment);
   }
   night = night_lights;

@@ -248,16 +248,25 @@ void main() {
 
 // Full-screen triangle at the far plane; used by the sky, the accumulation and the resolve.
 // v_ray is the camera-frame ray (z = 1) of the pixel, exact under linear interpolation.
+// SKY_CLIP: clipped to the rays with dot(ray, u_sky_normal) >= 0 (linear in the pixel, so
+// the clip is exact): the sky pass then rasterises only the part of the image where sky can
+// show, instead of depth-testing every pixel.
 inline constexpr const char* kFullscreenVertex = R"(
 uniform vec4 u_intrinsics;  // fx, fy, cx, cy
 uniform vec2 u_size;
 uniform mat3 u_world_from_cam;
+#ifdef SKY_CLIP
+uniform vec3 u_sky_normal;
+#endif
 out vec3 v_ray;
 void main() {
   vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
   vec2 uv = (p * 0.5 + 0.5) * u_size - 0.5;
   v_ray = u_world_from_cam * vec3((uv.x - u_intrinsics.z) / u_intrinsics.x,
                                   (uv.y - u_intrinsics.w) / u_intrinsics.y, 1.0);
+#ifdef SKY_CLIP
+  gl_ClipDistance[0] = dot(v_ray, u_sky_normal);
+#endif
   gl_Position = vec4(p, 1.0, 1.0);
 }
 )";
