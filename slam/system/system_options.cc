@@ -74,6 +74,8 @@ const std::map<std::string, Setter>& ProjectKeys() {
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.adaptive = AsBool(k, v); }},
       {"Flow.flowOnly",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_only = AsBool(k, v); }},
+      {"Flow.localPoints",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_local_points = AsBool(k, v); }},
       {"Flow.onDemand",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_on_demand = AsBool(k, v); }},
       {"Flow.gateRatio",

@@ -181,6 +181,28 @@ bool Tracker::TrackReferenceKeyFrame(Frame* frame, TrackOutput* out) {
   return DiscardOutliers(frame) >= 10;
 }
 
+bool Tracker::TrackReferenceKeyFrameOrFlow(Frame* frame, TrackOutput* out) {
+  // The first frame after initialisation (or relocalisation) has no velocity. Under shake the
+  // descriptor matching against the reference keyframe then finds few points, the local-map
+  // step fails and the young map is lost (shaken KITTI at 6 deg lost its first map this way on
+  // the frame after initialisation). AB mode keeps ORB-SLAM3's step when it is healthy (the
+  // flow gate's minimum of good matches) and otherwise runs the flow path from a zero-motion
+  // prior on the untouched frame: KLT needs no prior within its pyramid's reach.
+  Frame trial = *frame;
+  if (TrackReferenceKeyFrame(&trial, out)) {
+    int n_good = 0;
+    for (int i = 0; i < trial.N(); ++i) n_good += trial.map_points[i] && !trial.outlier[i];
+    if (n_good >= options_.flow_gate_min) {
+      *frame = std::move(trial);
+      return true;
+    }
+  }
+  velocity_ = Rigid3d();
+  const bool ok = TrackWithFlow(frame, out);
+  if (ok) flow_active_ = true;
+  return ok;
+}
+
 int Tracker::MotionModelSearch(Frame* frame, double th) {
   frame->cam_from_world = *velocity_ * *last_frame_->cam_from_world;
   std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);
@@ -360,7 +382,12 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
         ok = TrackWithMotionModel(frame, out);
       }
     }
-    if (!ok) ok = TrackReferenceKeyFrame(frame, out);
+    if (!ok) {
+      const bool flow_fallback = !velocity_ && flow_ && flow_->HasPrevious() && last_frame_ &&
+                                 last_frame_->cam_from_world;
+      ok = flow_fallback ? TrackReferenceKeyFrameOrFlow(frame, out)
+                         : TrackReferenceKeyFrame(frame, out);
+    }
     if (!ok) {
       state_ = map_->NumKeyFrames() > 10 ? TrackState::kRecentlyLost : TrackState::kLost;
       lost_timestamp_ns_ = frame->timestamp_ns;

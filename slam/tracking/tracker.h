@@ -37,6 +37,12 @@ struct TrackingOptions {
   // Flow.maxChain: a flow-only observation is tracked on by flow at most this many frames in a
   // row (KLT positions drift when chained; a snap to an ORB keypoint resets the chain).
   int flow_max_chain = 4;
+  // Flow.localPoints (off): besides the last frame's matches, also track the local-map points
+  // that project into the last frame, from their projections (kept only where they snap to a
+  // keypoint with agreeing descriptors). Measured 2026-12-12, completion: snowy day --seed 1
+  // 0.714 -> 0.990 and shaken KITTI 6 deg s0 0.225 -> 0.344, but snowy day --seed 0
+  // 0.998 -> 0.484 and KITTI 6 deg s1 0.900 -> 0.519; not a net gain yet.
+  bool flow_local_points = false;
   // Flow.onDemand: the flow path runs only while ORB tracking is in trouble (the paper: flow
   // points "only with significant camera shake"). A frame whose ORB projection matches from the
   // constant-velocity guess number at least flow_gate_min and at least flow_gate_ratio of the
@@ -102,6 +108,9 @@ class Tracker {
   // cleared, then projection matches against the last frame within `th` pixels (x scale).
   // Returns the number of matches. Shared by TrackWithMotionModel and the AB trial step.
   int MotionModelSearch(Frame* frame, double th);
+  // AB mode with no velocity: TrackReferenceKeyFrame when it keeps >= Flow.gateMin points,
+  // else the flow path from a zero-motion prior.
+  bool TrackReferenceKeyFrameOrFlow(Frame* frame, TrackOutput* out);
   static constexpr double kMotionModelTh = 15.0;  // monocular window
   bool TrackLocalMap(Frame* frame, TrackOutput* out);
   void UpdateLocalKeyFrames(Frame* frame);
@@ -125,6 +134,10 @@ class Tracker {
   bool Relocalize(Frame* frame, TrackOutput* out);
   // tracker_flow.cc
   bool TrackWithFlow(Frame* frame, TrackOutput* out);
+  // Flow candidates beyond the last frame's matches: local-map points projected into it.
+  void AddLocalMapCandidates(const Frame& last, std::vector<int>* cand_index,
+                             std::vector<MapPoint*>* cand_point, std::vector<cv::Point2f>* cand_uv,
+                             std::vector<float>* cand_score) const;
   // AB mode: ORB first when the flow is idle, the flow path when ORB is in trouble.
   bool TrackWithFlowOnDemand(Frame* frame, TrackOutput* out);
   bool OrbHealthy(int n_orb_matches, int n_features) const;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "slam/map/descriptor.h"
 #include "slam/match/orb_matcher.h"
@@ -22,7 +23,7 @@ namespace abslam {
 namespace {
 
 struct FlowPair {
-  int last_index;  // keypoint in the last frame
+  int last_index;  // keypoint in the last frame; -1 = a local-map point projected into it
   MapPoint* point;
   int keypoint;           // snapped current keypoint, -1 = flow-only
   cv::Point2f uv;         // tracked (measured) position
@@ -103,6 +104,33 @@ bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
   return ok;
 }
 
+void Tracker::AddLocalMapCandidates(const Frame& last, std::vector<int>* cand_index,
+                                    std::vector<MapPoint*>* cand_point,
+                                    std::vector<cv::Point2f>* cand_uv,
+                                    std::vector<float>* cand_score) const {
+  // The last frame's matches are often few exactly when flow is needed (a shaken, blurred
+  // frame matched 40-60 of its local map's points on shaken KITTI). The local-map points that
+  // project into the last frame are tracked from their projections too: the last pose is known,
+  // so the patch there is the point's. They rank after the last frame's own matches in every
+  // cell of the spread selection.
+  std::unordered_set<const MapPoint*> taken(cand_point->begin(), cand_point->end());
+  const float margin = static_cast<float>(flow_->options().window) * 0.5f;
+  for (MapPoint* p : local_points_) {
+    if (!p || p->bad() || taken.count(p)) continue;
+    const Eigen::Vector3d pc = *last.cam_from_world * p->position();
+    if (pc.z() <= 0) continue;
+    const Eigen::Vector2d uv = camera_.Distort(camera_.ProjectUnchecked(pc));
+    if (uv.x() < margin || uv.y() < margin || uv.x() > camera_.width - 1 - margin ||
+        uv.y() > camera_.height - 1 - margin) {
+      continue;
+    }
+    cand_index->push_back(-1);
+    cand_point->push_back(p);
+    cand_uv->emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    cand_score->push_back(-1000.0f + static_cast<float>(p->NumObservations()));
+  }
+}
+
 bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   UpdateLastFrame();
   const Frame& last = *last_frame_;
@@ -110,7 +138,8 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   frame->cam_from_world = predicted;
 
   // 1-2. Candidates and spread selection.
-  std::vector<int> cand_index;
+  std::vector<int> cand_index;  // keypoint of the last frame, -1 = projected local-map point
+  std::vector<MapPoint*> cand_point;
   std::vector<cv::Point2f> cand_uv;
   std::vector<float> cand_score;
   // Chain length of the last frame's flow-only observations (unknown = as if just started).
@@ -121,10 +150,13 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     if (!p || last.outlier[i] || p->bad()) continue;
     if (chain_of(i) >= options_.flow_max_chain && last.flow_only[i]) continue;
     cand_index.push_back(i);
+    cand_point.push_back(p);
     cand_uv.push_back(last.keypoints[i].pt);
     cand_score.push_back(static_cast<float>(p->NumObservations()) +
                          0.01f * std::min(p->n_found(), 1000));
   }
+  if (options_.flow_local_points) AddLocalMapCandidates(last, &cand_index, &cand_point, &cand_uv,
+                                                        &cand_score);
   const int n_available = static_cast<int>(cand_index.size());
   const std::vector<int> chosen = SelectSpreadPoints(
       cand_uv, cand_score, cv::Size(camera_.width, camera_.height), budget_->budget());
@@ -132,16 +164,15 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   std::vector<FlowQuery> queries;
   std::vector<int> query_last;
   for (int c : chosen) {
-    const int i = cand_index[c];
-    FlowQuery q{last.keypoints[i].pt, last.keypoints[i].pt};
-    const Eigen::Vector3d pc = predicted * last.map_points[i]->position();
+    FlowQuery q{cand_uv[c], cand_uv[c]};
+    const Eigen::Vector3d pc = predicted * cand_point[c]->position();
     if (pc.z() > 0) {
       const Eigen::Vector2d uv = camera_.Distort(camera_.ProjectUnchecked(pc));
       if (camera_.InImage(uv))
         q.uv_predicted = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
     }
     queries.push_back(q);
-    query_last.push_back(i);
+    query_last.push_back(c);
   }
   const std::vector<FlowMatch> tracks = flow_->Track(queries, frame->keypoints);
 
@@ -149,8 +180,8 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   std::vector<FlowPair> pairs;
   std::unordered_map<int, size_t> by_keypoint;
   for (const FlowMatch& m : tracks) {
-    const int li = query_last[m.query];
-    FlowPair fp{li, last.map_points[li], m.keypoint, m.uv_cur, {}};
+    const int c = query_last[m.query];
+    FlowPair fp{cand_index[c], cand_point[c], m.keypoint, m.uv_cur, {}};
     // A snap is trusted only when the descriptors agree (TH_HIGH): a nearby corner that is not
     // the tracked one would otherwise pass as a match with a small, biasing error. Such tracks
     // stay flow-only, at the tracked position.
@@ -171,7 +202,10 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
       }
       by_keypoint[m.keypoint] = pairs.size();
     } else {
-      if (!options_.flow_only) continue;
+      // A projected local-map point must snap: its start is a projection, not a measured
+      // corner, and a flow-only observation from it would carry that projection's error into
+      // the map (it tripled ATE on the synthetic snow sequences).
+      if (!options_.flow_only || fp.last_index < 0) continue;
       fp.uv_un = camera_.Undistort({m.uv_cur.x, m.uv_cur.y});
     }
     pairs.push_back(fp);
@@ -184,7 +218,7 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     std::vector<float> diffs;
     std::vector<size_t> ids;
     for (size_t k = 0; k < pairs.size(); ++k) {
-      if (pairs[k].keypoint < 0) continue;
+      if (pairs[k].keypoint < 0 || pairs[k].last_index < 0) continue;  // no angle in the last frame
       diffs.push_back(last.keypoints[pairs[k].last_index].angle -
                       frame->keypoints[pairs[k].keypoint].angle);
       ids.push_back(k);
@@ -262,15 +296,21 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
         point_at.erase(other);
       }
     } else {
-      idx = frame->AddFlowOnlyKeypoint(fp.uv, last.descriptors.row(fp.last_index),
-                                       last.keypoints[fp.last_index].octave,
-                                       last.keypoints[fp.last_index].angle);
+      if (fp.last_index >= 0) {
+        idx = frame->AddFlowOnlyKeypoint(fp.uv, last.descriptors.row(fp.last_index),
+                                         last.keypoints[fp.last_index].octave,
+                                         last.keypoints[fp.last_index].angle);
+      } else {
+        const double dist = (fp.point->position() - ref_pose.Inverse().translation).norm();
+        idx = frame->AddFlowOnlyKeypoint(fp.uv, fp.point->descriptor(),
+                                         fp.point->PredictLevel(dist, *frame->pyramid), 0.f);
+      }
     }
     frame->map_points[idx] = fp.point;
     frame->outlier[idx] = false;
     point_at[fp.point] = idx;
     ++n_flow;
-    if (fp.keypoint < 0) chain_at[idx] = chain_of(fp.last_index) + 1;
+    if (fp.keypoint < 0) chain_at[idx] = (fp.last_index >= 0 ? chain_of(fp.last_index) : 0) + 1;
   }
   flow_chain_.assign(frame->flow_only.size(), 0);
   for (const auto& [idx, chain] : chain_at) flow_chain_[idx] = chain;
@@ -287,6 +327,9 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     ok = n_good >= 10;
   }
   budget_->Update(n_good, std::max(1, n_available));
+  spdlog::debug("frame {}: flow path: {} candidates, {} tracks, {} pairs after PnP{}, {} ORB, "
+                "{} fused, {} good", frame->id, n_available, tracks.size(), pairs.size(),
+                flow_pose ? "" : " (no PnP pose)", n_orb, total, n_good);
   return ok;
 }
 
