@@ -90,7 +90,8 @@ class SceneRenderer {
   // of Submit/Retrieve calls gives the same bytes as RenderExposure on the same frames in the same
   // order (the auto-exposure gain is applied at read-back, from the frames before). Do not mix with
   // the other Render calls while frames are in flight.
-  static constexpr int kMaxInFlight = 2;
+  // Two per lane: a lane queues its next frame while it still draws or reads back the last.
+  static constexpr int kMaxInFlight = 4;
   void SubmitExposure(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
   cv::Mat RetrieveExposure();
   int exposures_in_flight() const;

@@ -1,9 +1,10 @@
 // abslam generate SCENARIO.yaml -o SEQ_DIR: scenario -> road -> physics -> sensors -> render ->
 // writer (SPEC.md sections 1-3). Simulation and rendering run on this thread; PNG encoding on
 // the writer's thread behind a bounded queue. SIGINT/SIGTERM remove the partial output.
-// Frames are pipelined: frame k is queued to the renderer (llvmpipe's rasteriser threads draw
-// it) before frame k-1 is read back, so that simulation, read-back, sensor model and encoding
-// overlap with drawing (not with --depth or a rolling shutter: those render one frame at a time).
+// Frames are pipelined: up to SceneRenderer::kMaxInFlight frames are queued to the renderer's
+// two render lanes before the oldest is read back, so that simulation, GL work, rasterisation,
+// sensor model and encoding overlap (not with --depth or a rolling shutter: those render one
+// frame at a time).
 // camera.rolling_shutter_ms > 0: rows are read out top to bottom over that time; the frame
 // timestamp and its ground-truth pose are those of the middle row.
 #include <spdlog/spdlog.h>
@@ -141,7 +142,7 @@ class ImageSource {
     return img;
   }
   // Pipelined exposures: Submit queues frame `index`, Retrieve returns the oldest queued one
-  // (at most 2 in flight); the same images as Exposure, in the same order.
+  // (at most max_in_flight()); the same images as Exposure, in the same order.
   void Submit(const std::vector<Rigid3d>& poses, int64_t index) {
 #ifdef ABSLAM_HAVE_SIM_RENDER
     if (renderer_) {
@@ -150,6 +151,12 @@ class ImageSource {
     }
 #endif
     placeholders_.push_back(Exposure(poses, index));
+  }
+  int max_in_flight() const {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) return sim::SceneRenderer::kMaxInFlight;
+#endif
+    return 1;
   }
   cv::Mat Retrieve() {
 #ifdef ABSLAM_HAVE_SIM_RENDER
@@ -335,7 +342,7 @@ int RunGenerate(const GenerateArgs& args) {
       in_flight.emplace_back(k, frame.timestamp_ns);
       costs.render_s += Since(t0);
       costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
-      if (in_flight.size() > 1) retrieve_oldest();
+      if (static_cast<int>(in_flight.size()) >= source.max_in_flight()) retrieve_oldest();
     } else {
       const cv::Mat image =
           readout_s > 0.0
