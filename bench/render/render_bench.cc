@@ -84,6 +84,32 @@ void BM_Exposure(benchmark::State& state) {
                  (state.range(4) ? "/reproject" : ""));
 }
 
+// The generator's path: frames pipelined over the two render lanes (SubmitExposure /
+// RetrieveExposure, SceneRenderer::kMaxInFlight in flight). Args: scene, sub-frames.
+void BM_Pipelined(benchmark::State& state) {
+  SceneRenderer& r = Renderer(int(state.range(0)), 0, 0, 1);
+  const int n = int(state.range(1));
+  double x = 20.0;
+  int64_t frame = 0;
+  r.RenderExposure({Pose(x)}, 0);
+  const double cpu0 = ProcessCpuS();
+  for (auto _ : state) {
+    std::vector<Rigid3d> poses;
+    for (int k = 0; k < n; ++k) poses.push_back(Pose(x + (n > 1 ? 0.08 * k / (n - 1) : 0.0)));
+    r.SubmitExposure(poses, frame++);
+    if (r.exposures_in_flight() == SceneRenderer::kMaxInFlight) {
+      cv::Mat img = r.RetrieveExposure();
+      benchmark::DoNotOptimize(img.data);
+    }
+    x += 0.33;
+    if (x > 500) x = 20.0;
+  }
+  while (r.exposures_in_flight() > 0) r.RetrieveExposure();
+  state.counters["cpu_ms_frame"] = (ProcessCpuS() - cpu0) * 1e3 / double(state.iterations());
+  state.SetLabel(std::string(kScenes[state.range(0)]) + "/day/clear/" + std::to_string(n) +
+                 "sub/pipelined");
+}
+
 void BM_Depth(benchmark::State& state) {
   SceneRenderer& r = Renderer(int(state.range(0)), 0, 0);
   double x = 20.0;
@@ -103,6 +129,10 @@ BENCHMARK(BM_Exposure)
     ->ArgsProduct({{0, 1, 2}, {0}, {0}, {1, 8}, {0}})
     ->ArgsProduct({{1}, {0, 1}, {0, 1, 2}, {1, 8}, {0}})
     ->ArgsProduct({{1, 2}, {0, 1}, {0}, {8}, {1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Pipelined)
+    ->ArgsProduct({{1, 2}, {1, 8}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Depth)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
