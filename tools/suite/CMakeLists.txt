@@ -5,3 +5,16 @@ abslam_module(NAME abslam_suite
   DEPS sim_scenario slam_feature slam_io slam_util nlohmann_json::nlohmann_json spdlog::spdlog yaml-cpp Threads::Threads)
 target_compile_definitions(abslam_suite PRIVATE ABSLAM_VERSION="${PROJECT_VERSION}"
   ABSLAM_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
+# The generator fingerprint (cmake/Fingerprint.cmake) for the sequence cache keys; recomputed
+# whenever a generator source changes (the glob is re-checked at build time).
+file(GLOB_RECURSE ABSLAM_GENERATOR_INPUTS CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/sim/* ${PROJECT_SOURCE_DIR}/scenes/*)
+set(ABSLAM_FINGERPRINT_H ${CMAKE_CURRENT_BINARY_DIR}/generated/generator_fingerprint.h)
+add_custom_command(OUTPUT ${ABSLAM_FINGERPRINT_H}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${ABSLAM_FINGERPRINT_H}
+          -P ${PROJECT_SOURCE_DIR}/cmake/Fingerprint.cmake
+  DEPENDS ${ABSLAM_GENERATOR_INPUTS} ${PROJECT_SOURCE_DIR}/tools/abslam/cmd_generate.cc
+          ${PROJECT_SOURCE_DIR}/tools/abslam/cmd_shake.cc ${PROJECT_SOURCE_DIR}/cmake/Fingerprint.cmake
+  COMMENT "Generator fingerprint for the suite's cache keys" VERBATIM)
+target_sources(abslam_suite PRIVATE ${ABSLAM_FINGERPRINT_H})
+target_include_directories(abslam_suite PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -13,6 +13,7 @@
 #include "sim/scenario/scenario.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
+#include "generator_fingerprint.h"  // build-time, cmake/Fingerprint.cmake
 
 #ifndef ABSLAM_VERSION
 #define ABSLAM_VERSION "0.0.0"
@@ -57,6 +58,8 @@ std::vector<std::string> SplitComma(const std::string& text) {
 
 std::string AbslamVersion() { return std::string("abslam ") + ABSLAM_VERSION; }
 
+std::string GeneratorFingerprint() { return ABSLAM_GENERATOR_FINGERPRINT; }
+
 std::string ContentHash(const std::string& data) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%016llx%016llx",
@@ -76,7 +79,8 @@ std::string Job::Id() const { return SequenceId() + "__" + mode; }
 
 std::string Job::CacheKey() const {
   std::ostringstream key;
-  key << AbslamVersion() << "\n" << (input.is_sequence ? "shake" : "generate") << "\n";
+  key << AbslamVersion() << " generator " << GeneratorFingerprint() << "\n"
+      << (input.is_sequence ? "shake" : "generate") << "\n";
   if (duration_s) key << "--duration=" << FormatNumber(*duration_s) << "\n";
   if (amplitude) key << (input.is_sequence ? "--amp-deg=" : "--shake=") << FormatNumber(*amplitude) << "\n";
   if (seed) key << "--seed=" << *seed << "\n";

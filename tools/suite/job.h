@@ -32,12 +32,16 @@ struct Job {
   std::string Id() const;
   // Id of the sequence this job runs on (shared by the modes of one input/amplitude/seed).
   std::string SequenceId() const;
-  // Hash of the input content, the generate/shake overrides and the abslam version string.
+  // Hash of the input content, the generate/shake overrides, the abslam version string and the
+  // generator fingerprint.
   std::string CacheKey() const;
 };
 
 // Version string folded into every cache key ("abslam 0.1.0").
 std::string AbslamVersion();
+// Hash of the generator's sources at build time (cmake/Fingerprint.cmake), also in every
+// sequence cache key: a changed renderer, scene or shake never reuses a stale cached sequence.
+std::string GeneratorFingerprint();
 
 // 128-bit content hash as 32 hex digits (two independent FNV-1a 64 lanes). Not cryptographic:
 // it only keys a local cache.

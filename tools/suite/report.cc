@@ -411,6 +411,7 @@ json MachineInfo() {
   }
   m["compiler"] = "g++ " __VERSION__;
   m["abslam"] = AbslamVersion();
+  m["generator"] = GeneratorFingerprint();
   return m;
 }
 
