@@ -2,8 +2,8 @@
 // points with the forward-backward check, at 640x480.
 #include <benchmark/benchmark.h>
 
-#include <opencv2/imgproc.hpp>
 #include <algorithm>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "slam/match/flow_matcher.h"
@@ -76,7 +76,9 @@ BENCHMARK(BM_TrackSettings)
     ->Args({500, 21, 3, 10})
     ->Args({500, 17, 2, 10})
     ->ComputeStatistics("min",
-                        [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
+                        [](const std::vector<double>& v) {
+                          return *std::min_element(v.begin(), v.end());
+                        })
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

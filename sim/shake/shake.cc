@@ -47,7 +47,8 @@ PinholeCamera CroppedCamera(const PinholeCamera& in, int margin_x, int margin_y)
   return out;
 }
 
-std::pair<int, int> CropMargins(const PinholeCamera& in, const std::vector<Eigen::Matrix3d>& rotations) {
+std::pair<int, int> CropMargins(const PinholeCamera& in,
+                                const std::vector<Eigen::Matrix3d>& rotations) {
   int mx = 0, my = 0;
   const double w = in.width - 1, h = in.height - 1;
   for (;;) {
@@ -137,8 +138,9 @@ std::string RewriteSensorYaml(std::string text, const PinholeCamera& c) {
   text = std::regex_replace(text, std::regex("intrinsics:[ \\t]*\\[[^\\]]*\\]"),
                             "intrinsics: [" + Fmt("%.9g", c.fx) + ", " + Fmt("%.9g", c.fy) + ", " +
                                 Fmt("%.9g", c.cx) + ", " + Fmt("%.9g", c.cy) + "]");
-  return std::regex_replace(text, std::regex("resolution:[ \\t]*\\[[^\\]]*\\]"),
-                            "resolution: [" + std::to_string(c.width) + ", " + std::to_string(c.height) + "]");
+  return std::regex_replace(
+      text, std::regex("resolution:[ \\t]*\\[[^\\]]*\\]"),
+      "resolution: [" + std::to_string(c.width) + ", " + std::to_string(c.height) + "]");
 }
 
 std::string SettingsYaml(const PinholeCamera& c, double fps, bool rgb) {
@@ -148,8 +150,8 @@ std::string SettingsYaml(const PinholeCamera& c, double fps, bool rgb) {
     << "Camera1.fx: " << Fmt("%.9f", c.fx) << "\nCamera1.fy: " << Fmt("%.9f", c.fy)
     << "\nCamera1.cx: " << Fmt("%.9f", c.cx) << "\nCamera1.cy: " << Fmt("%.9f", c.cy)
     << "\nCamera1.k1: 0.0\nCamera1.k2: 0.0\nCamera1.p1: 0.0\nCamera1.p2: 0.0\n"
-    << "Camera.width: " << c.width << "\nCamera.height: " << c.height << "\nCamera.fps: " << Fmt("%.6f", fps)
-    << "\nCamera.RGB: " << (rgb ? 1 : 0) << "\n";
+    << "Camera.width: " << c.width << "\nCamera.height: " << c.height
+    << "\nCamera.fps: " << Fmt("%.6f", fps) << "\nCamera.RGB: " << (rgb ? 1 : 0) << "\n";
   return s.str();
 }
 
@@ -184,7 +186,8 @@ fs::path RelativeImagePath(const Sequence& seq, const fs::path& image) {
   const fs::path root = fs::absolute(seq.root).lexically_normal();
   const fs::path rel = fs::absolute(image).lexically_normal().lexically_relative(root);
   Require(!rel.empty() && *rel.begin() != "..",
-          image.string() + ": image outside the sequence folder; shake keeps the layout only inside it");
+          image.string() +
+              ": image outside the sequence folder; shake keeps the layout only inside it");
   return rel;
 }
 
@@ -195,20 +198,23 @@ ShakeSummary ShakeSequence(const fs::path& in_dir, const fs::path& out_dir, cons
   const Sequence seq = OpenSequence(in_dir);
   Require(!seq.frames.empty(), in_dir.string() + ": no frames");
   const fs::path gt_path = seq.groundtruth_tum.value_or(in_dir / "groundtruth.txt");
-  Require(fs::is_regular_file(gt_path), gt_path.string() + ": missing (shake needs TUM ground truth)");
+  Require(fs::is_regular_file(gt_path),
+          gt_path.string() + ": missing (shake needs TUM ground truth)");
   Require(!seq.camera.HasDistortion(),
           in_dir.string() + ": distorted camera; shake needs undistorted (rectified) images");
   const std::vector<StampedPose> gt = ReadTumTrajectory(gt_path);
   Require(!gt.empty(), gt_path.string() + ": no poses");
   PinholeCamera cam = seq.camera;
   const std::optional<cv::Mat> first = LoadImage(seq.frames.front());
-  Require(first.has_value(), seq.frames.front().image_path.string() + ": cannot read the first image");
+  Require(first.has_value(),
+          seq.frames.front().image_path.string() + ": cannot read the first image");
   cam.width = first->cols;
   cam.height = first->rows;
   // Vibration over the span of the frames and their exposures.
   const int n_sub = o.SubframeCount();
   const double half_s = 0.5e-3 * o.exposure_ms;
-  const double t0 = seq.frames.front().timestamp_ns * 1e-9, t1 = seq.frames.back().timestamp_ns * 1e-9;
+  const double t0 = seq.frames.front().timestamp_ns * 1e-9,
+               t1 = seq.frames.back().timestamp_ns * 1e-9;
   const Vibration vib(o.vibration, t0 - half_s, t1 + half_s);
   std::vector<std::vector<Eigen::Matrix3d>> rotations(seq.frames.size());
   std::vector<Eigen::Matrix3d> all;
@@ -216,7 +222,8 @@ ShakeSummary ShakeSequence(const fs::path& in_dir, const fs::path& out_dir, cons
   for (size_t i = 0; i < seq.frames.size(); ++i) {
     const double t = seq.frames[i].timestamp_ns * 1e-9;
     for (int k = 0; k < n_sub; ++k) {
-      const double dt = n_sub == 1 ? 0.0 : (static_cast<double>(k) / (n_sub - 1) - 0.5) * 2.0 * half_s;
+      const double dt =
+          n_sub == 1 ? 0.0 : (static_cast<double>(k) / (n_sub - 1) - 0.5) * 2.0 * half_s;
       rotations[i].push_back(vib.CamFromShaken(t + dt));
       all.push_back(rotations[i].back());
     }
@@ -230,13 +237,14 @@ ShakeSummary ShakeSequence(const fs::path& in_dir, const fs::path& out_dir, cons
   summary.layout = seq.layout;
   summary.frames = static_cast<int>(seq.frames.size());
   const PinholeCamera& out_cam = summary.camera_out;
-  spdlog::info("shake: {} frames ({}), {:.2f} deg peak pitch, crop {} x {} px -> {}x{}", summary.frames,
-               seq.layout, summary.peak_pitch_deg, summary.margin_x, summary.margin_y, out_cam.width,
-               out_cam.height);
+  spdlog::info("shake: {} frames ({}), {:.2f} deg peak pitch, crop {} x {} px -> {}x{}",
+               summary.frames, seq.layout, summary.peak_pitch_deg, summary.margin_x,
+               summary.margin_y, out_cam.width, out_cam.height);
   // Ground truth: the same optical centre, the orientation composed with the vibration.
   std::vector<StampedPose> gt_out = gt;
   for (auto& p : gt_out) {
-    p.world_from_cam = p.world_from_cam * Rigid3d(vib.CamFromShaken(p.timestamp_ns * 1e-9), Eigen::Vector3d::Zero());
+    p.world_from_cam = p.world_from_cam *
+                       Rigid3d(vib.CamFromShaken(p.timestamp_ns * 1e-9), Eigen::Vector3d::Zero());
   }
   WriteAtomicWith(out_dir, [&](const fs::path& tmp) {
     fs::create_directories(tmp);
@@ -252,43 +260,56 @@ ShakeSummary ShakeSequence(const fs::path& in_dir, const fs::path& out_dir, cons
       CopyIfPresent(seq.root, tmp, f);
     }
     if (fs::is_regular_file(seq.root / "calib.txt")) {
-      WriteFileAtomic(tmp / "calib.txt", RewriteKittiCalib(ReadFileToString(seq.root / "calib.txt"),
-                                                           summary.margin_x, summary.margin_y,
-                                                           seq.root / "calib.txt"));
+      WriteFileAtomic(tmp / "calib.txt",
+                      RewriteKittiCalib(ReadFileToString(seq.root / "calib.txt"), summary.margin_x,
+                                        summary.margin_y, seq.root / "calib.txt"));
     }
     if (fs::is_regular_file(seq.root / "mav0/cam0/sensor.yaml")) {
-      WriteFileAtomic(tmp / "mav0/cam0/sensor.yaml",
-                      RewriteSensorYaml(ReadFileToString(seq.root / "mav0/cam0/sensor.yaml"), out_cam));
+      WriteFileAtomic(
+          tmp / "mav0/cam0/sensor.yaml",
+          RewriteSensorYaml(ReadFileToString(seq.root / "mav0/cam0/sensor.yaml"), out_cam));
     }
     if (fs::is_regular_file(seq.root / "calib.yaml")) {
-      WriteFileAtomic(tmp / "calib.yaml", RewriteSettings(ReadFileToString(seq.root / "calib.yaml"), out_cam));
+      WriteFileAtomic(tmp / "calib.yaml",
+                      RewriteSettings(ReadFileToString(seq.root / "calib.yaml"), out_cam));
     } else if (seq.layout == "tum") {
       WriteFileAtomic(tmp / "calib.yaml", SettingsYaml(out_cam, seq.fps, seq.rgb));
     }
     WriteTumTrajectory(tmp / "groundtruth.txt", gt_out);
-    if (fs::is_regular_file(seq.root / "poses.txt")) WriteFileAtomic(tmp / "poses.txt", KittiPoses(gt_out));
-    nlohmann::json info = {
-        {"tool", "abslam shake"},
-        {"source", fs::absolute(in_dir).lexically_normal().string()},
-        {"layout", seq.layout},
-        {"amp_deg", o.vibration.amplitude_deg},
-        {"seed", o.vibration.seed},
-        {"exposure_ms", o.exposure_ms},
-        {"subframes", n_sub},
-        {"frames", summary.frames},
-        {"margin_px", {summary.margin_x, summary.margin_y}},
-        {"camera", {{"fx", out_cam.fx}, {"fy", out_cam.fy}, {"cx", out_cam.cx}, {"cy", out_cam.cy},
-                    {"width", out_cam.width}, {"height", out_cam.height}}},
-        {"peak_deg", {{"pitch", summary.peak_pitch_deg}, {"yaw", summary.peak_yaw_deg}, {"roll", summary.peak_roll_deg}}}};
+    if (fs::is_regular_file(seq.root / "poses.txt"))
+      WriteFileAtomic(tmp / "poses.txt", KittiPoses(gt_out));
+    nlohmann::json info = {{"tool", "abslam shake"},
+                           {"source", fs::absolute(in_dir).lexically_normal().string()},
+                           {"layout", seq.layout},
+                           {"amp_deg", o.vibration.amplitude_deg},
+                           {"seed", o.vibration.seed},
+                           {"exposure_ms", o.exposure_ms},
+                           {"subframes", n_sub},
+                           {"frames", summary.frames},
+                           {"margin_px", {summary.margin_x, summary.margin_y}},
+                           {"camera",
+                            {{"fx", out_cam.fx},
+                             {"fy", out_cam.fy},
+                             {"cx", out_cam.cx},
+                             {"cy", out_cam.cy},
+                             {"width", out_cam.width},
+                             {"height", out_cam.height}}},
+                           {"peak_deg",
+                            {{"pitch", summary.peak_pitch_deg},
+                             {"yaw", summary.peak_yaw_deg},
+                             {"roll", summary.peak_roll_deg}}}};
     for (int axis = 0; axis < 3; ++axis) {
       nlohmann::json comps = nlohmann::json::array();
-      for (const auto& c : vib.components(axis)) comps.push_back({c.freq_hz, c.phase_rad, c.weight});
+      for (const auto& c : vib.components(axis))
+        comps.push_back({c.freq_hz, c.phase_rad, c.weight});
       info["components_hz_phase_weight"][axis == 0 ? "pitch" : axis == 1 ? "yaw" : "roll"] = comps;
     }
     WriteFileAtomic(tmp / "shake.json", info.dump(2) + "\n");
     if (fs::is_regular_file(seq.root / "manifest.json")) {
-      WriteFileAtomic(tmp / "manifest.json",
-                      nlohmann::json({{"generator", "abslam shake"}, {"frames", summary.frames}}).dump(2) + "\n");
+      WriteFileAtomic(
+          tmp / "manifest.json",
+          nlohmann::json({{"generator", "abslam shake"}, {"frames", summary.frames}}).dump(2) +
+              "\n");
     }
   });
   return summary;

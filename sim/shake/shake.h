@@ -1,8 +1,9 @@
 // `abslam shake`: an exact shaken copy of a recorded sequence with ground truth. Each frame is
 // re-rendered as seen by a camera rotating about its optical centre (homography K' R K^-1),
 // with exposure blur as the average of sub-frame warps, a margin crop so that no warp edge
-// shows (calibration adjusted), and ground truth world_from_shaken = world_from_cam * cam_from_shaken.
-// Pixels, seconds, degrees. Output keeps the input's layout (KITTI, EuRoC/own, TUM).
+// shows (calibration adjusted), and ground truth world_from_shaken = world_from_cam *
+// cam_from_shaken. Pixels, seconds, degrees. Output keeps the input's layout (KITTI, EuRoC/own,
+// TUM).
 #pragma once
 
 #include <Eigen/Core>
@@ -25,10 +26,10 @@ struct ShakeOptions {
 };
 
 struct ShakeSummary {
-  std::string layout;        // "kitti" | "euroc" | "tum"
+  std::string layout;  // "kitti" | "euroc" | "tum"
   int frames = 0;
   int margin_x = 0, margin_y = 0;  // pixels cropped on each side
-  PinholeCamera camera_out;  // calibration of the written images
+  PinholeCamera camera_out;        // calibration of the written images
   double peak_pitch_deg = 0.0, peak_yaw_deg = 0.0, peak_roll_deg = 0.0;  // at frame times
 };
 
@@ -38,7 +39,8 @@ Eigen::Matrix3d RotationHomography(const PinholeCamera& in, const PinholeCamera&
 
 // Smallest symmetric margins (x, y) such that every warp samples inside the input image.
 // Throws InputError when the rotations are too large for any crop.
-std::pair<int, int> CropMargins(const PinholeCamera& in, const std::vector<Eigen::Matrix3d>& cam_from_shaken);
+std::pair<int, int> CropMargins(const PinholeCamera& in,
+                                const std::vector<Eigen::Matrix3d>& cam_from_shaken);
 
 // `in` cropped by the margins: size minus twice the margin, principal point shifted.
 PinholeCamera CroppedCamera(const PinholeCamera& in, int margin_x, int margin_y);
@@ -49,7 +51,7 @@ cv::Mat RenderShaken(const cv::Mat& image, const PinholeCamera& in, const Pinhol
 
 // Reads `in_dir` (any layout OpenSequence reads, with groundtruth.txt), writes the shaken copy to
 // `out_dir` atomically (temporary sibling, renamed when complete). Throws InputError on bad input.
-ShakeSummary ShakeSequence(const std::filesystem::path& in_dir, const std::filesystem::path& out_dir,
-                           const ShakeOptions& options);
+ShakeSummary ShakeSequence(const std::filesystem::path& in_dir,
+                           const std::filesystem::path& out_dir, const ShakeOptions& options);
 
 }  // namespace abslam

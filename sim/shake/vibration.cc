@@ -12,7 +12,8 @@ namespace abslam {
 void VibrationOptions::Check() const {
   Require(std::isfinite(amplitude_deg) && amplitude_deg >= 0 && amplitude_deg <= 30,
           "--amp-deg: expected 0 to 30 degrees");
-  Require(min_freq_hz > 0 && max_freq_hz >= min_freq_hz, "vibration band: expected 0 < min <= max Hz");
+  Require(min_freq_hz > 0 && max_freq_hz >= min_freq_hz,
+          "vibration band: expected 0 < min <= max Hz");
   Require(components >= 1, "vibration components: expected at least 1");
   Require(yaw_ratio >= 0 && roll_ratio >= 0, "vibration ratios: expected >= 0");
 }
@@ -29,11 +30,13 @@ Vibration::Vibration(const VibrationOptions& o, double t_begin_s, double t_end_s
       axis.push_back({f, p, w});
     }
   }
-  const double peaks[3] = {o.amplitude_deg, o.amplitude_deg * o.yaw_ratio, o.amplitude_deg * o.roll_ratio};
+  const double peaks[3] = {o.amplitude_deg, o.amplitude_deg * o.yaw_ratio,
+                           o.amplitude_deg * o.roll_ratio};
   const double t1 = std::max(t_end_s, t_begin_s + 1e-3);
   for (int a = 0; a < 3; ++a) {
     double peak = 0.0;
-    for (double t = t_begin_s; t <= t1 + 1e-12; t += 1e-3) peak = std::max(peak, std::abs(Raw(a, t)));
+    for (double t = t_begin_s; t <= t1 + 1e-12; t += 1e-3)
+      peak = std::max(peak, std::abs(Raw(a, t)));
     peak = std::max(peak, std::abs(Raw(a, t1)));
     scale_[a] = peak > 0 ? peaks[a] * M_PI / 180.0 / peak : 0.0;
   }
@@ -41,7 +44,8 @@ Vibration::Vibration(const VibrationOptions& o, double t_begin_s, double t_end_s
 
 double Vibration::Raw(int axis, double t_s) const {
   double v = 0.0;
-  for (const auto& c : axes_[axis]) v += c.weight * std::sin(2.0 * M_PI * c.freq_hz * t_s + c.phase_rad);
+  for (const auto& c : axes_[axis])
+    v += c.weight * std::sin(2.0 * M_PI * c.freq_hz * t_s + c.phase_rad);
   return v;
 }
 

@@ -14,10 +14,10 @@ struct VibrationOptions {
   uint64_t seed = 0;           // same seed, same vibration
   double min_freq_hz = 1.3;    // band of the sinusoid mix
   double max_freq_hz = 6.9;
-  int components = 5;          // sinusoids per axis
-  double yaw_ratio = 0.35;     // peak |yaw| / peak |pitch|
-  double roll_ratio = 0.2;     // peak |roll| / peak |pitch|
-  void Check() const;          // throws InputError
+  int components = 5;       // sinusoids per axis
+  double yaw_ratio = 0.35;  // peak |yaw| / peak |pitch|
+  double roll_ratio = 0.2;  // peak |roll| / peak |pitch|
+  void Check() const;       // throws InputError
 };
 
 class Vibration {
@@ -27,7 +27,8 @@ class Vibration {
 
   // (pitch, yaw, roll) at time t, radians.
   Eigen::Vector3d AnglesRad(double t_s) const;
-  // Orientation of the shaken camera in the original camera frame: p_cam = cam_from_shaken p_shaken.
+  // Orientation of the shaken camera in the original camera frame: p_cam = cam_from_shaken
+  // p_shaken.
   Eigen::Matrix3d CamFromShaken(double t_s) const;
 
   struct Component {

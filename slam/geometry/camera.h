@@ -33,7 +33,8 @@ struct PinholeCamera {
   // Applies distortion to an ideal pixel.
   Eigen::Vector2d Distort(const Eigen::Vector2d& uv_ideal) const;
   bool InImage(const Eigen::Vector2d& uv, double border = 0.0) const {
-    return uv.x() >= border && uv.y() >= border && uv.x() <= width - 1 - border && uv.y() <= height - 1 - border;
+    return uv.x() >= border && uv.y() >= border && uv.x() <= width - 1 - border &&
+           uv.y() <= height - 1 - border;
   }
   // fx = fy = width / (2 tan(hfov/2)), principal point at the image centre ((w-1)/2, (h-1)/2).
   static PinholeCamera FromHfov(int width, int height, double hfov_deg);

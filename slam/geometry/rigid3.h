@@ -13,11 +13,14 @@ struct Rigid3d {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
 
   Rigid3d() = default;
-  Rigid3d(const Eigen::Quaterniond& q, const Eigen::Vector3d& t) : rotation(q.normalized()), translation(t) {}
-  Rigid3d(const Eigen::Matrix3d& r, const Eigen::Vector3d& t) : rotation(Eigen::Quaterniond(r).normalized()), translation(t) {}
+  Rigid3d(const Eigen::Quaterniond& q, const Eigen::Vector3d& t)
+      : rotation(q.normalized()), translation(t) {}
+  Rigid3d(const Eigen::Matrix3d& r, const Eigen::Vector3d& t)
+      : rotation(Eigen::Quaterniond(r).normalized()), translation(t) {}
 
   static Rigid3d FromMatrix(const Eigen::Matrix4d& m) {
-    return Rigid3d(Eigen::Matrix3d(m.topLeftCorner<3, 3>()), Eigen::Vector3d(m.topRightCorner<3, 1>()));
+    return Rigid3d(Eigen::Matrix3d(m.topLeftCorner<3, 3>()),
+                   Eigen::Vector3d(m.topRightCorner<3, 1>()));
   }
   Eigen::Matrix3d RotationMatrix() const { return rotation.toRotationMatrix(); }
   Eigen::Matrix4d ToMatrix() const {
@@ -44,9 +47,12 @@ struct Sim3d {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
 
   Sim3d() = default;
-  Sim3d(double s, const Eigen::Quaterniond& q, const Eigen::Vector3d& t) : scale(s), rotation(q.normalized()), translation(t) {}
+  Sim3d(double s, const Eigen::Quaterniond& q, const Eigen::Vector3d& t)
+      : scale(s), rotation(q.normalized()), translation(t) {}
 
-  Eigen::Vector3d operator*(const Eigen::Vector3d& p) const { return scale * (rotation * p) + translation; }
+  Eigen::Vector3d operator*(const Eigen::Vector3d& p) const {
+    return scale * (rotation * p) + translation;
+  }
   // Applies the similarity to a pose world_from_x: rotation composed, position mapped.
   Rigid3d Apply(const Rigid3d& a_from_x) const {
     return Rigid3d(rotation * a_from_x.rotation, (*this) * a_from_x.translation);
@@ -56,7 +62,8 @@ struct Sim3d {
     return Sim3d(1.0 / scale, q_inv, -(q_inv * translation) / scale);
   }
   Sim3d operator*(const Sim3d& o) const {
-    return Sim3d(scale * o.scale, rotation * o.rotation, scale * (rotation * o.translation) + translation);
+    return Sim3d(scale * o.scale, rotation * o.rotation,
+                 scale * (rotation * o.translation) + translation);
   }
   Eigen::Matrix4d ToMatrix() const {
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();

@@ -8,19 +8,21 @@
 namespace abslam {
 
 void FlowBudgetOptions::Check() const {
-  Require(min_budget >= 1, "Flow.minBudget: expected an integer >= 1, got " + std::to_string(min_budget));
-  Require(initial >= min_budget,
-          "Flow.budget: expected an integer >= Flow.minBudget (" + std::to_string(min_budget) + "), got " +
-              std::to_string(initial));
-  Require(max_budget >= initial,
-          "Flow.maxBudget: expected an integer >= Flow.budget (" + std::to_string(initial) + "), got " +
-              std::to_string(max_budget));
+  Require(min_budget >= 1,
+          "Flow.minBudget: expected an integer >= 1, got " + std::to_string(min_budget));
+  Require(initial >= min_budget, "Flow.budget: expected an integer >= Flow.minBudget (" +
+                                     std::to_string(min_budget) + "), got " +
+                                     std::to_string(initial));
+  Require(max_budget >= initial, "Flow.maxBudget: expected an integer >= Flow.budget (" +
+                                     std::to_string(initial) + "), got " +
+                                     std::to_string(max_budget));
   Require(shortage_threshold >= 0, "Flow.shortageThreshold: expected an integer >= 0");
   Require(comfort_margin >= 0, "Flow.comfortMargin: expected an integer >= 0");
   Require(calm_frames >= 1, "Flow.calmFrames: expected an integer >= 1");
 }
 
-FlowBudget::FlowBudget(const FlowBudgetOptions& options) : options_(options), budget_(options.initial) {
+FlowBudget::FlowBudget(const FlowBudgetOptions& options)
+    : options_(options), budget_(options.initial) {
   options_.Check();
 }
 

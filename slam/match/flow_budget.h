@@ -6,9 +6,9 @@
 namespace abslam {
 
 struct FlowBudgetOptions {
-  int initial = 500;        // nFeatures / 2
-  int min_budget = 100;     // never below this
-  int max_budget = 2000;    // never above this (also capped by the points available)
+  int initial = 500;            // nFeatures / 2
+  int min_budget = 100;         // never below this
+  int max_budget = 2000;        // never above this (also capped by the points available)
   int shortage_threshold = 50;  // matches below this double the budget for the next frame
   int comfort_margin = 50;      // matches above threshold+margin count as comfortable
   int calm_frames = 5;          // comfortable frames in a row before stepping down

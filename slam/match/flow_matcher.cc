@@ -1,10 +1,10 @@
 #include "slam/match/flow_matcher.h"
 
-#include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 #include <string>
 
 #include "slam/util/error.h"
@@ -13,20 +13,24 @@ namespace abslam {
 
 void FlowOptions::Check() const {
   Require(gaussian_kernel >= 1 && gaussian_kernel % 2 == 1 && gaussian_kernel <= 31,
-          "Flow.gaussianKernel: expected an odd integer in [1, 31], got " + std::to_string(gaussian_kernel));
+          "Flow.gaussianKernel: expected an odd integer in [1, 31], got " +
+              std::to_string(gaussian_kernel));
   Require(gaussian_sigma > 0.0 && gaussian_sigma <= 10.0,
           "Flow.gaussianSigma: expected a real in (0, 10], got " + std::to_string(gaussian_sigma));
   Require(window >= 5 && window % 2 == 1 && window <= 61,
           "Flow.window: expected an odd integer in [5, 61], got " + std::to_string(window));
   Require(pyramid_levels >= 0 && pyramid_levels <= 6,
           "Flow.levels: expected an integer in [0, 6], got " + std::to_string(pyramid_levels));
-  Require(max_iterations >= 1 && max_iterations <= 100,
-          "Flow.maxIterations: expected an integer in [1, 100], got " + std::to_string(max_iterations));
+  Require(
+      max_iterations >= 1 && max_iterations <= 100,
+      "Flow.maxIterations: expected an integer in [1, 100], got " + std::to_string(max_iterations));
   Require(epsilon > 0.0, "Flow.epsilon: expected a real > 0");
   Require(fb_threshold_px > 0.0 && fb_threshold_px <= 10.0,
-          "Flow.fbThreshold: expected a real in (0, 10] pixels, got " + std::to_string(fb_threshold_px));
-  Require(snap_radius_px >= 0.0 && snap_radius_px <= 20.0,
-          "Flow.snapRadius: expected a real in [0, 20] pixels, got " + std::to_string(snap_radius_px));
+          "Flow.fbThreshold: expected a real in (0, 10] pixels, got " +
+              std::to_string(fb_threshold_px));
+  Require(
+      snap_radius_px >= 0.0 && snap_radius_px <= 20.0,
+      "Flow.snapRadius: expected a real in [0, 20] pixels, got " + std::to_string(snap_radius_px));
 }
 
 FlowMatcher::FlowMatcher(const FlowOptions& options) : options_(options) { options_.Check(); }
@@ -101,8 +105,8 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   std::vector<FlowMatch> out;
   if (!has_previous_ || queries.empty()) return out;
   const cv::Size win(options_.window, options_.window);
-  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations,
-                                  options_.epsilon);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                  options_.max_iterations, options_.epsilon);
   const size_t n = queries.size();
   std::vector<cv::Point2f> prev(n), cur(n);
   for (size_t i = 0; i < n; ++i) {
@@ -111,21 +115,22 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   }
   std::vector<uchar> status;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, prev, cur, status, err, win, options_.pyramid_levels,
-                           criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, prev, cur, status, err, win,
+                           options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   // Where the prediction was given and the track failed, retry from zero motion: under a bump
   // the constant-velocity guess can be further off than no guess at all.
   std::vector<int> retry;
   for (size_t i = 0; i < n; ++i) {
-    if (!status[i] && queries[i].uv_predicted != queries[i].uv_prev) retry.push_back(static_cast<int>(i));
+    if (!status[i] && queries[i].uv_predicted != queries[i].uv_prev)
+      retry.push_back(static_cast<int>(i));
   }
   if (!retry.empty()) {
     std::vector<cv::Point2f> p2(retry.size()), c2(retry.size());
     for (size_t k = 0; k < retry.size(); ++k) p2[k] = c2[k] = prev[retry[k]];
     std::vector<uchar> s2;
     std::vector<float> e2;
-    cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, p2, c2, s2, e2, win, options_.pyramid_levels,
-                             criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+    cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, p2, c2, s2, e2, win,
+                             options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
     for (size_t k = 0; k < retry.size(); ++k) {
       if (s2[k]) {
         status[retry[k]] = 1;
@@ -138,7 +143,8 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   std::vector<cv::Point2f> fwd, back;
   for (size_t i = 0; i < n; ++i) {
     const cv::Point2f& c = cur[i];
-    if (status[i] && c.x >= 0.f && c.y >= 0.f && c.x <= image_size_.width - 1.f && c.y <= image_size_.height - 1.f) {
+    if (status[i] && c.x >= 0.f && c.y >= 0.f && c.x <= image_size_.width - 1.f &&
+        c.y <= image_size_.height - 1.f) {
       alive.push_back(static_cast<int>(i));
       fwd.push_back(c);
     }
@@ -171,8 +177,9 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   return out;
 }
 
-std::vector<int> SelectSpreadPoints(const std::vector<cv::Point2f>& uv, const std::vector<float>& score,
-                                    cv::Size image_size, int budget, int grid_cols, int grid_rows) {
+std::vector<int> SelectSpreadPoints(const std::vector<cv::Point2f>& uv,
+                                    const std::vector<float>& score, cv::Size image_size,
+                                    int budget, int grid_cols, int grid_rows) {
   CV_Assert(uv.size() == score.size());
   std::vector<int> selected;
   if (budget <= 0 || uv.empty()) return selected;
@@ -183,8 +190,10 @@ std::vector<int> SelectSpreadPoints(const std::vector<cv::Point2f>& uv, const st
   }
   std::vector<std::vector<int>> cells(static_cast<size_t>(grid_cols * grid_rows));
   for (size_t i = 0; i < uv.size(); ++i) {
-    const int cx = std::clamp(static_cast<int>(uv[i].x * grid_cols / std::max(1, image_size.width)), 0, grid_cols - 1);
-    const int cy = std::clamp(static_cast<int>(uv[i].y * grid_rows / std::max(1, image_size.height)), 0, grid_rows - 1);
+    const int cx = std::clamp(static_cast<int>(uv[i].x * grid_cols / std::max(1, image_size.width)),
+                              0, grid_cols - 1);
+    const int cy = std::clamp(
+        static_cast<int>(uv[i].y * grid_rows / std::max(1, image_size.height)), 0, grid_rows - 1);
     cells[cy * grid_cols + cx].push_back(static_cast<int>(i));
   }
   for (auto& c : cells) {

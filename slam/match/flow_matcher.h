@@ -10,21 +10,22 @@
 namespace abslam {
 
 struct FlowOptions {
-  int gaussian_kernel = 5;        // odd; the paper's Gaussian pre-filter of the flow path
-  double gaussian_sigma = 1.0;    // > 0
-  bool gaussian_enabled = true;   // ablation switch
-  int window = 21;                // odd KLT window side in pixels
-  int pyramid_levels = 3;         // maxLevel of the pyramid (levels above the base)
+  int gaussian_kernel = 5;       // odd; the paper's Gaussian pre-filter of the flow path
+  double gaussian_sigma = 1.0;   // > 0
+  bool gaussian_enabled = true;  // ablation switch
+  int window = 21;               // odd KLT window side in pixels
+  int pyramid_levels = 3;        // maxLevel of the pyramid (levels above the base)
   int max_iterations = 30;
   double epsilon = 0.01;
-  double fb_threshold_px = 1.0;   // forward-backward round-trip error limit
-  double snap_radius_px = 3.0;    // attach to an ORB keypoint within this distance
-  void Check() const;             // throws InputError naming "Flow.<key>"
+  double fb_threshold_px = 1.0;  // forward-backward round-trip error limit
+  double snap_radius_px = 3.0;   // attach to an ORB keypoint within this distance
+  void Check() const;            // throws InputError naming "Flow.<key>"
 };
 
 struct FlowQuery {
-  cv::Point2f uv_prev;       // where the point was in the previous frame
-  cv::Point2f uv_predicted;  // initial guess in the current frame (e.g. motion model); = uv_prev if none
+  cv::Point2f uv_prev;  // where the point was in the previous frame
+  cv::Point2f
+      uv_predicted;  // initial guess in the current frame (e.g. motion model); = uv_prev if none
 };
 
 struct FlowMatch {
@@ -64,7 +65,8 @@ class FlowMatcher {
 // Picks at most `budget` of the candidate points spread over a grid of the image, taking in
 // each cell the highest score first (e.g. observations and track length), then filling up by
 // score. Returns indices into `uv`, deterministic for equal input.
-std::vector<int> SelectSpreadPoints(const std::vector<cv::Point2f>& uv, const std::vector<float>& score,
-                                    cv::Size image_size, int budget, int grid_cols = 16, int grid_rows = 12);
+std::vector<int> SelectSpreadPoints(const std::vector<cv::Point2f>& uv,
+                                    const std::vector<float>& score, cv::Size image_size,
+                                    int budget, int grid_cols = 16, int grid_rows = 12);
 
 }  // namespace abslam

@@ -10,7 +10,7 @@ namespace abslam {
 // Returns keep[i] for each angle difference (angle1 - angle2, any range).
 // `orbslam_quirk` reproduces ORB-SLAM's binning (bin = round(rot / 30)) when true; false uses
 // 30 bins of 12 degrees over [0, 360) with wrap-around, which is what the check intends.
-std::vector<bool> RotationConsistency(const std::vector<float>& angle_diff_deg, int histo_length = 30,
-                                      bool orbslam_quirk = false);
+std::vector<bool> RotationConsistency(const std::vector<float>& angle_diff_deg,
+                                      int histo_length = 30, bool orbslam_quirk = false);
 
 }  // namespace abslam

@@ -23,7 +23,8 @@ void TrackingOptions::Check() const {
   flow_budget.Check();
   Require(flow_gate_ratio >= 0.0 && flow_gate_ratio <= 1.0,
           "Flow.gateRatio: expected a real in [0, 1], got " + std::to_string(flow_gate_ratio));
-  Require(flow_gate_min >= 0, "Flow.gateMin: expected an integer >= 0, got " + std::to_string(flow_gate_min));
+  Require(flow_gate_min >= 0,
+          "Flow.gateMin: expected an integer >= 0, got " + std::to_string(flow_gate_min));
   Require(flow_max_chain >= 0 && flow_max_chain <= 1000,
           "Flow.maxChain: expected an integer in [0, 1000], got " + std::to_string(flow_max_chain));
 }
@@ -383,8 +384,8 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
       }
     }
     if (!ok) {
-      const bool flow_fallback = !velocity_ && flow_ && flow_->HasPrevious() && last_frame_ &&
-                                 last_frame_->cam_from_world;
+      const bool flow_fallback =
+          !velocity_ && flow_ && flow_->HasPrevious() && last_frame_ && last_frame_->cam_from_world;
       ok = flow_fallback ? TrackReferenceKeyFrameOrFlow(frame, out)
                          : TrackReferenceKeyFrame(frame, out);
     }

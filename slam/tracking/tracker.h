@@ -53,7 +53,7 @@ struct TrackingOptions {
   double flow_gate_ratio = 0.5;  // Flow.gateRatio
   int flow_gate_min = 30;        // Flow.gateMin
   int flow_calm_min = 100;       // Flow.calmMin: ORB matches that count as calm while active
-  void Check() const;               // throws InputError naming the key
+  void Check() const;            // throws InputError naming the key
 };
 
 enum class TrackState { kNotInitialized, kOk, kRecentlyLost, kLost };

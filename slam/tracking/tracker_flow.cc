@@ -94,8 +94,8 @@ bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
     ok = TrackWithFlow(frame, out);
     // Off again only when ORB alone is comfortable (the budget's notion), not merely healthy:
     // the hysteresis band keeps a struggling ORB from switching the flow off and on.
-    const bool calm = OrbHealthy(out->n_orb_matches, frame->N()) &&
-                      out->n_orb_matches >= options_.flow_calm_min;
+    const bool calm =
+        OrbHealthy(out->n_orb_matches, frame->N()) && out->n_orb_matches >= options_.flow_calm_min;
     flow_calm_ = calm ? flow_calm_ + 1 : 0;
     if (flow_calm_ >= options_.flow_budget.calm_frames) flow_active_ = false;
   }
@@ -143,7 +143,8 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
   std::vector<cv::Point2f> cand_uv;
   std::vector<float> cand_score;
   // Chain length of the last frame's flow-only observations (unknown = as if just started).
-  const bool chain_known = flow_chain_frame_ == last.id && flow_chain_.size() == last.flow_only.size();
+  const bool chain_known =
+      flow_chain_frame_ == last.id && flow_chain_.size() == last.flow_only.size();
   auto chain_of = [&](int i) { return chain_known ? flow_chain_[i] : (last.flow_only[i] ? 1 : 0); };
   for (int i = 0; i < last.N(); ++i) {
     MapPoint* p = last.map_points[i];
@@ -155,8 +156,8 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     cand_score.push_back(static_cast<float>(p->NumObservations()) +
                          0.01f * std::min(p->n_found(), 1000));
   }
-  if (options_.flow_local_points) AddLocalMapCandidates(last, &cand_index, &cand_point, &cand_uv,
-                                                        &cand_score);
+  if (options_.flow_local_points)
+    AddLocalMapCandidates(last, &cand_index, &cand_point, &cand_uv, &cand_score);
   const int n_available = static_cast<int>(cand_index.size());
   const std::vector<int> chosen = SelectSpreadPoints(
       cand_uv, cand_score, cv::Size(camera_.width, camera_.height), budget_->budget());
@@ -327,9 +328,11 @@ bool Tracker::TrackWithFlow(Frame* frame, TrackOutput* out) {
     ok = n_good >= 10;
   }
   budget_->Update(n_good, std::max(1, n_available));
-  spdlog::debug("frame {}: flow path: {} candidates, {} tracks, {} pairs after PnP{}, {} ORB, "
-                "{} fused, {} good", frame->id, n_available, tracks.size(), pairs.size(),
-                flow_pose ? "" : " (no PnP pose)", n_orb, total, n_good);
+  spdlog::debug(
+      "frame {}: flow path: {} candidates, {} tracks, {} pairs after PnP{}, {} ORB, "
+      "{} fused, {} good",
+      frame->id, n_available, tracks.size(), pairs.size(), flow_pose ? "" : " (no PnP pose)", n_orb,
+      total, n_good);
   return ok;
 }
 

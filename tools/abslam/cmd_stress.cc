@@ -15,26 +15,33 @@ Command AddStress(CLI::App& parent) {
   auto o = std::make_shared<suite::StressOptions>();
   Command cmd;
   cmd.app = parent.add_subcommand(
-      "stress", "sweep shake amplitudes per mode: completion, ATE, RPE and the breakdown amplitude");
+      "stress",
+      "sweep shake amplitudes per mode: completion, ATE, RPE and the breakdown amplitude");
   CLI::App* app = cmd.app;
   o->runner.parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   o->runner.report_dir = "out/stress";
-  app->add_option("input", o->input, "SCENARIO.yaml, or a recorded sequence folder with groundtruth.txt")
+  app->add_option("input", o->input,
+                  "SCENARIO.yaml, or a recorded sequence folder with groundtruth.txt")
       ->required();
-  app->add_option("--amplitudes", o->amplitudes, "shake.scale values (degrees for a sequence folder)")
+  app->add_option("--amplitudes", o->amplitudes,
+                  "shake.scale values (degrees for a sequence folder)")
       ->capture_default_str();
   app->add_option("--modes", o->modes, "comma-separated SLAM modes")->capture_default_str();
-  app->add_option("--seeds", o->seeds, "sequence folder: vibration seeds per amplitude")->capture_default_str();
-  app->add_option("--exposure-ms", o->exposure_ms, "sequence folder: exposure blur of the shaken copy")
+  app->add_option("--seeds", o->seeds, "sequence folder: vibration seeds per amplitude")
+      ->capture_default_str();
+  app->add_option("--exposure-ms", o->exposure_ms,
+                  "sequence folder: exposure blur of the shaken copy")
       ->capture_default_str();
   app->add_option("--duration", o->duration_s, "scenario: cut to this many seconds");
   app->add_option("-j,--jobs", o->runner.parallel, "jobs at once (default: number of cores)");
   app->add_option("--report", o->runner.report_dir, "report folder")->capture_default_str();
-  app->add_option("--cache", o->runner.cache_dir, "cache folder for sequences")->capture_default_str();
+  app->add_option("--cache", o->runner.cache_dir, "cache folder for sequences")
+      ->capture_default_str();
   app->add_option("--timeout", o->runner.job_timeout_s, "time limit per job step in seconds")
       ->capture_default_str();
   app->add_flag("--resume", o->runner.resume, "keep the results of jobs that completed before");
-  app->add_option("--abslam", o->runner.abslam_exe, "program whose subcommands are called")->group("");
+  app->add_option("--abslam", o->runner.abslam_exe, "program whose subcommands are called")
+      ->group("");
   cmd.run = [o] {
     if (o->runner.abslam_exe == "/proc/self/exe") {
       std::error_code ec;

@@ -10,10 +10,10 @@
 #include <set>
 #include <sstream>
 
+#include "generator_fingerprint.h"  // build-time, cmake/Fingerprint.cmake
 #include "sim/scenario/scenario.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
-#include "generator_fingerprint.h"  // build-time, cmake/Fingerprint.cmake
 
 #ifndef ABSLAM_VERSION
 #define ABSLAM_VERSION "0.0.0"
@@ -82,7 +82,8 @@ std::string Job::CacheKey() const {
   key << AbslamVersion() << " generator " << GeneratorFingerprint() << "\n"
       << (input.is_sequence ? "shake" : "generate") << "\n";
   if (duration_s) key << "--duration=" << FormatNumber(*duration_s) << "\n";
-  if (amplitude) key << (input.is_sequence ? "--amp-deg=" : "--shake=") << FormatNumber(*amplitude) << "\n";
+  if (amplitude)
+    key << (input.is_sequence ? "--amp-deg=" : "--shake=") << FormatNumber(*amplitude) << "\n";
   if (seed) key << "--seed=" << *seed << "\n";
   if (input.is_sequence) key << "--exposure-ms=" << FormatNumber(exposure_ms) << "\n";
   key << input.content;
@@ -145,7 +146,8 @@ SuiteInput LoadScenario(const fs::path& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(path.string() + ": not valid YAML: " + e.what());
   }
-  if (!root.IsMap()) throw InputError(path.string() + ": expected a YAML mapping (SPEC.md section 2)");
+  if (!root.IsMap())
+    throw InputError(path.string() + ": expected a YAML mapping (SPEC.md section 2)");
   const YAML::Node name = root["name"];
   if (!name || !name.IsScalar()) throw InputError(path.string() + ": name: required key missing");
   in.name = name.as<std::string>();
@@ -165,7 +167,8 @@ bool IsSequenceFolder(const fs::path& dir) {
 
 SuiteInput LoadSequenceInput(const fs::path& dir) {
   if (!fs::is_directory(dir) || !IsSequenceFolder(dir)) {
-    throw InputError(dir.string() + ": not a sequence folder (expected image_0/, mav0/ or rgb.txt)");
+    throw InputError(dir.string() +
+                     ": not a sequence folder (expected image_0/, mav0/ or rgb.txt)");
   }
   if (!fs::is_regular_file(dir / "groundtruth.txt")) {
     throw InputError(dir.string() + "/groundtruth.txt: missing (shake needs TUM ground truth)");
@@ -201,7 +204,8 @@ std::vector<SuiteInput> CollectScenarios(const std::vector<std::string>& paths,
         if (e.is_regular_file() && (ext == ".yaml" || ext == ".yml")) found.push_back(e.path());
       }
       std::sort(found.begin(), found.end());
-      if (found.empty()) problems->push_back({path, path.string() + ": no *.yaml scenarios in folder"});
+      if (found.empty())
+        problems->push_back({path, path.string() + ": no *.yaml scenarios in folder"});
       files.insert(files.end(), found.begin(), found.end());
     } else if (fs::is_regular_file(path)) {
       files.push_back(path);
@@ -216,7 +220,8 @@ std::vector<SuiteInput> CollectScenarios(const std::vector<std::string>& paths,
       SuiteInput in = LoadScenario(f);
       auto [it, fresh] = seen.emplace(in.name, f);
       if (!fresh) {
-        problems->push_back({f, f.string() + ": name: '" + in.name + "' also used by " + it->second.string()});
+        problems->push_back(
+            {f, f.string() + ": name: '" + in.name + "' also used by " + it->second.string()});
         continue;
       }
       inputs.push_back(std::move(in));

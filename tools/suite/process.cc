@@ -9,8 +9,8 @@
 
 #include <atomic>
 #include <cerrno>
-#include <cstdlib>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -146,8 +146,8 @@ std::string ProcessResult::Describe() const {
   return s.str();
 }
 
-ProcessResult RunProcess(const std::vector<std::string>& argv, const std::filesystem::path& log_path,
-                         double timeout_s) {
+ProcessResult RunProcess(const std::vector<std::string>& argv,
+                         const std::filesystem::path& log_path, double timeout_s) {
   ProcessResult result;
   if (argv.empty()) return result;
   {

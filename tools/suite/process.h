@@ -25,8 +25,8 @@ struct ProcessResult {
 // Runs argv[0] with the arguments argv[1..], cwd unchanged, stdin from /dev/null, stdout and
 // stderr appended to `log_path` (created when missing). `timeout_s` <= 0 means no limit.
 // The command line is written to the log first.
-ProcessResult RunProcess(const std::vector<std::string>& argv, const std::filesystem::path& log_path,
-                         double timeout_s);
+ProcessResult RunProcess(const std::vector<std::string>& argv,
+                         const std::filesystem::path& log_path, double timeout_s);
 
 // Installs SIGINT/SIGTERM/SIGHUP handlers that kill the process groups of running children
 // before the program dies of the signal (finished results are already on disk).

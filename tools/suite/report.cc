@@ -40,11 +40,20 @@ std::string Html(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -107,20 +116,25 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
   md << "- commit: `" << info.commit << "`\n- machine: " << MachineLine(info.machine) << "\n";
   md << "- wall time: " << Fmt(info.wall_s, 1) << " s\n";
   if (!info.command_line.empty()) md << "- command: `" << info.command_line << "`\n";
-  md << "- baseline: " << (info.baseline_path.empty() ? "none" : "`" + info.baseline_path + "`") << "\n";
-  md << "- runs: " << records.size() << " (" << c.pass << " pass, " << c.regression << " regression, "
-     << c.failed << " failed)\n\n";
+  md << "- baseline: " << (info.baseline_path.empty() ? "none" : "`" + info.baseline_path + "`")
+     << "\n";
+  md << "- runs: " << records.size() << " (" << c.pass << " pass, " << c.regression
+     << " regression, " << c.failed << " failed)\n\n";
   for (const auto& p : info.problems) md << "> **bad input skipped:** " << p << "\n\n";
   if (info.kind == "stress" && info.stress.is_object()) {
     md << "## Stress: completion and ATE against amplitude\n\n";
-    md << "Amplitude unit: " << info.stress.value("unit", "") << ". Breakdown = smallest amplitude with "
+    md << "Amplitude unit: " << info.stress.value("unit", "")
+       << ". Breakdown = smallest amplitude with "
        << "completion < 0.9 or ATE > 3 % of the path.\n\n";
     for (const auto& [mode, b] : info.stress["breakdown"].items()) {
       md << "- **" << ModeLabel(mode) << "** breakdown amplitude: "
-         << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3)) << "\n";
+         << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3))
+         << "\n";
     }
     md << "\n| amplitude |";
-    for (const auto& m : info.modes) md << " " << m << " completion | " << m << " runs ok | " << m << " ATE % | " << m << " RPE m |";
+    for (const auto& m : info.modes)
+      md << " " << m << " completion | " << m << " runs ok | " << m << " ATE % | " << m
+         << " RPE m |";
     md << "\n|---|";
     for (size_t i = 0; i < info.modes.size(); ++i) md << "---|---|---|---|";
     md << "\n";
@@ -153,8 +167,8 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
         } else {
           const bool reg = IsRegression(*it->second);
           const std::string w = reg ? "**" : "";
-          md << " " << w << Fmt(Value(*it->second, "ate", "rmse")) << w << (reg ? " ⚠" : "") << " | " << w
-             << Fmt(Value(*it->second, "rpe_trans", "rmse")) << w << " |";
+          md << " " << w << Fmt(Value(*it->second, "ate", "rmse")) << w << (reg ? " ⚠" : "")
+             << " | " << w << Fmt(Value(*it->second, "rpe_trans", "rmse")) << w << " |";
         }
       }
       md << "\n";
@@ -167,7 +181,8 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
     if (!IsRegression(r)) continue;
     ++n_reg;
     md << "- ⚠ **" << r.value("job_id", "") << "**:";
-    for (const auto& reason : r["regression_reasons"]) md << " " << reason.get<std::string>() << ";";
+    for (const auto& reason : r["regression_reasons"])
+      md << " " << reason.get<std::string>() << ";";
     md << " log `" << r.value("log", "") << "`\n";
   }
   if (n_reg == 0) md << "None.\n";
@@ -176,13 +191,14 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
   for (const auto& r : records) {
     if (!Failed(r)) continue;
     ++n_failed;
-    md << "- x **" << r.value("job_id", "") << "**: "
-       << r.value("error", "completion " + Fmt(Value(r, "completion"))) << "; log `" << r.value("log", "")
-       << "`\n";
+    md << "- x **" << r.value("job_id", "")
+       << "**: " << r.value("error", "completion " + Fmt(Value(r, "completion"))) << "; log `"
+       << r.value("log", "") << "`\n";
   }
   if (n_failed == 0) md << "None.\n";
   md << "\n## All runs\n\n| run | status | completion | ATE m | ATE % | RPE m | RPE deg | frames | "
-        "track ms median | track ms p95 | fps | wall s |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "track ms median | track ms p95 | fps | wall s "
+        "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : records) {
     md << "| `" << r.value("job_id", "") << "` | " << r.value("status", "") << " | "
        << Fmt(Value(r, "completion")) << " | " << Fmt(Value(r, "ate", "rmse")) << " | "
@@ -194,14 +210,15 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
   md << "\n## Trajectories\n\n";
   for (const auto& r : records) {
     if (!r.contains("plot")) continue;
-    md << "### " << r.value("job_id", "") << "\n\n![" << r.value("job_id", "") << "](" << r.value("plot", "")
-       << ")\n\n";
+    md << "### " << r.value("job_id", "") << "\n\n![" << r.value("job_id", "") << "]("
+       << r.value("plot", "") << ")\n\n";
   }
   return md.str();
 }
 
 // ---------------------------------------------------------------- HTML
-const char* kCss = R"(body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;margin:24px;color:#222;max-width:1400px}
+const char* kCss =
+    R"(body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;margin:24px;color:#222;max-width:1400px}
 h1{font-size:24px;margin-bottom:4px}h2{font-size:19px;border-bottom:1px solid #ccc;padding-bottom:3px;margin-top:28px}
 table{border-collapse:collapse;font-size:13px;margin:8px 0}th,td{border:1px solid #bbb;padding:4px 8px}
 th{background:#eef1f5}td.n{text-align:right;font-variant-numeric:tabular-nums}
@@ -211,21 +228,26 @@ td.x{text-align:center;color:#a00;font-weight:bold}tr.reg td,td.reg{background:#
 .plots{display:flex;flex-wrap:wrap;gap:12px}.plots figure{margin:0;border:1px solid #ddd;padding:6px}
 .plots img{width:600px;max-width:100%;height:auto}figcaption{font-size:12px;text-align:center}code{font-size:12px})";
 
-std::string StatusSpan(const std::string& s) { return "<span class=\"" + s + "\">" + s + "</span>"; }
+std::string StatusSpan(const std::string& s) {
+  return "<span class=\"" + s + "\">" + s + "</span>";
+}
 
 std::string HtmlStress(const ReportInfo& info) {
   std::ostringstream h;
   h << "<h2>Stress: completion and ATE against amplitude</h2><p class=\"meta\">Amplitude unit: "
-    << Html(info.stress.value("unit", "")) << ". Breakdown = smallest amplitude with completion &lt; 0.9 "
+    << Html(info.stress.value("unit", ""))
+    << ". Breakdown = smallest amplitude with completion &lt; 0.9 "
     << "or ATE &gt; 3 % of the path.</p><ul>";
   for (const auto& [mode, b] : info.stress["breakdown"].items()) {
     h << "<li><b>" << Html(ModeLabel(mode)) << "</b> breakdown amplitude: "
-      << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3)) << "</li>";
+      << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3))
+      << "</li>";
   }
   h << "</ul><table><tr><th rowspan=2>amplitude</th>";
   for (const auto& m : info.modes) h << "<th colspan=4>" << Html(ModeLabel(m)) << "</th>";
   h << "</tr><tr>";
-  for (size_t i = 0; i < info.modes.size(); ++i) h << "<th>completion</th><th>runs ok</th><th>ATE %</th><th>RPE m</th>";
+  for (size_t i = 0; i < info.modes.size(); ++i)
+    h << "<th>completion</th><th>runs ok</th><th>ATE %</th><th>RPE m</th>";
   h << "</tr>";
   for (const auto& row : info.stress["rows"]) {
     h << "<tr><td class=n>" << Fmt(row["amplitude"].get<double>(), 2) << "</td>";
@@ -233,9 +255,10 @@ std::string HtmlStress(const ReportInfo& info) {
       const json& cell = row["modes"].contains(m) ? row["modes"][m] : json::object();
       const bool broken = cell.value("broken", false);
       const std::string cls = broken ? "n reg" : "n";
-      h << "<td class=\"" << cls << "\">" << Fmt(CellNum(cell, "completion"), 3) << "</td><td class=\""
-        << cls << "\">" << cell.value("runs_ok", 0) << "/" << cell.value("runs", 0) << "</td><td class=\"" << cls
-        << "\">" << Fmt(CellNum(cell, "ate_pct"), 3) << "</td><td class=\"" << cls << "\">"
+      h << "<td class=\"" << cls << "\">" << Fmt(CellNum(cell, "completion"), 3)
+        << "</td><td class=\"" << cls << "\">" << cell.value("runs_ok", 0) << "/"
+        << cell.value("runs", 0) << "</td><td class=\"" << cls << "\">"
+        << Fmt(CellNum(cell, "ate_pct"), 3) << "</td><td class=\"" << cls << "\">"
         << Fmt(CellNum(cell, "rpe"), 4) << "</td>";
     }
     h << "</tr>";
@@ -246,8 +269,10 @@ std::string HtmlStress(const ReportInfo& info) {
 
 std::string HtmlSummary(const std::vector<Record>& records, const ReportInfo& info) {
   std::ostringstream h;
-  h << "<h2>Summary</h2><p class=\"meta\">ATE and RPE (translation) rmse in metres, Sim(3)-aligned. "
-    << "x = failed run (completion &lt; 0.9 or crash). Red = regression against the baseline. Bold = best.</p>";
+  h << "<h2>Summary</h2><p class=\"meta\">ATE and RPE (translation) rmse in metres, "
+       "Sim(3)-aligned. "
+    << "x = failed run (completion &lt; 0.9 or crash). Red = regression against the baseline. Bold "
+       "= best.</p>";
   h << "<table><tr><th rowspan=2>scenario</th>";
   for (const auto& m : info.modes) h << "<th colspan=2>" << Html(ModeLabel(m)) << "</th>";
   h << "</tr><tr>";
@@ -271,7 +296,8 @@ std::string HtmlSummary(const std::vector<Record>& records, const ReportInfo& in
         h << "<td class=x>x</td><td class=x>x</td>";
       } else {
         const std::string cls = IsRegression(*it->second) ? "n reg" : "n";
-        const double ate = Value(*it->second, "ate", "rmse"), rpe = Value(*it->second, "rpe_trans", "rmse");
+        const double ate = Value(*it->second, "ate", "rmse"),
+                     rpe = Value(*it->second, "rpe_trans", "rmse");
         const bool several = row.size() > 1;
         auto cell = [&](double v, bool best) {
           return "<td class=\"" + cls + "\">" + (best ? "<b>" + Fmt(v) + "</b>" : Fmt(v)) + "</td>";
@@ -294,25 +320,34 @@ std::string HtmlRuns(const std::vector<Record>& records) {
     ++n;
     h << "<div class=warn>&#9888; <b>" << Html(r.value("job_id", "")) << "</b>: ";
     for (const auto& reason : r["regression_reasons"]) h << Html(reason.get<std::string>()) << "; ";
-    h << "log <a href=\"" << Html(r.value("log", "")) << "\">" << Html(r.value("log", "")) << "</a></div>";
+    h << "log <a href=\"" << Html(r.value("log", "")) << "\">" << Html(r.value("log", ""))
+      << "</a></div>";
   }
   if (n == 0) h << "<p>None.</p>";
-  h << "<h2>All runs</h2><table><tr><th>run</th><th>status</th><th>completion</th><th>ATE m</th><th>ATE %</th>"
-       "<th>RPE m</th><th>RPE deg</th><th>frames</th><th>track ms median</th><th>track ms p95</th><th>fps</th>"
+  h << "<h2>All runs</h2><table><tr><th>run</th><th>status</th><th>completion</th><th>ATE "
+       "m</th><th>ATE %</th>"
+       "<th>RPE m</th><th>RPE deg</th><th>frames</th><th>track ms median</th><th>track ms "
+       "p95</th><th>fps</th>"
        "<th>wall s</th><th>note</th></tr>";
   for (const auto& r : records) {
     const std::string status = r.value("status", "");
-    h << "<tr" << (IsRegression(r) ? " class=reg" : "") << "><td><code>" << Html(r.value("job_id", ""))
-      << "</code></td><td>" << StatusSpan(status) << "</td>";
-    for (const auto& [v, p] : std::vector<std::pair<double, int>>{
-             {Value(r, "completion"), 3}, {Value(r, "ate", "rmse"), 3}, {Value(r, "ate_pct"), 3},
-             {Value(r, "rpe_trans", "rmse"), 4}, {Value(r, "rpe_rot_deg", "rmse"), 3}, {Value(r, "frames"), 0},
-             {Value(r, "track_ms_median"), 2}, {Value(r, "track_ms_p95"), 2}, {Value(r, "fps"), 1},
-             {Value(r, "wall_s"), 1}}) {
+    h << "<tr" << (IsRegression(r) ? " class=reg" : "") << "><td><code>"
+      << Html(r.value("job_id", "")) << "</code></td><td>" << StatusSpan(status) << "</td>";
+    for (const auto& [v, p] :
+         std::vector<std::pair<double, int>>{{Value(r, "completion"), 3},
+                                             {Value(r, "ate", "rmse"), 3},
+                                             {Value(r, "ate_pct"), 3},
+                                             {Value(r, "rpe_trans", "rmse"), 4},
+                                             {Value(r, "rpe_rot_deg", "rmse"), 3},
+                                             {Value(r, "frames"), 0},
+                                             {Value(r, "track_ms_median"), 2},
+                                             {Value(r, "track_ms_p95"), 2},
+                                             {Value(r, "fps"), 1},
+                                             {Value(r, "wall_s"), 1}}) {
       h << "<td class=n>" << Fmt(v, p) << "</td>";
     }
-    h << "<td>" << Html(r.value("error", r.value("note", ""))) << " <a href=\"" << Html(r.value("log", ""))
-      << "\">log</a></td></tr>";
+    h << "<td>" << Html(r.value("error", r.value("note", ""))) << " <a href=\""
+      << Html(r.value("log", "")) << "\">log</a></td></tr>";
   }
   h << "</table>";
   return h.str();
@@ -327,28 +362,31 @@ std::string HtmlPlots(const fs::path& dir, const std::vector<Record>& records) {
     const std::string b64 = Base64File(dir / r.value("plot", ""));
     if (b64.empty()) continue;
     ++n;
-    h << "<figure><img alt=\"" << Html(r.value("job_id", "")) << "\" src=\"data:image/png;base64," << b64
-      << "\"><figcaption>" << Html(r.value("job_id", "")) << " — " << StatusSpan(r.value("status", ""))
-      << "</figcaption></figure>";
+    h << "<figure><img alt=\"" << Html(r.value("job_id", "")) << "\" src=\"data:image/png;base64,"
+      << b64 << "\"><figcaption>" << Html(r.value("job_id", "")) << " — "
+      << StatusSpan(r.value("status", "")) << "</figcaption></figure>";
   }
   if (n == 0) h << "<p>No trajectory plots.</p>";
   h << "</div>";
   return h.str();
 }
 
-std::string HtmlPage(const fs::path& dir, const std::vector<Record>& records, const ReportInfo& info) {
+std::string HtmlPage(const fs::path& dir, const std::vector<Record>& records,
+                     const ReportInfo& info) {
   std::ostringstream h;
   const Counts c = Count(records);
   h << "<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>" << Html(info.title)
     << "</title><style>" << kCss << "</style></head><body><h1>" << Html(info.title) << "</h1>";
-  h << "<div class=meta>commit <code>" << Html(info.commit) << "</code><br>machine " << Html(MachineLine(info.machine))
-    << "<br>wall time " << Fmt(info.wall_s, 1) << " s";
+  h << "<div class=meta>commit <code>" << Html(info.commit) << "</code><br>machine "
+    << Html(MachineLine(info.machine)) << "<br>wall time " << Fmt(info.wall_s, 1) << " s";
   if (!info.command_line.empty()) h << "<br>command <code>" << Html(info.command_line) << "</code>";
-  h << "<br>baseline " << (info.baseline_path.empty() ? "none" : "<code>" + Html(info.baseline_path) + "</code>");
+  h << "<br>baseline "
+    << (info.baseline_path.empty() ? "none" : "<code>" + Html(info.baseline_path) + "</code>");
   h << "<br>runs " << records.size() << ": " << StatusSpan("pass") << " " << c.pass << ", "
-    << StatusSpan("regression") << " " << c.regression << ", " << StatusSpan("failed") << " " << c.failed
-    << "</div>";
-  for (const auto& p : info.problems) h << "<div class=warn>bad input skipped: " << Html(p) << "</div>";
+    << StatusSpan("regression") << " " << c.regression << ", " << StatusSpan("failed") << " "
+    << c.failed << "</div>";
+  for (const auto& p : info.problems)
+    h << "<div class=warn>bad input skipped: " << Html(p) << "</div>";
   if (info.kind == "stress" && info.stress.is_object()) {
     h << HtmlStress(info);
   } else {
@@ -369,7 +407,8 @@ std::string Base64File(const fs::path& path) {
   out.reserve((data.size() + 2) / 3 * 4);
   size_t i = 0;
   for (; i + 2 < data.size(); i += 3) {
-    const uint32_t v = (uint8_t(data[i]) << 16) | (uint8_t(data[i + 1]) << 8) | uint8_t(data[i + 2]);
+    const uint32_t v =
+        (uint8_t(data[i]) << 16) | (uint8_t(data[i + 1]) << 8) | uint8_t(data[i + 2]);
     for (int s = 18; s >= 0; s -= 6) out += kAlphabet[(v >> s) & 63];
   }
   if (i < data.size()) {
@@ -449,7 +488,8 @@ void WriteReport(const fs::path& dir, const std::vector<Record>& records, const 
   if (!info.problems.empty()) root["bad_inputs"] = info.problems;
   if (info.stress.is_object()) root["stress"] = info.stress;
   WriteFileAtomic(dir / "results.json", root.dump(2) + "\n");
-  if (!info.stress_plot_svg.empty()) WriteFileAtomic(dir / "stress.svg", info.stress_plot_svg + "\n");
+  if (!info.stress_plot_svg.empty())
+    WriteFileAtomic(dir / "stress.svg", info.stress_plot_svg + "\n");
   WriteFileAtomic(dir / "report.md", Markdown(records, info));
   WriteFileAtomic(dir / "index.html", HtmlPage(dir, records, info));
 }

@@ -21,8 +21,8 @@ struct ReportInfo {
   std::string title = "abslam suite";
   std::vector<std::string> modes = {"orb", "ab"};
   double wall_s = 0.0;
-  std::string commit;          // git rev-parse HEAD, or "unknown"
-  nlohmann::json machine;      // MachineInfo()
+  std::string commit;      // git rev-parse HEAD, or "unknown"
+  nlohmann::json machine;  // MachineInfo()
   std::string command_line;
   std::vector<std::string> problems;  // inputs that failed validation (skipped with --keep-going)
   std::string baseline_path;          // empty = none compared

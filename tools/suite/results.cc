@@ -63,8 +63,8 @@ std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
   const std::vector<std::string>& state = (*cols)[0];
   std::vector<std::string> ms_cells = (*cols)[1];
   // A --deterministic run leaves track_ms empty and writes its timings to the sidecar.
-  const bool empty = std::any_of(ms_cells.begin(), ms_cells.end(),
-                                 [](const std::string& c) { return c.empty(); });
+  const bool empty =
+      std::any_of(ms_cells.begin(), ms_cells.end(), [](const std::string& c) { return c.empty(); });
   if (empty) {
     auto timing = ReadColumns(TimingSidecarPath(path), {"track_ms"});
     if (!timing || (*timing)[0].size() != ms_cells.size()) return std::nullopt;
@@ -99,7 +99,8 @@ struct Strict {
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
     throw InputError(file + ": " + key + ": " + what);
   }
-  void OnlyKeys(const json& obj, const std::string& path, const std::vector<std::string>& allowed) const {
+  void OnlyKeys(const json& obj, const std::string& path,
+                const std::vector<std::string>& allowed) const {
     if (!obj.is_object()) Fail(path.empty() ? "(top level)" : path, "expected an object");
     for (const auto& [k, v] : obj.items()) {
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
@@ -136,8 +137,10 @@ struct Strict {
 };
 
 json ToleranceJson(const Tolerance& t) {
-  return {{"completion_abs", t.completion_abs}, {"ate_pct_rel", t.ate_pct_rel},
-          {"ate_pct_abs", t.ate_pct_abs},       {"rpe_rel", t.rpe_rel},
+  return {{"completion_abs", t.completion_abs},
+          {"ate_pct_rel", t.ate_pct_rel},
+          {"ate_pct_abs", t.ate_pct_abs},
+          {"rpe_rel", t.rpe_rel},
           {"rpe_abs", t.rpe_abs}};
 }
 
@@ -177,7 +180,8 @@ Baseline LoadBaseline(const fs::path& path) {
   for (size_t i = 0; i < root["runs"].size(); ++i) {
     const json& r = root["runs"][i];
     const std::string p = "runs[" + std::to_string(i) + "]";
-    s.OnlyKeys(r, p, {"scenario", "mode", "duration_s", "completion", "ate_pct", "rpe", "tolerance"});
+    s.OnlyKeys(r, p,
+               {"scenario", "mode", "duration_s", "completion", "ate_pct", "rpe", "tolerance"});
     BaselineEntry e;
     e.scenario = s.String(r, p, "scenario");
     e.mode = s.String(r, p, "mode");
@@ -187,7 +191,8 @@ Baseline LoadBaseline(const fs::path& path) {
     e.ate_pct = s.Number(r, p, "ate_pct");
     e.rpe = s.Number(r, p, "rpe");
     if (r.contains("tolerance")) e.tolerance = s.ParseTolerance(r["tolerance"], p + ".tolerance");
-    if (b.Find(e.scenario, e.mode, e.duration_s)) s.Fail(p, "duplicate entry for " + e.scenario + "/" + e.mode);
+    if (b.Find(e.scenario, e.mode, e.duration_s))
+      s.Fail(p, "duplicate entry for " + e.scenario + "/" + e.mode);
     b.entries.push_back(e);
   }
   return b;
@@ -205,8 +210,8 @@ std::string BaselineToJson(const Baseline& b) {
     json r = {{"scenario", e.scenario}, {"mode", e.mode}};
     if (e.duration_s) r["duration_s"] = *e.duration_s;
     r.update(json{{"completion", round6(e.completion)},
-              {"ate_pct", round6(e.ate_pct)},
-              {"rpe", round6(e.rpe)}});
+                  {"ate_pct", round6(e.ate_pct)},
+                  {"rpe", round6(e.rpe)}});
     if (e.tolerance) r["tolerance"] = ToleranceJson(*e.tolerance);
     runs.push_back(r);
   }
@@ -222,12 +227,14 @@ void UpdateBaseline(const std::vector<Record>& records, Baseline* baseline) {
     BaselineEntry e;
     e.scenario = r["scenario"].get<std::string>();
     e.mode = r["mode"].get<std::string>();
-    if (r.contains("duration_s") && r["duration_s"].is_number()) e.duration_s = r["duration_s"].get<double>();
+    if (r.contains("duration_s") && r["duration_s"].is_number())
+      e.duration_s = r["duration_s"].get<double>();
     e.completion = Get(r, "completion");
     if (!std::isfinite(e.completion)) e.completion = 0.0;
     e.ate_pct = Get(r, "ate_pct");
     e.rpe = Get(r, "rpe_trans", "rmse");
-    // A failed run has no meaningful error figures: store large ones so the next pass is no regression.
+    // A failed run has no meaningful error figures: store large ones so the next pass is no
+    // regression.
     if (!std::isfinite(e.ate_pct)) e.ate_pct = 1e6;
     if (!std::isfinite(e.rpe)) e.rpe = 1e6;
     bool replaced = false;
@@ -253,7 +260,8 @@ void AssignStatus(const Baseline* baseline, Record* record) {
   r.erase("baseline");
   if (!baseline || r.contains("amplitude")) return;
   std::optional<double> duration;
-  if (r.contains("duration_s") && r["duration_s"].is_number()) duration = r["duration_s"].get<double>();
+  if (r.contains("duration_s") && r["duration_s"].is_number())
+    duration = r["duration_s"].get<double>();
   const BaselineEntry* e = baseline->Find(r.value("scenario", ""), r.value("mode", ""), duration);
   if (!e) return;
   const Tolerance tol = e->tolerance.value_or(baseline->default_tolerance);
@@ -271,13 +279,15 @@ void AssignStatus(const Baseline* baseline, Record* record) {
     const double ate = Get(r, "ate_pct");
     const double ate_max = e->ate_pct * (1 + tol.ate_pct_rel) + tol.ate_pct_abs;
     if (!(ate <= ate_max)) {
-      std::snprintf(buf, sizeof(buf), "ATE %.3f %% > %.3f %% (baseline %.3f %%)", ate, ate_max, e->ate_pct);
+      std::snprintf(buf, sizeof(buf), "ATE %.3f %% > %.3f %% (baseline %.3f %%)", ate, ate_max,
+                    e->ate_pct);
       reasons.push_back(buf);
     }
     const double rpe = Get(r, "rpe_trans", "rmse");
     const double rpe_max = e->rpe * (1 + tol.rpe_rel) + tol.rpe_abs;
     if (!(rpe <= rpe_max)) {
-      std::snprintf(buf, sizeof(buf), "RPE %.4f m > %.4f m (baseline %.4f m)", rpe, rpe_max, e->rpe);
+      std::snprintf(buf, sizeof(buf), "RPE %.4f m > %.4f m (baseline %.4f m)", rpe, rpe_max,
+                    e->rpe);
       reasons.push_back(buf);
     }
   } else if (base_completed && reasons.empty()) {

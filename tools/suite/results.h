@@ -18,10 +18,10 @@ using Record = nlohmann::json;
 constexpr double kMinCompletion = 0.9;
 
 struct TrackStats {
-  int frames = 0;            // rows of STATS.csv = input frames
+  int frames = 0;  // rows of STATS.csv = input frames
   double track_ms_median = 0.0;
   double track_ms_p95 = 0.0;
-  int tracked = 0;           // rows with state ok or relocalized
+  int tracked = 0;  // rows with state ok or relocalized
 };
 
 // Reads run's STATS.csv (header with `state` and `track_ms` columns); when its track_ms cells are

@@ -73,10 +73,10 @@ void EnsureSequence(const RunnerOptions& o, SeqTask* task) {
   fs::remove(log, ec);
   std::vector<std::string> argv = {o.abslam_exe};
   if (job.input.is_sequence) {
-    argv.insert(argv.end(), {"shake", job.input.path.string(), "-o", tmp.string(), "--amp-deg",
-                             Num(job.amplitude.value_or(0.0)), "--seed",
-                             std::to_string(job.seed.value_or(0)), "--exposure-ms",
-                             Num(job.exposure_ms)});
+    argv.insert(argv.end(),
+                {"shake", job.input.path.string(), "-o", tmp.string(), "--amp-deg",
+                 Num(job.amplitude.value_or(0.0)), "--seed", std::to_string(job.seed.value_or(0)),
+                 "--exposure-ms", Num(job.exposure_ms)});
   } else {
     argv.insert(argv.end(), {"generate", job.input.path.string(), "-o", tmp.string(), "--quiet"});
     if (job.duration_s) argv.insert(argv.end(), {"--duration", Num(*job.duration_s)});
@@ -146,7 +146,8 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
   const fs::path rel = JobDir(job);
   const fs::path dir = o.report_dir / rel;
   fs::create_directories(dir);
-  for (const char* f : {"log.txt", "traj.txt", "stats.csv", "stats.timing.csv", "settings.yaml", "eval.json", "traj.png"}) {
+  for (const char* f : {"log.txt", "traj.txt", "stats.csv", "stats.timing.csv", "settings.yaml",
+                        "eval.json", "traj.png"}) {
     std::error_code ec;
     fs::remove(dir / f, ec);
   }
@@ -163,9 +164,17 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
     return r;
   }
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::string> run_argv = {
-      o.abslam_exe, "run", seq_dir.string(), "--mode", job.mode, "--deterministic", "--quiet", "-o",
-      (dir / "traj.txt").string(), "--stats", (dir / "stats.csv").string()};
+  std::vector<std::string> run_argv = {o.abslam_exe,
+                                       "run",
+                                       seq_dir.string(),
+                                       "--mode",
+                                       job.mode,
+                                       "--deterministic",
+                                       "--quiet",
+                                       "-o",
+                                       (dir / "traj.txt").string(),
+                                       "--stats",
+                                       (dir / "stats.csv").string()};
   if (job.input.is_sequence) {
     const fs::path settings = ShakenRunSettings(job, dir);
     if (!settings.empty()) run_argv.insert(run_argv.end(), {"--settings", settings.string()});
@@ -183,13 +192,18 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
     } else {
       r["error"] = "run wrote no readable STATS.csv";
     }
-    const bool has_traj = fs::is_regular_file(dir / "traj.txt") && fs::file_size(dir / "traj.txt") > 0;
-    std::vector<std::string> eval = {o.abslam_exe, "eval", (seq_dir / "groundtruth.txt").string(),
-                                     (dir / "traj.txt").string(), "--json",
+    const bool has_traj =
+        fs::is_regular_file(dir / "traj.txt") && fs::file_size(dir / "traj.txt") > 0;
+    std::vector<std::string> eval = {o.abslam_exe,
+                                     "eval",
+                                     (seq_dir / "groundtruth.txt").string(),
+                                     (dir / "traj.txt").string(),
+                                     "--json",
                                      (dir / "eval.json").string()};
     if (o.plots) eval.insert(eval.end(), {"--plot", (dir / "traj.png").string()});
     const double left = o.job_timeout_s - run.wall_s;
-    const ProcessResult ev = has_traj ? RunProcess(eval, log, left > 1 ? left : 1) : ProcessResult{};
+    const ProcessResult ev =
+        has_traj ? RunProcess(eval, log, left > 1 ? left : 1) : ProcessResult{};
     if (has_traj && ev.Ok() && fs::is_regular_file(dir / "eval.json")) {
       try {
         const json e = json::parse(ReadFileToString(dir / "eval.json"));
@@ -217,7 +231,8 @@ std::optional<Record> LoadPrevious(const Job& job, const RunnerOptions& o) {
   if (!fs::is_regular_file(path)) return std::nullopt;
   try {
     Record r = json::parse(ReadFileToString(path));
-    if (r.value("cache_key", "") != job.CacheKey() || r.value("mode", "") != job.mode) return std::nullopt;
+    if (r.value("cache_key", "") != job.CacheKey() || r.value("mode", "") != job.mode)
+      return std::nullopt;
     if (r.contains("error")) return std::nullopt;  // crashes and timeouts are retried
     return r;
   } catch (const std::exception&) {
@@ -232,10 +247,12 @@ void LogDone(const Record& r, int done, int total) {
     auto num = [&](const char* k) {
       return r.contains(k) && r[k].is_number() ? r[k].get<double>() : std::nan("");
     };
-    std::snprintf(buf, sizeof(buf), "completion %.3f, ATE %.3f %%", num("completion"), num("ate_pct"));
+    std::snprintf(buf, sizeof(buf), "completion %.3f, ATE %.3f %%", num("completion"),
+                  num("ate_pct"));
     what = buf;
   }
-  spdlog::info("[{}/{}] {}: {} ({:.1f} s)", done, total, r.value("job_id", ""), what, r.value("wall_s", 0.0));
+  spdlog::info("[{}/{}] {}: {} ({:.1f} s)", done, total, r.value("job_id", ""), what,
+               r.value("wall_s", 0.0));
 }
 
 }  // namespace

@@ -17,11 +17,11 @@ struct RunnerOptions {
   std::string abslam_exe = "/proc/self/exe";  // program whose subcommands are called
   std::filesystem::path report_dir = "out/suite";
   std::filesystem::path cache_dir = "out/cache";
-  int parallel = 1;             // jobs at once (-j)
-  double job_timeout_s = 900;   // per step group: generate/shake, and run + eval together
-  bool resume = false;          // keep results of jobs that completed before
-  bool plots = true;            // ask eval for a trajectory plot
-  void Check() const;           // throws InputError
+  int parallel = 1;            // jobs at once (-j)
+  double job_timeout_s = 900;  // per step group: generate/shake, and run + eval together
+  bool resume = false;         // keep results of jobs that completed before
+  bool plots = true;           // ask eval for a trajectory plot
+  void Check() const;          // throws InputError
 };
 
 // Per-job folder, relative to the report folder.

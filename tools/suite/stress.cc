@@ -60,11 +60,14 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
       std::vector<double> completion, ate, rpe;
       int runs = 0, ok = 0;
       for (const auto& r : records) {
-        if (r.value("mode", "") != m || !r.contains("amplitude") || r["amplitude"].get<double>() != a) continue;
+        if (r.value("mode", "") != m || !r.contains("amplitude") ||
+            r["amplitude"].get<double>() != a)
+          continue;
         ++runs;
         const double c = std::isfinite(Num(r, "completion")) ? Num(r, "completion") : 0.0;
         completion.push_back(c);
-        // Error figures of a failed run cover its tracked part; shown, and it counts as not holding.
+        // Error figures of a failed run cover its tracked part; shown, and it counts as not
+        // holding.
         const double e = Num(r, "ate_pct");
         ate.push_back(e);
         rpe.push_back(Num(r, "rpe_trans", "rmse"));
@@ -79,10 +82,13 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
       const double ate_med = Median(ate);
       // A mode breaks at an amplitude where the runs do not all hold (mean completion < 0.9 or
       // median ATE beyond 3 % of the path, failed runs counting as unbounded error).
-      const bool broken = runs > 0 && (mean_c < kMinCompletion || ok * 2 < runs ||
-                                       !(ate_med <= kBreakdownAtePct));
-      row["modes"][m] = {{"completion", NumOrNull(mean_c)}, {"runs", runs},       {"runs_ok", ok},
-                         {"ate_pct", NumOrNull(ate_med)},  {"rpe", NumOrNull(Median(rpe))},
+      const bool broken =
+          runs > 0 && (mean_c < kMinCompletion || ok * 2 < runs || !(ate_med <= kBreakdownAtePct));
+      row["modes"][m] = {{"completion", NumOrNull(mean_c)},
+                         {"runs", runs},
+                         {"runs_ok", ok},
+                         {"ate_pct", NumOrNull(ate_med)},
+                         {"rpe", NumOrNull(Median(rpe))},
                          {"broken", broken}};
       if (broken && summary["breakdown"][m].is_null()) summary["breakdown"][m] = a;
     }
@@ -116,33 +122,35 @@ std::string Tick(double v) {
 }
 
 // One panel at (x0, y0) of size w x h; values as [mode][amplitude index].
-void Panel(std::ostringstream& s, double x0, double y0, double w, double h, const std::string& title,
-           const std::vector<double>& xs, const std::vector<std::vector<double>>& ys, double y_max,
+void Panel(std::ostringstream& s, double x0, double y0, double w, double h,
+           const std::string& title, const std::vector<double>& xs,
+           const std::vector<std::vector<double>>& ys, double y_max,
            const std::vector<std::string>& modes, double ref, const std::string& ref_label,
            const std::string& x_label) {
   const double x_lo = xs.front(), x_hi = xs.back() > xs.front() ? xs.back() : xs.front() + 1;
   auto px = [&](double x) { return x0 + (x - x_lo) / (x_hi - x_lo) * w; };
   auto py = [&](double y) { return y0 + h - std::clamp(y / y_max, 0.0, 1.05) * h; };
-  s << "<text x='" << F(x0 + w / 2) << "' y='" << F(y0 - 12) << "' text-anchor='middle' font-size='15'>"
-    << title << "</text>";
+  s << "<text x='" << F(x0 + w / 2) << "' y='" << F(y0 - 12)
+    << "' text-anchor='middle' font-size='15'>" << title << "</text>";
   s << "<rect x='" << F(x0) << "' y='" << F(y0) << "' width='" << F(w) << "' height='" << F(h)
     << "' fill='none' stroke='#444'/>";
   for (int i = 0; i <= 4; ++i) {
     const double v = y_max * i / 4;
-    s << "<line x1='" << F(x0) << "' x2='" << F(x0 + w) << "' y1='" << F(py(v)) << "' y2='" << F(py(v))
-      << "' stroke='#ddd'/><text x='" << F(x0 - 6) << "' y='" << F(py(v) + 4)
+    s << "<line x1='" << F(x0) << "' x2='" << F(x0 + w) << "' y1='" << F(py(v)) << "' y2='"
+      << F(py(v)) << "' stroke='#ddd'/><text x='" << F(x0 - 6) << "' y='" << F(py(v) + 4)
       << "' text-anchor='end' font-size='11'>" << Tick(v) << "</text>";
   }
   for (double x : xs) {
-    s << "<line x1='" << F(px(x)) << "' x2='" << F(px(x)) << "' y1='" << F(y0) << "' y2='" << F(y0 + h)
-      << "' stroke='#eee'/><text x='" << F(px(x)) << "' y='" << F(y0 + h + 15)
+    s << "<line x1='" << F(px(x)) << "' x2='" << F(px(x)) << "' y1='" << F(y0) << "' y2='"
+      << F(y0 + h) << "' stroke='#eee'/><text x='" << F(px(x)) << "' y='" << F(y0 + h + 15)
       << "' text-anchor='middle' font-size='11'>" << Tick(x) << "</text>";
   }
-  s << "<text x='" << F(x0 + w / 2) << "' y='" << F(y0 + h + 32) << "' text-anchor='middle' font-size='12'>"
-    << x_label << "</text>";
-  s << "<line x1='" << F(x0) << "' x2='" << F(x0 + w) << "' y1='" << F(py(ref)) << "' y2='" << F(py(ref))
-    << "' stroke='#888' stroke-dasharray='5,4'/><text x='" << F(x0 + w - 4) << "' y='" << F(py(ref) - 4)
-    << "' text-anchor='end' font-size='11' fill='#666'>" << ref_label << "</text>";
+  s << "<text x='" << F(x0 + w / 2) << "' y='" << F(y0 + h + 32)
+    << "' text-anchor='middle' font-size='12'>" << x_label << "</text>";
+  s << "<line x1='" << F(x0) << "' x2='" << F(x0 + w) << "' y1='" << F(py(ref)) << "' y2='"
+    << F(py(ref)) << "' stroke='#888' stroke-dasharray='5,4'/><text x='" << F(x0 + w - 4) << "' y='"
+    << F(py(ref) - 4) << "' text-anchor='end' font-size='11' fill='#666'>" << ref_label
+    << "</text>";
   for (size_t m = 0; m < modes.size(); ++m) {
     const char* color = kModeColor[m % 4];
     std::string path;
@@ -150,12 +158,15 @@ void Panel(std::ostringstream& s, double x0, double y0, double w, double h, cons
       const double y = ys[m][i];
       if (!std::isfinite(y)) continue;
       path += (path.empty() ? "M" : " L") + F(px(xs[i])) + "," + F(py(y));
-      s << "<circle cx='" << F(px(xs[i])) << "' cy='" << F(py(y)) << "' r='3.5' fill='" << color << "'/>";
+      s << "<circle cx='" << F(px(xs[i])) << "' cy='" << F(py(y)) << "' r='3.5' fill='" << color
+        << "'/>";
     }
-    if (!path.empty()) s << "<path d='" << path << "' fill='none' stroke='" << color << "' stroke-width='2'/>";
-    s << "<line x1='" << F(x0 + 12) << "' x2='" << F(x0 + 36) << "' y1='" << F(y0 + 16 + 16 * m) << "' y2='"
-      << F(y0 + 16 + 16 * m) << "' stroke='" << color << "' stroke-width='2'/><text x='" << F(x0 + 42)
-      << "' y='" << F(y0 + 20 + 16 * m) << "' font-size='12'>" << modes[m] << "</text>";
+    if (!path.empty())
+      s << "<path d='" << path << "' fill='none' stroke='" << color << "' stroke-width='2'/>";
+    s << "<line x1='" << F(x0 + 12) << "' x2='" << F(x0 + 36) << "' y1='" << F(y0 + 16 + 16 * m)
+      << "' y2='" << F(y0 + 16 + 16 * m) << "' stroke='" << color << "' stroke-width='2'/><text x='"
+      << F(x0 + 42) << "' y='" << F(y0 + 20 + 16 * m) << "' font-size='12'>" << modes[m]
+      << "</text>";
   }
 }
 

@@ -22,7 +22,8 @@ std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<doubl
 
 // {"unit": ..., "rows": [{"amplitude": a, "modes": {"orb": {"completion", "runs", "runs_ok",
 //  "ate_pct", "rpe", "broken"}}}], "breakdown": {"orb": a | null}, "ab_over_orb": ratio | null}
-nlohmann::json SummarizeStress(const std::vector<Record>& records, const std::vector<double>& amplitudes,
+nlohmann::json SummarizeStress(const std::vector<Record>& records,
+                               const std::vector<double>& amplitudes,
                                const std::vector<std::string>& modes, const std::string& unit);
 
 // Two panels (completion, ATE %) against amplitude, one polyline per mode, inline-ready SVG.

@@ -51,7 +51,8 @@ ReportInfo BaseInfo(const std::string& kind, const std::string& title, const fs:
 // report code reads them with json::value(), which throws type_error on a mistyped field).
 void CheckShardJson(const fs::path& file, const json& root) {
   auto fail = [&](const std::string& key, const char* expected) {
-    throw InputError(file.string() + ": " + key + ": expected " + expected + " (SPEC.md section 6)");
+    throw InputError(file.string() + ": " + key + ": expected " + expected +
+                     " (SPEC.md section 6)");
   };
   auto check = [&](const json& obj, const std::string& path, const char* key, json::value_t type) {
     if (!obj.contains(key)) return;
@@ -89,7 +90,8 @@ void CheckShardJson(const fs::path& file, const json& root) {
     const json& r = results[i];
     const std::string p = "results[" + std::to_string(i) + "]";
     if (!r.is_object()) fail(p, "an object");
-    for (const char* key : {"job_id", "scenario", "mode", "status", "log", "plot", "error", "note"}) {
+    for (const char* key :
+         {"job_id", "scenario", "mode", "status", "log", "plot", "error", "note"}) {
       check(r, p, key, json::value_t::string);
     }
     for (const char* key : {"job_index", "completion", "ate_pct", "frames", "track_ms_median",
@@ -116,7 +118,8 @@ int RunSuite(const SuiteOptions& o) {
   if (o.duration_s) Require(*o.duration_s > 0, "--duration: expected a positive number of seconds");
   o.runner.Check();
   // Baseline: an explicit file must exist (unless it is being created) and parse.
-  Require(!(o.no_baseline && o.update_baseline), "--no-baseline and --update-baseline exclude each other");
+  Require(!(o.no_baseline && o.update_baseline),
+          "--no-baseline and --update-baseline exclude each other");
   std::string baseline_path = o.no_baseline ? "" : o.baseline;
   if (!o.no_baseline && baseline_path.empty() && fs::is_regular_file("scenarios/baseline.json")) {
     baseline_path = "scenarios/baseline.json";
@@ -130,7 +133,8 @@ int RunSuite(const SuiteOptions& o) {
     }
   }
   std::vector<InputProblem> problems;
-  const std::vector<std::string> inputs = o.inputs.empty() ? std::vector<std::string>{"scenarios"} : o.inputs;
+  const std::vector<std::string> inputs =
+      o.inputs.empty() ? std::vector<std::string>{"scenarios"} : o.inputs;
   const std::vector<SuiteInput> scenarios = CollectScenarios(inputs, &problems);
   std::vector<std::string> problem_text;
   for (const auto& p : problems) {
@@ -138,17 +142,19 @@ int RunSuite(const SuiteOptions& o) {
     problem_text.push_back(p.message);
   }
   if (!problems.empty() && !o.keep_going) {
-    throw InputError(problems.front().message +
-                     (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : "") +
-                     "; nothing was run (--keep-going runs the valid scenarios)");
+    throw InputError(
+        problems.front().message +
+        (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : "") +
+        "; nothing was run (--keep-going runs the valid scenarios)");
   }
   std::vector<Job> all = MakeSuiteJobs(scenarios, modes, o.duration_s);
   std::vector<Job> jobs;
   for (const auto& j : all) {
     if (!shard || shard->Contains(j.index, static_cast<int>(all.size()))) jobs.push_back(j);
   }
-  spdlog::info("suite: {} scenario(s) x {} mode(s) = {} job(s){}, -j {}", scenarios.size(), modes.size(),
-               all.size(), shard ? ", shard " + o.shard + ": " + std::to_string(jobs.size()) : "",
+  spdlog::info("suite: {} scenario(s) x {} mode(s) = {} job(s){}, -j {}", scenarios.size(),
+               modes.size(), all.size(),
+               shard ? ", shard " + o.shard + ": " + std::to_string(jobs.size()) : "",
                o.runner.parallel);
   std::vector<Record> records = RunJobs(jobs, o.runner);
   for (auto& r : records) AssignStatus(baseline ? &*baseline : nullptr, &r);
@@ -193,7 +199,8 @@ int MergeReports(const MergeOptions& o) {
     kind = root.value("kind", kind);
     wall_max = std::max(wall_max, root.value("wall_s", 0.0));
     for (const auto& m : root.value("modes", json::array())) {
-      if (std::find(modes.begin(), modes.end(), m.get<std::string>()) == modes.end()) modes.push_back(m);
+      if (std::find(modes.begin(), modes.end(), m.get<std::string>()) == modes.end())
+        modes.push_back(m);
     }
     for (const auto& p : root.value("bad_inputs", json::array())) problems.push_back(p);
     for (const auto& r : root["results"]) {
@@ -206,7 +213,8 @@ int MergeReports(const MergeOptions& o) {
       // Bring the job's files (plot, log) along.
       const fs::path from = dir / "jobs" / id;
       const fs::path to = o.report_dir / "jobs" / id;
-      if (!id.empty() && fs::is_directory(from) && fs::weakly_canonical(from) != fs::weakly_canonical(to)) {
+      if (!id.empty() && fs::is_directory(from) &&
+          fs::weakly_canonical(from) != fs::weakly_canonical(to)) {
         fs::create_directories(to.parent_path());
         std::error_code ec;
         fs::remove_all(to, ec);
@@ -214,7 +222,8 @@ int MergeReports(const MergeOptions& o) {
       }
     }
   }
-  // Records in job order (shards hold contiguous blocks, but the caller may list them in any order).
+  // Records in job order (shards hold contiguous blocks, but the caller may list them in any
+  // order).
   std::stable_sort(records.begin(), records.end(), [](const Record& a, const Record& b) {
     return a.value("job_index", 0) < b.value("job_index", 0);
   });
@@ -223,8 +232,9 @@ int MergeReports(const MergeOptions& o) {
     baseline = LoadBaseline(o.baseline);
     for (auto& r : records) AssignStatus(&*baseline, &r);
   }
-  ReportInfo info = BaseInfo(kind, "abslam suite (merged from " + std::to_string(o.shard_dirs.size()) +
-                                       " shards)", o.source_dir, o.command_line);
+  ReportInfo info = BaseInfo(
+      kind, "abslam suite (merged from " + std::to_string(o.shard_dirs.size()) + " shards)",
+      o.source_dir, o.command_line);
   if (!modes.empty()) info.modes = modes;
   info.problems = problems;
   info.baseline_path = o.baseline;
@@ -250,12 +260,14 @@ int RunStress(const StressOptions& o) {
     input = LoadScenario(in);
   }
   const std::string unit = input.is_sequence ? "degrees (shake --amp-deg)" : "shake.scale";
-  const std::vector<Job> jobs = MakeStressJobs(input, amplitudes, modes, o.seeds, o.duration_s, o.exposure_ms);
+  const std::vector<Job> jobs =
+      MakeStressJobs(input, amplitudes, modes, o.seeds, o.duration_s, o.exposure_ms);
   spdlog::info("stress: {} x {} amplitude(s) x {} seed(s) x {} mode(s) = {} job(s)", input.name,
                amplitudes.size(), input.is_sequence ? o.seeds : 1, modes.size(), jobs.size());
   std::vector<Record> records = RunJobs(jobs, o.runner);
   for (auto& r : records) AssignStatus(nullptr, &r);
-  ReportInfo info = BaseInfo("stress", "abslam stress: " + input.name, o.source_dir, o.command_line);
+  ReportInfo info =
+      BaseInfo("stress", "abslam stress: " + input.name, o.source_dir, o.command_line);
   info.modes = modes;
   info.stress = SummarizeStress(records, amplitudes, modes, unit);
   info.stress_plot_svg = StressSvg(info.stress, modes);
@@ -263,7 +275,8 @@ int RunStress(const StressOptions& o) {
   WriteReport(o.runner.report_dir, records, info);
   for (const auto& m : modes) {
     const json& b = info.stress["breakdown"][m];
-    spdlog::info("breakdown amplitude {}: {}", m, b.is_null() ? "none up to the largest tried" : b.dump());
+    spdlog::info("breakdown amplitude {}: {}", m,
+                 b.is_null() ? "none up to the largest tried" : b.dump());
   }
   spdlog::info("report: {}/index.html ({:.1f} s)", o.runner.report_dir.string(), info.wall_s);
   return AnyCrash(records) ? 1 : 0;

@@ -14,16 +14,16 @@
 namespace abslam::suite {
 
 struct SuiteOptions {
-  std::vector<std::string> inputs;    // scenario files or folders; empty = {"scenarios"}
+  std::vector<std::string> inputs;  // scenario files or folders; empty = {"scenarios"}
   std::string modes = "orb,ab";
   RunnerOptions runner;
-  std::string baseline;               // empty = scenarios/baseline.json when it exists
+  std::string baseline;  // empty = scenarios/baseline.json when it exists
   bool update_baseline = false;
-  bool no_baseline = false;           // compare with nothing (e.g. cut --duration runs)
-  bool keep_going = false;            // run the valid scenarios when some fail validation
-  std::optional<double> duration_s;   // generate --duration (short suites)
-  std::string shard;                  // "K/N"; empty = all jobs
-  std::string command_line;           // echoed in the report
+  bool no_baseline = false;                // compare with nothing (e.g. cut --duration runs)
+  bool keep_going = false;                 // run the valid scenarios when some fail validation
+  std::optional<double> duration_s;        // generate --duration (short suites)
+  std::string shard;                       // "K/N"; empty = all jobs
+  std::string command_line;                // echoed in the report
   std::filesystem::path source_dir = ".";  // for the commit id
 };
 

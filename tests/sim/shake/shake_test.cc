@@ -3,6 +3,7 @@
 // predicted from the two ground-truth poses to a median error <= 1 px.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
@@ -10,7 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "sim/shake/shake.h"
 #include "slam/io/trajectory_io.h"
@@ -57,9 +57,9 @@ TEST(Vibration, SeededAndDeterministic) {
 TEST(Shake, RotationHomographyIsExactForPointsAtAnyDepth) {
   const PinholeCamera in = PinholeCamera::FromHfov(640, 480, 90);
   const PinholeCamera out = CroppedCamera(in, 20, 30);
-  const Eigen::Matrix3d cam_from_shaken =
-      (Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.01, Eigen::Vector3d::UnitY()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d cam_from_shaken = (Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()) *
+                                           Eigen::AngleAxisd(-0.01, Eigen::Vector3d::UnitY()))
+                                              .toRotationMatrix();
   const Eigen::Matrix3d h = RotationHomography(in, out, cam_from_shaken);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> xy(-3, 3), depth(1, 80);
@@ -103,7 +103,8 @@ TEST(Shake, CropMarginsKeepEveryWarpInsideTheImage) {
 
 // A KITTI folder with the first `n` frames of kitti-07-first160.
 fs::path KittiSubset(int n) {
-  const fs::path dir = fs::temp_directory_path() / ("abslam-shake-kitti-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("abslam-shake-kitti-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "image_0");
   std::ifstream times(kKitti / "times.txt"), gt(kKitti / "groundtruth.txt");
@@ -176,14 +177,15 @@ TEST(Shake, KittiCopyAgreesWithTheGroundTruthHomography) {
   std::vector<double> errors;
   for (int i = 0; i < n; i += 3) {
     EXPECT_EQ(gt_in[i].timestamp_ns, gt_out[i].timestamp_ns);
-    EXPECT_LT((gt_in[i].world_from_cam.translation - gt_out[i].world_from_cam.translation).norm(), 1e-6);
+    EXPECT_LT((gt_in[i].world_from_cam.translation - gt_out[i].world_from_cam.translation).norm(),
+              1e-6);
     char name[32];
     std::snprintf(name, sizeof(name), "image_0/%06d.png", i);
     const cv::Mat a = cv::imread((in / name).string(), cv::IMREAD_GRAYSCALE);
     const cv::Mat b = cv::imread((out / name).string(), cv::IMREAD_GRAYSCALE);
     // Predicted from the poses alone: shaken_from_cam = shaken_from_world * world_from_cam.
-    const Eigen::Matrix3d cam_from_shaken =
-        gt_in[i].world_from_cam.RotationMatrix().transpose() * gt_out[i].world_from_cam.RotationMatrix();
+    const Eigen::Matrix3d cam_from_shaken = gt_in[i].world_from_cam.RotationMatrix().transpose() *
+                                            gt_out[i].world_from_cam.RotationMatrix();
     const Eigen::Matrix3d h = RotationHomography(k_in, k_out, cam_from_shaken);
     std::vector<cv::KeyPoint> ka, kb;
     cv::Mat da, db;
@@ -204,8 +206,10 @@ TEST(Shake, KittiCopyAgreesWithTheGroundTruthHomography) {
   }
   std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
   const double median = errors[errors.size() / 2];
-  std::printf("shake KITTI 2 deg, 10 ms: median ORB match error vs GT homography %.3f px over %zu matches\n",
-              median, errors.size());
+  std::printf(
+      "shake KITTI 2 deg, 10 ms: median ORB match error vs GT homography %.3f px over %zu "
+      "matches\n",
+      median, errors.size());
   EXPECT_LE(median, 1.0);
   fs::remove_all(in);
   fs::remove_all(out);

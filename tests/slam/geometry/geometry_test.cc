@@ -7,8 +7,9 @@ namespace abslam {
 namespace {
 
 TEST(Rigid3d, InverseComposesToIdentity) {
-  const Rigid3d b_from_a(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
-                         Eigen::Vector3d(0.5, -1.0, 2.0));
+  const Rigid3d b_from_a(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d(0.5, -1.0, 2.0));
   const Rigid3d id = b_from_a * b_from_a.Inverse();
   EXPECT_LT(RotationAngle(id.rotation), 1e-12);
   EXPECT_LT(id.translation.norm(), 1e-12);
@@ -17,7 +18,8 @@ TEST(Rigid3d, InverseComposesToIdentity) {
 }
 
 TEST(Sim3d, InverseAndApply) {
-  const Sim3d s(2.5, Eigen::Quaterniond(Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 0, -2));
+  const Sim3d s(2.5, Eigen::Quaterniond(Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ())),
+                Eigen::Vector3d(1, 0, -2));
   const Eigen::Vector3d p(0.3, -0.2, 4.0);
   EXPECT_LT((s.Inverse() * (s * p) - p).norm(), 1e-12);
   EXPECT_NEAR((s * p - s * Eigen::Vector3d::Zero()).norm(), 2.5 * p.norm(), 1e-12);

@@ -67,7 +67,8 @@ TEST(FlowMatcher, BadPredictionFallsBackToZeroMotion) {
   flow.PushFrame(a);
   flow.PushFrame(Shift(a, 3.0f, 2.0f));
   auto queries = GridQueries(320, 240, 40);
-  for (auto& q : queries) q.uv_predicted = q.uv_prev + cv::Point2f(150.f, -120.f);  // wildly wrong guess
+  for (auto& q : queries)
+    q.uv_predicted = q.uv_prev + cv::Point2f(150.f, -120.f);  // wildly wrong guess
   const auto matches = flow.Track(queries, {});
   ASSERT_GE(matches.size(), queries.size() * 8 / 10);
   for (const auto& m : matches) {
@@ -91,9 +92,10 @@ TEST(FlowMatcher, SnapsToNearestKeypointWithinRadius) {
   flow.PushFrame(Shift(a, 5.f, 0.f));
   std::vector<FlowQuery> queries = {{cv::Point2f(100, 100), cv::Point2f(100, 100)},
                                     {cv::Point2f(200, 120), cv::Point2f(200, 120)}};
-  std::vector<cv::KeyPoint> kps = {cv::KeyPoint(cv::Point2f(106.5f, 101.f), 31.f),   // 1.8 px from the track
-                                   cv::KeyPoint(cv::Point2f(210.f, 120.f), 31.f),    // 5 px: too far
-                                   cv::KeyPoint(cv::Point2f(105.0f, 103.5f), 31.f)};  // 3.5 px: too far
+  std::vector<cv::KeyPoint> kps = {
+      cv::KeyPoint(cv::Point2f(106.5f, 101.f), 31.f),    // 1.8 px from the track
+      cv::KeyPoint(cv::Point2f(210.f, 120.f), 31.f),     // 5 px: too far
+      cv::KeyPoint(cv::Point2f(105.0f, 103.5f), 31.f)};  // 3.5 px: too far
   const auto matches = flow.Track(queries, kps);
   ASSERT_EQ(matches.size(), 2u);
   EXPECT_EQ(matches[0].keypoint, 0);
@@ -161,9 +163,9 @@ TEST(FlowBudget, DoublesOnShortageAndStepsBackWithHysteresis) {
   b.Update(200, 5000);
   EXPECT_EQ(b.budget(), 1250);  // half the excess over the start
   for (int i = 0; i < 30; ++i) b.Update(200, 5000);
-  EXPECT_EQ(b.budget(), 500);   // back to the start, never below
+  EXPECT_EQ(b.budget(), 500);  // back to the start, never below
   b.Update(10, 700);
-  EXPECT_EQ(b.budget(), 700);   // capped by the points available
+  EXPECT_EQ(b.budget(), 700);  // capped by the points available
   b.Reset();
   EXPECT_EQ(b.budget(), 500);
 }
@@ -181,9 +183,9 @@ TEST(FlowBudget, FixedWhenNotAdaptiveAndChecksOptions) {
 
 TEST(RotationConsistency, KeepsDominantRotationAndDropsOutliers) {
   std::vector<float> d;
-  for (int i = 0; i < 100; ++i) d.push_back(10.f + (i % 5) - 2.f);   // consistent ~10 deg
-  for (int i = 0; i < 5; ++i) d.push_back(180.f + 3.f * i);           // 5 strays (< 10% of 100)
-  d.push_back(-350.f);                                                // = 10 deg
+  for (int i = 0; i < 100; ++i) d.push_back(10.f + (i % 5) - 2.f);  // consistent ~10 deg
+  for (int i = 0; i < 5; ++i) d.push_back(180.f + 3.f * i);         // 5 strays (< 10% of 100)
+  d.push_back(-350.f);                                              // = 10 deg
   const auto keep = RotationConsistency(d);
   for (int i = 0; i < 100; ++i) EXPECT_TRUE(keep[i]) << i;
   for (int i = 100; i < 105; ++i) EXPECT_FALSE(keep[i]) << i;

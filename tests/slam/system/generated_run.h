@@ -23,10 +23,10 @@ class GeneratedSequence {
   GeneratedSequence(const std::string& scenario, double duration_s, const std::string& extra = "")
       : dir_(std::filesystem::temp_directory_path() /
              ("abslam-test-" + scenario + "-" + std::to_string(::getpid()))) {
-    const std::string cmd = std::string(ABSLAM_BINARY_DIR "/abslam generate ") +
-                            ABSLAM_SOURCE_DIR + "/scenarios/" + scenario + ".yaml -o " +
-                            dir_.string() + " --duration " + std::to_string(duration_s) +
-                            " --quiet --force " + extra;
+    const std::string cmd = std::string(ABSLAM_BINARY_DIR "/abslam generate ") + ABSLAM_SOURCE_DIR +
+                            "/scenarios/" + scenario + ".yaml -o " + dir_.string() +
+                            " --duration " + std::to_string(duration_s) + " --quiet --force " +
+                            extra;
     ok_ = std::system(cmd.c_str()) == 0;
   }
   ~GeneratedSequence() {

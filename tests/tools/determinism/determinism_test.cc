@@ -1,7 +1,8 @@
 // Determinism (issues 6, 7): `run --deterministic` twice gives byte-identical TRAJ.txt and
-// STATS.csv in both modes (the wall-clock timings go to the STATS.timing.csv sidecar), on a real KITTI slice and on a
-// generated sequence; `generate` twice gives byte-identical sequence files; the threaded runner
-// stays within margins of the deterministic one, both judged against ground truth (see below).
+// STATS.csv in both modes (the wall-clock timings go to the STATS.timing.csv sidecar), on a real
+// KITTI slice and on a generated sequence; `generate` twice gives byte-identical sequence files;
+// the threaded runner stays within margins of the deterministic one, both judged against ground
+// truth (see below).
 #include <gtest/gtest.h>
 
 #include <cstdio>

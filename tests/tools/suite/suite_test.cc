@@ -40,7 +40,8 @@ class SuiteTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(root_); }
 
   void Scenario(const std::string& name, const std::string& marker = "") {
-    std::ofstream(root_ / "scen" / (name + ".yaml")) << "name: " << name << "\n# fake: " << marker << "\n";
+    std::ofstream(root_ / "scen" / (name + ".yaml"))
+        << "name: " << name << "\n# fake: " << marker << "\n";
   }
   SuiteOptions Options(const std::string& report = "rep") {
     SuiteOptions o;
@@ -73,9 +74,11 @@ class SuiteTest : public ::testing::Test {
 };
 
 TEST(Process, TimeLimitKillsTheWholeGroupAndCrashesAreReported) {
-  const fs::path log = fs::temp_directory_path() / ("abslam-proc-" + std::to_string(::getpid()) + ".log");
+  const fs::path log =
+      fs::temp_directory_path() / ("abslam-proc-" + std::to_string(::getpid()) + ".log");
   fs::remove(log);
-  const ProcessResult hang = RunProcess({"/bin/sh", "-c", "sleep 30 & echo started; sleep 30"}, log, 0.5);
+  const ProcessResult hang =
+      RunProcess({"/bin/sh", "-c", "sleep 30 & echo started; sleep 30"}, log, 0.5);
   EXPECT_TRUE(hang.timed_out);
   EXPECT_FALSE(hang.Ok());
   EXPECT_LT(hang.wall_s, 5.0);
@@ -103,7 +106,8 @@ TEST_F(SuiteTest, KilledSuiteTakesItsRunningJobsWithIt) {
     ::_exit(0);
   }
   const fs::path pgid_file = root_ / "rep/jobs/hangs__ab/traj.txt.pgid";
-  for (int i = 0; i < 200 && !(fs::exists(pgid_file) && fs::file_size(pgid_file) > 0); ++i) ::usleep(50000);
+  for (int i = 0; i < 200 && !(fs::exists(pgid_file) && fs::file_size(pgid_file) > 0); ++i)
+    ::usleep(50000);
   ASSERT_TRUE(fs::exists(pgid_file));
   const pid_t job_group = std::stoi(ReadFileToString(pgid_file));
   EXPECT_EQ(::kill(-job_group, 0), 0);  // the job runs
@@ -148,7 +152,8 @@ TEST(Parsing, ModesShardsAmplitudes) {
       int total = 0;
       for (int i = 0; i < count; ++i) {
         int owners = 0;
-        for (int k = 1; k <= n; ++k) owners += ParseShard(std::to_string(k) + "/" + std::to_string(n)).Contains(i, count);
+        for (int k = 1; k <= n; ++k)
+          owners += ParseShard(std::to_string(k) + "/" + std::to_string(n)).Contains(i, count);
         EXPECT_EQ(owners, 1);
         total += owners;
       }
@@ -190,20 +195,24 @@ TEST_F(SuiteTest, CrashHangAndLossAreFailedWithLogsAndTheOthersGoOn) {
   EXPECT_EQ(Find(res, "good__ab")["status"], "pass");
   EXPECT_EQ(Find(res, "crashy__orb")["status"], "pass");
   EXPECT_EQ(Find(res, "crashy__ab")["status"], "failed");
-  EXPECT_NE(Find(res, "crashy__ab")["error"].get<std::string>().find("signal 11"), std::string::npos);
-  EXPECT_NE(Find(res, "hangs__orb")["error"].get<std::string>().find("timed out"), std::string::npos);
+  EXPECT_NE(Find(res, "crashy__ab")["error"].get<std::string>().find("signal 11"),
+            std::string::npos);
+  EXPECT_NE(Find(res, "hangs__orb")["error"].get<std::string>().find("timed out"),
+            std::string::npos);
   EXPECT_EQ(Find(res, "lossy__ab")["status"], "failed");  // completion 0.5 < 0.9
   EXPECT_NEAR(Find(res, "lossy__ab")["completion"].get<double>(), 0.5, 1e-9);
   // SPEC section 6 fields, STATS.csv figures (track_ms 10..19 over 10 frames).
   const json good = Find(res, "good__ab");
-  for (const char* k : {"scenario", "mode", "n_gt", "completion", "ate", "ate_pct", "rpe_trans", "rpe_rot_deg",
-                        "frames", "track_ms_median", "track_ms_p95", "fps", "wall_s", "status"}) {
+  for (const char* k :
+       {"scenario", "mode", "n_gt", "completion", "ate", "ate_pct", "rpe_trans", "rpe_rot_deg",
+        "frames", "track_ms_median", "track_ms_p95", "fps", "wall_s", "status"}) {
     EXPECT_TRUE(good.contains(k)) << k;
   }
   EXPECT_EQ(good["frames"], 10);
   EXPECT_NEAR(good["track_ms_median"].get<double>(), 14.5, 1e-9);
   EXPECT_NEAR(good["track_ms_p95"].get<double>(), 18.55, 1e-9);
-  EXPECT_TRUE(fs::is_regular_file(root_ / "rep" / Find(res, "hangs__ab")["log"].get<std::string>()));
+  EXPECT_TRUE(
+      fs::is_regular_file(root_ / "rep" / Find(res, "hangs__ab")["log"].get<std::string>()));
   EXPECT_TRUE(fs::is_regular_file(root_ / "rep/jobs/good__ab/result.json"));
   // One generate per scenario, shared by both modes.
   EXPECT_EQ(Calls("generate"), 4);
@@ -283,9 +292,11 @@ TEST_F(SuiteTest, BadInputThrowsNamingTheItem) {
   EXPECT_EQ(RunSuite(o), 2);
   EXPECT_EQ(Results()["results"].size(), 2u);
   fs::remove(root_ / "scen/broken.yaml");
-  std::ofstream(root_ / "baseline.json") << "{\"abslam_baseline\": 1, \"runs\": [{\"scenario\": \"one\"}]";
+  std::ofstream(root_ / "baseline.json")
+      << "{\"abslam_baseline\": 1, \"runs\": [{\"scenario\": \"one\"}]";
   EXPECT_THROW(RunSuite(Options()), InputError);
-  std::ofstream(root_ / "baseline.json") << R"({"abslam_baseline": 1, "runs": [{"scenario": "one", "mode": "ab",
+  std::ofstream(root_ / "baseline.json")
+      << R"({"abslam_baseline": 1, "runs": [{"scenario": "one", "mode": "ab",
       "completion": 1, "ate_pct": "high", "rpe": 0.1}]})";
   try {
     RunSuite(Options());
@@ -335,7 +346,8 @@ TEST_F(SuiteTest, StressFindsTheBreakdownAmplitudePerMode) {
   EXPECT_EQ(RunStress(o), 0);
   const json res = Results("stress");
   std::printf("%s\n", res["stress"].dump().c_str());
-  // The fake loses track at amplitude >= 2 (orb) and >= 8 (ab); ATE % = 0.4 (1 + a) crosses 3 % at a = 6.5.
+  // The fake loses track at amplitude >= 2 (orb) and >= 8 (ab); ATE % = 0.4 (1 + a) crosses 3 % at
+  // a = 6.5.
   EXPECT_EQ(res["stress"]["breakdown"]["orb"], 2.0);
   EXPECT_EQ(res["stress"]["breakdown"]["ab"], 8.0);
   EXPECT_NEAR(res["stress"]["ab_over_orb"].get<double>(), 4.0, 1e-12);
