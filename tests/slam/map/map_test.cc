@@ -97,9 +97,13 @@ TEST(FeatureGrid, NearSegmentCoversTheSegmentBandOnly) {
     }
     std::vector<int> line;
     f.grid.NearLine(a.y() - b.y(), b.x() - a.x(), a.x() * b.y() - b.x() * a.y(), 6.0, &line);
-    if ((b - a).norm() > 0) EXPECT_LE(got.size(), line.size());
+    if ((b - a).norm() > 0) {
+      EXPECT_LE(got.size(), line.size());
+    }
     EXPECT_LT(got.size(), pts.size() / 8);  // the segment's band, not the image
-    if ((b - a).norm() > 100) EXPECT_GT(inside, 5);
+    if ((b - a).norm() > 100) {
+      EXPECT_GT(inside, 5);
+    }
   }
 }
 
