@@ -27,7 +27,9 @@ Command AddStress(CLI::App& parent) {
                   "shake.scale values (degrees for a sequence folder)")
       ->capture_default_str();
   app->add_option("--modes", o->modes, "comma-separated SLAM modes")->capture_default_str();
-  app->add_option("--seeds", o->seeds, "sequence folder: vibration seeds per amplitude")
+  app->add_option("--seeds", o->seeds,
+                  "seeds per amplitude: vibration seeds of a sequence folder's shaken copies, or "
+                  "generate --seed 0..N-1 for a scenario (1 = the scenario's own seed)")
       ->capture_default_str();
   app->add_option("--exposure-ms", o->exposure_ms,
                   "sequence folder: exposure blur of the shaken copy")

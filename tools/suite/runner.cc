@@ -81,6 +81,7 @@ void EnsureSequence(const RunnerOptions& o, SeqTask* task) {
     argv.insert(argv.end(), {"generate", job.input.path.string(), "-o", tmp.string(), "--quiet"});
     if (job.duration_s) argv.insert(argv.end(), {"--duration", Num(*job.duration_s)});
     if (job.amplitude) argv.insert(argv.end(), {"--shake", Num(*job.amplitude)});
+    if (job.seed) argv.insert(argv.end(), {"--seed", std::to_string(*job.seed)});
   }
   const ProcessResult r = RunProcess(argv, log, o.job_timeout_s);
   task->wall_s = r.wall_s;

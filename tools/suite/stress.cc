@@ -11,7 +11,9 @@ std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<doubl
                                 const std::vector<std::string>& modes, int seeds,
                                 std::optional<double> duration_s, double exposure_ms) {
   std::vector<Job> jobs;
-  const int n_seeds = input.is_sequence ? std::max(1, seeds) : 1;
+  // A sequence takes seeds 0..N-1 of the vibration; a scenario with N > 1 is generated with
+  // --seed 0..N-1 (N = 1 keeps the file's own seed), so one chaotic run does not decide alone.
+  const int n_seeds = std::max(1, seeds);
   for (double a : amplitudes) {
     for (int s = 0; s < n_seeds; ++s) {
       for (const auto& m : modes) {
@@ -20,7 +22,7 @@ std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<doubl
         j.input = input;
         j.mode = m;
         j.amplitude = a;
-        if (input.is_sequence) j.seed = s;
+        if (input.is_sequence || n_seeds > 1) j.seed = s;
         j.duration_s = duration_s;
         j.exposure_ms = exposure_ms;
         jobs.push_back(std::move(j));

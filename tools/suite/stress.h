@@ -15,7 +15,8 @@ namespace abslam::suite {
 
 constexpr double kBreakdownAtePct = 3.0;
 
-// Jobs: amplitudes x seeds x modes for one input (seeds only for recorded sequences).
+// Jobs: amplitudes x seeds x modes for one input. Seeds: the vibration seed of a recorded
+// sequence's shaken copies; for a scenario, generate --seed (only when seeds > 1).
 std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<double>& amplitudes,
                                 const std::vector<std::string>& modes, int seeds,
                                 std::optional<double> duration_s, double exposure_ms);

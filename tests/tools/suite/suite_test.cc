@@ -61,6 +61,18 @@ class SuiteTest : public ::testing::Test {
     for (std::string line; std::getline(in, line);) n += line.rfind(what, 0) == 0;
     return n;
   }
+  // Stress options on the fake binary, reporting to root_/stress, 2 jobs at once.
+  StressOptions FakeStress(const std::string& input, const std::string& amplitudes, int seeds = 1) {
+    StressOptions o;
+    o.input = input;
+    o.amplitudes = amplitudes;
+    o.seeds = seeds;
+    o.runner.abslam_exe = kFake;
+    o.runner.report_dir = root_ / "stress";
+    o.runner.cache_dir = root_ / "cache";
+    o.runner.parallel = 2;
+    return o;
+  }
   json Results(const std::string& report = "rep") {
     return json::parse(ReadFileToString(root_ / report / "results.json"));
   }
@@ -336,13 +348,7 @@ TEST_F(SuiteTest, ShardsMergeIntoTheFullReport) {
 
 TEST_F(SuiteTest, StressFindsTheBreakdownAmplitudePerMode) {
   Scenario("bumpy", "ate=0.4");
-  StressOptions o;
-  o.input = (root_ / "scen/bumpy.yaml").string();
-  o.amplitudes = "0,1,2,4,8";
-  o.runner.abslam_exe = kFake;
-  o.runner.report_dir = root_ / "stress";
-  o.runner.cache_dir = root_ / "cache";
-  o.runner.parallel = 2;
+  const StressOptions o = FakeStress((root_ / "scen/bumpy.yaml").string(), "0,1,2,4,8");
   EXPECT_EQ(RunStress(o), 0);
   const json res = Results("stress");
   std::printf("%s\n", res["stress"].dump().c_str());
@@ -358,17 +364,30 @@ TEST_F(SuiteTest, StressFindsTheBreakdownAmplitudePerMode) {
   EXPECT_EQ(Calls("generate"), 5);  // one sequence per amplitude
 }
 
+TEST_F(SuiteTest, StressOnAScenarioWithSeedsGeneratesEachSeed) {
+  Scenario("bumpy", "ate=0.4");
+  const StressOptions o = FakeStress((root_ / "scen/bumpy.yaml").string(), "0,2", 3);
+  EXPECT_EQ(RunStress(o), 0);
+  const json res = Results("stress");
+  EXPECT_EQ(res["results"].size(), 12u);  // 2 amplitudes x 3 seeds x 2 modes
+  EXPECT_EQ(Calls("generate"), 6);        // one sequence per amplitude and seed
+  for (int seed = 0; seed < 3; ++seed) {
+    std::ifstream in(calls_);
+    int with_seed = 0;
+    for (std::string line; std::getline(in, line);) {
+      with_seed += line.rfind("generate", 0) == 0 &&
+                   line.find("--seed " + std::to_string(seed)) != std::string::npos;
+    }
+    EXPECT_EQ(with_seed, 2) << "seed " << seed << ": one generate per amplitude";
+  }
+  EXPECT_EQ(res["stress"]["rows"][1]["modes"]["orb"]["runs"], 3);
+  EXPECT_EQ(res["stress"]["breakdown"]["orb"], 2.0);
+}
+
 TEST_F(SuiteTest, StressOnARecordedSequenceShakesEachAmplitudeAndSeed) {
   const fs::path seq = root_ / "kitti-like";
   testing_cli::CopyKittiSlice(seq, 0, 20);  // real KITTI layout, 1226 px wide
-  StressOptions o;
-  o.input = seq.string();
-  o.amplitudes = "0,2";
-  o.seeds = 2;
-  o.runner.abslam_exe = kFake;
-  o.runner.report_dir = root_ / "stress";
-  o.runner.cache_dir = root_ / "cache";
-  o.runner.parallel = 2;
+  const StressOptions o = FakeStress(seq.string(), "0,2", 2);
   EXPECT_EQ(RunStress(o), 0);
   const json res = Results("stress");
   EXPECT_EQ(res["results"].size(), 8u);
