@@ -8,6 +8,7 @@ abslam_module(NAME sim_render
     gl_context.cc
     gl_renderer.cc
     gl_setup.cc
+    gl_upload.cc
     gl_util.cc
     procedural.cc
     render_lane.cc
