@@ -27,22 +27,30 @@ void BM_PushFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_PushFrame)->Unit(benchmark::kMillisecond);
 
-void BM_Track(benchmark::State& state) {
-  const cv::Mat a = Texture(640, 480, 2);
-  cv::Mat b;
-  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 6.5, 0, 1, -3.2);
-  cv::warpAffine(a, b, m, a.size());
-  abslam::FlowMatcher flow(abslam::FlowOptions{});
-  flow.PushFrame(a);
-  flow.PushFrame(b);
-  std::vector<abslam::FlowQuery> q;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> ux(30, 610), uy(30, 450);
-  for (int i = 0; i < state.range(0); ++i) {
-    const cv::Point2f p(ux(rng), uy(rng));
-    q.push_back({p, p});
+// A textured frame and its copy shifted by (6.5, -3.2) px pushed into a FlowMatcher with
+// `options`, and `n` seeded random queries inside the image: the tracking benchmarks' set-up.
+struct ShiftedPair {
+  abslam::FlowMatcher flow;
+  std::vector<abslam::FlowQuery> queries;
+  ShiftedPair(const abslam::FlowOptions& options, int n) : flow(options) {
+    const cv::Mat a = Texture(640, 480, 2);
+    cv::Mat b;
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 6.5, 0, 1, -3.2);
+    cv::warpAffine(a, b, m, a.size());
+    flow.PushFrame(a);
+    flow.PushFrame(b);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> ux(30, 610), uy(30, 450);
+    for (int i = 0; i < n; ++i) {
+      const cv::Point2f p(ux(rng), uy(rng));
+      queries.push_back({p, p});
+    }
   }
-  for (auto _ : state) benchmark::DoNotOptimize(flow.Track(q, {}));
+};
+
+void BM_Track(benchmark::State& state) {
+  const ShiftedPair pair(abslam::FlowOptions{}, static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(pair.flow.Track(pair.queries, {}));
 }
 BENCHMARK(BM_Track)->Arg(250)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond);
 
@@ -53,21 +61,8 @@ void BM_TrackSettings(benchmark::State& state) {
   opt.window = static_cast<int>(state.range(1));
   opt.pyramid_levels = static_cast<int>(state.range(2));
   opt.max_iterations = static_cast<int>(state.range(3));
-  const cv::Mat a = Texture(640, 480, 2);
-  cv::Mat b;
-  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 6.5, 0, 1, -3.2);
-  cv::warpAffine(a, b, m, a.size());
-  abslam::FlowMatcher flow(opt);
-  flow.PushFrame(a);
-  flow.PushFrame(b);
-  std::vector<abslam::FlowQuery> q;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> ux(30, 610), uy(30, 450);
-  for (int i = 0; i < state.range(0); ++i) {
-    const cv::Point2f p(ux(rng), uy(rng));
-    q.push_back({p, p});
-  }
-  for (auto _ : state) benchmark::DoNotOptimize(flow.Track(q, {}));
+  const ShiftedPair pair(opt, static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(pair.flow.Track(pair.queries, {}));
 }
 BENCHMARK(BM_TrackSettings)
     ->Args({500, 21, 3, 30})
