@@ -215,6 +215,18 @@ Material ConvertMaterial(const aiMaterial* am, const fs::path& mesh_file, const 
     m.emissive = look.night ? Eigen::Vector3f(6.f, 5.5f, 4.f) : Eigen::Vector3f::Zero();
   if (has("glass") || has("paint")) m.specular = 0.4f;
   m.snow_cover = (has("roof") || has("leaves") || has("hedge")) ? 1.0f : 0.8f;
+  // Draw order (early depth rejection on llvmpipe): small near things (cars, trees, poles)
+  // first, then what sits just in front of facades (window panes, shop signs), the facades,
+  // and last the walls and roofs behind the facade plane, seen only through gaps.
+  if (has("wall") || has("roof")) {
+    m.draw_order = 0;
+  } else if (has("facade") || has("office")) {
+    m.draw_order = -1;
+  } else if (has("window") || n == "sign") {
+    m.draw_order = -2;
+  } else {
+    m.draw_order = -3;
+  }
   m.wet_response = has("glass") ? 0.3f : 0.7f;
   return m;
 }

@@ -36,6 +36,33 @@ void FrontQuad(MeshWriter& m, int mat, float x0, float x1, float z0, float z1, f
          uv_hi, {uv_lo.x(), uv_hi.y()});
 }
 
+// A closed block, every quad counter-clockwise seen from outside (so that the renderer finds
+// it closed and culls its back faces; open boxes had every face rasterised): the front face
+// (+y) is the facade over [0, h] with a parapet above it up to h + parapet; sides and back in
+// the wall material below h and the roof material above; roof on top; bottom at z = 0.
+void Block(MeshWriter& m, int facade, int wall, int roof, float w, float depth, float h,
+           float parapet, Vector2f facade_uv_hi = {1, 1}) {
+  const float x0 = -w / 2, x1 = w / 2, y0 = -depth, y1 = 0.f, zt = h + parapet, tile = 4.f;
+  FrontQuad(m, facade, x0, x1, 0, h, 0, {0, 0}, facade_uv_hi);
+  FrontQuad(m, roof, x0, x1, h, zt, 0, {0, 0}, {w / tile, parapet / tile});
+  for (int band = 0; band < 2; ++band) {
+    const int mat = band == 0 ? wall : roof;
+    const float za = band == 0 ? 0.f : h, zb = band == 0 ? h : zt;
+    const float v0 = za / tile, v1 = zb / tile, ud = depth / tile, uw = w / tile;
+    m.Quad(mat, {x0, y0, za}, {x1, y0, za}, {x1, y0, zb}, {x0, y0, zb}, {0, v0}, {uw, v0}, {uw, v1},
+           {0, v1});  // back
+    m.Quad(mat, {x1, y0, za}, {x1, y1, za}, {x1, y1, zb}, {x1, y0, zb}, {0, v0}, {ud, v0}, {ud, v1},
+           {0, v1});  // +x side
+    m.Quad(mat, {x0, y1, za}, {x0, y0, za}, {x0, y0, zb}, {x0, y1, zb}, {0, v0}, {ud, v0}, {ud, v1},
+           {0, v1});  // -x side
+  }
+  const float uw = w / tile, ud = depth / tile;
+  m.Quad(roof, {x0, y0, zt}, {x1, y0, zt}, {x1, y1, zt}, {x0, y1, zt}, {0, 0}, {uw, 0}, {uw, ud},
+         {0, ud});
+  m.Quad(wall, {x0, y0, 0}, {x0, y1, 0}, {x1, y1, 0}, {x1, y0, 0}, {0, 0}, {0, ud}, {uw, ud},
+         {uw, 0});
+}
+
 void Building(const fs::path& dir, int k) {
   const float widths[] = {12.f, 10.f, 14.f, 11.f};
   const int floors[] = {3, 2, 4, 3};
@@ -52,9 +79,7 @@ void Building(const fs::path& dir, int k) {
   const int glass = m.AddMaterial({"window_lit", "glass.png"});
   const int sign = m.AddMaterial({"sign", "signs.png"});
   const int metal = m.AddMaterial({"metal", "metal.png"});
-  FrontQuad(m, facade, -w / 2, w / 2, 0, h, 0);
-  m.Box(side, {-w / 2, -depth, 0}, {w / 2, -0.02f, h}, 4.f);
-  m.Box(roof, {-w / 2, -depth, h}, {w / 2, 0.1f, h + 0.4f}, 4.f);  // flat roof with parapet
+  Block(m, facade, side, roof, w, depth, h, 0.4f);
   // Lit windows at night: the same panes as the texture, a few centimetres in front.
   const int n = 512;
   const int ground_h = n / (floors[k] + 1) + 20;
@@ -75,7 +100,7 @@ void Building(const fs::path& dir, int k) {
   const float zs = h * (1 - float(n - ground_h) / n) - 0.1f;
   const float v0 = 1.f - (k % 4 + 1) * 0.25f;
   FrontQuad(m, sign, -w * 0.35f, w * 0.35f, zs - 0.9f, zs, 0.25f, {0, v0}, {1, v0 + 0.25f});
-  m.Box(metal, {-w * 0.35f, 0.0f, zs - 0.9f}, {w * 0.35f, 0.24f, zs}, 1.f);
+  m.Box(metal, {-w * 0.35f, 0.0f, zs - 0.9f}, {w * 0.35f, 0.24f, zs}, 1.f, true);
   m.Write(dir, "building_" + std::to_string(k));
 }
 
@@ -98,7 +123,11 @@ void Car(const fs::path& dir, int k) {
            {1, end_v.x()}, {1, end_v.y()}, {0.5f, end_v.y()});
     m.Quad(body, {x0, y0, z0}, {x0, y1, z0}, {x0, y1, z1}, {x0, y0, z1}, {0.5f, end_v.x()},
            {1, end_v.x()}, {1, end_v.y()}, {0.5f, end_v.y()});
-    m.Quad(body, {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}, {0.55f, 0.95f},
+    // Top and bottom wound as the sides (all inwards, as MeshWriter::Box): the box is closed,
+    // so the renderer culls its back faces (lighting is two-sided).
+    m.Quad(body, {x0, y1, z1}, {x1, y1, z1}, {x1, y0, z1}, {x0, y0, z1}, {0.55f, 0.97f},
+           {0.6f, 0.97f}, {0.6f, 0.95f}, {0.55f, 0.95f});
+    m.Quad(body, {x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0}, {0.55f, 0.95f},
            {0.6f, 0.95f}, {0.6f, 0.97f}, {0.55f, 0.97f});
   };
   box(-l / 2, l / 2, 0.3f, 1.0f, -wd / 2, wd / 2, {0.10f, 0.63f}, {0.10f, 0.53f});
@@ -220,14 +249,14 @@ void Campus(const fs::path& dir) {
     MeshWriter m;
     const int brick = m.AddMaterial({"brick", "brick.png"});
     const int coping = m.AddMaterial({"roof", "side_wall.png"});
-    m.Box(brick, {-3.f, -0.3f, 0.f}, {3.f, 0.f, 1.2f}, 2.f);
-    m.Box(coping, {-3.05f, -0.35f, 1.2f}, {3.05f, 0.05f, 1.3f}, 1.f);
+    m.Box(brick, {-3.f, -0.3f, 0.f}, {3.f, 0.f, 1.2f}, 2.f, true);  // closed: back faces culled
+    m.Box(coping, {-3.05f, -0.35f, 1.2f}, {3.05f, 0.05f, 1.3f}, 1.f, true);
     m.Write(dir, "wall");
   }
   {
     MeshWriter m;
     const int hedge = m.AddMaterial({"hedge", "hedge.png"});
-    m.Box(hedge, {-2.f, -1.f, 0.f}, {2.f, 0.f, 1.1f}, 2.f);
+    m.Box(hedge, {-2.f, -1.f, 0.f}, {2.f, 0.f, 1.1f}, 2.f, true);
     m.Write(dir, "hedge");
   }
   {
@@ -274,9 +303,7 @@ void Campus(const fs::path& dir) {
     const int side = m.AddMaterial({"wall", "side_wall.png"});
     const int roof = m.AddMaterial({"roof", "roof.png"});
     const float w = k == 0 ? 24.f : 18.f, h = k == 0 ? 10.f : 13.f;
-    FrontQuad(m, front, -w / 2, w / 2, 0, h, 0, {0, 0}, {w / 12.f, h / 12.f});
-    m.Box(side, {-w / 2, -14.f, 0}, {w / 2, -0.02f, h}, 4.f);
-    m.Box(roof, {-w / 2, -14.f, h}, {w / 2, 0.1f, h + 0.5f}, 4.f);
+    Block(m, front, side, roof, w, 14.f, h, 0.5f, {w / 12.f, h / 12.f});
     m.Write(dir, "office_" + std::to_string(k));
   }
   for (int k = 0; k < 2; ++k) Tree(dir, k);

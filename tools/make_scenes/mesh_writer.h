@@ -24,6 +24,8 @@ class MeshWriter {
             const Eigen::Vector3f& p2, const Eigen::Vector3f& p3, Eigen::Vector2f uv0,
             Eigen::Vector2f uv1, Eigen::Vector2f uv2, Eigen::Vector2f uv3);
   // Axis-aligned box; texture repeats every tile_m metres on every face (0 = one copy per face).
+  // With the bottom the box is closed and the renderer culls its back faces. Faces are wound
+  // inwards (normals too); the renderer re-orients closed surfaces and lights both sides.
   void Box(int material, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float tile_m = 1.f,
            bool bottom = false);
   // Vertical (axis z) or horizontal (axis x or y) cylinder without caps.
