@@ -1,6 +1,7 @@
 # Scene "campus": paths for a ground robot with walls, hedges, benches, lawns, bike racks,
 # trees, lamps and office buildings set back. Written by tools/make_scenes.
 # Asset frame: z up, +y faces the road, x along the road; offsets in metres beyond the edge.
+# An asset listed with several meshes has levels of detail (nearer than 20 m, to 60 m, beyond).
 name: campus
 assets:
   wall: wall.obj
@@ -10,8 +11,8 @@ assets:
   lawn: lawn.obj
   office_0: office_0.obj
   office_1: office_1.obj
-  tree_0: tree_0.obj
-  tree_1: tree_1.obj
+  tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
+  tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
   lamp: lamp.obj
 rows:
   - {assets: [lawn], side: both, offset_m: 2.2, spacing_m: 10.2, probability: 0.9}

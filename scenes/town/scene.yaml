@@ -1,6 +1,7 @@
 # Scene "town": a street lined with buildings (facades, windows, doors, shop signs),
 # parked cars, trees, sign poles, bollards and street lamps. Written by tools/make_scenes.
-# Asset frame: z up, +y faces the road, x along the road. Rows are placed on any route from
+# Asset frame: z up, +y faces the road, x along the road. An asset listed with several meshes
+# has levels of detail (nearer than 20 m, to 60 m, beyond). Rows are placed on any route from
 # the scenario seed (sim/render/scene_loader.cc); offsets are metres beyond the road edge.
 name: town
 assets:
@@ -8,12 +9,12 @@ assets:
   building_1: building_1.obj
   building_2: building_2.obj
   building_3: building_3.obj
-  car_0: car_0.obj
-  car_1: car_1.obj
-  car_2: car_2.obj
-  car_3: car_3.obj
-  tree_0: tree_0.obj
-  tree_1: tree_1.obj
+  car_0: [car_0.obj, car_0_mid.obj, car_0_far.obj]
+  car_1: [car_1.obj, car_1_mid.obj, car_1_far.obj]
+  car_2: [car_2.obj, car_2_mid.obj, car_2_far.obj]
+  car_3: [car_3.obj, car_3_mid.obj, car_3_far.obj]
+  tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
+  tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
   sign_0: sign_pole_0.obj
   sign_1: sign_pole_1.obj
   sign_2: sign_pole_2.obj

@@ -26,7 +26,8 @@ uint32_t Find(std::vector<uint32_t>& parent, uint32_t i) {
 }  // namespace
 
 std::vector<uint8_t> OrientClosedSurfaces(const std::vector<float>& vertices, int stride,
-                                          std::vector<std::array<uint32_t, 3>>* triangles) {
+                                          std::vector<std::array<uint32_t, 3>>* triangles,
+                                          const std::vector<uint32_t>* vertex_tags) {
   std::vector<std::array<uint32_t, 3>>& tris = *triangles;
   const size_t num_vertices = vertices.size() / size_t(stride);
   auto pos = [&](uint32_t v) {
@@ -45,6 +46,7 @@ std::vector<uint8_t> OrientClosedSurfaces(const std::vector<float>& vertices, in
     for (size_t v = 0; v < num_vertices; ++v) {
       const Eigen::Vector3f p = pos(uint32_t(v));
       uint64_t key = 1469598103934665603ull;
+      if (vertex_tags != nullptr) key = (key ^ (*vertex_tags)[v]) * 1099511628211ull;
       for (int k = 0; k < 3; ++k) {
         key = (key ^ uint64_t(int64_t(std::llround(p[k] * 1e4)))) * 1099511628211ull;
       }

@@ -15,7 +15,10 @@ namespace abslam::sim {
 // its vertex normals. Such triangles are re-wound, if needed, to be counter-clockwise seen from
 // outside (positive enclosed volume); a set whose normals do not give a consistent orientation
 // is left open (0) and unchanged.
+// vertex_tags (optional, one per vertex): vertices are welded only with equal tags, e.g. the
+// levels of detail of one object, which overlap in space but are never drawn together.
 std::vector<uint8_t> OrientClosedSurfaces(const std::vector<float>& vertices, int stride,
-                                          std::vector<std::array<uint32_t, 3>>* triangles);
+                                          std::vector<std::array<uint32_t, 3>>* triangles,
+                                          const std::vector<uint32_t>* vertex_tags = nullptr);
 
 }  // namespace abslam::sim

@@ -43,8 +43,8 @@ struct Batch {
   int rank = 0;       // draw rank of the material (Material::draw_order, then index)
   bool cull = false;  // closed surfaces (closed_surfaces.h): back faces culled
   int64_t cell = 0;
-  int lod_group = -1, lod_level = 0;  // Mesh::lod_group / lod_level
-  GLsizei first_index = 0;            // in indices
+  int lod_group = -1, lod_level = 0, lod_count = 1;  // Mesh::lod_group / lod_level / lod_count
+  GLsizei first_index = 0;                           // in indices
   GLsizei count = 0;
   Eigen::Vector3f lo, hi;  // bounding box, world
 };
@@ -253,7 +253,10 @@ struct GlRenderer::Impl {
     }
     for (size_t i = 0; i < batches.size(); ++i) {
       const Batch& b = batches[i];
-      if (b.lod_group >= 0 && b.lod_level != group_level[b.lod_group]) continue;
+      if (b.lod_group >= 0 && (group_level[b.lod_group] < b.lod_level ||
+                               group_level[b.lod_group] >= b.lod_level + b.lod_count)) {
+        continue;
+      }
       if (!BoxVisible(clip_from_world, b.lo, b.hi, cam_pos, max_distance_m)) continue;
       items->push_back({b.rank, b.cull, static_cast<int>(i)});
     }

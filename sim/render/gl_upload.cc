@@ -20,9 +20,10 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
     int64_t cell;
     std::array<uint32_t, 3> v;
     bool cull;  // on a closed surface: back faces may be culled
-    int lod_group, lod_level;
+    int lod_group, lod_level, lod_count;
   };
   std::vector<Tri> tris;
+  std::vector<uint32_t> vertex_tags;  // LOD level + 1 (0: no LOD), for the closed-surface welding
   for (const Mesh& m : scene.meshes) {
     const int material = std::clamp(m.material, 0, static_cast<int>(d.materials.size()) - 1);
     const uint32_t base = static_cast<uint32_t>(vertices.size() / 8);
@@ -31,6 +32,7 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
       const Eigen::Vector2f t = v < m.uvs.size() ? m.uvs[v] : Eigen::Vector2f(0, 0);
       vertices.insert(vertices.end(), {m.positions[v].x(), m.positions[v].y(), m.positions[v].z(),
                                        n.x(), n.y(), n.z(), t.x(), t.y()});
+      vertex_tags.push_back(m.lod_group < 0 ? 0u : static_cast<uint32_t>(m.lod_level) + 1u);
     }
     for (size_t i = 0; i + 2 < m.indices.size(); i += 3) {
       const Eigen::Vector3f c = (m.positions[m.indices[i]] + m.positions[m.indices[i + 1]] +
@@ -43,13 +45,14 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
                       {base + m.indices[i], base + m.indices[i + 1], base + m.indices[i + 2]},
                       false,
                       m.lod_group,
-                      m.lod_level});
+                      m.lod_level,
+                      m.lod_count});
     }
   }
   {
     std::vector<std::array<uint32_t, 3>> corners(tris.size());
     for (size_t i = 0; i < tris.size(); ++i) corners[i] = tris[i].v;
-    const std::vector<uint8_t> closed = OrientClosedSurfaces(vertices, 8, &corners);
+    const std::vector<uint8_t> closed = OrientClosedSurfaces(vertices, 8, &corners, &vertex_tags);
     for (size_t i = 0; i < tris.size(); ++i) {
       tris[i].v = corners[i];
       tris[i].cull = closed[i] && !d.materials[tris[i].material].alpha_test;
@@ -77,7 +80,8 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
   for (const Tri& t : tris) {
     if (d.batches.empty() || d.batches.back().material != t.material ||
         d.batches.back().cell != t.cell || d.batches.back().cull != t.cull ||
-        d.batches.back().lod_group != t.lod_group || d.batches.back().lod_level != t.lod_level) {
+        d.batches.back().lod_group != t.lod_group || d.batches.back().lod_level != t.lod_level ||
+        d.batches.back().lod_count != t.lod_count) {
       Batch b;
       b.material = t.material;
       b.rank = rank[t.material];
@@ -85,6 +89,7 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
       b.cull = t.cull;
       b.lod_group = t.lod_group;
       b.lod_level = t.lod_level;
+      b.lod_count = t.lod_count;
       b.first_index = static_cast<GLsizei>(indices.size());
       b.lo = Eigen::Vector3f::Constant(1e30f);
       b.hi = Eigen::Vector3f::Constant(-1e30f);

@@ -38,7 +38,8 @@ struct Mesh {
   // Level of detail: the meshes of one group (>= 0) are alternatives of one piece of surface;
   // each frame draws only those of the level its distance selects (SceneGeometry::lod_distance_m).
   int lod_group = -1;  // -1: always drawn
-  int lod_level = 0;
+  int lod_level = 0;   // first level it is drawn at
+  int lod_count = 1;   // drawn at levels lod_level .. lod_level + lod_count - 1
 };
 
 struct SceneGeometry {

@@ -49,8 +49,12 @@ struct Lamps {
   double range_m = 28.0;
 };
 
+constexpr int kMaxLodLevels = 16;
+
 struct Description {
-  std::map<std::string, std::string> assets;
+  // Mesh files per asset: one, or one per level of detail (SceneGeometry::lod_distance_m);
+  // the last serves every further level.
+  std::map<std::string, std::vector<std::string>> assets;
   std::vector<Row> rows;
   Lamps lamps;
 };
@@ -88,7 +92,17 @@ Description ParseDescription(const fs::path& file) {
   if (root["assets"]) {
     Require(root["assets"].IsMap(), file.string() + ": 'assets' must map names to files");
     for (const auto& kv : root["assets"]) {
-      d.assets[kv.first.as<std::string>()] = kv.second.as<std::string>();
+      const std::string name = kv.first.as<std::string>();
+      try {
+        d.assets[name] = kv.second.IsSequence()
+                             ? kv.second.as<std::vector<std::string>>()
+                             : std::vector<std::string>{kv.second.as<std::string>()};
+      } catch (const YAML::Exception&) {
+        throw InputError(file.string() + ": 'assets." + name +
+                         "' must be a mesh file or a list of them (levels of detail)");
+      }
+      Require(!d.assets[name].empty() && d.assets[name].size() <= 3,
+              file.string() + ": 'assets." + name + "' expected 1 to 3 mesh files");
     }
   }
   if (root["rows"]) {
@@ -296,10 +310,15 @@ CenterlineSample SampleAt(const std::vector<CenterlineSample>& c, double s) {
   return r;
 }
 
-void AddInstance(const Asset& asset, const Eigen::Matrix3f& r, const Eigen::Vector3f& t,
-                 SceneGeometry& out, std::map<const Asset*, int>& material_base) {
-  auto it = material_base.find(&asset);
+// Adds one level of an asset instance. Its materials are those of `owner` (level 0: the levels
+// of an asset share materials, so they add no draw calls).
+void AddLevel(const Asset& asset, const Asset& owner, const Eigen::Matrix3f& r,
+              const Eigen::Vector3f& t, SceneGeometry& out,
+              std::map<const Asset*, int>& material_base, int lod_group, int lod_level,
+              int lod_count) {
+  auto it = material_base.find(&owner);
   if (it == material_base.end()) {
+    const Asset& asset = owner;
     const int tex_base = static_cast<int>(out.textures.size());
     const int mat_base = static_cast<int>(out.materials.size());
     out.textures.insert(out.textures.end(), asset.geometry.textures.begin(),
@@ -315,13 +334,38 @@ void AddInstance(const Asset& asset, const Eigen::Matrix3f& r, const Eigen::Vect
     m.material += it->second;
     for (auto& p : m.positions) p = r * p + t;
     for (auto& n : m.normals) n = r * n;
+    m.lod_group = lod_group;
+    m.lod_level = lod_level;
+    m.lod_count = lod_count;
     out.meshes.push_back(std::move(m));
+  }
+}
+
+// The levels of detail of one asset; an asset with several gets an LOD group per instance.
+struct AssetLevels {
+  std::vector<Asset> levels;
+  std::vector<int> counts;  // levels served by each (repeated files are loaded once)
+};
+
+void AddInstance(const AssetLevels& asset, const Eigen::Matrix3f& r, const Eigen::Vector3f& t,
+                 SceneGeometry& out, std::map<const Asset*, int>& material_base, int* next_group) {
+  if (asset.levels.size() == 1) {
+    AddLevel(asset.levels[0], asset.levels[0], r, t, out, material_base, -1, 0, 1);
+    return;
+  }
+  const int group = (*next_group)++;
+  for (size_t l = 0, first = 0; l < asset.levels.size(); first += asset.counts[l], ++l) {
+    AddLevel(asset.levels[l], asset.levels[0], r, t, out, material_base, group,
+             static_cast<int>(first), asset.counts[l]);
   }
 }
 
 }  // namespace
 
 void AppendGeometry(const SceneGeometry& src, SceneGeometry& dst) {
+  int group_base = 0;
+  for (const Mesh& m : dst.meshes) group_base = std::max(group_base, m.lod_group + 1);
+  if (dst.lod_distance_m.empty()) dst.lod_distance_m = src.lod_distance_m;
   const int tex_base = static_cast<int>(dst.textures.size());
   const int mat_base = static_cast<int>(dst.materials.size());
   dst.textures.insert(dst.textures.end(), src.textures.begin(), src.textures.end());
@@ -331,6 +375,7 @@ void AppendGeometry(const SceneGeometry& src, SceneGeometry& dst) {
   }
   for (Mesh m : src.meshes) {
     m.material += mat_base;
+    if (m.lod_group >= 0) m.lod_group += group_base;
     dst.meshes.push_back(std::move(m));
   }
 }
@@ -339,9 +384,30 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
                               const Appearance& appearance, uint64_t seed) {
   Require(fs::is_directory(scene_dir), "scene folder not found: '" + scene_dir.string() + "'");
   const Description desc = ParseDescription(scene_dir / "scene.yaml");
-  std::map<std::string, Asset> assets;
-  for (const auto& [name, file] : desc.assets)
-    assets[name] = LoadAsset(scene_dir / file, appearance);
+  std::map<std::string, AssetLevels> assets;
+  for (const auto& [name, files] : desc.assets) {
+    AssetLevels& a = assets[name];
+    for (size_t l = 0; l < files.size(); ++l) {
+      if (l > 0 && files[l] == files[l - 1]) {
+        ++a.counts.back();
+        continue;
+      }
+      a.levels.push_back(LoadAsset(scene_dir / files[l], appearance));
+      a.counts.push_back(1);
+      const auto& m0 = a.levels.front().geometry.materials;
+      const auto& ml = a.levels.back().geometry.materials;
+      bool same = m0.size() == ml.size();
+      for (size_t i = 0; same && i < m0.size(); ++i) {
+        same = (m0[i].texture < 0) == (ml[i].texture < 0) && m0[i].base_color == ml[i].base_color &&
+               m0[i].emissive == ml[i].emissive;
+      }
+      Require(same, (scene_dir / files[l]).string() +
+                        ": a level of detail must have the materials of '" + files[0] +
+                        "', in the same order");
+    }
+    a.counts.back() = kMaxLodLevels;  // the last level serves every further one
+  }
+  int next_group = 0;
   PlacedScene out;
   if (road.centerline.size() < 2) return out;
   std::mt19937_64 rng(seed * 0xD1B54A32D192ED03ull + 99);
@@ -372,7 +438,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
         r << x, front, z;
         r = r * Eigen::AngleAxisd(yaw, z).toRotationMatrix();
         AddInstance(assets.at(row.assets[which]), r.cast<float>(), p.cast<float>(), out.geometry,
-                    material_base);
+                    material_base, &next_group);
       }
     }
   }
@@ -391,7 +457,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
         Eigen::Matrix3d r;
         r << front.cross(z), front, z;
         AddInstance(assets.at(l.asset), r.cast<float>(), p.cast<float>(), out.geometry,
-                    material_base);
+                    material_base, &next_group);
       }
       PointLight light;
       light.position =

@@ -18,12 +18,15 @@ struct PlacedScene {
   std::vector<PointLight> lamps;  // street lamps (used at night)
 };
 
+// Assets listed with several mesh files get one LOD group per instance (levels as in the
+// SceneGeometry::lod_distance_m of the scene they are appended to).
 // Throws InputError naming the file for a missing folder/description, an unknown key, a broken
 // mesh or a missing texture.
 PlacedScene LoadAndPlaceScene(const std::filesystem::path& scene_dir, const RoadGeometry& road,
                               const Appearance& appearance, uint64_t seed);
 
-// Appends `src` to `dst`, re-indexing materials and textures.
+// Appends `src` to `dst`, re-indexing materials, textures and LOD groups (the LOD distances
+// are dst's, or src's when dst has none).
 void AppendGeometry(const SceneGeometry& src, SceneGeometry& dst);
 
 }  // namespace abslam::sim

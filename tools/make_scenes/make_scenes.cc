@@ -104,7 +104,10 @@ void Building(const fs::path& dir, int k) {
   m.Write(dir, "building_" + std::to_string(k));
 }
 
-void Car(const fs::path& dir, int k) {
+// Levels of detail (scene.yaml lists them; the renderer switches at 20 and 60 m): level 0 has
+// 10-sided tyres with side walls, level 1 (a tyre 4-10 px tall) 6-sided ones, level 2 plain
+// 4-sided tyres. The body is the same at every level.
+void Car(const fs::path& dir, int k, int level) {
   const Vector3f paints[] = {
       {0.55f, 0.06f, 0.05f}, {0.08f, 0.15f, 0.45f}, {0.7f, 0.7f, 0.7f}, {0.08f, 0.08f, 0.08f}};
   MeshWriter m;
@@ -132,25 +135,28 @@ void Car(const fs::path& dir, int k) {
   };
   box(-l / 2, l / 2, 0.3f, 1.0f, -wd / 2, wd / 2, {0.10f, 0.63f}, {0.10f, 0.53f});
   box(-1.3f, 1.0f, 1.0f, 1.48f, -wd / 2 + 0.1f, wd / 2 - 0.1f, {0.64f, 0.93f}, {0.55f, 0.86f});
+  const int sides = level == 0 ? 10 : level == 1 ? 6 : 4;
   for (float x : {-1.35f, 1.35f}) {
     for (float y : {-wd / 2 - 0.02f, wd / 2 - 0.2f}) {
-      m.Cylinder(tyre, {x, y, 0.33f}, 'y', 0.33f, 0.22f, 10, 0.5f);
-      m.Disc(tyre, {x, y < 0 ? y : y + 0.22f, 0.33f}, 'y', 0.33f, 10);  // outer side wall
+      m.Cylinder(tyre, {x, y, 0.33f}, 'y', 0.33f, 0.22f, sides, 0.5f);
+      if (level < 2) m.Disc(tyre, {x, y < 0 ? y : y + 0.22f, 0.33f}, 'y', 0.33f, sides);
     }
   }
-  m.Write(dir, "car_" + std::to_string(k));
+  m.Write(dir, "car_" + std::to_string(k) + (level == 0 ? "" : level == 1 ? "_mid" : "_far"));
 }
 
-void Tree(const fs::path& dir, int k) {
+// far: the level beyond 60 m (crown < 20 px): icosahedron crowns and a 4-sided trunk.
+void Tree(const fs::path& dir, int k, bool far) {
   MeshWriter m;
   const int bark = m.AddMaterial({"bark", "bark.png"});
   const int leaves = m.AddMaterial(
       {"leaves", "leaves.png", k == 0 ? Vector3f(1, 1, 1) : Vector3f(0.8f, 0.9f, 0.6f)});
   const float trunk = k == 0 ? 2.6f : 2.0f;
-  m.Cylinder(bark, {0, 0, 0}, 'z', 0.16f, trunk + 0.6f, 8, 1.f);
-  m.Blob(leaves, {0, 0, trunk + 1.5f}, {1.9f, 1.9f, 1.7f}, 0.18f, 300 + k);
-  m.Blob(leaves, {0.6f, -0.4f, trunk + 2.6f}, {1.2f, 1.2f, 1.0f}, 0.2f, 310 + k);
-  m.Write(dir, "tree_" + std::to_string(k));
+  const int sub = far ? 0 : 1;
+  m.Cylinder(bark, {0, 0, 0}, 'z', 0.16f, trunk + 0.6f, far ? 4 : 8, 1.f);
+  m.Blob(leaves, {0, 0, trunk + 1.5f}, {1.9f, 1.9f, 1.7f}, 0.18f, 300 + k, sub);
+  m.Blob(leaves, {0.6f, -0.4f, trunk + 2.6f}, {1.2f, 1.2f, 1.0f}, 0.2f, 310 + k, sub);
+  m.Write(dir, "tree_" + std::to_string(k) + (far ? "_far" : ""));
 }
 
 void SignPole(const fs::path& dir, int k) {
@@ -197,8 +203,13 @@ void Town(const fs::path& dir) {
   WritePng(dir / "tyre.png", Tyre(23));
   WritePng(dir / "traffic_signs.png", TrafficSigns(24));
   for (int k = 0; k < 4; ++k) Building(dir, k);
-  for (int k = 0; k < 4; ++k) Car(dir, k);
-  for (int k = 0; k < 2; ++k) Tree(dir, k);
+  for (int k = 0; k < 4; ++k) {
+    for (int level = 0; level < 3; ++level) Car(dir, k, level);
+  }
+  for (int k = 0; k < 2; ++k) {
+    Tree(dir, k, false);
+    Tree(dir, k, true);
+  }
   for (int k = 0; k < 4; ++k) SignPole(dir, k);
   Lamp(dir, "lamp", 6.f);
   Bollard(dir);
@@ -206,7 +217,8 @@ void Town(const fs::path& dir) {
       dir / "scene.yaml",
       R"(# Scene "town": a street lined with buildings (facades, windows, doors, shop signs),
 # parked cars, trees, sign poles, bollards and street lamps. Written by tools/make_scenes.
-# Asset frame: z up, +y faces the road, x along the road. Rows are placed on any route from
+# Asset frame: z up, +y faces the road, x along the road. An asset listed with several meshes
+# has levels of detail (nearer than 20 m, to 60 m, beyond). Rows are placed on any route from
 # the scenario seed (sim/render/scene_loader.cc); offsets are metres beyond the road edge.
 name: town
 assets:
@@ -214,12 +226,12 @@ assets:
   building_1: building_1.obj
   building_2: building_2.obj
   building_3: building_3.obj
-  car_0: car_0.obj
-  car_1: car_1.obj
-  car_2: car_2.obj
-  car_3: car_3.obj
-  tree_0: tree_0.obj
-  tree_1: tree_1.obj
+  car_0: [car_0.obj, car_0_mid.obj, car_0_far.obj]
+  car_1: [car_1.obj, car_1_mid.obj, car_1_far.obj]
+  car_2: [car_2.obj, car_2_mid.obj, car_2_far.obj]
+  car_3: [car_3.obj, car_3_mid.obj, car_3_far.obj]
+  tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
+  tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
   sign_0: sign_pole_0.obj
   sign_1: sign_pole_1.obj
   sign_2: sign_pole_2.obj
@@ -306,13 +318,17 @@ void Campus(const fs::path& dir) {
     Block(m, front, side, roof, w, 14.f, h, 0.5f, {w / 12.f, h / 12.f});
     m.Write(dir, "office_" + std::to_string(k));
   }
-  for (int k = 0; k < 2; ++k) Tree(dir, k);
+  for (int k = 0; k < 2; ++k) {
+    Tree(dir, k, false);
+    Tree(dir, k, true);
+  }
   Lamp(dir, "lamp", 4.5f);
   WriteFileAtomic(
       dir / "scene.yaml",
       R"(# Scene "campus": paths for a ground robot with walls, hedges, benches, lawns, bike racks,
 # trees, lamps and office buildings set back. Written by tools/make_scenes.
 # Asset frame: z up, +y faces the road, x along the road; offsets in metres beyond the edge.
+# An asset listed with several meshes has levels of detail (nearer than 20 m, to 60 m, beyond).
 name: campus
 assets:
   wall: wall.obj
@@ -322,8 +338,8 @@ assets:
   lawn: lawn.obj
   office_0: office_0.obj
   office_1: office_1.obj
-  tree_0: tree_0.obj
-  tree_1: tree_1.obj
+  tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
+  tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
   lamp: lamp.obj
 rows:
   - {assets: [lawn], side: both, offset_m: 2.2, spacing_m: 10.2, probability: 0.9}

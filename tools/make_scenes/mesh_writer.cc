@@ -125,7 +125,7 @@ void MeshWriter::Disc(int material, const Eigen::Vector3f& centre, char axis, fl
 }
 
 void MeshWriter::Blob(int material, const Eigen::Vector3f& centre, const Eigen::Vector3f& radii,
-                      float jitter, unsigned seed) {
+                      float jitter, unsigned seed, int subdivisions) {
   // Icosahedron, one subdivision.
   const float t = (1.f + std::sqrt(5.f)) / 2.f;
   std::vector<Eigen::Vector3f> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
@@ -146,6 +146,10 @@ void MeshWriter::Blob(int material, const Eigen::Vector3f& centre, const Eigen::
   };
   std::vector<std::array<int, 3>> g;
   for (const auto& tri : f) {
+    if (subdivisions < 1) {
+      g.push_back(tri);
+      continue;
+    }
     const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
               c = midpoint(tri[2], tri[0]);
     g.push_back({tri[0], a, c});

@@ -33,9 +33,10 @@ class MeshWriter {
                 int sides, float tile_m = 1.f);
   // Flat disc facing along the axis (y or x), e.g. a wheel side.
   void Disc(int material, const Eigen::Vector3f& centre, char axis, float radius, int sides);
-  // Icosphere (1 subdivision, 80 triangles) scaled per axis, uv from spherical angles.
+  // Icosphere (1 subdivision, 80 triangles; 0: the icosahedron, 20) scaled per axis, uv from
+  // spherical angles. The 12 icosahedron corners get the same jitter at either subdivision.
   void Blob(int material, const Eigen::Vector3f& centre, const Eigen::Vector3f& radii, float jitter,
-            unsigned seed);
+            unsigned seed, int subdivisions = 1);
   int triangles() const { return static_cast<int>(faces_.size()); }
   // Writes <dir>/<name>.obj and <dir>/<name>.mtl.
   void Write(const std::filesystem::path& dir, const std::string& name) const;
