@@ -7,30 +7,48 @@
 
 namespace abslam::sim {
 
-Mesh ThinRows(const Mesh& mesh, double step_m) {
+namespace {
+
+// Rows of a strip mesh: runs of vertices with the same station (uv.y), all of one size.
+// Returns false when the mesh is not made of such rows.
+bool FindRows(const Mesh& mesh, size_t* rows, size_t* per_row) {
   const size_t n = mesh.positions.size();
-  if (n == 0 || mesh.uvs.size() != n || mesh.normals.size() != n) return {};
-  // Rows: runs of vertices with the same station.
+  if (n == 0 || mesh.uvs.size() != n || mesh.normals.size() != n) return false;
   std::vector<size_t> row_start;
   for (size_t v = 0; v < n; ++v) {
     if (v == 0 || mesh.uvs[v].y() != mesh.uvs[v - 1].y()) row_start.push_back(v);
   }
-  const size_t rows = row_start.size();
-  if (rows < 2 || n % rows != 0) return {};
-  const size_t per_row = n / rows;
-  for (size_t r = 0; r < rows; ++r) {
-    if (row_start[r] != r * per_row) return {};
+  *rows = row_start.size();
+  if (*rows < 2 || n % *rows != 0) return false;
+  *per_row = n / *rows;
+  for (size_t r = 0; r < *rows; ++r) {
+    if (row_start[r] != r * *per_row) return false;
   }
+  return true;
+}
+
+// Rows kept at step_m: the first, the last, and every one at least step_m after the last kept.
+std::vector<size_t> KeptRows(const Mesh& mesh, size_t rows, size_t per_row, double step_m) {
+  std::vector<size_t> kept = {0};
+  for (size_t r = 1; r < rows; ++r) {
+    const double ds =
+        double(mesh.uvs[r * per_row].y()) - double(mesh.uvs[kept.back() * per_row].y());
+    if (r + 1 == rows || ds >= step_m - 1e-6) kept.push_back(r);
+  }
+  return kept;
+}
+
+}  // namespace
+
+Mesh ThinRows(const Mesh& mesh, double step_m) {
+  size_t rows = 0, per_row = 0;
+  if (!FindRows(mesh, &rows, &per_row)) return {};
   std::vector<uint8_t> keep(rows, 0);
   std::vector<size_t> next_kept(rows, rows);
-  keep[0] = 1;
-  for (size_t r = 1, last = 0; r < rows; ++r) {
-    const double ds = double(mesh.uvs[r * per_row].y()) - double(mesh.uvs[last * per_row].y());
-    if (r + 1 == rows || ds >= step_m - 1e-6) {
-      keep[r] = 1;
-      next_kept[last] = r;
-      last = r;
-    }
+  const std::vector<size_t> kept = KeptRows(mesh, rows, per_row, step_m);
+  for (size_t k = 0; k < kept.size(); ++k) {
+    keep[kept[k]] = 1;
+    if (k + 1 < kept.size()) next_kept[kept[k]] = kept[k + 1];
   }
   Mesh out = mesh;
   out.indices.clear();
@@ -53,8 +71,74 @@ Mesh ThinRows(const Mesh& mesh, double step_m) {
   return out;
 }
 
+Mesh ThinGrid(const Mesh& mesh, double step_m, int max_segments) {
+  size_t rows = 0, per_row = 0;
+  if (!FindRows(mesh, &rows, &per_row) || max_segments < 1) return {};
+  // Column runs: the quads of the first strip; the whole mesh must be the quad grid they give
+  // (triangles a b d, a d c of every quad, strip by strip), as sim/road writes it.
+  std::vector<uint8_t> quad(per_row, 0);
+  for (size_t i = 0; i + 5 < mesh.indices.size() && mesh.indices[i] < per_row; i += 6) {
+    quad[mesh.indices[i]] = 1;
+  }
+  auto emit_quad = [](std::vector<uint32_t>* idx, uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+    idx->insert(idx->end(), {a, b, d, a, d, c});
+  };
+  std::vector<uint32_t> expected;
+  for (size_t i = 0; i + 1 < rows; ++i) {
+    for (size_t j = 0; j + 1 < per_row; ++j) {
+      if (!quad[j]) continue;
+      const auto a = uint32_t(i * per_row + j);
+      emit_quad(&expected, a, a + 1, a + uint32_t(per_row), a + uint32_t(per_row) + 1);
+    }
+  }
+  if (expected != mesh.indices) return {};
+  // Kept columns: per run of quads at most max_segments segments, evenly spread.
+  std::vector<std::pair<size_t, size_t>> segments;  // (from, to) columns
+  for (size_t j = 0; j + 1 < per_row;) {
+    if (!quad[j]) {
+      ++j;
+      continue;
+    }
+    size_t end = j;
+    while (end + 1 < per_row && quad[end]) ++end;  // run of quads j .. end - 1
+    const size_t n = end - j, target = std::min<size_t>(n, size_t(max_segments));
+    for (size_t k = 0; k < target; ++k) {
+      segments.emplace_back(j + (k * n + target / 2) / target,
+                            j + ((k + 1) * n + target / 2) / target);
+    }
+    j = end;
+  }
+  const std::vector<size_t> kept = KeptRows(mesh, rows, per_row, step_m);
+  Mesh out = mesh;
+  out.indices.clear();
+  for (size_t k = 0; k + 1 < kept.size(); ++k) {
+    const auto ra = uint32_t(kept[k] * per_row), rb = uint32_t(kept[k + 1] * per_row);
+    // The first and last rows keep every column: they are shared with the neighbouring chunks.
+    const bool full_a = k == 0, full_b = k + 2 == kept.size();
+    for (const auto& [c0, c1] : segments) {
+      const auto ca = uint32_t(c0), cb = uint32_t(c1);
+      if (full_a && full_b) {
+        for (uint32_t j = ca; j < cb; ++j)
+          emit_quad(&out.indices, ra + j, ra + j + 1, rb + j, rb + j + 1);
+      } else if (full_a) {  // fan from the coarse row's right corner
+        for (uint32_t j = ca; j < cb; ++j)
+          out.indices.insert(out.indices.end(), {ra + j, ra + j + 1, rb + cb});
+        out.indices.insert(out.indices.end(), {ra + ca, rb + cb, rb + ca});
+      } else if (full_b) {  // fan from the coarse row's left corner
+        out.indices.insert(out.indices.end(), {ra + ca, ra + cb, rb + cb});
+        for (uint32_t j = ca; j < cb; ++j)
+          out.indices.insert(out.indices.end(), {ra + ca, rb + j + 1, rb + j});
+      } else {
+        emit_quad(&out.indices, ra + ca, ra + cb, rb + ca, rb + cb);
+      }
+    }
+  }
+  return out;
+}
+
 void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>& steps_m,
-                   const std::vector<float>& distances_m, SceneGeometry* scene) {
+                   const std::vector<float>& distances_m, SceneGeometry* scene,
+                   const std::map<int, std::vector<int>>& max_segments) {
   if (steps_m.size() != distances_m.size()) {
     throw std::invalid_argument("AddRoadLevels: one distance per step");
   }
@@ -66,8 +150,15 @@ void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>&
       continue;
     }
     std::vector<Mesh> levels;
-    for (double step : steps_m) {
-      levels.push_back(ThinRows(scene->meshes[i], step));
+    const auto columns = max_segments.find(scene->meshes[i].material);
+    for (size_t l = 0; l < steps_m.size(); ++l) {
+      const int segments =
+          columns == max_segments.end() || l >= columns->second.size() ? 0 : columns->second[l];
+      if (segments > 0) levels.push_back(ThinGrid(scene->meshes[i], steps_m[l], segments));
+      if (segments <= 0 || levels.back().indices.empty()) {
+        if (segments > 0) levels.pop_back();
+        levels.push_back(ThinRows(scene->meshes[i], steps_m[l]));
+      }
       if (levels.back().indices.empty()) break;
     }
     if (levels.size() != steps_m.size() || levels.back().indices.empty()) continue;

@@ -3,6 +3,9 @@
 // uv.y), with triangles joining neighbouring rows; far away its 0.5 m rows are sub-pixel slivers.
 #pragma once
 
+#include <map>
+#include <vector>
+
 #include "sim/render/render_types.h"
 
 namespace abslam::sim {
@@ -13,11 +16,19 @@ namespace abslam::sim {
 // when `mesh` is not such a strip (rows of equal size, each triangle joining two neighbours).
 Mesh ThinRows(const Mesh& mesh, double step_m);
 
+// ThinRows, and between the kept rows inside the mesh at most max_segments columns per run of
+// quads (evenly spread). The first and last rows keep every column, joined to the next kept
+// row by fans, so chunks still meet crack-free. For quad grids as sim/road writes them
+// (triangles a b d, a d c per quad, row after row); anything else returns an empty mesh.
+Mesh ThinGrid(const Mesh& mesh, double step_m, int max_segments);
+
 // Adds levels 1.. (ThinRows with each of steps_m) of every mesh of the given materials to
 // `scene`, groups each level-0 mesh with its copies and with the other meshes spanning the same
 // stations (the carriageway and shoulders of one chunk switch together), and sets
-// scene.lod_distance_m = distances_m (one per step).
+// scene.lod_distance_m = distances_m (one per step). max_segments: per material, per level, the
+// ThinGrid column limit (missing or 0: ThinRows only).
 void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>& steps_m,
-                   const std::vector<float>& distances_m, SceneGeometry* scene);
+                   const std::vector<float>& distances_m, SceneGeometry* scene,
+                   const std::map<int, std::vector<int>>& max_segments = {});
 
 }  // namespace abslam::sim

@@ -115,7 +115,11 @@ SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
   // Distant chunks of carriageway and shoulder with rows at least 2 m, then 6 m apart: at
   // 20 m a 0.5 m row is under a pixel tall (camera 1.6 m up), and the slivers cost llvmpipe
   // per triangle. Beyond 20 m 2 m rows are ~2.5 px and beyond 60 m 6 m rows ~0.9 px.
-  AddRoadLevels({kRoadSurface, kShoulder}, {2.0, 6.0}, {20.f, 60.f}, &g);
+  // Their columns too: the carriageway's 0.5 m columns (for the roughness) as 1 m, then 1.75 m
+  // ones; the sidewalk loses its middle column (flat there, uv linear). Texture coordinates
+  // are linear across, so only the mm roughness between columns is lost, at 3-8 px per column.
+  AddRoadLevels({kRoadSurface, kShoulder}, {2.0, 6.0}, {20.f, 60.f}, &g,
+                {{kRoadSurface, {7, 4}}, {kShoulder, {3, 3}}});
   return g;
 }
 

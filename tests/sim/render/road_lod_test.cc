@@ -47,6 +47,39 @@ TEST(RoadLod, KeepsEveryStepAndTheLastRow) {
   }
 }
 
+TEST(RoadLod, GridKeepsBoundaryRowsWholeAndCoversTheStripOnce) {
+  const Mesh fine = Strip(52, 15);  // 25.5 m x 14 m, 14 column segments
+  const Mesh coarse = ThinGrid(fine, 2.0, 4);
+  ASSERT_FALSE(coarse.indices.empty());
+  // Every triangle keeps the orientation and together they cover the strip exactly once
+  // (same orientation and the same total area inside the rectangle: no holes, no overlaps).
+  double area = 0.0;
+  for (size_t i = 0; i < coarse.indices.size(); i += 3) {
+    const Eigen::Vector3f& p0 = coarse.positions[coarse.indices[i]];
+    const Eigen::Vector3f& p1 = coarse.positions[coarse.indices[i + 1]];
+    const Eigen::Vector3f& p2 = coarse.positions[coarse.indices[i + 2]];
+    const float z = (p1 - p0).cross(p2 - p0).z();
+    EXPECT_LT(z, 0.f);
+    area += -0.5 * z;
+  }
+  EXPECT_NEAR(area, 25.5 * 14.0, 1e-3);
+  // The first and last rows use every column (shared with neighbouring chunks), inner kept
+  // rows only columns 0, 4, 7, 11, 14; rows between kept ones none.
+  std::vector<std::vector<int>> used(52, std::vector<int>(15, 0));
+  for (uint32_t v : coarse.indices) used[v / 15][v % 15] = 1;
+  for (int c = 0; c < 15; ++c) {
+    EXPECT_EQ(used[0][c], 1) << c;
+    EXPECT_EQ(used[51][c], 1) << c;
+    const bool coarse_col = c == 0 || c == 4 || c == 7 || c == 11 || c == 14;
+    EXPECT_EQ(used[24][c], coarse_col ? 1 : 0) << c;
+    EXPECT_EQ(used[2][c], 0) << c;
+  }
+  EXPECT_LT(coarse.indices.size(), ThinRows(fine, 2.0).indices.size() / 2);
+  Mesh skip = Strip(6, 3);
+  skip.indices.insert(skip.indices.end(), {0, 1, 6});
+  EXPECT_TRUE(ThinGrid(skip, 2.0, 1).indices.empty());
+}
+
 TEST(RoadLod, RefusesMeshesThatAreNotStrips) {
   Mesh skip = Strip(6, 3);
   skip.indices.insert(skip.indices.end(), {0, 1, 6});  // joins rows 0 and 2
