@@ -312,26 +312,53 @@ CenterlineSample SampleAt(const std::vector<CenterlineSample>& c, double s) {
 
 // Adds one level of an asset instance. Its materials are those of `owner` (level 0: the levels
 // of an asset share materials, so they add no draw calls).
+bool SameMaterial(const Material& a, const Material& b) {
+  return a.texture == b.texture && a.base_color == b.base_color && a.emissive == b.emissive &&
+         a.specular == b.specular && a.uv_scale == b.uv_scale && a.snow_cover == b.snow_cover &&
+         a.wet_response == b.wet_response && a.double_sided == b.double_sided &&
+         a.alpha_test == b.alpha_test && a.draw_order == b.draw_order;
+}
+
+// The scene's index of each material of `asset`: a texture file is loaded once and equal
+// materials of different assets (walls, roofs, panes, metal, tyres, ...) are one material, so
+// that they are drawn together.
+std::vector<int> SceneMaterials(const Asset& asset, SceneGeometry& out) {
+  std::vector<int> index;
+  for (Material m : asset.geometry.materials) {
+    if (m.texture >= 0) {
+      const Texture& t = asset.geometry.textures[m.texture];
+      int found = -1;
+      for (size_t i = 0; i < out.textures.size() && found < 0; ++i) {
+        if (out.textures[i].name == t.name) found = static_cast<int>(i);
+      }
+      if (found < 0) {
+        out.textures.push_back(t);
+        found = static_cast<int>(out.textures.size()) - 1;
+      }
+      m.texture = found;
+    }
+    int same = -1;
+    for (size_t i = 0; i < out.materials.size() && same < 0; ++i) {
+      if (SameMaterial(out.materials[i], m)) same = static_cast<int>(i);
+    }
+    if (same < 0) {
+      out.materials.push_back(m);
+      same = static_cast<int>(out.materials.size()) - 1;
+    }
+    index.push_back(same);
+  }
+  return index;
+}
+
 void AddLevel(const Asset& asset, const Asset& owner, const Eigen::Matrix3f& r,
               const Eigen::Vector3f& t, SceneGeometry& out,
-              std::map<const Asset*, int>& material_base, int lod_group, int lod_level,
+              std::map<const Asset*, std::vector<int>>& materials, int lod_group, int lod_level,
               int lod_count) {
-  auto it = material_base.find(&owner);
-  if (it == material_base.end()) {
-    const Asset& asset = owner;
-    const int tex_base = static_cast<int>(out.textures.size());
-    const int mat_base = static_cast<int>(out.materials.size());
-    out.textures.insert(out.textures.end(), asset.geometry.textures.begin(),
-                        asset.geometry.textures.end());
-    for (Material m : asset.geometry.materials) {
-      if (m.texture >= 0) m.texture += tex_base;
-      out.materials.push_back(m);
-    }
-    it = material_base.emplace(&asset, mat_base).first;
-  }
+  auto it = materials.find(&owner);
+  if (it == materials.end()) it = materials.emplace(&owner, SceneMaterials(owner, out)).first;
   for (const Mesh& src : asset.geometry.meshes) {
     Mesh m = src;
-    m.material += it->second;
+    m.material = it->second.at(static_cast<size_t>(m.material));
     for (auto& p : m.positions) p = r * p + t;
     for (auto& n : m.normals) n = r * n;
     m.lod_group = lod_group;
@@ -348,7 +375,8 @@ struct AssetLevels {
 };
 
 void AddInstance(const AssetLevels& asset, const Eigen::Matrix3f& r, const Eigen::Vector3f& t,
-                 SceneGeometry& out, std::map<const Asset*, int>& material_base, int* next_group) {
+                 SceneGeometry& out, std::map<const Asset*, std::vector<int>>& material_base,
+                 int* next_group) {
   if (asset.levels.size() == 1) {
     AddLevel(asset.levels[0], asset.levels[0], r, t, out, material_base, -1, 0, 1);
     return;
@@ -412,7 +440,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
   if (road.centerline.size() < 2) return out;
   std::mt19937_64 rng(seed * 0xD1B54A32D192ED03ull + 99);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  std::map<const Asset*, int> material_base;
+  std::map<const Asset*, std::vector<int>> material_base;
   const double length = road.centerline.back().s_m;
   const double half_width = road.road_width_m / 2;
   for (const Row& row : desc.rows) {
