@@ -59,8 +59,8 @@ constexpr double kNearM = 0.05;
 constexpr double kFarM = 1500.0;
 constexpr int kMaxPointLights = 4;
 constexpr int kAeDownsample = 8;
-constexpr int kMaxGather = 16;      // sub-frames the reprojection blur traces
-constexpr float kSkyDipDeg = 15.f;  // the sky pass covers rays at most this far below level
+constexpr int kMaxGather = 16;     // sub-frames the reprojection blur traces
+constexpr float kSkyDipDeg = 3.f;  // the sky pass covers rays at most this far below level
 
 }  // namespace render_detail
 
@@ -356,8 +356,10 @@ struct GlRenderer::Impl {
     glUniform1f(u["u_haze"], std::clamp(l.fog_density * 35.f, 0.f, 0.9f));
     if (fused) SetSensor(u);
     // Sky can only show above the plane through the camera that dips kSkyDipDeg below the
-    // horizon straight ahead (and less to the sides): every ray further down meets the ground
-    // within 1.6 m / tan(15 deg) = 6 m, and the ground always reaches that far.
+    // horizon straight ahead (and less to the sides, 2.1 deg at the image edge of a 90 deg
+    // view): every ray further down meets the ground within 1.75 m / tan(2.1 deg) = 48 m, and
+    // the ground reaches at least 150 m from the route (sim/road). The band below the horizon
+    // is then not rasterised (and depth-rejected) a second time for the sky.
     const Eigen::Vector3f forward = world_from_cam.RotationMatrix().col(2).cast<float>();
     const Eigen::Vector3f ahead(forward.x(), forward.y(), 0.f);
     const float dip = kSkyDipDeg * static_cast<float>(M_PI) / 180.f;

@@ -177,4 +177,86 @@ void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>&
   scene->lod_distance_m = distances_m;
 }
 
+bool SplitGround(int material, int chunk_cells, int coarse_level, SceneGeometry* scene) {
+  auto it = std::find_if(scene->meshes.begin(), scene->meshes.end(),
+                         [&](const Mesh& m) { return m.material == material && m.lod_group < 0; });
+  if (it == scene->meshes.end() || chunk_cells < 2) return false;
+  const Mesh ground = *it;
+  // The grid: rows of equal y, row-major, cells split a b d, a d c as sim/road writes it.
+  const size_t n = ground.positions.size();
+  if (n < 4 || ground.uvs.size() != n || ground.normals.size() != n) return false;
+  size_t per_row = 1;
+  while (per_row < n && ground.positions[per_row].y() == ground.positions[0].y()) ++per_row;
+  if (per_row < 2 || n % per_row != 0) return false;
+  const size_t nx = per_row - 1, ny = n / per_row - 1;
+  std::vector<uint32_t> expected;
+  for (size_t j = 0; j < ny; ++j) {
+    for (size_t i = 0; i < nx; ++i) {
+      const auto a = uint32_t(j * per_row + i), b = a + 1, c = a + uint32_t(per_row), d = c + 1;
+      expected.insert(expected.end(), {a, b, d, a, d, c});
+    }
+  }
+  if (expected != ground.indices) return false;
+  for (size_t v = 0; v < n; ++v) {
+    if (ground.positions[v].z() != ground.positions[0].z()) return false;  // flat only
+  }
+  scene->meshes.erase(it);
+  int group = 0;
+  for (const Mesh& m : scene->meshes) group = std::max(group, m.lod_group + 1);
+  const auto chunk = size_t(chunk_cells);
+  for (size_t j0 = 0; j0 < ny; j0 += chunk) {
+    for (size_t i0 = 0; i0 < nx; i0 += chunk, ++group) {
+      const size_t i1 = std::min(nx, i0 + chunk), j1 = std::min(ny, j0 + chunk);
+      Mesh fine;
+      fine.material = material;
+      for (size_t j = j0; j <= j1; ++j) {
+        for (size_t i = i0; i <= i1; ++i) {
+          const size_t v = j * per_row + i;
+          fine.positions.push_back(ground.positions[v]);
+          fine.normals.push_back(ground.normals[v]);
+          fine.uvs.push_back(ground.uvs[v]);
+        }
+      }
+      const auto w = uint32_t(i1 - i0 + 1);
+      for (uint32_t j = 0; j + 1 < uint32_t(j1 - j0 + 1); ++j) {
+        for (uint32_t i = 0; i + 1 < w; ++i) {
+          const uint32_t a = j * w + i, b = a + 1, c = a + w, d = c + 1;
+          fine.indices.insert(fine.indices.end(), {a, b, d, a, d, c});
+        }
+      }
+      // Coarse: a fan from the chunk centre over every boundary vertex of the fine grid, so
+      // that it meets a neighbour at either level without T-junctions.
+      Mesh coarse;
+      coarse.material = material;
+      const auto h = uint32_t(j1 - j0 + 1);
+      std::vector<uint32_t> ring;  // counter-clockwise seen from above (x right, y up)
+      for (uint32_t i = 0; i + 1 < w; ++i) ring.push_back(i);
+      for (uint32_t j = 0; j + 1 < h; ++j) ring.push_back(j * w + w - 1);
+      for (uint32_t i = w - 1; i > 0; --i) ring.push_back((h - 1) * w + i);
+      for (uint32_t j = h - 1; j > 0; --j) ring.push_back(j * w);
+      for (uint32_t v : ring) {
+        coarse.positions.push_back(fine.positions[v]);
+        coarse.normals.push_back(fine.normals[v]);
+        coarse.uvs.push_back(fine.uvs[v]);
+      }
+      const Eigen::Vector3f centre = 0.5f * (fine.positions.front() + fine.positions.back());
+      const Eigen::Vector2f uv_centre = 0.5f * (fine.uvs.front() + fine.uvs.back());
+      coarse.positions.push_back(centre);
+      coarse.normals.push_back(fine.normals.front());
+      coarse.uvs.push_back(uv_centre);
+      const auto k = uint32_t(ring.size());
+      for (uint32_t r = 0; r < k; ++r)
+        coarse.indices.insert(coarse.indices.end(), {k, r, (r + 1) % k});
+      fine.lod_group = coarse.lod_group = group;
+      fine.lod_level = 0;
+      fine.lod_count = coarse_level;
+      coarse.lod_level = coarse_level;
+      coarse.lod_count = 64;
+      scene->meshes.push_back(std::move(fine));
+      scene->meshes.push_back(std::move(coarse));
+    }
+  }
+  return true;
+}
+
 }  // namespace abslam::sim

@@ -31,4 +31,11 @@ void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>&
                    const std::vector<float>& distances_m, SceneGeometry* scene,
                    const std::map<int, std::vector<int>>& max_segments = {});
 
+// Replaces the flat ground grid of `material` (sim/road's: rows of equal y, cells split a b d,
+// a d c) by chunks of chunk_cells x chunk_cells cells, each an LOD group: the cells up to level
+// coarse_level - 1, from coarse_level on one fan from the chunk centre over all the chunk's
+// boundary vertices (so chunks at any two levels meet crack-free). Uv stays linear in the
+// position. Returns false (scene unchanged) when there is no such grid.
+bool SplitGround(int material, int chunk_cells, int coarse_level, SceneGeometry* scene);
+
 }  // namespace abslam::sim

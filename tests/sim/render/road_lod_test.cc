@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 #include "sim/render/road_lod.h"
 
@@ -78,6 +79,73 @@ TEST(RoadLod, GridKeepsBoundaryRowsWholeAndCoversTheStripOnce) {
   Mesh skip = Strip(6, 3);
   skip.indices.insert(skip.indices.end(), {0, 1, 6});
   EXPECT_TRUE(ThinGrid(skip, 2.0, 1).indices.empty());
+}
+
+// nx x ny flat cells of 10 m as sim/road's ground: rows of equal y, cells a b d, a d c.
+Mesh Ground(int nx, int ny) {
+  Mesh g;
+  g.material = 2;
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      g.positions.emplace_back(10.f * i - 35.f, 10.f * j + 5.f, -0.15f);
+      g.normals.emplace_back(0.f, 0.f, 1.f);
+      g.uvs.emplace_back(10.f * i - 35.f, 10.f * j + 5.f);
+    }
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const uint32_t a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+      g.indices.insert(g.indices.end(), {a, b, d, a, d, c});
+    }
+  }
+  return g;
+}
+
+double UpArea(const Mesh& m) {  // sum of signed areas seen from above; every one must be > 0
+  double area = 0.0;
+  for (size_t i = 0; i < m.indices.size(); i += 3) {
+    const Eigen::Vector3f& p0 = m.positions[m.indices[i]];
+    const Eigen::Vector3f z =
+        (m.positions[m.indices[i + 1]] - p0).cross(m.positions[m.indices[i + 2]] - p0);
+    EXPECT_GT(z.z(), 0.f);
+    area += 0.5 * z.z();
+  }
+  return area;
+}
+
+TEST(RoadLod, GroundChunksAreFansFarAwayWithTheFineBoundary) {
+  SceneGeometry scene;
+  scene.meshes = {Ground(20, 12)};
+  ASSERT_TRUE(SplitGround(2, 8, 2, &scene));
+  ASSERT_EQ(scene.meshes.size(), size_t(2 * 3 * 2));  // 3 x 2 chunks (8, 8, 4 by 8, 4)
+  double fine_area = 0.0, coarse_area = 0.0;
+  for (size_t k = 0; k < scene.meshes.size(); k += 2) {
+    const Mesh& fine = scene.meshes[k];
+    const Mesh& coarse = scene.meshes[k + 1];
+    EXPECT_EQ(fine.lod_group, coarse.lod_group);
+    EXPECT_EQ(fine.lod_level, 0);
+    EXPECT_EQ(fine.lod_count, 2);
+    EXPECT_EQ(coarse.lod_level, 2);
+    const double a = UpArea(fine);
+    EXPECT_NEAR(UpArea(coarse), a, 1e-2);
+    fine_area += a;
+    coarse_area += a;
+    // Every fine boundary vertex is a coarse vertex (no T-junctions between levels).
+    Eigen::Vector3f lo = fine.positions.front(), hi = fine.positions.back();
+    size_t on_boundary = 0;
+    for (const Eigen::Vector3f& p : fine.positions) {
+      if (p.x() != lo.x() && p.x() != hi.x() && p.y() != lo.y() && p.y() != hi.y()) continue;
+      ++on_boundary;
+      EXPECT_NE(std::find(coarse.positions.begin(), coarse.positions.end(), p),
+                coarse.positions.end());
+    }
+    EXPECT_EQ(coarse.positions.size(), on_boundary + 1);  // plus the centre
+  }
+  EXPECT_NEAR(fine_area, 200.0 * 120.0, 1e-1);
+  SceneGeometry not_a_grid;
+  not_a_grid.meshes = {Strip(4, 3)};
+  not_a_grid.meshes[0].material = 2;
+  EXPECT_FALSE(SplitGround(2, 8, 2, &not_a_grid));
 }
 
 TEST(RoadLod, RefusesMeshesThatAreNotStrips) {
