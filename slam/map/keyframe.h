@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "slam/map/frame.h"
@@ -82,6 +83,11 @@ class KeyFrame {
   std::vector<cv::KeyPoint> keypoints, keypoints_un;
   cv::Mat descriptors;
   FeatureGrid grid;
+
+  // AB mode (Flow.triangulate): KLT correspondences to an earlier keyframe, pairs (keypoint
+  // here, keypoint in flow_link_kf), written by tracking before mapping receives the keyframe.
+  KeyFrame* flow_link_kf = nullptr;
+  std::vector<std::pair<int, int>> flow_links;
 
   // Scratch fields (written under the map mutex by the stage named).
   EntityId track_reference_for_frame = 0;             // tracking: local keyframes

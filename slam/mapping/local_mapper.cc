@@ -115,8 +115,12 @@ void LocalMapper::MapPointCulling(KeyFrame* kf, MappingStats* stats) {
 
 void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abort,
                                      MappingStats* stats) {
-  const std::vector<KeyFrame*> neighbours =
-      kf->GetBestCovisibles(options_.triangulation_neighbours);
+  std::vector<KeyFrame*> neighbours = kf->GetBestCovisibles(options_.triangulation_neighbours);
+  // The keyframe that tracking linked by KLT (AB mode) is triangulated against even when it is
+  // not among the best covisibles.
+  KeyFrame* linked = kf->flow_links.empty() ? nullptr : kf->flow_link_kf;
+  if (linked && std::find(neighbours.begin(), neighbours.end(), linked) == neighbours.end())
+    neighbours.push_back(linked);
   const OrbMatcher matcher(0.6, false);
   std::vector<std::pair<int, int>> matches;
   const ScalePyramid& pyr = *kf->pyramid;
@@ -131,6 +135,8 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
   // parallax of the triangulation check below, which bounds the distance along each ray.
   const std::optional<KeyFrame::DepthRange> scene = kf->ComputeSceneDepthRange();
   constexpr double kMaxCosParallax = 0.9998;
+  int n_matches = 0;
+  const int new_before = stats->new_points;
   for (size_t n = 0; n < neighbours.size(); ++n) {
     if (n > 0 && Aborted(abort)) return;
     KeyFrame* kf2 = neighbours[n];
@@ -149,6 +155,9 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
       }
     }
     matcher.SearchForTriangulation(kf, kf2, FundamentalBetween(kf, kf2), limits, &matches);
+    // KLT correspondences after the ORB ones: a keypoint the ORB search matched keeps that match.
+    if (kf2 == linked) matches.insert(matches.end(), kf->flow_links.begin(), kf->flow_links.end());
+    n_matches += static_cast<int>(matches.size());
     const Eigen::Matrix<double, 3, 4> p2 = k * kf2->cam_from_world().ToMatrix3x4();
     const Eigen::Matrix3d rwc2 = kf2->world_from_cam().RotationMatrix();
     for (const auto& [i1, i2] : matches) {
@@ -189,6 +198,9 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
       ++stats->new_points;
     }
   }
+  spdlog::debug("keyframe {}: {} neighbours, {} triangulation matches ({} by flow), {} new points",
+                kf->id(), neighbours.size(), n_matches, kf->flow_links.size(),
+                stats->new_points - new_before);
 }
 
 void LocalMapper::SearchInNeighbors(KeyFrame* kf, MappingStats* stats) {

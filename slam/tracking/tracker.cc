@@ -27,6 +27,9 @@ void TrackingOptions::Check() const {
           "Flow.gateMin: expected an integer >= 0, got " + std::to_string(flow_gate_min));
   Require(flow_max_chain >= 0 && flow_max_chain <= 1000,
           "Flow.maxChain: expected an integer in [0, 1000], got " + std::to_string(flow_max_chain));
+  Require(flow_seed_budget >= 0 && flow_seed_budget <= 10000,
+          "Flow.seedBudget: expected an integer in [0, 10000], got " +
+              std::to_string(flow_seed_budget));
 }
 
 Tracker::Tracker(const TrackingOptions& options, const PinholeCamera& camera, Atlas* atlas,
@@ -423,12 +426,18 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
   }
   if (ok) {
     last_known_center_ = frame->CameraCenter();
-    if (NeedNewKeyFrame(*frame)) out->new_keyframes.push_back(CreateNewKeyFrame(frame));
+    AdvanceSeeds(*frame);
+    if (NeedNewKeyFrame(*frame)) {
+      KeyFrame* kf = CreateNewKeyFrame(frame);
+      LinkAndPlantSeeds(*frame, kf);
+      out->new_keyframes.push_back(kf);
+    }
     for (int i = 0; i < frame->N(); ++i) {
       if (frame->map_points[i] && frame->outlier[i]) frame->map_points[i] = nullptr;
     }
   } else {
     frame->cam_from_world.reset();
+    seeds_.clear();
   }
   out->state = !ok ? "lost" : (relocalized ? "relocalized" : "ok");
   Record(*frame, ok);

@@ -53,7 +53,13 @@ struct TrackingOptions {
   double flow_gate_ratio = 0.5;  // Flow.gateRatio
   int flow_gate_min = 30;        // Flow.gateMin
   int flow_calm_min = 100;       // Flow.calmMin: ORB matches that count as calm while active
-  void Check() const;            // throws InputError naming the key
+  // Flow.triangulate: while the flow path is active, a keyframe's keypoints that have no map
+  // point are tracked by KLT frame to frame up to the next keyframe, where the tracks that end on
+  // a keypoint with an agreeing descriptor become correspondences for the local mapper to
+  // triangulate (besides its epipolar ORB search, whose descriptors blur apart under shake).
+  bool flow_triangulate = true;
+  int flow_seed_budget = 300;  // Flow.seedBudget: tracks started per keyframe
+  void Check() const;          // throws InputError naming the key
 };
 
 enum class TrackState { kNotInitialized, kOk, kRecentlyLost, kLost };
@@ -142,6 +148,11 @@ class Tracker {
   bool TrackWithFlowOnDemand(Frame* frame, TrackOutput* out);
   bool OrbHealthy(int n_orb_matches, int n_features) const;
   int NumFlowCandidates() const;
+  // Flow.triangulate: carries the seeds from the last frame into `frame` (tracked, pose set).
+  void AdvanceSeeds(const Frame& frame);
+  // At a new keyframe: the seeds that end on its keypoints become kf->flow_links, then new seeds
+  // start from its keypoints without map points (only while the flow path is active).
+  void LinkAndPlantSeeds(const Frame& frame, KeyFrame* kf);
 
   TrackingOptions options_;
   PinholeCamera camera_;
@@ -162,6 +173,16 @@ class Tracker {
   int flow_calm_ = 0;         // healthy frames in a row while active
   int last_orb_matches_ = 0;  // ORB projection matches of the previous frame (either path)
   int last_n_features_ = 0;   // keypoints of the previous frame (the init extractor has 5x)
+  // Flow.triangulate seeds: keypoint of seed_kf_ and its tracked position (measured pixels) in
+  // the frame seeds_frame_; snapped = the keypoint of that frame the track ended on, or -1.
+  struct FlowSeed {
+    int kf_index;
+    cv::Point2f uv;
+    int snapped;
+  };
+  KeyFrame* seed_kf_ = nullptr;
+  std::vector<FlowSeed> seeds_;
+  EntityId seeds_frame_ = 0;
 
   TrackState state_ = TrackState::kNotInitialized;
   EntityId next_frame_id_ = 1;

@@ -1,0 +1,126 @@
+// Triangulation from KLT links (Flow.triangulate, AB mode): two keyframes whose descriptors of the
+// new points have blurred apart beyond TH_LOW give the epipolar ORB search nothing; the links
+// tracking hands over give exactly the true points, and a link between two different points is
+// refused by the reprojection check.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "slam/map/map.h"
+#include "slam/mapping/local_mapper.h"
+
+namespace abslam {
+namespace {
+
+const PinholeCamera kCam = PinholeCamera::FromHfov(640, 480, 90);
+
+cv::Mat RandomDescriptor(std::mt19937* rng) {
+  cv::Mat d(1, 32, CV_8U);
+  for (int b = 0; b < 32; ++b) d.at<uint8_t>(b) = static_cast<uint8_t>((*rng)());
+  return d;
+}
+
+// The descriptor with its first `bits` bits flipped.
+cv::Mat Flip(const cv::Mat& d, int bits) {
+  cv::Mat out = d.clone();
+  for (int k = 0; k < bits; ++k) out.at<uint8_t>(k / 8) ^= static_cast<uint8_t>(1 << (k % 8));
+  return out;
+}
+
+KeyFrame* MakeKeyFrame(Map* map, EntityId id, const Rigid3d& cam_from_world,
+                       const std::vector<Eigen::Vector3d>& points, const cv::Mat& descriptors) {
+  std::vector<cv::KeyPoint> kps;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector2d uv = kCam.ProjectUnchecked(cam_from_world * p);
+    kps.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.f, 0.f,
+                     1.f, 0);
+  }
+  Frame f(id, 0, kps, descriptors, kCam, ScalePyramid::Make(8, 1.2), ImageBounds::Of(kCam));
+  f.cam_from_world = cam_from_world;
+  return map->CreateKeyFrame(f);
+}
+
+constexpr int kShared = 30;  // points already in the map, seen by both keyframes
+constexpr int kNew = 120;    // points seen by both, not yet triangulated
+
+struct Scene {
+  Map map{0};
+  KeyFrame* kf1 = nullptr;
+  KeyFrame* kf2 = nullptr;
+  std::vector<Eigen::Vector3d> points;  // keypoint i of both keyframes sees points[i]
+};
+
+// kf1 at the origin, kf2 1.5 m to the right and 0.5 m ahead, both looking along +z; points at
+// 5-25 m. The new points' descriptors differ by 70 bits between the two keyframes (> TH_LOW).
+void MakeScene(Scene* s) {
+  std::mt19937 rng(11);
+  const Rigid3d pose2(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-1.5, 0, -0.5));
+  std::uniform_real_distribution<double> ux(-6, 6), uz(5, 25);
+  cv::Mat desc1, desc2;
+  while (static_cast<int>(s->points.size()) < kShared + kNew) {
+    const Eigen::Vector3d p(ux(rng), 0.5 * ux(rng), uz(rng));
+    if (!kCam.InImage(kCam.ProjectUnchecked(p), 20) ||
+        !kCam.InImage(kCam.ProjectUnchecked(pose2 * p), 20)) {
+      continue;
+    }
+    const cv::Mat d = RandomDescriptor(&rng);
+    desc1.push_back(d);
+    desc2.push_back(static_cast<int>(s->points.size()) < kShared ? d : Flip(d, 70));
+    s->points.push_back(p);
+  }
+  s->kf1 = MakeKeyFrame(&s->map, 1, Rigid3d(), s->points, desc1);
+  s->kf2 = MakeKeyFrame(&s->map, 2, pose2, s->points, desc2);
+  for (int i = 0; i < kShared; ++i) {
+    MapPoint* p = s->map.CreateMapPoint(s->points[i], s->kf1);
+    p->AddObservation(s->kf1, i);
+    s->kf1->SetMapPoint(i, p);
+    p->ComputeDistinctiveDescriptor();
+    p->UpdateNormalAndDepth();
+    s->kf2->SetMapPoint(i, p);  // as tracking leaves it: matched, observation added by mapping
+  }
+  s->kf1->UpdateConnections();
+}
+
+int NewPointsIn(const KeyFrame* kf) {
+  int n = 0;
+  for (int i = kShared; i < kf->N(); ++i) n += kf->MapPointAt(i) ? 1 : 0;
+  return n;
+}
+
+TEST(FlowLinks, BlurredDescriptorsLeaveTheOrbSearchNothing) {
+  Scene s;
+  MakeScene(&s);
+  LocalMapper mapper;
+  const MappingStats stats = mapper.ProcessKeyFrame(s.kf2);
+  EXPECT_EQ(stats.new_points, 0);
+  EXPECT_EQ(NewPointsIn(s.kf2), 0);
+}
+
+TEST(FlowLinks, LinksTriangulateTheTruePointsAndRefuseAWrongOne) {
+  Scene s;
+  MakeScene(&s);
+  for (int i = kShared; i < kShared + kNew - 2; ++i) s.kf2->flow_links.emplace_back(i, i);
+  // The last two keypoints linked crosswise: two different points, far apart in the image.
+  const int a = kShared + kNew - 2, b = kShared + kNew - 1;
+  ASSERT_GT((s.kf2->keypoints[a].pt - s.kf2->keypoints[b].pt)
+                .dot(s.kf2->keypoints[a].pt - s.kf2->keypoints[b].pt),
+            100.0f * 100.0f);
+  s.kf2->flow_links.emplace_back(a, b);
+  s.kf2->flow_links.emplace_back(b, a);
+  s.kf2->flow_link_kf = s.kf1;
+  LocalMapper mapper;
+  mapper.ProcessKeyFrame(s.kf2);
+  EXPECT_EQ(NewPointsIn(s.kf2), kNew - 2);
+  for (int i = kShared; i < kShared + kNew - 2; ++i) {
+    const MapPoint* p = s.kf2->MapPointAt(i);
+    ASSERT_NE(p, nullptr) << i;
+    EXPECT_EQ(s.kf1->MapPointAt(i), p);
+    // Keypoints are floats: 1e-5 px of rounding at 5-25 m.
+    EXPECT_LT((p->position() - s.points[i]).norm(), 1e-5 * s.points[i].norm()) << i;
+  }
+  EXPECT_EQ(s.kf2->MapPointAt(a), nullptr);
+  EXPECT_EQ(s.kf2->MapPointAt(b), nullptr);
+}
+
+}  // namespace
+}  // namespace abslam
