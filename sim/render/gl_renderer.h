@@ -17,6 +17,8 @@
 
 namespace abslam::sim {
 
+struct PreparedScene;  // internal (gl_renderer_impl.h)
+
 // Clip-from-camera matrix for an OpenCV pinhole: window = (u + 0.5, v + 0.5), w = z.
 Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m, double far_m);
 
@@ -41,6 +43,10 @@ class GlRenderer {
 
   // Uploads geometry, materials and textures once (merged by material into one buffer).
   void Upload(const SceneGeometry& scene);
+  // The same in two halves: Prepare (no GL, any thread) once for every renderer of a scene,
+  // then Upload of the result on each.
+  static std::shared_ptr<const PreparedScene> Prepare(const SceneGeometry& scene, bool grey);
+  void Upload(const PreparedScene& prepared);
   void SetAppearance(const Appearance& appearance);
   // Street lamps: the renderer uses the few nearest to each sub-frame's camera.
   void SetLamps(const std::vector<PointLight>& lamps);

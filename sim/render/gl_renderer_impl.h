@@ -64,6 +64,18 @@ constexpr float kSkyDipDeg = 3.f;  // the sky pass covers rays at most this far 
 
 }  // namespace render_detail
 
+// The CPU half of an upload (GlRenderer::Prepare), shared by renderers of one scene.
+struct PreparedScene {
+  std::vector<Material> materials;
+  std::vector<gl::PreparedTexture> textures;
+  std::vector<float> vertices;    // position, normal, uv per vertex
+  std::vector<uint32_t> indices;  // grouped as the batches
+  std::vector<render_detail::Batch> batches;
+  std::vector<Eigen::Vector3f> group_lo, group_hi;  // LOD groups: bounding box of level 0
+  std::vector<float> lod_distance_m;
+  int triangle_count = 0;  // at level 0
+};
+
 // The draw passes name these unqualified; only this module's two sources include the header.
 using namespace render_detail;  // NOLINT(google-build-using-namespace)
 
@@ -142,10 +154,6 @@ struct GlRenderer::Impl {
     glDeleteVertexArrays(1, &particle_vao);
     glDeleteTextures(1, &noise_tex);
     if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-  }
-
-  void UploadTextures(const std::vector<Texture>& texs) {
-    for (const Texture& t : texs) textures.push_back(gl::UploadTexture(t, grey));
   }
 
   void UploadParticles() {

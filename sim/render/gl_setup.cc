@@ -98,7 +98,8 @@ GLuint MakeNoiseTexture() {
 
 namespace {
 
-void UploadGreyTexture(const Texture& t) {
+// Grey texels: sqrt of linear luminance in 8 bits, and the alpha when any texel is see-through.
+PreparedTexture PrepareGrey(const Texture& t) {
   static const std::array<float, 256> lut = [] {
     std::array<float, 256> v{};
     for (int i = 0; i < 256; ++i) {
@@ -110,35 +111,69 @@ void UploadGreyTexture(const Texture& t) {
   const size_t n = static_cast<size_t>(t.width) * t.height;
   bool has_alpha = false;
   for (size_t i = 0; i < n && !has_alpha; ++i) has_alpha = t.rgba[4 * i + 3] < 255;
-  std::vector<uint8_t> data(n * (has_alpha ? 2 : 1));
+  const int ch = has_alpha ? 2 : 1;
+  PreparedTexture out;
+  out.width = t.width;
+  out.height = t.height;
+  out.internal_format = has_alpha ? GL_RG8 : GL_R8;
+  out.format = has_alpha ? GL_RG : GL_RED;
+  std::vector<uint8_t> data(n * ch);
   for (size_t i = 0; i < n; ++i) {
     const uint8_t* p = &t.rgba[4 * i];
     const float y = 0.2126f * lut[p[0]] + 0.7152f * lut[p[1]] + 0.0722f * lut[p[2]];
-    const uint8_t v = static_cast<uint8_t>(std::lround(std::sqrt(y) * 255.f));
-    if (has_alpha) {
-      data[2 * i] = v;
-      data[2 * i + 1] = p[3];
-    } else {
-      data[i] = v;
-    }
+    data[ch * i] = static_cast<uint8_t>(std::lround(std::sqrt(y) * 255.f));
+    if (has_alpha) data[2 * i + 1] = p[3];
   }
-  glTexImage2D(GL_TEXTURE_2D, 0, has_alpha ? GL_RG8 : GL_R8, t.width, t.height, 0,
-               has_alpha ? GL_RG : GL_RED, GL_UNSIGNED_BYTE, data.data());
+  out.levels.push_back(std::move(data));
+  // Mipmaps: each texel the rounded mean of the (up to) 2 x 2 texels above it.
+  for (int w = t.width, h = t.height; w > 1 || h > 1;) {
+    const int nw = std::max(1, w / 2), nh = std::max(1, h / 2);
+    const std::vector<uint8_t>& src = out.levels.back();
+    std::vector<uint8_t> dst(static_cast<size_t>(nw) * nh * ch);
+    for (int y = 0; y < nh; ++y) {
+      const int y0 = std::min(2 * y, h - 1), y1 = std::min(2 * y + 1, h - 1);
+      for (int x = 0; x < nw; ++x) {
+        const int x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
+        for (int c = 0; c < ch; ++c) {
+          const int sum = src[(size_t(y0) * w + x0) * ch + c] +
+                          src[(size_t(y0) * w + x1) * ch + c] +
+                          src[(size_t(y1) * w + x0) * ch + c] + src[(size_t(y1) * w + x1) * ch + c];
+          dst[(size_t(y) * nw + x) * ch + c] = static_cast<uint8_t>((sum + 2) / 4);
+        }
+      }
+    }
+    out.levels.push_back(std::move(dst));
+    w = nw;
+    h = nh;
+  }
+  return out;
 }
 
 }  // namespace
 
-GLuint UploadTexture(const Texture& t, bool grey) {
+PreparedTexture PrepareTexture(const Texture& t, bool grey) {
+  if (grey) return PrepareGrey(t);
+  PreparedTexture out;
+  out.width = t.width;
+  out.height = t.height;
+  out.internal_format = GL_SRGB8_ALPHA8;
+  out.format = GL_RGBA;
+  out.levels.push_back(t.rgba);
+  return out;
+}
+
+GLuint UploadTexture(const PreparedTexture& t) {
   GLuint id = 0;
   glGenTextures(1, &id);
   glBindTexture(GL_TEXTURE_2D, id);
-  if (grey) {
-    UploadGreyTexture(t);
-  } else {
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, t.width, t.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 t.rgba.data());
+  for (size_t l = 0, w = size_t(t.width), h = size_t(t.height); l < t.levels.size(); ++l) {
+    glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(l), static_cast<GLint>(t.internal_format),
+                 static_cast<GLsizei>(w), static_cast<GLsizei>(h), 0, t.format, GL_UNSIGNED_BYTE,
+                 t.levels[l].data());
+    w = std::max<size_t>(1, w / 2);
+    h = std::max<size_t>(1, h / 2);
   }
-  glGenerateMipmap(GL_TEXTURE_2D);
+  if (t.levels.size() == 1) glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);

@@ -3,8 +3,10 @@
 // passes live in gl_renderer.cc. Needs a current GL context (gl_context.h).
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "sim/render/gl_util.h"
 #include "sim/render/render_types.h"
@@ -58,8 +60,18 @@ struct Targets {
 // The sensor's standard normal table (sensor_encode.h) as an RG8 snorm texture.
 GLuint MakeNoiseTexture();
 
-// A mipmapped, repeating scene texture. Grey: sqrt of linear luminance in 8 bits (the shader
-// squares it) plus alpha when the texture has any; colour: sRGB8 alpha.
-GLuint UploadTexture(const Texture& texture, bool grey);
+// A scene texture ready for upload, made without GL (so once for every renderer). Grey: sqrt of
+// linear luminance in 8 bits (the shader squares it) plus alpha when the texture has any, with
+// its mipmap chain (2 x 2 box averages of the stored values); colour: sRGB8 alpha, level 0
+// only (GL makes the mipmaps).
+struct PreparedTexture {
+  int width = 0, height = 0;
+  GLenum internal_format = 0, format = 0;
+  std::vector<std::vector<uint8_t>> levels;
+};
+PreparedTexture PrepareTexture(const Texture& texture, bool grey);
+
+// A mipmapped, repeating scene texture.
+GLuint UploadTexture(const PreparedTexture& texture);
 
 }  // namespace abslam::sim::gl

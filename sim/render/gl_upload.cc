@@ -1,20 +1,21 @@
 // Scene upload of the renderer: meshes sorted into draw batches (material rank, closed-surface
 // culling, 32 m cells for frustum and distance culling, LOD groups), vertex and index buffers.
+// Prepare does the CPU part once (shared by the render lanes), Upload the GL part.
 #include "sim/render/gl_renderer.h"
 
 #include "sim/render/gl_renderer_impl.h"
 
 namespace abslam::sim {
 
-void GlRenderer::Upload(const SceneGeometry& scene) {
-  Impl& d = *impl_;
-  d.context.MakeCurrent();
+std::shared_ptr<const PreparedScene> GlRenderer::Prepare(const SceneGeometry& scene, bool grey) {
+  auto prepared = std::make_shared<PreparedScene>();
+  PreparedScene& d = *prepared;
   d.materials = scene.materials;
   if (d.materials.empty()) d.materials.emplace_back();
-  d.UploadTextures(scene.textures);
+  for (const Texture& t : scene.textures) d.textures.push_back(gl::PrepareTexture(t, grey));
   // One vertex buffer; triangles grouped by (material, cell of kCellM x kCellM metres) so that
   // every sub-frame draws one glMultiDrawElements per material over the visible cells only.
-  std::vector<float> vertices;
+  std::vector<float>& vertices = d.vertices;
   struct Tri {
     int material;
     int64_t cell;
@@ -74,7 +75,7 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
     if (a.cell != b.cell) return a.cell < b.cell;
     return a.lod_group != b.lod_group ? a.lod_group < b.lod_group : a.lod_level < b.lod_level;
   });
-  std::vector<uint32_t> indices;
+  std::vector<uint32_t>& indices = d.indices;
   indices.reserve(tris.size() * 3);
   d.batches.clear();
   for (const Tri& t : tris) {
@@ -104,19 +105,36 @@ void GlRenderer::Upload(const SceneGeometry& scene) {
     }
     b.count += 3;
   }
-  triangle_count_ = static_cast<int>(
+  d.triangle_count = static_cast<int>(
       std::count_if(tris.begin(), tris.end(), [](const Tri& t) { return t.lod_level == 0; }));
   int groups = 0;
   for (const Batch& b : d.batches) groups = std::max(groups, b.lod_group + 1);
   d.group_lo.assign(groups, Eigen::Vector3f::Constant(1e30f));
   d.group_hi.assign(groups, Eigen::Vector3f::Constant(-1e30f));
-  d.group_level.assign(groups, 0);
   for (const Batch& b : d.batches) {
     if (b.lod_group < 0 || b.lod_level != 0) continue;
     d.group_lo[b.lod_group] = d.group_lo[b.lod_group].cwiseMin(b.lo);
     d.group_hi[b.lod_group] = d.group_hi[b.lod_group].cwiseMax(b.hi);
   }
   d.lod_distance_m = scene.lod_distance_m;
+  return prepared;
+}
+
+void GlRenderer::Upload(const SceneGeometry& scene) { Upload(*Prepare(scene, impl_->grey)); }
+
+void GlRenderer::Upload(const PreparedScene& p) {
+  Impl& d = *impl_;
+  d.context.MakeCurrent();
+  d.materials = p.materials;
+  for (const gl::PreparedTexture& t : p.textures) d.textures.push_back(gl::UploadTexture(t));
+  d.batches = p.batches;
+  d.group_lo = p.group_lo;
+  d.group_hi = p.group_hi;
+  d.group_level.assign(p.group_lo.size(), 0);
+  d.lod_distance_m = p.lod_distance_m;
+  triangle_count_ = p.triangle_count;
+  const std::vector<float>& vertices = p.vertices;
+  const std::vector<uint32_t>& indices = p.indices;
   if (d.vao == 0) {
     glGenVertexArrays(1, &d.vao);
     glGenBuffers(1, &d.vbo);

@@ -151,7 +151,7 @@ struct SceneRenderer::Impl {
   // calls; pipelined exposures alternate between the lanes. Lane 1 is made on the first
   // SubmitExposure, from the scene kept until then.
   std::unique_ptr<RenderLane> lanes[2];
-  std::shared_ptr<const SceneGeometry> scene;
+  std::shared_ptr<const PreparedScene> scene;  // GlRenderer::Prepare of the scene
   int next_lane = 0;
   float ae_gain = -1.f;  // auto exposure state, < 0 before the first frame
   struct Queued {
@@ -167,7 +167,7 @@ struct SceneRenderer::Impl {
     return std::make_unique<RenderLane>(
         [camera = o.camera, grey = o.grey, scene = scene, appearance = appearance, lamps = lamps] {
           auto gl = std::make_unique<GlRenderer>(camera, grey);
-          gl->Upload(*scene);
+          gl->Upload(*scene);  // prepared once for both lanes
           gl->SetAppearance(appearance);
           if (appearance.street_lamps) gl->SetLamps(lamps);
           return gl;
@@ -196,7 +196,7 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
   AppendGeometry(options_.extra_geometry, scene);
   const size_t textures = scene.textures.size();
   d.lamps = std::move(lamps);
-  d.scene = std::make_shared<const SceneGeometry>(std::move(scene));
+  d.scene = GlRenderer::Prepare(scene, options_.grey);
   d.lanes[0] = d.MakeLane(options_);
   const int triangles = d.OnLane0<int>([](GlRenderer& gl) { return gl.triangle_count(); });
   spdlog::info("render: scene '{}' ({} / {}), {} triangles, {} textures", options_.scene,
