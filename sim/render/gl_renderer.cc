@@ -82,7 +82,7 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
     glDisable(GL_BLEND);
     Program& prog =
         cpu_sensor ? programs.accum : programs.resolve;  // linear copy, or the GLSL sensor
-    glUseProgram(prog.id);
+    prog.Use();
     glUniform1i(prog.u["u_src"], 0);
     if (cpu_sensor) {
       glUniform1f(prog.u["u_weight"], 1.0f);

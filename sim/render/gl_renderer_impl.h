@@ -307,7 +307,7 @@ struct GlRenderer::Impl {
         const Material& m = materials[material];
         if (!depth_only && m.alpha_test != (pass == 1)) continue;
         if (!used) {
-          glUseProgram(prog.id);
+          prog.Use();
           glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
           if (depth_only) {
             SetVec3(u["u_cam_pos"], cam_pos);
@@ -353,7 +353,7 @@ struct GlRenderer::Impl {
   void DrawSky(const Rigid3d& world_from_cam, bool fused) {
     const Lighting& l = appearance.lighting;
     Program& p = programs.sky[fused];
-    glUseProgram(p.id);
+    p.Use();
     Uniforms& u = p.u;
     SetFullscreen(u, world_from_cam);
     SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
@@ -391,7 +391,7 @@ struct GlRenderer::Impl {
     const bool rain = appearance.particles == ParticleKind::kRain;
     const Lighting& l = appearance.lighting;
     Program& p = programs.particle[fused];
-    glUseProgram(p.id);
+    p.Use();
     Uniforms& u = p.u;
     glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
     SetVec3(u["u_cam_pos"], world_from_cam.translation.cast<float>());
@@ -459,7 +459,7 @@ struct GlRenderer::Impl {
       glDisable(GL_DEPTH_TEST);
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE);
-      glUseProgram(programs.accum.id);
+      programs.accum.Use();
       glUniform1f(programs.accum.u["u_weight"], weight);
       glUniform1i(programs.accum.u["u_src"], 0);
       glActiveTexture(GL_TEXTURE0);
@@ -484,7 +484,7 @@ struct GlRenderer::Impl {
     glDisable(GL_BLEND);
     const int count = std::min<int>(kMaxGather, static_cast<int>(poses.size()));
     Program& prog = programs.Gather(count, fused);
-    glUseProgram(prog.id);
+    prog.Use();
     Uniforms& u = prog.u;
     const Rigid3d mid_from_world = mid.Inverse();
     const size_t n = poses.size();

@@ -12,8 +12,20 @@ namespace abslam::sim::gl {
 
 void Program::Make(const std::string& defines, const char* vs, const char* fs) {
   if (id) glDeleteProgram(id);
-  id = Link(defines, vs, fs);
-  u = Uniforms(id);
+  id = 0;
+  u = Uniforms();
+  defines_ = defines;
+  vs_ = vs;
+  fs_ = fs;
+}
+
+GLuint Program::Use() {
+  if (id == 0) {
+    id = Link(defines_, vs_, fs_);
+    u = Uniforms(id);
+  }
+  glUseProgram(id);
+  return id;
 }
 
 Programs::Programs(bool grey) : base(grey ? "#define GREY 1\n" : "") {

@@ -13,10 +13,18 @@
 
 namespace abslam::sim::gl {
 
+// A shader program compiled and linked on first use (most variants are never drawn with in a
+// run, and each costs the GLSL compiler milliseconds per render lane).
 struct Program {
-  GLuint id = 0;
-  Uniforms u;
+  GLuint id = 0;  // 0 until the first Use
+  Uniforms u;     // valid after Use
   void Make(const std::string& defines, const char* vs, const char* fs);
+  GLuint Use();  // compiles if needed, glUseProgram, returns id
+
+ private:
+  std::string defines_;
+  const char* vs_ = nullptr;
+  const char* fs_ = nullptr;
 };
 
 // Every shader variant the renderer draws with (defines: gl_shaders.h). Scene, sky and
