@@ -13,7 +13,7 @@ assets:
   office_1: office_1.obj
   tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
   tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
-  lamp: lamp.obj
+  lamp: [lamp.obj, lamp_far.obj]
 rows:
   - {assets: [lawn], side: both, offset_m: 2.2, spacing_m: 10.2, probability: 0.9}
   - {assets: [hedge], side: both, offset_m: 0.6, spacing_m: 4.3, probability: 0.65}

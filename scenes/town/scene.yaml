@@ -15,12 +15,12 @@ assets:
   car_3: [car_3.obj, car_3_mid.obj, car_3_far.obj]
   tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
   tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
-  sign_0: sign_pole_0.obj
-  sign_1: sign_pole_1.obj
-  sign_2: sign_pole_2.obj
-  sign_3: sign_pole_3.obj
-  lamp: lamp.obj
-  bollard: bollard.obj
+  sign_0: [sign_pole_0.obj, sign_pole_0_far.obj]
+  sign_1: [sign_pole_1.obj, sign_pole_1_far.obj]
+  sign_2: [sign_pole_2.obj, sign_pole_2_far.obj]
+  sign_3: [sign_pole_3.obj, sign_pole_3_far.obj]
+  lamp: [lamp.obj, lamp_far.obj]
+  bollard: [bollard.obj, bollard_far.obj]
 rows:
   - {assets: [building_0, building_1, building_2, building_3], side: both, offset_m: 5.5, spacing_m: 14.5, probability: 0.95}
   - {assets: [car_0, car_1, car_2, car_3], side: both, offset_m: 1.4, spacing_m: 8.5, jitter_m: 1.5, probability: 0.5, yaw_jitter_deg: 3}

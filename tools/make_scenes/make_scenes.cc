@@ -159,31 +159,32 @@ void Tree(const fs::path& dir, int k, bool far) {
   m.Write(dir, "tree_" + std::to_string(k) + (far ? "_far" : ""));
 }
 
-void SignPole(const fs::path& dir, int k) {
+// Poles: far (the level beyond 20 m, where a pole is 1-3 px wide) with 3- or 4-sided shafts.
+void SignPole(const fs::path& dir, int k, bool far) {
   MeshWriter m;
   const int metal = m.AddMaterial({"metal", "metal.png"});
   const int plate = m.AddMaterial({"sign_plate", "traffic_signs.png"});
-  m.Cylinder(metal, {0, 0, 0}, 'z', 0.04f, 2.7f, 6, 1.f);
+  m.Cylinder(metal, {0, 0, 0}, 'z', 0.04f, 2.7f, far ? 3 : 6, 1.f);
   FrontQuad(m, plate, -0.3f, 0.3f, 2.05f, 2.65f, 0.05f, {k * 0.25f, 0}, {k * 0.25f + 0.25f, 1});
-  m.Write(dir, "sign_pole_" + std::to_string(k));
+  m.Write(dir, "sign_pole_" + std::to_string(k) + (far ? "_far" : ""));
 }
 
-void Lamp(const fs::path& dir, const std::string& name, float height) {
+void Lamp(const fs::path& dir, const std::string& name, float height, bool far) {
   MeshWriter m;
   const int metal = m.AddMaterial({"metal", "metal.png", {0.5f, 0.55f, 0.6f}});
   const int head = m.AddMaterial({"lamp", "", {0.9f, 0.9f, 0.85f}});
-  m.Cylinder(metal, {0, 0, 0}, 'z', 0.08f, height, 8, 1.f);
+  m.Cylinder(metal, {0, 0, 0}, 'z', 0.08f, height, far ? 4 : 8, 1.f);
   m.Box(metal, {-0.05f, 0, height - 0.2f}, {0.05f, 1.3f, height - 0.1f}, 1.f);
   m.Box(head, {-0.15f, 0.95f, height - 0.35f}, {0.15f, 1.45f, height - 0.2f}, 0.f, true);
-  m.Write(dir, name);
+  m.Write(dir, name + (far ? "_far" : ""));
 }
 
-void Bollard(const fs::path& dir) {
+void Bollard(const fs::path& dir, bool far) {
   MeshWriter m;
   const int metal = m.AddMaterial({"metal", "metal.png", {0.35f, 0.35f, 0.4f}});
-  m.Cylinder(metal, {0, 0, 0}, 'z', 0.1f, 0.9f, 8, 0.5f);
+  m.Cylinder(metal, {0, 0, 0}, 'z', 0.1f, 0.9f, far ? 4 : 8, 0.5f);
   m.Box(metal, {-0.12f, -0.12f, 0.9f}, {0.12f, 0.12f, 0.95f}, 0.5f);
-  m.Write(dir, "bollard");
+  m.Write(dir, far ? "bollard_far" : "bollard");
 }
 
 void SharedTextures(const fs::path& dir) {
@@ -210,9 +211,14 @@ void Town(const fs::path& dir) {
     Tree(dir, k, false);
     Tree(dir, k, true);
   }
-  for (int k = 0; k < 4; ++k) SignPole(dir, k);
-  Lamp(dir, "lamp", 6.f);
-  Bollard(dir);
+  for (int k = 0; k < 4; ++k) {
+    SignPole(dir, k, false);
+    SignPole(dir, k, true);
+  }
+  Lamp(dir, "lamp", 6.f, false);
+  Lamp(dir, "lamp", 6.f, true);
+  Bollard(dir, false);
+  Bollard(dir, true);
   WriteFileAtomic(
       dir / "scene.yaml",
       R"(# Scene "town": a street lined with buildings (facades, windows, doors, shop signs),
@@ -232,12 +238,12 @@ assets:
   car_3: [car_3.obj, car_3_mid.obj, car_3_far.obj]
   tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
   tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
-  sign_0: sign_pole_0.obj
-  sign_1: sign_pole_1.obj
-  sign_2: sign_pole_2.obj
-  sign_3: sign_pole_3.obj
-  lamp: lamp.obj
-  bollard: bollard.obj
+  sign_0: [sign_pole_0.obj, sign_pole_0_far.obj]
+  sign_1: [sign_pole_1.obj, sign_pole_1_far.obj]
+  sign_2: [sign_pole_2.obj, sign_pole_2_far.obj]
+  sign_3: [sign_pole_3.obj, sign_pole_3_far.obj]
+  lamp: [lamp.obj, lamp_far.obj]
+  bollard: [bollard.obj, bollard_far.obj]
 rows:
   - {assets: [building_0, building_1, building_2, building_3], side: both, offset_m: 5.5, spacing_m: 14.5, probability: 0.95}
   - {assets: [car_0, car_1, car_2, car_3], side: both, offset_m: 1.4, spacing_m: 8.5, jitter_m: 1.5, probability: 0.5, yaw_jitter_deg: 3}
@@ -322,7 +328,8 @@ void Campus(const fs::path& dir) {
     Tree(dir, k, false);
     Tree(dir, k, true);
   }
-  Lamp(dir, "lamp", 4.5f);
+  Lamp(dir, "lamp", 4.5f, false);
+  Lamp(dir, "lamp", 4.5f, true);
   WriteFileAtomic(
       dir / "scene.yaml",
       R"(# Scene "campus": paths for a ground robot with walls, hedges, benches, lawns, bike racks,
@@ -340,7 +347,7 @@ assets:
   office_1: office_1.obj
   tree_0: [tree_0.obj, tree_0.obj, tree_0_far.obj]
   tree_1: [tree_1.obj, tree_1.obj, tree_1_far.obj]
-  lamp: lamp.obj
+  lamp: [lamp.obj, lamp_far.obj]
 rows:
   - {assets: [lawn], side: both, offset_m: 2.2, spacing_m: 10.2, probability: 0.9}
   - {assets: [hedge], side: both, offset_m: 0.6, spacing_m: 4.3, probability: 0.65}
