@@ -263,7 +263,7 @@ int RunStress(const StressOptions& o) {
   const std::vector<Job> jobs =
       MakeStressJobs(input, amplitudes, modes, o.seeds, o.duration_s, o.exposure_ms);
   spdlog::info("stress: {} x {} amplitude(s) x {} seed(s) x {} mode(s) = {} job(s)", input.name,
-               amplitudes.size(), input.is_sequence ? o.seeds : 1, modes.size(), jobs.size());
+               amplitudes.size(), o.seeds, modes.size(), jobs.size());
   std::vector<Record> records = RunJobs(jobs, o.runner);
   for (auto& r : records) AssignStatus(nullptr, &r);
   ReportInfo info =

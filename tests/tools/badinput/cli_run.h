@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -137,10 +138,28 @@ inline std::set<std::string> Listing(const fs::path& dir) {
   return all;
 }
 
-// A fresh, empty folder under the system temp folder.
+// One folder per test process, /tmp/abslam-cli-<pid>/, removed when the process exits (also
+// after a failed assertion; set ABSLAM_KEEP_TEST_DIRS=1 to keep it for a look). A crashed
+// process leaves it, and the next process with the same pid starts it afresh.
+inline const fs::path& CliProcessDir() {
+  struct Owner {
+    fs::path dir;
+    Owner() : dir(fs::temp_directory_path() / ("abslam-cli-" + std::to_string(::getpid()))) {
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+    }
+    ~Owner() {
+      std::error_code ec;
+      if (!std::getenv("ABSLAM_KEEP_TEST_DIRS")) fs::remove_all(dir, ec);
+    }
+  };
+  static const Owner owner;
+  return owner.dir;
+}
+
+// A fresh, empty folder inside CliProcessDir().
 inline fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("abslam-" + std::to_string(::getpid()) + "-" + name);
+  const fs::path dir = CliProcessDir() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
