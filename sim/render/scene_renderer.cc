@@ -120,6 +120,12 @@ SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
   // are linear across, so only the mm roughness between columns is lost, at 3-8 px per column.
   AddRoadLevels({kRoadSurface, kShoulder}, {2.0, 6.0}, {20.f, 60.f}, &g,
                 {{kRoadSurface, {7, 4}}, {kShoulder, {3, 3}}});
+  // Near shoulders too lose the middle column of the flat sidewalk top (the same surface).
+  for (Mesh& m : g.meshes) {
+    if (m.material != kShoulder || m.lod_level != 0) continue;
+    Mesh thinned = ThinGrid(m, 0.0, 3);
+    if (!thinned.indices.empty()) m.indices = std::move(thinned.indices);
+  }
   // The flat ground's 10 m cells in 80 m chunks, one fan each beyond 60 m (most of the ground
   // in view is that far, and hidden or seen at grazing angles).
   SplitGround(kGround, 8, 2, &g);
