@@ -177,7 +177,61 @@ void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>&
   scene->lod_distance_m = distances_m;
 }
 
-bool SplitGround(int material, int chunk_cells, int coarse_level, SceneGeometry* scene) {
+void AddGroundStrips(int shoulder_material, int ground_material, float width_m,
+                     SceneGeometry* scene) {
+  const size_t count = scene->meshes.size();
+  for (size_t k = 0; k < count; ++k) {
+    const Mesh& sh = scene->meshes[k];
+    size_t rows = 0, per_row = 0;
+    if (sh.material != shoulder_material || !FindRows(sh, &rows, &per_row) || per_row < 4) {
+      continue;
+    }
+    std::vector<uint8_t> used(rows, 0);
+    for (uint32_t v : sh.indices) {
+      if (v % per_row == 0) used[v / per_row] = 1;
+    }
+    Mesh strip;
+    strip.material = ground_material;
+    strip.lod_group = sh.lod_group;
+    strip.lod_level = sh.lod_level;
+    strip.lod_count = sh.lod_count;
+    std::vector<uint32_t> first_of_row(rows, 0);
+    for (size_t r = 0; r < rows; ++r) {
+      if (!used[r]) continue;
+      first_of_row[r] = static_cast<uint32_t>(strip.positions.size());
+      // Left outer edge (column 0) and right outer edge (last column), pushed outwards.
+      const Eigen::Vector3f* row = &sh.positions[r * per_row];
+      const Eigen::Vector3f edges[2] = {row[0], row[per_row - 1]};
+      const Eigen::Vector3f inner[2] = {row[1], row[per_row - 2]};
+      for (int side = 0; side < 2; ++side) {
+        Eigen::Vector3f out = edges[side] - inner[side];
+        out.z() = 0.f;
+        out = edges[side] + width_m * out.normalized();
+        out.z() = edges[side].z();
+        for (const Eigen::Vector3f& p : {edges[side], out}) {
+          strip.positions.push_back(p);
+          strip.normals.emplace_back(0.f, 0.f, 1.f);
+          strip.uvs.emplace_back(p.x(), p.y());  // as the ground grid: uv = world x, y
+        }
+      }
+    }
+    for (size_t r = 0, prev = rows; r < rows; ++r) {
+      if (!used[r]) continue;
+      if (prev < rows) {
+        const uint32_t a = first_of_row[prev], b = first_of_row[r];
+        // Left (+n side): inner, next inner, next outer, outer; right: inner, outer, ...
+        strip.indices.insert(strip.indices.end(), {a, b, b + 1, a, b + 1, a + 1});
+        strip.indices.insert(strip.indices.end(), {a + 2, a + 3, b + 3, a + 2, b + 3, b + 2});
+      }
+      prev = r;
+    }
+    if (!strip.indices.empty()) scene->meshes.push_back(std::move(strip));
+  }
+}
+
+bool SplitGround(
+    int material, int chunk_cells, int coarse_level, SceneGeometry* scene,
+    const std::function<bool(const Eigen::Vector2f&, const Eigen::Vector2f&)>& covered) {
   auto it = std::find_if(scene->meshes.begin(), scene->meshes.end(),
                          [&](const Mesh& m) { return m.material == material && m.lod_group < 0; });
   if (it == scene->meshes.end() || chunk_cells < 2) return false;
@@ -200,7 +254,8 @@ bool SplitGround(int material, int chunk_cells, int coarse_level, SceneGeometry*
   for (size_t v = 0; v < n; ++v) {
     if (ground.positions[v].z() != ground.positions[0].z()) return false;  // flat only
   }
-  scene->meshes.erase(it);
+  const size_t ground_index = static_cast<size_t>(it - scene->meshes.begin());
+  scene->meshes.erase(scene->meshes.begin() + static_cast<long>(ground_index));
   int group = 0;
   for (const Mesh& m : scene->meshes) group = std::max(group, m.lod_group + 1);
   const auto chunk = size_t(chunk_cells);
@@ -221,6 +276,8 @@ bool SplitGround(int material, int chunk_cells, int coarse_level, SceneGeometry*
       for (uint32_t j = 0; j + 1 < uint32_t(j1 - j0 + 1); ++j) {
         for (uint32_t i = 0; i + 1 < w; ++i) {
           const uint32_t a = j * w + i, b = a + 1, c = a + w, d = c + 1;
+          if (covered && covered(fine.positions[a].head<2>(), fine.positions[d].head<2>()))
+            continue;
           fine.indices.insert(fine.indices.end(), {a, b, d, a, d, c});
         }
       }

@@ -3,6 +3,8 @@
 // uv.y), with triangles joining neighbouring rows; far away its 0.5 m rows are sub-pixel slivers.
 #pragma once
 
+#include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <vector>
 
@@ -36,6 +38,17 @@ void AddRoadLevels(const std::vector<int>& materials, const std::vector<double>&
 // coarse_level - 1, from coarse_level on one fan from the chunk centre over all the chunk's
 // boundary vertices (so chunks at any two levels meet crack-free). Uv stays linear in the
 // position. Returns false (scene unchanged) when there is no such grid.
-bool SplitGround(int material, int chunk_cells, int coarse_level, SceneGeometry* scene);
+// covered(lo, hi): the cell [lo, hi] (x, y) is hidden under other surfaces from every view;
+// such cells are left out of the fine level.
+bool SplitGround(
+    int material, int chunk_cells, int coarse_level, SceneGeometry* scene,
+    const std::function<bool(const Eigen::Vector2f&, const Eigen::Vector2f&)>& covered = {});
+
+// Flat strips of ground (ground_material, uv = world x, y as sim/road's ground grid) from the
+// outer edge of every shoulder mesh (its first and last column) width_m further out, with the
+// shoulder's rows and LOD group and level: they meet the shoulder without a gap, and with them
+// the road, shoulders and strips cover the ground within width_m of the shoulders' outer edge.
+void AddGroundStrips(int shoulder_material, int ground_material, float width_m,
+                     SceneGeometry* scene);
 
 }  // namespace abslam::sim

@@ -126,9 +126,51 @@ SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
     Mesh thinned = ThinGrid(m, 0.0, 3);
     if (!thinned.indices.empty()) m.indices = std::move(thinned.indices);
   }
-  // The flat ground's 10 m cells in 80 m chunks, one fan each beyond 60 m (most of the ground
-  // in view is that far, and hidden or seen at grazing angles).
-  SplitGround(kGround, 8, 2, &g);
+  // Ground strips 6 m wide along the shoulders' outer edges; the ground grid's cells that lie
+  // wholly under road, shoulders and strips are then left out (they were rasterised over ~0.45
+  // of every image and hidden). The rest of the ground in 10 m cells in 80 m chunks, one fan
+  // each beyond 60 m (most of the ground in view is that far, and hidden or seen at grazing
+  // angles).
+  constexpr float kStripM = 6.f;
+  AddGroundStrips(kShoulder, kGround, kStripM, &g);
+  double edge_m = 1e30;  // smallest distance of a shoulder's outer edge from the centreline
+  const auto nearest = [&road](const Eigen::Vector2d& p, size_t* index) {
+    double best = 1e30;
+    for (size_t i = 0; i < road.centerline.size(); ++i) {
+      const double d2 = (road.centerline[i].position.head<2>() - p).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        *index = i;
+      }
+    }
+    return std::sqrt(best);
+  };
+  for (const Mesh& m : g.meshes) {
+    if (m.material != kShoulder || m.lod_level != 0) continue;
+    for (size_t v = 0; v + 9 < m.positions.size(); v += 10) {
+      for (size_t c : {v, v + 9}) {
+        size_t i = 0;
+        edge_m = std::min(edge_m, nearest(m.positions[c].head<2>().cast<double>(), &i));
+      }
+    }
+  }
+  const double cover_m = edge_m + kStripM - 0.5;  // margin for chords on curves
+  const size_t samples = road.centerline.size();
+  const auto covered = [&](const Eigen::Vector2f& lo, const Eigen::Vector2f& hi) {
+    if (samples < 8 || edge_m > 1e29) return false;
+    for (int k = 0; k < 9; ++k) {  // corners, edge midpoints, centre (centre first)
+      const int kx = (k + 4) % 9 % 3, ky = (k + 4) % 9 / 3;
+      const Eigen::Vector2d p(lo.x() + 0.5 * kx * double(hi.x() - lo.x()),
+                              lo.y() + 0.5 * ky * double(hi.y() - lo.y()));
+      size_t i = 0;
+      // Near the ends of the road the strips stop: only the interior counts as covered.
+      if (nearest(p, &i) > cover_m || i < 2 || i + 3 > samples) {
+        return false;
+      }
+    }
+    return true;
+  };
+  SplitGround(kGround, 8, 2, &g, covered);
   return g;
 }
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 
 #include "sim/render/road_lod.h"
 
@@ -146,6 +147,36 @@ TEST(RoadLod, GroundChunksAreFansFarAwayWithTheFineBoundary) {
   not_a_grid.meshes = {Strip(4, 3)};
   not_a_grid.meshes[0].material = 2;
   EXPECT_FALSE(SplitGround(2, 8, 2, &not_a_grid));
+}
+
+TEST(RoadLod, GroundStripsFollowTheShoulderRowsAndEdges) {
+  SceneGeometry scene;
+  scene.meshes = {ThinRows(Strip(52, 10), 2.0)};  // a shoulder chunk (rows 2 m apart), 25.5 m
+  scene.meshes[0].material = 1;
+  scene.meshes[0].lod_group = 4;
+  scene.meshes[0].lod_level = 1;
+  AddGroundStrips(1, 2, 6.f, &scene);
+  ASSERT_EQ(scene.meshes.size(), size_t(2));
+  const Mesh& strip = scene.meshes[1];
+  EXPECT_EQ(strip.material, 2);
+  EXPECT_EQ(strip.lod_group, 4);
+  EXPECT_EQ(strip.lod_level, 1);
+  // Two strips of 25.5 m x 6 m from the outer columns (y = 0 and y = 9) outwards, wound as
+  // the shoulder (clockwise from +z in this mirrored test strip), rows shared with it.
+  double area = 0.0;
+  for (size_t i = 0; i < strip.indices.size(); i += 3) {
+    const Eigen::Vector3f& p0 = strip.positions[strip.indices[i]];
+    const float z = (strip.positions[strip.indices[i + 1]] - p0)
+                        .cross(strip.positions[strip.indices[i + 2]] - p0)
+                        .z();
+    EXPECT_LT(z, 0.f);
+    area -= 0.5 * z;
+  }
+  EXPECT_NEAR(area, 2 * 25.5 * 6.0, 1e-3);
+  for (const Eigen::Vector3f& p : strip.positions) {
+    EXPECT_TRUE(p.y() == 0.f || p.y() == -6.f || p.y() == 9.f || p.y() == 15.f) << p.y();
+    EXPECT_EQ(std::fmod(p.x(), 2.f) == 0.f || p.x() == 25.5f, true) << p.x();
+  }
 }
 
 TEST(RoadLod, RefusesMeshesThatAreNotStrips) {
