@@ -377,6 +377,19 @@ int RunGenerate(const GenerateArgs& args) {
 
   FillMeta(scenario, plan, camera, vehicle.body_from_cam_nominal(), args.depth, &meta);
   const double path_length = meta.path_length_m;
+  // A vehicle far behind its schedule was stopped: bumps scaled up by --shake can be walls (at
+  // shake 6 the default scenario's 8-10 cm bumps are 48-60 cm, and the car stalls at the first).
+  // Such a sequence is mostly a standing camera, which monocular SLAM cannot initialise on.
+  double route_m = 0.0;
+  for (size_t i = 1; i < scenario.road.route.size(); ++i)
+    route_m += (scenario.road.route[i] - scenario.road.route[i - 1]).norm();
+  const double planned_m = std::min(route_m, scenario.speed_mps * meta.simulated_s);
+  if (path_length < 0.8 * planned_m) {
+    spdlog::warn(
+        "the vehicle covered {:.1f} m of the {:.1f} m planned at {} m/s: it stalled (bumps scaled "
+        "by shake.scale {} may be higher than it can climb)",
+        path_length, planned_m, scenario.speed_mps, scenario.shake.scale);
+  }
   writer.Finish(meta);
   if (!args.preview.empty()) {
 #ifdef ABSLAM_HAVE_SIM_RENDER
