@@ -58,7 +58,9 @@ struct TrackingOptions {
   // a keypoint with an agreeing descriptor become correspondences for the local mapper to
   // triangulate (besides its epipolar ORB search, whose descriptors blur apart under shake).
   bool flow_triangulate = true;
-  int flow_seed_budget = 300;  // Flow.seedBudget: tracks started per keyframe
+  // Flow.seedBudget: tracks started per keyframe. 150 completed the same 16 shaken and scenario
+  // runs as 300 and 500, at 14.8 instead of 16.7 ms CPU per frame (11.3 without; shake 3).
+  int flow_seed_budget = 150;
   void Check() const;          // throws InputError naming the key
 };
 
