@@ -497,7 +497,10 @@ struct GlRenderer::Impl {
     }
     // Sub-frame parameters in [0, 1]; the rendered pose sits at tm.
     const size_t rendered = n / 2;  // index of the rendered (middle) sub-frame
-    glUniform1f(u["u_tm"], static_cast<float>(double(rendered) / double(n - 1)));
+    const double tm = double(rendered) / double(n - 1);
+    glUniform1f(u["u_tm"], static_cast<float>(tm));
+    glUniform3f(u["u_inv_denominators"], static_cast<float>(1.0 / tm),
+                static_cast<float>(1.0 / (tm * (tm - 1.0))), static_cast<float>(1.0 / (1.0 - tm)));
     glUniform4f(u["u_intrinsics"], float(camera.fx), float(camera.fy), float(camera.cx),
                 float(camera.cy));
     glUniform2f(u["u_size"], float(w), float(h));

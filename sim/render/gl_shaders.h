@@ -322,6 +322,9 @@ uniform vec3 u_trans[2];
 // Each pixel's image path over the exposure is the quadratic through its positions in the
 // first (t = 0), rendered (t = u_tm) and last (t = 1) sub-frames.
 uniform float u_tm;
+// Denominators of the three Lagrange weights, inverted once (not divided per tap):
+// 1 / tm, 1 / (tm (tm - 1)), 1 / (1 - tm).
+uniform vec3 u_inv_denominators;
 uniform vec4 u_intrinsics;  // fx, fy, cx, cy
 uniform vec2 u_size;
 uniform vec2 u_near_far;
@@ -354,7 +357,7 @@ void main() {
   for (int k = 0; k < GATHER_COUNT; ++k) {
     if (k >= taps) break;
     float t = taps > 1 ? float(k) * step : tm;
-    vec3 b = vec3((t - tm) * (t - 1.0) / tm, t * (t - 1.0) / (tm * (tm - 1.0)), t * (t - tm) / (1.0 - tm));
+    vec3 b = vec3((t - tm) * (t - 1.0), t * (t - 1.0), t * (t - tm)) * u_inv_denominators;
     sum += FETCHC(texelFetch(u_src, clamp(ivec2(b.x * q0 + b.y * q1 + b.z * q2), ivec2(0), hi), 0));
   }
   o_color = OUTPUT(sum / float(taps));
