@@ -76,7 +76,14 @@ bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
         const MapPoint* p = trial.map_points[i];
         n_good += (p && !trial.outlier[i] && p->NumObservations() > 0) ? 1 : 0;
       }
-      if (n_good >= options_.flow_gate_min) {
+      // A map of up to 3 keyframes, just initialised from two nearby frames, loses matches
+      // steadily as the view moves on: a decline, not a bump, which ORB tracks at its own 10
+      // inliers. Switching to flow there made AB leave ORB's trajectory on calm roads
+      // (smooth-road 8 s: ATE 0.32-0.46 % against ORB's 0.13 %); shaken runs are unchanged.
+      constexpr int kYoungMapKeyFrames = 3, kOrbMinGood = 10;
+      const int min_good =
+          map_->NumKeyFrames() <= kYoungMapKeyFrames ? kOrbMinGood : options_.flow_gate_min;
+      if (n_good >= min_good) {
         *frame = std::move(trial);
         DiscardOutliers(frame);
         budget_->Update(n_good, std::max(1, n_available));
