@@ -99,19 +99,32 @@ TEST(FlowLinks, BlurredDescriptorsLeaveTheOrbSearchNothing) {
 TEST(FlowLinks, LinksTriangulateTheTruePointsAndRefuseAWrongOne) {
   Scene s;
   MakeScene(&s);
-  for (int i = kShared; i < kShared + kNew - 2; ++i) s.kf2->flow_links.emplace_back(i, i);
-  // The last two keypoints linked crosswise: two different points, far apart in the image.
-  const int a = kShared + kNew - 2, b = kShared + kNew - 1;
-  ASSERT_GT((s.kf2->keypoints[a].pt - s.kf2->keypoints[b].pt)
-                .dot(s.kf2->keypoints[a].pt - s.kf2->keypoints[b].pt),
-            100.0f * 100.0f);
+  // Two of the new points, the farthest apart in kf2's image, are linked crosswise; the others
+  // are linked truly.
+  int a = kShared, b = kShared + 1;
+  float best = -1.f;
+  for (int i = kShared; i < kShared + kNew; ++i) {
+    for (int j = i + 1; j < kShared + kNew; ++j) {
+      const cv::Point2f d = s.kf2->keypoints[i].pt - s.kf2->keypoints[j].pt;
+      if (d.dot(d) > best) {
+        best = d.dot(d);
+        a = i;
+        b = j;
+      }
+    }
+  }
+  ASSERT_GT(best, 100.0f * 100.0f);
+  for (int i = kShared; i < kShared + kNew; ++i) {
+    if (i != a && i != b) s.kf2->flow_links.emplace_back(i, i);
+  }
   s.kf2->flow_links.emplace_back(a, b);
   s.kf2->flow_links.emplace_back(b, a);
   s.kf2->flow_link_kf = s.kf1;
   LocalMapper mapper;
   mapper.ProcessKeyFrame(s.kf2);
   EXPECT_EQ(NewPointsIn(s.kf2), kNew - 2);
-  for (int i = kShared; i < kShared + kNew - 2; ++i) {
+  for (int i = kShared; i < kShared + kNew; ++i) {
+    if (i == a || i == b) continue;
     const MapPoint* p = s.kf2->MapPointAt(i);
     ASSERT_NE(p, nullptr) << i;
     EXPECT_EQ(s.kf1->MapPointAt(i), p);
