@@ -8,36 +8,21 @@
 
 #include "slam/map/map.h"
 #include "slam/mapping/local_mapper.h"
+#include "tests/slam/mapping/mapping_test_util.h"
 
 namespace abslam {
 namespace {
 
-const PinholeCamera kCam = PinholeCamera::FromHfov(640, 480, 90);
+using mapping_test::Flip;
+using mapping_test::kCam;
+using mapping_test::RandomDescriptor;
 
-cv::Mat RandomDescriptor(std::mt19937* rng) {
-  cv::Mat d(1, 32, CV_8U);
-  for (int b = 0; b < 32; ++b) d.at<uint8_t>(b) = static_cast<uint8_t>((*rng)());
-  return d;
-}
-
-// The descriptor with its first `bits` bits flipped.
-cv::Mat Flip(const cv::Mat& d, int bits) {
-  cv::Mat out = d.clone();
-  for (int k = 0; k < bits; ++k) out.at<uint8_t>(k / 8) ^= static_cast<uint8_t>(1 << (k % 8));
-  return out;
-}
-
+// A keyframe at `cam_from_world` whose keypoint i sees points[i].
 KeyFrame* MakeKeyFrame(Map* map, EntityId id, const Rigid3d& cam_from_world,
                        const std::vector<Eigen::Vector3d>& points, const cv::Mat& descriptors) {
-  std::vector<cv::KeyPoint> kps;
-  for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector2d uv = kCam.ProjectUnchecked(cam_from_world * p);
-    kps.emplace_back(cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), 31.f, 0.f,
-                     1.f, 0);
-  }
-  Frame f(id, 0, kps, descriptors, kCam, ScalePyramid::Make(8, 1.2), ImageBounds::Of(kCam));
-  f.cam_from_world = cam_from_world;
-  return map->CreateKeyFrame(f);
+  std::vector<Eigen::Vector2d> uv;
+  for (const Eigen::Vector3d& p : points) uv.push_back(kCam.ProjectUnchecked(cam_from_world * p));
+  return mapping_test::MakeKeyFrame(map, id, cam_from_world, uv, descriptors);
 }
 
 constexpr int kShared = 30;  // points already in the map, seen by both keyframes

@@ -8,33 +8,15 @@
 
 #include "slam/map/map.h"
 #include "slam/match/orb_matcher.h"
+#include "tests/slam/mapping/mapping_test_util.h"
 
 namespace abslam {
 namespace {
 
-const PinholeCamera kCam = PinholeCamera::FromHfov(640, 480, 90);
-
-cv::Mat RandomDescriptor(std::mt19937* rng) {
-  cv::Mat d(1, 32, CV_8U);
-  for (int b = 0; b < 32; ++b) d.at<uint8_t>(b) = static_cast<uint8_t>((*rng)());
-  return d;
-}
-
-// The descriptor with its first `bits` bits flipped.
-cv::Mat Flip(const cv::Mat& d, int bits) {
-  cv::Mat out = d.clone();
-  for (int k = 0; k < bits; ++k) out.at<uint8_t>(k / 8) ^= static_cast<uint8_t>(1 << (k % 8));
-  return out;
-}
-
-KeyFrame* MakeKeyFrame(Map* map, EntityId id, const Rigid3d& cam_from_world,
-                       const std::vector<Eigen::Vector2d>& uv, const cv::Mat& descriptors) {
-  std::vector<cv::KeyPoint> kps;
-  for (const auto& p : uv) kps.emplace_back(cv::Point2f(p.x(), p.y()), 31.f, 0.f, 1.f, 0);
-  Frame f(id, 0, kps, descriptors, kCam, ScalePyramid::Make(8, 1.2), ImageBounds::Of(kCam));
-  f.cam_from_world = cam_from_world;
-  return map->CreateKeyFrame(f);
-}
+using mapping_test::Flip;
+using mapping_test::kCam;
+using mapping_test::MakeKeyFrame;
+using mapping_test::RandomDescriptor;
 
 Eigen::Matrix3d Fundamental(const KeyFrame* kf1, const KeyFrame* kf2) {
   const Rigid3d c1_from_c2 = kf1->cam_from_world() * kf2->world_from_cam();
