@@ -1,5 +1,7 @@
-// CPU twin of SensorOut in gl_shaders.h (grey). Four pixels at a time with SSE2 (x86-64
-// baseline, so no -march flags); a scalar loop elsewhere gives the same values.
+// CPU twin of SensorOut in gl_shaders.h (grey). Eight pixels at a time with AVX2 (chosen at run
+// time), four with SSE2 (x86-64 baseline, so no -march flags); a scalar loop elsewhere gives the
+// same values. The noise is read from the table in place. (An AVX-512 path measured no faster:
+// the four square roots per pixel bound it, and they cost the same per lane.)
 #include "sim/render/sensor_encode.h"
 
 #include <algorithm>
@@ -93,6 +95,59 @@ bool HasAvx2() {
 }
 #endif
 
+// Pixels [0, n) of a row span: src, dx2 and dst at the span's first pixel, noise at its first
+// (shot, read) pair.
+void EncodeSpan(const float* src, const float* dx2, float dy2, const int8_t* noise, int n,
+                const Constants& k, uint8_t* dst) {
+  int x = 0;
+#ifdef ABSLAM_SENSOR_AVX2
+  if (HasAvx2()) x = EncodeRowAvx2(src, dx2, dy2, noise, n, k, dst);
+#endif
+#ifdef __SSE2__
+  const __m128 gc = _mm_set1_ps(k.gain_contrast), off = _mm_set1_ps(k.offset);
+  const __m128 shot = _mm_set1_ps(k.shot_scale), read = _mm_set1_ps(k.read_sigma);
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), toe = _mm_set1_ps(0.0031308f);
+  const __m128 c_toe = _mm_set1_ps(12.92f), c1 = _mm_set1_ps(0.585122381f);
+  const __m128 c2 = _mm_set1_ps(0.783140355f), c3 = _mm_set1_ps(0.368262736f);
+  const __m128 c255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f), top = _mm_set1_ps(255.5f);
+  const __m128 vig_scale = _mm_set1_ps(k.vig_scale), vdy2 = _mm_set1_ps(dy2);
+  const __m128 inv32 = _mm_set1_ps(1.0f / 32.0f);
+  for (x = x - x % 4; x + 4 <= n; x += 4) {
+    // Noise pairs (shot, read) of 4 pixels: 8 int8 -> 8 int32 -> two float vectors.
+    __m128i n8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(noise + 2 * x));
+    const __m128i n16 = _mm_srai_epi16(_mm_unpacklo_epi8(n8, n8), 8);
+    const __m128 p01 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(n16, n16), 16));
+    const __m128 p23 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(n16, n16), 16));
+    const __m128 n_shot = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(2, 0, 2, 0)), inv32);
+    const __m128 n_read = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(3, 1, 3, 1)), inv32);
+    const __m128 vig =
+        _mm_sub_ps(one, _mm_mul_ps(vig_scale, _mm_add_ps(_mm_loadu_ps(dx2 + x), vdy2)));
+    __m128 v = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(src + x), gc), off), vig);
+    v = _mm_max_ps(v, zero);
+    v = _mm_add_ps(v, _mm_mul_ps(n_shot, _mm_sqrt_ps(_mm_mul_ps(v, shot))));
+    v = _mm_min_ps(_mm_max_ps(v, zero), one);
+    const __m128 s1 = _mm_sqrt_ps(v), s2 = _mm_sqrt_ps(s1), s3 = _mm_sqrt_ps(s2);
+    const __m128 fit =
+        _mm_sub_ps(_mm_add_ps(_mm_mul_ps(c1, s1), _mm_mul_ps(c2, s2)), _mm_mul_ps(c3, s3));
+    const __m128 is_toe = _mm_cmple_ps(v, toe);
+    const __m128 enc =
+        _mm_or_ps(_mm_and_ps(is_toe, _mm_mul_ps(c_toe, v)), _mm_andnot_ps(is_toe, fit));
+    __m128 e = _mm_add_ps(_mm_add_ps(_mm_mul_ps(enc, c255), _mm_mul_ps(n_read, read)), half);
+    e = _mm_min_ps(_mm_max_ps(e, zero), top);
+    const __m128i q = _mm_cvttps_epi32(e);
+    const __m128i q16 = _mm_packs_epi32(q, q);
+    const __m128i q8 = _mm_packus_epi16(q16, q16);
+    const int packed = _mm_cvtsi128_si32(q8);
+    std::memcpy(dst + x, &packed, 4);
+  }
+#endif
+  for (; x < n; ++x) {
+    const float vig = 1.0f - k.vig_scale * (dx2[x] + dy2);
+    dst[x] =
+        EncodeOne(src[x], vig, noise[2 * x] * (1.0f / 32.0f), noise[2 * x + 1] * (1.0f / 32.0f), k);
+  }
+}
+
 }  // namespace
 
 const std::vector<int8_t>& NoiseTable() {
@@ -131,66 +186,18 @@ cv::Mat EncodeSensorGrey(const cv::Mat& linear, const SensorSettings& s, double 
   const int oy = static_cast<int>((s.seed >> 10) & (kNoiseHeight - 1));
   std::vector<float> dx2(w);
   for (int x = 0; x < w; ++x) dx2[x] = static_cast<float>((x - center_x) * (x - center_x));
-  std::vector<int8_t> nrow(2 * static_cast<size_t>(w) + 8);
   for (int y = 0; y < h; ++y) {
     const float dy2 = static_cast<float>((y - center_y) * (y - center_y));
-    // This row's noise pairs, unwrapped (the table row is at least as wide as the image).
+    // This row's noise pairs straight from the table, in runs up to its right edge (wrapping).
     const int8_t* table_row =
         noise.data() + static_cast<size_t>((y + oy) & (kNoiseHeight - 1)) * kNoiseWidth * 2;
+    const float* src = linear.ptr<float>(y);
+    uint8_t* dst = out.ptr<uint8_t>(y);
     for (int x = 0; x < w;) {
       const int tx = (x + ox) & (kNoiseWidth - 1);
       const int run = std::min(w - x, kNoiseWidth - tx);
-      std::memcpy(nrow.data() + 2 * x, table_row + 2 * tx, 2 * static_cast<size_t>(run));
+      EncodeSpan(src + x, dx2.data() + x, dy2, table_row + 2 * tx, run, k, dst + x);
       x += run;
-    }
-    const float* src = linear.ptr<float>(y);
-    uint8_t* dst = out.ptr<uint8_t>(y);
-    int x = 0;
-#ifdef ABSLAM_SENSOR_AVX2
-    if (HasAvx2()) x = EncodeRowAvx2(src, dx2.data(), dy2, nrow.data(), w, k, dst);
-#endif
-#ifdef __SSE2__
-    const __m128 gc = _mm_set1_ps(k.gain_contrast), off = _mm_set1_ps(k.offset);
-    const __m128 shot = _mm_set1_ps(k.shot_scale), read = _mm_set1_ps(k.read_sigma);
-    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), toe = _mm_set1_ps(0.0031308f);
-    const __m128 c_toe = _mm_set1_ps(12.92f), c1 = _mm_set1_ps(0.585122381f);
-    const __m128 c2 = _mm_set1_ps(0.783140355f), c3 = _mm_set1_ps(0.368262736f);
-    const __m128 c255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f), top = _mm_set1_ps(255.5f);
-    const __m128 vig_scale = _mm_set1_ps(k.vig_scale), vdy2 = _mm_set1_ps(dy2);
-    const __m128 inv32 = _mm_set1_ps(1.0f / 32.0f);
-    for (x = x - x % 4; x + 4 <= w; x += 4) {
-      // Noise pairs (shot, read) of 4 pixels: 8 int8 -> 8 int32 -> two float vectors.
-      __m128i n8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nrow.data() + 2 * x));
-      const __m128i n16 = _mm_srai_epi16(_mm_unpacklo_epi8(n8, n8), 8);
-      const __m128 p01 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(n16, n16), 16));
-      const __m128 p23 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(n16, n16), 16));
-      const __m128 n_shot = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(2, 0, 2, 0)), inv32);
-      const __m128 n_read = _mm_mul_ps(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(3, 1, 3, 1)), inv32);
-      const __m128 vig =
-          _mm_sub_ps(one, _mm_mul_ps(vig_scale, _mm_add_ps(_mm_loadu_ps(dx2.data() + x), vdy2)));
-      __m128 v = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(src + x), gc), off), vig);
-      v = _mm_max_ps(v, zero);
-      v = _mm_add_ps(v, _mm_mul_ps(n_shot, _mm_sqrt_ps(_mm_mul_ps(v, shot))));
-      v = _mm_min_ps(_mm_max_ps(v, zero), one);
-      const __m128 s1 = _mm_sqrt_ps(v), s2 = _mm_sqrt_ps(s1), s3 = _mm_sqrt_ps(s2);
-      const __m128 fit =
-          _mm_sub_ps(_mm_add_ps(_mm_mul_ps(c1, s1), _mm_mul_ps(c2, s2)), _mm_mul_ps(c3, s3));
-      const __m128 is_toe = _mm_cmple_ps(v, toe);
-      const __m128 enc =
-          _mm_or_ps(_mm_and_ps(is_toe, _mm_mul_ps(c_toe, v)), _mm_andnot_ps(is_toe, fit));
-      __m128 e = _mm_add_ps(_mm_add_ps(_mm_mul_ps(enc, c255), _mm_mul_ps(n_read, read)), half);
-      e = _mm_min_ps(_mm_max_ps(e, zero), top);
-      const __m128i q = _mm_cvttps_epi32(e);
-      const __m128i q16 = _mm_packs_epi32(q, q);
-      const __m128i q8 = _mm_packus_epi16(q16, q16);
-      const int packed = _mm_cvtsi128_si32(q8);
-      std::memcpy(dst + x, &packed, 4);
-    }
-#endif
-    for (; x < w; ++x) {
-      const float vig = 1.0f - k.vig_scale * (dx2[x] + dy2);
-      dst[x] =
-          EncodeOne(src[x], vig, nrow[2 * x] * (1.0f / 32.0f), nrow[2 * x + 1] * (1.0f / 32.0f), k);
     }
   }
   return out;
