@@ -47,6 +47,7 @@ class GlRenderer {
   // then Upload of the result on each.
   static std::shared_ptr<const PreparedScene> Prepare(const SceneGeometry& scene, bool grey);
   void Upload(const PreparedScene& prepared);
+  static int TriangleCount(const PreparedScene& prepared);  // at the finest level of detail
   void SetAppearance(const Appearance& appearance);
   // Street lamps: the renderer uses the few nearest to each sub-frame's camera.
   void SetLamps(const std::vector<PointLight>& lamps);

@@ -120,6 +120,8 @@ std::shared_ptr<const PreparedScene> GlRenderer::Prepare(const SceneGeometry& sc
   return prepared;
 }
 
+int GlRenderer::TriangleCount(const PreparedScene& prepared) { return prepared.triangle_count; }
+
 void GlRenderer::Upload(const SceneGeometry& scene) { Upload(*Prepare(scene, impl_->grey)); }
 
 void GlRenderer::Upload(const PreparedScene& p) {

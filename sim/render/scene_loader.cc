@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <future>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
@@ -192,8 +193,13 @@ Texture LoadTexture(const fs::path& path, const fs::path& referenced_by) {
 
 // Material conventions by name: "*window*" glows at night, "*lamp*" glows at night,
 // "*roof*" / "*leaves*" take full snow, "*glass*" / "*paint*" are shiny.
+// Decoded textures by normalised path: asset files share textures (walls, metal, glass, bark),
+// each is decoded once per loading thread.
+using TextureCache = std::map<std::string, Texture>;
+
 Material ConvertMaterial(const aiMaterial* am, const fs::path& mesh_file, const Appearance& look,
-                         std::map<std::string, int>& texture_index, SceneGeometry& geometry) {
+                         std::map<std::string, int>& texture_index, TextureCache& cache,
+                         SceneGeometry& geometry) {
   Material m;
   aiString name;
   am->Get(AI_MATKEY_NAME, name);
@@ -208,7 +214,10 @@ Material ConvertMaterial(const aiMaterial* am, const fs::path& mesh_file, const 
     const std::string key = p.lexically_normal().string();
     auto it = texture_index.find(key);
     if (it == texture_index.end()) {
-      geometry.textures.push_back(LoadTexture(p, mesh_file));
+      auto cached = cache.find(key);
+      if (cached == cache.end()) cached = cache.emplace(key, LoadTexture(p, mesh_file)).first;
+      geometry.textures.push_back(cached->second);
+      geometry.textures.back().name = p.string();  // as this file spells it
       it = texture_index.emplace(key, static_cast<int>(geometry.textures.size()) - 1).first;
     }
     m.texture = it->second;
@@ -245,7 +254,7 @@ Material ConvertMaterial(const aiMaterial* am, const fs::path& mesh_file, const 
   return m;
 }
 
-Asset LoadAsset(const fs::path& file, const Appearance& look) {
+Asset LoadAsset(const fs::path& file, const Appearance& look, TextureCache& cache) {
   Require(fs::is_regular_file(file), "missing mesh '" + file.string() + "'");
   Assimp::Importer importer;
   const aiScene* scene =
@@ -260,7 +269,7 @@ Asset LoadAsset(const fs::path& file, const Appearance& look) {
   std::map<std::string, int> texture_index;
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
     asset.geometry.materials.push_back(
-        ConvertMaterial(scene->mMaterials[i], file, look, texture_index, asset.geometry));
+        ConvertMaterial(scene->mMaterials[i], file, look, texture_index, cache, asset.geometry));
   }
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const aiMesh* am = scene->mMeshes[i];
@@ -412,7 +421,35 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
                               const Appearance& appearance, uint64_t seed) {
   Require(fs::is_directory(scene_dir), "scene folder not found: '" + scene_dir.string() + "'");
   const Description desc = ParseDescription(scene_dir / "scene.yaml");
+  // Every mesh file (a level repeated in the next is loaded once), read by two threads: the
+  // asset files alternate between them (assimp importers are per thread).
+  std::vector<std::string> to_load;
+  for (const auto& [name, files] : desc.assets) {
+    for (size_t l = 0; l < files.size(); ++l) {
+      if (l == 0 || files[l] != files[l - 1]) to_load.push_back(files[l]);
+    }
+  }
+  std::vector<Asset> loaded(to_load.size());
+  std::vector<std::exception_ptr> errors(to_load.size());
+  const auto load_every_other = [&](size_t first) {
+    TextureCache cache;
+    for (size_t i = first; i < to_load.size(); i += 2) {
+      try {
+        loaded[i] = LoadAsset(scene_dir / to_load[i], appearance, cache);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::future<void> odd = std::async(std::launch::async, load_every_other, size_t{1});
+  load_every_other(0);  // catches, as does the other thread
+  odd.get();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);  // the first file in order that failed, as one thread
+  }
   std::map<std::string, AssetLevels> assets;
+  size_t next_loaded = 0;
   for (const auto& [name, files] : desc.assets) {
     AssetLevels& a = assets[name];
     for (size_t l = 0; l < files.size(); ++l) {
@@ -420,7 +457,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
         ++a.counts.back();
         continue;
       }
-      a.levels.push_back(LoadAsset(scene_dir / files[l], appearance));
+      a.levels.push_back(std::move(loaded[next_loaded++]));
       a.counts.push_back(1);
       const auto& m0 = a.levels.front().geometry.materials;
       const auto& ml = a.levels.back().geometry.materials;

@@ -194,12 +194,17 @@ void RendererOptions::Check() const {
 
 struct SceneRenderer::Impl {
   Appearance appearance;
-  std::vector<PointLight> lamps;
   // Two GL renderers on threads of their own (render_lane.h). Lane 0 serves the synchronous
-  // calls; pipelined exposures alternate between the lanes. Lane 1 is made on the first
-  // SubmitExposure, from the scene kept until then.
+  // calls; pipelined exposures alternate between the lanes. The lanes start at once and make
+  // their contexts while the scene is built; each uploads it when it is ready (`ready`).
+  // Lane 1 starts with lane 0 when the options say frames will be pipelined, else on the
+  // first SubmitExposure.
   std::unique_ptr<RenderLane> lanes[2];
-  std::shared_ptr<const PreparedScene> scene;  // GlRenderer::Prepare of the scene
+  struct LaneScene {
+    std::shared_ptr<const PreparedScene> scene;  // GlRenderer::Prepare, once for both lanes
+    std::vector<PointLight> lamps;
+  };
+  std::shared_future<LaneScene> ready;  // kept until lane 1 has started
   int next_lane = 0;
   float ae_gain = -1.f;  // auto exposure state, < 0 before the first frame
   struct Queued {
@@ -213,11 +218,12 @@ struct SceneRenderer::Impl {
 
   std::unique_ptr<RenderLane> MakeLane(const RendererOptions& o) const {
     return std::make_unique<RenderLane>(
-        [camera = o.camera, grey = o.grey, scene = scene, appearance = appearance, lamps = lamps] {
+        [camera = o.camera, grey = o.grey, ready = ready, appearance = appearance] {
           auto gl = std::make_unique<GlRenderer>(camera, grey);
-          gl->Upload(*scene);  // prepared once for both lanes
+          const LaneScene& in = ready.get();  // rethrows a failed scene build
+          gl->Upload(*in.scene);
           gl->SetAppearance(appearance);
-          if (appearance.street_lamps) gl->SetLamps(lamps);
+          if (appearance.street_lamps) gl->SetLamps(in.lamps);
           return gl;
         });
   }
@@ -233,22 +239,37 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
   options_.Check();
   Impl& d = *impl_;
   d.appearance = AppearanceFor(options_.time_of_day, options_.weather, options_.seed);
-  SceneGeometry scene = RoadScene(road, options_.seed);
-  std::vector<PointLight> lamps;
-  if (options_.scene != "none") {
-    PlacedScene placed =
-        LoadAndPlaceScene(options_.scenes_root / options_.scene, road, d.appearance, options_.seed);
-    AppendGeometry(placed.geometry, scene);
-    lamps = std::move(placed.lamps);
-  }
-  AppendGeometry(options_.extra_geometry, scene);
-  const size_t textures = scene.textures.size();
-  d.lamps = std::move(lamps);
-  d.scene = GlRenderer::Prepare(scene, options_.grey);
+  std::promise<Impl::LaneScene> ready;
+  d.ready = ready.get_future().share();
   d.lanes[0] = d.MakeLane(options_);
-  const int triangles = d.OnLane0<int>([](GlRenderer& gl) { return gl.triangle_count(); });
-  spdlog::info("render: scene '{}' ({} / {}), {} triangles, {} textures", options_.scene,
-               options_.time_of_day, options_.weather, triangles, textures);
+  if (options_.pipelined) d.lanes[1] = d.MakeLane(options_);
+  try {
+    // The scene's objects (assimp, placement) load on a thread of their own meanwhile.
+    std::future<PlacedScene> placed;
+    if (options_.scene != "none") {
+      placed = std::async(std::launch::async, [&] {
+        return LoadAndPlaceScene(options_.scenes_root / options_.scene, road, d.appearance,
+                                 options_.seed);
+      });
+    }
+    SceneGeometry scene = RoadScene(road, options_.seed);
+    Impl::LaneScene in;
+    if (placed.valid()) {
+      PlacedScene objects = placed.get();
+      AppendGeometry(objects.geometry, scene);
+      in.lamps = std::move(objects.lamps);
+    }
+    AppendGeometry(options_.extra_geometry, scene);
+    in.scene = GlRenderer::Prepare(scene, options_.grey);
+    spdlog::info("render: scene '{}' ({} / {}), {} triangles, {} textures", options_.scene,
+                 options_.time_of_day, options_.weather, GlRenderer::TriangleCount(*in.scene),
+                 scene.textures.size());
+    ready.set_value(std::move(in));
+  } catch (...) {
+    ready.set_exception(std::current_exception());  // the lanes stop with it
+    throw;
+  }
+  if (d.lanes[1]) d.ready = {};
 }
 
 SceneRenderer::~SceneRenderer() = default;
@@ -350,7 +371,7 @@ void SceneRenderer::SubmitExposure(const std::vector<Rigid3d>& world_from_cam_su
     std::vector<std::vector<Rigid3d>> bands = PrepareBands({world_from_cam_subframes}, time_s);
     if (!d.lanes[1]) {
       d.lanes[1] = d.MakeLane(options_);
-      d.scene.reset();
+      d.ready = {};
     }
     const bool reproject = options_.blur == "reproject";
     q.image = d.lanes[d.next_lane]->Run<cv::Mat>(

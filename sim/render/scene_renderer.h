@@ -60,6 +60,9 @@ struct RendererOptions {
   // its depth (exact camera motion, approximate only at depth edges; about 4x faster, within
   // ~1 grey level of "render" on average: tests/sim/render/appearance_test.cc).
   std::string blur = "reproject";
+  // Frames will come through SubmitExposure: the second render lane is set up at once, beside
+  // the first and while the scene is built, instead of on the first submitted frame.
+  bool pipelined = false;
   void Check() const;
 };
 

@@ -4,7 +4,8 @@
 // Frames are pipelined: up to SceneRenderer::kMaxInFlight frames are queued to the renderer's
 // two render lanes before the oldest is read back, so that simulation, GL work, rasterisation,
 // sensor model and encoding overlap (not with --depth or a rolling shutter: those render one
-// frame at a time).
+// frame at a time). Set-up overlaps too: the renderer's scene is built on a thread of its own
+// while the vehicle is set up.
 // camera.rolling_shutter_ms > 0: rows are read out top to bottom over that time; the frame
 // timestamp and its ground-truth pose are those of the middle row.
 #include <spdlog/spdlog.h>
@@ -23,6 +24,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <optional>
 #include <random>
@@ -95,8 +97,9 @@ double ThreadsCpuSeconds(const std::string& prefix) {
 // non-visual outputs, builds without sim_render).
 class ImageSource {
  public:
+  // pipelined: frames will come through Submit/Retrieve.
   ImageSource(const sim::Scenario& s, const PinholeCamera& camera, const sim::Road& road,
-              const GenerateArgs& args)
+              const GenerateArgs& args, bool pipelined)
       : camera_(camera) {
 #ifdef ABSLAM_HAVE_SIM_RENDER
     if (!args.placeholder) {
@@ -112,12 +115,14 @@ class ImageSource {
       o.fps = s.camera.fps;
       o.blur = args.blur;
       if (args.max_subframe_step_px) o.max_subframe_step_px = *args.max_subframe_step_px;
+      o.pipelined = pipelined;
       renderer_ = std::make_unique<sim::SceneRenderer>(o, road.BuildGeometry());
     }
 #else
     (void)s;
     (void)road;
     (void)args;
+    (void)pipelined;
 #endif
   }
   bool renders() const { return renderer_ != nullptr; }
@@ -268,14 +273,17 @@ int RunGenerate(const GenerateArgs& args) {
   sim::SequenceWriter writer(args.out, wopt);
   std::signal(SIGINT, OnGenerateSignal);
   std::signal(SIGTERM, OnGenerateSignal);
-  ImageSource source(scenario, camera, road, args);
-  costs.setup_s = Since(wall0);
-
   const double h = plan.substep_s();
   const double exposure_s = scenario.camera.exposure_ms * 1e-3;
   // Rolling shutter: rows read out top to bottom over readout_s; the timestamp (and the GT pose)
   // belongs to the middle row. Rendered as horizontal bands, each at its own exposure time.
   const double readout_s = scenario.camera.rolling_shutter_ms * 1e-3;
+  const bool pipelined = !args.depth && readout_s <= 0.0;
+  // The renderer's scene is built on another thread while this one sets up the vehicle (both
+  // take a few hundred ms, independent of each other).
+  std::future<std::unique_ptr<ImageSource>> source_future = std::async(std::launch::async, [&] {
+    return std::make_unique<ImageSource>(scenario, camera, road, args, pipelined);
+  });
   const int64_t half_exposure_steps = int64_t(std::ceil(0.5 * (exposure_s + readout_s) / h)) + 1;
   sim::VehicleSim vehicle(road, sim::VehicleSimOptionsFromScenario(scenario, h));
   auto t0 = Clock::now();
@@ -285,6 +293,9 @@ int RunGenerate(const GenerateArgs& args) {
   sim::SequenceMeta meta;
   history.Push(vehicle.state());
   costs.physics_s += Since(t0);
+  const std::unique_ptr<ImageSource> source_ptr = source_future.get();
+  ImageSource& source = *source_ptr;
+  costs.setup_s = Since(wall0);
 
   const int64_t max_frames =
       int64_t(std::floor(scenario.duration_s * scenario.camera.fps + 1e-9)) + 1;
@@ -303,7 +314,6 @@ int RunGenerate(const GenerateArgs& args) {
     }
     writer.AddImage(timestamp_ns, image);
   };
-  const bool pipelined = !args.depth && readout_s <= 0.0;
   std::deque<std::pair<int64_t, int64_t>> in_flight;  // (index, timestamp_ns), oldest first
   auto retrieve_oldest = [&] {
     const auto t_render = Clock::now();
