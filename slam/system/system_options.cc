@@ -94,6 +94,8 @@ const std::map<std::string, Setter>& ProjectKeys() {
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_seed_budget = AsInt(k, v); }},
       {"Flow.assistInit",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_init = AsBool(k, v); }},
+      {"Flow.initGeometry",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_init_geometry = AsBool(k, v); }},
       {"Tracking.modeledMappingTime",
        [](auto& k, auto& v, SystemOptions* o) { o->modeled_mapping_s = AsReal(k, v); }},
       {"Tracking.seed",

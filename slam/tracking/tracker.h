@@ -32,6 +32,13 @@ struct TrackingOptions {
   FlowBudgetOptions flow_budget;
   bool flow_rotation_check = true;  // Flow.rotationCheck
   bool flow_init = true;            // Flow.assistInit: KLT tracks for the two-view matches
+  // Flow.initGeometry: when the two-view geometry from the matches fails (or there are fewer
+  // than 100), it is solved again on every live KLT track from the reference, at its sub-pixel
+  // position (a snapped keypoint lies up to Flow.snapRadius off), and the reference is kept while
+  // at least 100 tracks live. Each triangulated track is observed at its keypoint when their
+  // descriptors agree, otherwise (Flow.flowOnly) at the tracked position. Calm starts, where the
+  // matches succeed, are exactly --mode orb's.
+  bool flow_init_geometry = true;
   // Flow.flowOnly: keep tracks that found no ORB keypoint as observations at the tracked spot.
   bool flow_only = true;
   // Flow.maxChain: a flow-only observation is tracked on by flow at most this many frames in a
@@ -61,7 +68,7 @@ struct TrackingOptions {
   // Flow.seedBudget: tracks started per keyframe. 150 completed the same 16 shaken and scenario
   // runs as 300 and 500, at 14.8 instead of 16.7 ms CPU per frame (11.3 without; shake 3).
   int flow_seed_budget = 150;
-  void Check() const;          // throws InputError naming the key
+  void Check() const;  // throws InputError naming the key
 };
 
 enum class TrackState { kNotInitialized, kOk, kRecentlyLost, kLost };
@@ -132,11 +139,20 @@ class Tracker {
   void Record(const Frame& frame, bool tracked);
   // tracker_init.cc
   void Initialize(Frame* frame, TrackOutput* out);
+  enum class InitAttempt { kNoGeometry, kTooWeak, kInitialised };
+  // Two-view reconstruction against the reference from the matches, or (from_tracks) from the
+  // live KLT tracks at their positions; on success the initial map. kTooWeak: the map was made
+  // and refused (the reference is gone).
+  InitAttempt TryInitialize(Frame* frame, std::vector<int>* matches12, bool from_tracks,
+                            TrackOutput* out);
   bool CreateInitialMap(Frame* frame, const std::vector<int>& matches12,
                         const std::vector<Eigen::Vector3d>& p_in_cam1,
                         const std::vector<bool>& triangulated, const Rigid3d& cam2_from_cam1,
                         TrackOutput* out);
   int FlowInitMatches(Frame* frame, std::vector<int>* matches12);
+  int LiveInitTracks() const;
+  void AttachTrackObservations(Frame* frame, const std::vector<int>& index1,
+                               const std::vector<bool>& triangulated, std::vector<int>* matches12);
   void ResetInitialization();
   // tracker_reloc.cc
   bool Relocalize(Frame* frame, TrackOutput* out);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "slam/map/descriptor.h"
 #include "slam/match/orb_matcher.h"
 #include "slam/match/rotation_histogram.h"
 #include "slam/optimize/bundle_adjuster.h"
@@ -60,6 +61,33 @@ int Tracker::FlowInitMatches(Frame* frame, std::vector<int>* matches12) {
   return n;
 }
 
+int Tracker::LiveInitTracks() const {
+  return static_cast<int>(std::count(init_flow_alive_.begin(), init_flow_alive_.end(), true));
+}
+
+void Tracker::AttachTrackObservations(Frame* frame, const std::vector<int>& index1,
+                                      const std::vector<bool>& triangulated,
+                                      std::vector<int>* matches12) {
+  // A triangulated track is observed at its snapped keypoint when their descriptors agree, and
+  // otherwise (Flow.flowOnly) at the tracked position, carrying the reference's descriptor.
+  for (size_t k = 0; k < index1.size(); ++k) {
+    const int i1 = index1[k];
+    int& i2 = (*matches12)[i1];
+    if (!triangulated[k]) {
+      i2 = -1;
+      continue;
+    }
+    if (i2 >= 0 &&
+        HammingDistance256(init_ref_->descriptors.row(i1), frame->descriptors.row(i2)) > kThHigh) {
+      i2 = -1;
+    }
+    if (i2 >= 0 || !options_.flow_only) continue;
+    const cv::KeyPoint& ref = init_ref_->keypoints[i1];
+    i2 = frame->AddFlowOnlyKeypoint(init_flow_pos_[i1], init_ref_->descriptors.row(i1), ref.octave,
+                                    ref.angle);
+  }
+}
+
 void Tracker::Initialize(Frame* frame, TrackOutput* out) {
   out->state = "init";
   auto make_reference = [&]() {
@@ -98,38 +126,57 @@ void Tracker::Initialize(Frame* frame, TrackOutput* out) {
   int n = OrbMatcher(0.9, true).SearchForInitialization(*init_ref_, *frame, &init_prev_matched_,
                                                         &matches12, 100);
   out->n_orb_matches = n;
+  std::vector<int> flow_matches;
+  int live = 0;
   if (flow_ && options_.flow_init) {
-    std::vector<int> flow_matches;
-    const int n_flow = FlowInitMatches(frame, &flow_matches);
-    out->n_flow_matches = n_flow;
-    if (n < 100 && n_flow > n) {
+    out->n_flow_matches = FlowInitMatches(frame, &flow_matches);
+    live = LiveInitTracks();
+    if (n < 100 && out->n_flow_matches > n) {
       matches12 = flow_matches;
-      n = n_flow;
+      n = out->n_flow_matches;
     }
   }
-  if (n < 100) {
+  const bool tracks_usable = options_.flow_init_geometry && live >= 100;
+  if (n < 100 && !tracks_usable) {
     // ORB-SLAM drops the reference and takes the next frame; this frame serves at once.
     make_reference();
     Record(*frame, false);
     return;
   }
+  // The matches first, exactly as --mode orb; the live tracks only where they found no geometry.
+  InitAttempt attempt = InitAttempt::kNoGeometry;
+  if (n >= 100) attempt = TryInitialize(frame, &matches12, false, out);
+  if (attempt == InitAttempt::kNoGeometry && tracks_usable) {
+    attempt = TryInitialize(frame, &flow_matches, true, out);
+  }
+  if (attempt != InitAttempt::kInitialised) Record(*frame, false);
+}
+
+Tracker::InitAttempt Tracker::TryInitialize(Frame* frame, std::vector<int>* matches12,
+                                            bool from_tracks, TrackOutput* out) {
   std::vector<Eigen::Vector2d> uv1, uv2;
   std::vector<int> index1;
   for (int i1 = 0; i1 < init_ref_->N(); ++i1) {
-    const int i2 = matches12[i1];
-    if (i2 < 0) continue;
-    uv1.emplace_back(init_ref_->keypoints_un[i1].pt.x, init_ref_->keypoints_un[i1].pt.y);
-    uv2.emplace_back(frame->keypoints_un[i2].pt.x, frame->keypoints_un[i2].pt.y);
+    const cv::Point2f& ref = init_ref_->keypoints_un[i1].pt;
+    if (from_tracks) {
+      if (!init_flow_alive_[i1]) continue;
+      const cv::Point2f& cur = init_flow_pos_[i1];
+      uv2.push_back(camera_.Undistort({cur.x, cur.y}));
+    } else {
+      const int i2 = (*matches12)[i1];
+      if (i2 < 0) continue;
+      uv2.emplace_back(frame->keypoints_un[i2].pt.x, frame->keypoints_un[i2].pt.y);
+    }
+    uv1.emplace_back(ref.x, ref.y);
     index1.push_back(i1);
   }
-  spdlog::debug("init: frame {} against reference {}: {} matches", frame->id, init_ref_->id, n);
+  spdlog::debug("init: frame {} against reference {}: {} {}", frame->id, init_ref_->id, uv1.size(),
+                from_tracks ? "live tracks" : "matches");
   TwoViewOptions tv;
   tv.seed = options_.seed;
   const std::optional<TwoViewResult> rec = ReconstructTwoView(camera_.K(), uv1, uv2, tv);
-  if (!rec) {
-    Record(*frame, false);
-    return;
-  }
+  if (!rec) return InitAttempt::kNoGeometry;
+  if (from_tracks) AttachTrackObservations(frame, index1, rec->triangulated, matches12);
   std::vector<Eigen::Vector3d> p_in_cam1(init_ref_->N());
   std::vector<bool> triangulated(init_ref_->N(), false);
   for (size_t k = 0; k < index1.size(); ++k) {
@@ -137,9 +184,9 @@ void Tracker::Initialize(Frame* frame, TrackOutput* out) {
     p_in_cam1[index1[k]] = rec->p_in_cam1[k];
     triangulated[index1[k]] = true;
   }
-  if (!CreateInitialMap(frame, matches12, p_in_cam1, triangulated, rec->cam2_from_cam1, out)) {
-    Record(*frame, false);
-  }
+  return CreateInitialMap(frame, *matches12, p_in_cam1, triangulated, rec->cam2_from_cam1, out)
+             ? InitAttempt::kInitialised
+             : InitAttempt::kTooWeak;
 }
 
 bool Tracker::CreateInitialMap(Frame* frame, const std::vector<int>& matches12,

@@ -3,3 +3,4 @@ abslam_test(NAME test_slam_kitti SOURCES kitti_run_test.cc DEPS slam_system slam
 abslam_test(NAME test_slam_scenarios SOURCES scenario_run_test.cc DEPS slam_system slam_eval LABELS scenario)
 abslam_test(NAME test_slam_ab_vs_orb SOURCES ab_vs_orb_test.cc DEPS slam_system slam_eval LABELS scenario)
 abslam_test(NAME test_slam_faults SOURCES fault_test.cc DEPS slam_system opencv_imgcodecs LABELS scenario)
+abslam_test(NAME test_slam_shaken_kitti SOURCES shaken_kitti_test.cc DEPS slam_system slam_eval sim_shake LABELS scenario)

@@ -1,0 +1,79 @@
+// Scenario test on real footage under shake: the KITTI 07 clip shaken by 5 deg (seed 0, 10 ms
+// exposure, as `abslam stress` makes it) and run in AB mode with the original's 2000 features.
+// There ORB's two-view matches against the reference (100-250 of 2000 keypoints, snapped up to
+// 3 px off) give ambiguous or low-parallax solutions for 30 frames; the live KLT tracks at their
+// sub-pixel positions (Flow.initGeometry) give an unambiguous solution within the first dozen.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "sim/shake/shake.h"
+#include "slam/eval/evaluate.h"
+#include "slam/io/sequence.h"
+#include "slam/io/settings.h"
+#include "slam/system/system.h"
+
+namespace abslam {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kClip = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
+
+struct ShakenRun {
+  int first_tracked = -1;  // index of the first frame with state "ok"
+  double completion = 0.0;
+};
+
+ShakenRun RunAb(const fs::path& dir, bool init_geometry) {
+  const Sequence seq = OpenSequence(dir);
+  Settings settings;
+  settings.n_features = 2000;  // the original's (1226 px wide), as the stress runs it
+  SystemOptions options = MakeSystemOptions(seq, &settings, /*ab_mode=*/true);
+  options.deterministic = true;
+  options.tracking.flow_init_geometry = init_geometry;
+  std::vector<StampedPose> trajectory;
+  std::vector<FrameStats> stats;
+  RunSequence(seq, options, &trajectory, &stats);
+  ShakenRun r;
+  for (size_t i = 0; i < stats.size(); ++i) {
+    if (stats[i].state == "ok") {
+      r.first_tracked = static_cast<int>(i);
+      break;
+    }
+  }
+  eval::Trajectory est;
+  est.name = "estimate";
+  for (const auto& p : trajectory) est.Add(p.timestamp_ns * 1e-9, p.world_from_cam);
+  r.completion =
+      eval::EvaluateTrajectories(eval::ReadTumTrajectory(dir / "groundtruth.txt"), est).completion;
+  return r;
+}
+
+TEST(ShakenKitti, AbInitialisesFromTrackGeometryAndCompletesAtFiveDegrees) {
+  if (!fs::is_directory(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  const fs::path dir =
+      fs::temp_directory_path() / ("abslam-shaken-kitti-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ShakeOptions shake;
+  shake.vibration.amplitude_deg = 5.0;
+  shake.vibration.seed = 0;
+  shake.exposure_ms = 10.0;
+  const ShakeSummary s = ShakeSequence(kClip, dir, shake);
+  ASSERT_EQ(s.frames, 160);
+
+  const ShakenRun with = RunAb(dir, true);
+  const ShakenRun without = RunAb(dir, false);
+  std::printf(
+      "5 deg s0: first tracked frame %d / %d, completion %.3f / %.3f (track geometry on / "
+      "off)\n",
+      with.first_tracked, without.first_tracked, with.completion, without.completion);
+  fs::remove_all(dir);
+  EXPECT_GE(with.first_tracked, 0);
+  EXPECT_LE(with.first_tracked, 12);
+  EXPECT_LT(with.first_tracked, without.first_tracked);
+  EXPECT_GE(with.completion, 0.9);
+}
+
+}  // namespace
+}  // namespace abslam
