@@ -63,7 +63,9 @@ void GlRenderer::Impl::DrawExposure(const std::vector<Rigid3d>& poses, double ti
     // One pass: scene, sky and particles write the output value.
     RenderSubframe(poses[0], time_s, out, !cpu_sensor);
     ++timings.subframes;
-    Lap(&timings.scene_s, true);
+    // No glFinish: the read-back waits for the rasteriser anyway (and that wait is then timed
+    // as read-back); the finish cost the render lanes ~0.2 ms CPU per frame.
+    Lap(&timings.scene_s, false);
     last_tex = 0;
   } else if (reproject) {
     scissor(margin);

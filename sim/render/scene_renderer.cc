@@ -194,12 +194,12 @@ void RendererOptions::Check() const {
 
 struct SceneRenderer::Impl {
   Appearance appearance;
-  // Two GL renderers on threads of their own (render_lane.h). Lane 0 serves the synchronous
-  // calls; pipelined exposures alternate between the lanes. The lanes start at once and make
-  // their contexts while the scene is built; each uploads it when it is ready (`ready`).
-  // Lane 1 starts with lane 0 when the options say frames will be pipelined, else on the
-  // first SubmitExposure.
-  std::unique_ptr<RenderLane> lanes[2];
+  // kLanes GL renderers on threads of their own (render_lane.h). Lane 0 serves the synchronous
+  // calls; pipelined exposures go round the lanes. The lanes start at once and make their
+  // contexts while the scene is built; each uploads it when it is ready (`ready`). The other
+  // lanes start with lane 0 when the options say frames will be pipelined, else on the first
+  // SubmitExposure. (Three lanes measured no faster than two on 2 cores.)
+  std::unique_ptr<RenderLane> lanes[kLanes];
   struct LaneScene {
     std::shared_ptr<const PreparedScene> scene;  // GlRenderer::Prepare, once for both lanes
     std::vector<PointLight> lamps;
@@ -242,7 +242,9 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
   std::promise<Impl::LaneScene> ready;
   d.ready = ready.get_future().share();
   d.lanes[0] = d.MakeLane(options_);
-  if (options_.pipelined) d.lanes[1] = d.MakeLane(options_);
+  if (options_.pipelined) {
+    for (int i = 1; i < kLanes; ++i) d.lanes[i] = d.MakeLane(options_);
+  }
   try {
     // The scene's objects (assimp, placement) load on a thread of their own meanwhile.
     std::future<PlacedScene> placed;
@@ -370,7 +372,7 @@ void SceneRenderer::SubmitExposure(const std::vector<Rigid3d>& world_from_cam_su
     const double time_s = static_cast<double>(frame_index) / options_.fps;
     std::vector<std::vector<Rigid3d>> bands = PrepareBands({world_from_cam_subframes}, time_s);
     if (!d.lanes[1]) {
-      d.lanes[1] = d.MakeLane(options_);
+      for (int i = 1; i < kLanes; ++i) d.lanes[i] = d.MakeLane(options_);
       d.ready = {};
     }
     const bool reproject = options_.blur == "reproject";
@@ -379,7 +381,7 @@ void SceneRenderer::SubmitExposure(const std::vector<Rigid3d>& world_from_cam_su
           return gl.RenderRowsLinear(bands, time_s, reproject);
         });
     q.linear = true;
-    d.next_lane ^= 1;
+    d.next_lane = (d.next_lane + 1) % kLanes;
   }
   d.queued.push_back(std::move(q));
 }
@@ -404,7 +406,9 @@ int SceneRenderer::exposures_in_flight() const { return static_cast<int>(impl_->
 const RenderTimings& SceneRenderer::timings() const {
   Impl& d = *impl_;
   d.timings = d.lanes[0]->timings();
-  if (d.lanes[1]) d.timings += d.lanes[1]->timings();
+  for (int i = 1; i < kLanes; ++i) {
+    if (d.lanes[i]) d.timings += d.lanes[i]->timings();
+  }
   d.timings.sensor_s += d.sensor_s;
   return d.timings;
 }

@@ -94,7 +94,8 @@ class SceneRenderer {
   // order (the auto-exposure gain is applied at read-back, from the frames before). Do not mix with
   // the other Render calls while frames are in flight.
   // Two per lane: a lane queues its next frame while it still draws or reads back the last.
-  static constexpr int kMaxInFlight = 4;
+  static constexpr int kLanes = 2;  // render lanes (GL contexts on threads of their own)
+  static constexpr int kMaxInFlight = 2 * kLanes;
   void SubmitExposure(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
   cv::Mat RetrieveExposure();
   int exposures_in_flight() const;

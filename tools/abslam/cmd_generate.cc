@@ -419,7 +419,8 @@ int RunGenerate(const GenerateArgs& args) {
   const double lanes_cpu_s = ThreadsCpuSeconds("render-lane");
   // Cost split per frame. Wall times of the stages: physics (this thread); render (scene
   // sub-frames: GL calls, llvmpipe's vertex processing and binning, waiting for its rasteriser
-  // threads) and blur (gather or accumulation, read-back included), on the render lanes when
+  // threads, except with one sub-frame: then that wait is in the read-back) and blur (gather or
+  // accumulation, read-back included), on the render lanes when
   // frames are pipelined; sensor (noise, 8-bit encoding). Then CPU per thread group: this thread
   // (physics, sensor, and the time it waited for frames), the render lanes (GL calls, vertex
   // work, binning), llvmpipe's rasteriser threads (pixels), the writer's PNG encoder.
