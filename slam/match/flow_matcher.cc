@@ -51,6 +51,28 @@ void FlowMatcher::PushFrame(const cv::Mat& grey) {
                               options_.pyramid_levels, true);
   image_size_ = grey.size();
   has_current_ = true;
+  if (options_.global_shift) {
+    std::swap(prev_small_, cur_small_);
+    constexpr double kSmallWidth = 320.0;
+    small_scale_ = std::min(1.0, kSmallWidth / grey.cols);
+    cv::Mat small;
+    cv::resize(filtered, small, cv::Size(), small_scale_, small_scale_, cv::INTER_AREA);
+    small.convertTo(cur_small_, CV_64F);
+    if (hanning_.size() != cur_small_.size()) {
+      cv::createHanningWindow(hanning_, cur_small_.size(), CV_64F);
+    }
+  }
+}
+
+std::optional<cv::Point2d> FlowMatcher::GlobalShift() const {
+  if (!options_.global_shift || !has_previous_ || prev_small_.size() != cur_small_.size() ||
+      cur_small_.empty()) {
+    return std::nullopt;
+  }
+  double response = 0.0;
+  const cv::Point2d shift = cv::phaseCorrelate(prev_small_, cur_small_, hanning_, &response);
+  if (!(response >= options_.global_shift_min_response)) return std::nullopt;
+  return shift / small_scale_;
 }
 
 namespace {

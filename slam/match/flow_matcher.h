@@ -5,6 +5,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 namespace abslam {
@@ -19,7 +20,13 @@ struct FlowOptions {
   double epsilon = 0.01;
   double fb_threshold_px = 1.0;  // forward-backward round-trip error limit
   double snap_radius_px = 3.0;   // attach to an ORB keypoint within this distance
-  void Check() const;            // throws InputError naming "Flow.<key>"
+  // Flow.globalShift: phase correlation of the two frames, downsampled to ~320 px wide, gives
+  // the dominant image shift (mostly the inter-frame rotation) for seeding KLT where the motion
+  // model is wrong: a vibration sampled at the frame rate is aliased, so the constant-velocity
+  // guess can point the other way, farther off than the pyramid reaches.
+  bool global_shift = true;
+  double global_shift_min_response = 0.2;  // phaseCorrelate's peak response below: no estimate
+  void Check() const;                      // throws InputError naming "Flow.<key>"
 };
 
 struct FlowQuery {
@@ -52,11 +59,18 @@ class FlowMatcher {
   std::vector<FlowMatch> Track(const std::vector<FlowQuery>& queries,
                                const std::vector<cv::KeyPoint>& cur_keypoints) const;
 
+  // Dominant image motion from the previous to the current frame in pixels (content at x in the
+  // previous frame is near x + shift in the current one). Empty without a previous frame, with
+  // Flow.globalShift off, or when the correlation peak is weak.
+  std::optional<cv::Point2d> GlobalShift() const;
+
   const FlowOptions& options() const { return options_; }
 
  private:
   FlowOptions options_;
   std::vector<cv::Mat> prev_pyramid_, cur_pyramid_;
+  cv::Mat prev_small_, cur_small_, hanning_;  // CV_64F, for GlobalShift
+  double small_scale_ = 1.0;
   cv::Size image_size_;
   bool has_previous_ = false;
   bool has_current_ = false;

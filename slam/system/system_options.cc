@@ -48,6 +48,12 @@ const std::map<std::string, Setter>& ProjectKeys() {
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.fb_threshold_px = AsReal(k, v); }},
       {"Flow.snapRadius",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.snap_radius_px = AsReal(k, v); }},
+      {"Flow.globalShift",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.global_shift = AsBool(k, v); }},
+      {"Flow.shiftTolerance",
+       [](auto& k, auto& v, SystemOptions* o) {
+         o->tracking.flow_shift_tolerance_px = AsReal(k, v);
+       }},
       {"Flow.budget",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.initial = AsInt(k, v); }},
       {"Flow.minBudget",

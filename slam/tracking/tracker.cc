@@ -381,6 +381,7 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
     const bool near_reloc = frame->id < last_reloc_frame_id_ + 2;
     if (velocity_ && !near_reloc && last_frame_ && last_frame_->cam_from_world) {
       if (flow_ && flow_->HasPrevious()) {
+        CorrectVelocityByImageShift(*frame);
         ok = TrackWithFlowOnDemand(frame, out);
       } else {
         ok = TrackWithMotionModel(frame, out);

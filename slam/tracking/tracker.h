@@ -39,6 +39,10 @@ struct TrackingOptions {
   // descriptors agree, otherwise (Flow.flowOnly) at the tracked position. Calm starts, where the
   // matches succeed, are exactly --mode orb's.
   bool flow_init_geometry = true;
+  // Flow.shiftTolerance: when the image shift measured by phase correlation (Flow.globalShift)
+  // and the one the constant-velocity model predicts for the last frame's optical axis differ by
+  // more than this, the predicted rotation is turned to agree before ORB and KLT use it.
+  double flow_shift_tolerance_px = 8.0;
   // Flow.flowOnly: keep tracks that found no ORB keypoint as observations at the tracked spot.
   bool flow_only = true;
   // Flow.maxChain: a flow-only observation is tracked on by flow at most this many frames in a
@@ -164,6 +168,8 @@ class Tracker {
                              std::vector<float>* cand_score) const;
   // AB mode: ORB first when the flow is idle, the flow path when ORB is in trouble.
   bool TrackWithFlowOnDemand(Frame* frame, TrackOutput* out);
+  // Turns velocity_'s rotation to the measured global image shift (Flow.shiftTolerance).
+  void CorrectVelocityByImageShift(const Frame& frame);
   bool OrbHealthy(int n_orb_matches, int n_features) const;
   int NumFlowCandidates() const;
   // Flow.triangulate: carries the seeds from the last frame into `frame` (tracked, pose set).

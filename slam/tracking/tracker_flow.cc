@@ -49,6 +49,24 @@ bool Tracker::OrbHealthy(int n_orb_matches, int n_features) const {
          n_orb_matches >= options_.flow_gate_ratio * static_cast<double>(last_orb_matches_);
 }
 
+void Tracker::CorrectVelocityByImageShift(const Frame& frame) {
+  const std::optional<cv::Point2d> shift = flow_->GlobalShift();
+  if (!shift || !velocity_) return;
+  // Where the last frame's optical axis lands in this frame: the predicted shift of the far
+  // scene, which is what the correlation of the whole image measures.
+  const Eigen::Vector3d axis = velocity_->rotation * Eigen::Vector3d::UnitZ();
+  if (axis.z() < 0.5) return;
+  const double fx = camera_.fx, fy = camera_.fy;
+  const Eigen::Vector2d predicted(fx * axis.x() / axis.z(), fy * axis.y() / axis.z());
+  const Eigen::Vector2d measured(shift->x, shift->y);
+  if ((measured - predicted).norm() <= options_.flow_shift_tolerance_px) return;
+  const Eigen::Vector3d target = Eigen::Vector3d(measured.x() / fx, measured.y() / fy, 1.0);
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(axis, target);
+  spdlog::debug("frame {}: image shift ({:.0f}, {:.0f}) px, motion model ({:.0f}, {:.0f}): turned",
+                frame.id, measured.x(), measured.y(), predicted.x(), predicted.y());
+  velocity_ = Rigid3d(turn, Eigen::Vector3d::Zero()) * *velocity_;
+}
+
 int Tracker::NumFlowCandidates() const {
   int n = 0;
   for (int i = 0; i < last_frame_->N(); ++i) {

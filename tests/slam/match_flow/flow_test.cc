@@ -85,6 +85,31 @@ TEST(FlowMatcher, ForwardBackwardRejectsUnrelatedImage) {
   EXPECT_LT(matches.size(), queries.size() / 5);
 }
 
+TEST(FlowMatcher, GlobalShiftMeasuresShiftsBeyondThePyramidsReach) {
+  // A KITTI-like crop (1100 x 220): an 81 px vertical shift is over a third of the height, more
+  // than a 3-level pyramid with a 21 px window captures from a zero guess.
+  const cv::Mat a = Texture(1100, 220, 9);
+  const double dx = 37.0, dy = -81.0;
+  FlowMatcher flow(FlowOptions{});
+  flow.PushFrame(a);
+  EXPECT_FALSE(flow.GlobalShift().has_value());  // no previous frame
+  flow.PushFrame(Shift(a, static_cast<float>(dx), static_cast<float>(dy)));
+  const std::optional<cv::Point2d> shift = flow.GlobalShift();
+  ASSERT_TRUE(shift.has_value());
+  EXPECT_NEAR(shift->x, dx, 2.0);
+  EXPECT_NEAR(shift->y, dy, 2.0);
+
+  flow.PushFrame(Texture(1100, 220, 10));  // nothing in common: a weak peak, no estimate
+  EXPECT_FALSE(flow.GlobalShift().has_value());
+
+  FlowOptions off;
+  off.global_shift = false;
+  FlowMatcher disabled(off);
+  disabled.PushFrame(a);
+  disabled.PushFrame(Shift(a, 5.f, 5.f));
+  EXPECT_FALSE(disabled.GlobalShift().has_value());
+}
+
 TEST(FlowMatcher, SnapsToNearestKeypointWithinRadius) {
   const cv::Mat a = Texture(320, 240, 5);
   FlowMatcher flow(FlowOptions{});
