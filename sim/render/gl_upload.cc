@@ -3,6 +3,8 @@
 // Prepare does the CPU part once (shared by the render lanes), Upload the GL part.
 #include "sim/render/gl_renderer.h"
 
+#include <future>
+
 #include "sim/render/gl_renderer_impl.h"
 
 namespace abslam::sim {
@@ -12,7 +14,12 @@ std::shared_ptr<const PreparedScene> GlRenderer::Prepare(const SceneGeometry& sc
   PreparedScene& d = *prepared;
   d.materials = scene.materials;
   if (d.materials.empty()) d.materials.emplace_back();
-  for (const Texture& t : scene.textures) d.textures.push_back(gl::PrepareTexture(t, grey));
+  // Textures (grey conversion, mipmaps) on a thread of their own beside the geometry below.
+  std::future<std::vector<gl::PreparedTexture>> textures = std::async(std::launch::async, [&] {
+    std::vector<gl::PreparedTexture> out;
+    for (const Texture& t : scene.textures) out.push_back(gl::PrepareTexture(t, grey));
+    return out;
+  });
   // One vertex buffer; triangles grouped by (material, cell of kCellM x kCellM metres) so that
   // every sub-frame draws one glMultiDrawElements per material over the visible cells only.
   std::vector<float>& vertices = d.vertices;
@@ -117,6 +124,7 @@ std::shared_ptr<const PreparedScene> GlRenderer::Prepare(const SceneGeometry& sc
     d.group_hi[b.lod_group] = d.group_hi[b.lod_group].cwiseMax(b.hi);
   }
   d.lod_distance_m = scene.lod_distance_m;
+  d.textures = textures.get();
   return prepared;
 }
 
