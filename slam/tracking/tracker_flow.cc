@@ -53,7 +53,7 @@ void Tracker::CorrectVelocityByImageShift(const Frame& frame) {
   const std::optional<cv::Point2d> shift = flow_->GlobalShift();
   if (!shift || !velocity_) return;
   // Where the last frame's optical axis lands in this frame: the predicted shift of the far
-  // scene, which is what the correlation of the whole image measures.
+  // scene, which the correlation of the whole image mostly measures.
   const Eigen::Vector3d axis = velocity_->rotation * Eigen::Vector3d::UnitZ();
   if (axis.z() < 0.5) return;
   const double fx = camera_.fx, fy = camera_.fy;
@@ -62,9 +62,22 @@ void Tracker::CorrectVelocityByImageShift(const Frame& frame) {
   if ((measured - predicted).norm() <= options_.flow_shift_tolerance_px) return;
   const Eigen::Vector3d target = Eigen::Vector3d(measured.x() / fx, measured.y() / fy, 1.0);
   const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(axis, target);
-  spdlog::debug("frame {}: image shift ({:.0f}, {:.0f}) px, motion model ({:.0f}, {:.0f}): turned",
-                frame.id, measured.x(), measured.y(), predicted.x(), predicted.y());
-  velocity_ = Rigid3d(turn, Eigen::Vector3d::Zero()) * *velocity_;
+  // Near structure (a road filling the lower image) moves the correlation peak too, so the turn
+  // is kept only where ORB's projection search clearly agrees: 20 % and 5 matches more than from
+  // the plain model (on shaken KITTI a right turn typically doubles them; a tie is noise).
+  UpdateLastFrame();
+  Frame plain = frame, turned = frame;
+  const int n_plain = MotionModelSearch(&plain, kMotionModelTh);
+  const Rigid3d original = *velocity_;
+  velocity_ = Rigid3d(turn, Eigen::Vector3d::Zero()) * original;
+  const int n_turned = MotionModelSearch(&turned, kMotionModelTh);
+  const bool keep = n_turned > n_plain + std::max(5, n_plain / 5);
+  spdlog::debug(
+      "frame {}: image shift ({:.0f}, {:.0f}) px, motion model ({:.0f}, {:.0f}): {} ({} "
+      "ORB matches against {})",
+      frame.id, measured.x(), measured.y(), predicted.x(), predicted.y(), keep ? "turned" : "kept",
+      n_turned, n_plain);
+  if (!keep) velocity_ = original;
 }
 
 int Tracker::NumFlowCandidates() const {
