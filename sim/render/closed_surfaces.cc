@@ -4,16 +4,38 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numeric>
-#include <unordered_map>
 
 namespace abslam::sim {
 namespace {
 
 struct Edge {
-  uint32_t count = 0;
+  uint64_t key = 0;
+  uint32_t count = 0;   // 0: empty slot of the table
   int32_t forward = 0;  // traversals a -> b (a < b) minus b -> a
   uint32_t triangle = 0;
 };
+
+struct WeldSlot {
+  uint64_t key = 0;
+  uint32_t id = 0;
+  uint32_t used = 0;
+};
+
+// Open addressing with linear probing over a power-of-two table of at least 2 x `entries`
+// slots (so never full): the node-based std::unordered_map spent ~50 ms of the scene set-up here
+// (60k triangles), on the critical path before the first frame.
+size_t TableSize(size_t entries) {
+  size_t size = 16;
+  while (size < 2 * entries) size *= 2;
+  return size;
+}
+
+size_t Slot(uint64_t key, size_t mask) {
+  key ^= key >> 33;
+  key *= 0xff51afd7ed558ccdull;
+  key ^= key >> 33;
+  return static_cast<size_t>(key) & mask;
+}
 
 uint32_t Find(std::vector<uint32_t>& parent, uint32_t i) {
   while (parent[i] != i) {
@@ -41,8 +63,9 @@ std::vector<uint8_t> OrientClosedSurfaces(const std::vector<float>& vertices, in
   // Weld vertices by position.
   std::vector<uint32_t> weld(num_vertices);
   {
-    std::unordered_map<uint64_t, uint32_t> ids;
-    ids.reserve(num_vertices);
+    std::vector<WeldSlot> ids(TableSize(num_vertices));
+    const size_t mask = ids.size() - 1;
+    uint32_t next_id = 0;
     for (size_t v = 0; v < num_vertices; ++v) {
       const Eigen::Vector3f p = pos(uint32_t(v));
       uint64_t key = 1469598103934665603ull;
@@ -50,7 +73,10 @@ std::vector<uint8_t> OrientClosedSurfaces(const std::vector<float>& vertices, in
       for (int k = 0; k < 3; ++k) {
         key = (key ^ uint64_t(int64_t(std::llround(p[k] * 1e4)))) * 1099511628211ull;
       }
-      weld[v] = ids.emplace(key, uint32_t(ids.size())).first->second;
+      size_t i = Slot(key, mask);
+      while (ids[i].used && ids[i].key != key) i = (i + 1) & mask;
+      if (!ids[i].used) ids[i] = {key, next_id++, 1u};
+      weld[v] = ids[i].id;
     }
   }
   const uint32_t n = static_cast<uint32_t>(tris.size());
@@ -69,14 +95,17 @@ std::vector<uint8_t> OrientClosedSurfaces(const std::vector<float>& vertices, in
       open[t] = 1;
     }
   }
-  std::unordered_map<uint64_t, Edge> edges;
-  edges.reserve(size_t(n) * 3 / 2 + 1);
+  std::vector<Edge> edges(TableSize(size_t(n) * 2));  // at most 3n edges: load <= 0.75
+  const size_t edge_mask = edges.size() - 1;
   for (uint32_t t = 0; t < n; ++t) {
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = weld[oriented[t][k]], b = weld[oriented[t][(k + 1) % 3]];
       if (a == b) continue;
       const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-      Edge& e = edges[key];
+      size_t i = Slot(key, edge_mask);
+      while (edges[i].count > 0 && edges[i].key != key) i = (i + 1) & edge_mask;
+      Edge& e = edges[i];
+      e.key = key;
       if (e.count > 0) parent[Find(parent, t)] = Find(parent, e.triangle);
       e.triangle = t;
       ++e.count;
@@ -87,7 +116,8 @@ std::vector<uint8_t> OrientClosedSurfaces(const std::vector<float>& vertices, in
   for (uint32_t t = 0; t < n; ++t) {
     if (open[t]) component_open[Find(parent, t)] = 1;
   }
-  for (const auto& [key, e] : edges) {
+  for (const Edge& e : edges) {
+    if (e.count == 0) continue;
     if (e.count != 2 || e.forward != 0) component_open[Find(parent, e.triangle)] = 1;
   }
   // Outward orientation from the geometry: the enclosed volume must come out positive (vertex

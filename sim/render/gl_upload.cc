@@ -3,6 +3,7 @@
 // Prepare does the CPU part once (shared by the render lanes), Upload the GL part.
 #include "sim/render/gl_renderer.h"
 
+#include <ctime>
 #include <future>
 
 #include "sim/render/gl_renderer_impl.h"
@@ -57,6 +58,8 @@ std::shared_ptr<const PreparedScene> GlRenderer::Prepare(const SceneGeometry& sc
                       m.lod_count});
     }
   }
+  timespec c0{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
   {
     std::vector<std::array<uint32_t, 3>> corners(tris.size());
     for (size_t i = 0; i < tris.size(); ++i) corners[i] = tris[i].v;
@@ -66,6 +69,10 @@ std::shared_ptr<const PreparedScene> GlRenderer::Prepare(const SceneGeometry& sc
       tris[i].cull = closed[i] && !d.materials[tris[i].material].alpha_test;
     }
   }
+  timespec c1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+  spdlog::debug("render: closed surfaces of {} triangles in {:.1f} ms CPU", tris.size(),
+                1e3 * double(c1.tv_sec - c0.tv_sec) + 1e-6 * double(c1.tv_nsec - c0.tv_nsec));
   // Material order: by draw_order, then index, so that the ground is drawn after what hides it.
   std::vector<int> rank(d.materials.size());
   {

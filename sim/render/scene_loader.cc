@@ -419,6 +419,13 @@ void AppendGeometry(const SceneGeometry& src, SceneGeometry& dst) {
 
 PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& road,
                               const Appearance& appearance, uint64_t seed) {
+  return LoadAndPlaceScene(
+      scene_dir, [&road]() -> const RoadGeometry& { return road; }, appearance, seed);
+}
+
+PlacedScene LoadAndPlaceScene(const fs::path& scene_dir,
+                              const std::function<const RoadGeometry&()>& get_road,
+                              const Appearance& appearance, uint64_t seed) {
   Require(fs::is_directory(scene_dir), "scene folder not found: '" + scene_dir.string() + "'");
   const Description desc = ParseDescription(scene_dir / "scene.yaml");
   // Every mesh file (a level repeated in the next is loaded once), read by two threads: the
@@ -474,6 +481,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir, const RoadGeometry& roa
   }
   int next_group = 0;
   PlacedScene out;
+  const RoadGeometry& road = get_road();
   if (road.centerline.size() < 2) return out;
   std::mt19937_64 rng(seed * 0xD1B54A32D192ED03ull + 99);
   std::uniform_real_distribution<double> uni(0.0, 1.0);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "sim/render/appearance.h"
@@ -23,6 +24,10 @@ struct PlacedScene {
 // Throws InputError naming the file for a missing folder/description, an unknown key, a broken
 // mesh or a missing texture.
 PlacedScene LoadAndPlaceScene(const std::filesystem::path& scene_dir, const RoadGeometry& road,
+                              const Appearance& appearance, uint64_t seed);
+// The same with the road asked for (road() may block) only after the mesh files are loaded.
+PlacedScene LoadAndPlaceScene(const std::filesystem::path& scene_dir,
+                              const std::function<const RoadGeometry&()>& road,
                               const Appearance& appearance, uint64_t seed);
 
 // Appends `src` to `dst`, re-indexing materials, textures and LOD groups (the LOD distances

@@ -235,6 +235,15 @@ struct SceneRenderer::Impl {
 };
 
 SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry& road)
+    : SceneRenderer(options, nullptr, &road) {}
+
+SceneRenderer::SceneRenderer(const RendererOptions& options,
+                             std::function<RoadGeometry()> build_road)
+    : SceneRenderer(options, std::move(build_road), nullptr) {}
+
+SceneRenderer::SceneRenderer(const RendererOptions& options,
+                             const std::function<RoadGeometry()>& build_road,
+                             const RoadGeometry* given_road)
     : options_(options), impl_(std::make_unique<Impl>()) {
   options_.Check();
   Impl& d = *impl_;
@@ -245,15 +254,29 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
   if (options_.pipelined) {
     for (int i = 1; i < kLanes; ++i) d.lanes[i] = d.MakeLane(options_);
   }
+  RoadGeometry built_road;  // outlives the loading thread below
+  std::promise<const RoadGeometry*> road_promise;
+  std::shared_future<const RoadGeometry*> road_ready = road_promise.get_future().share();
   try {
-    // The scene's objects (assimp, placement) load on a thread of their own meanwhile.
+    // The scene's objects load on a thread of their own meanwhile: the mesh files (assimp)
+    // at once, the placement along the road when the road geometry is there.
     std::future<PlacedScene> placed;
     if (options_.scene != "none") {
       placed = std::async(std::launch::async, [&] {
-        return LoadAndPlaceScene(options_.scenes_root / options_.scene, road, d.appearance,
-                                 options_.seed);
+        return LoadAndPlaceScene(
+            options_.scenes_root / options_.scene,
+            [road_ready]() -> const RoadGeometry& { return *road_ready.get(); }, d.appearance,
+            options_.seed);
       });
     }
+    try {
+      if (given_road == nullptr) built_road = build_road();
+      road_promise.set_value(given_road != nullptr ? given_road : &built_road);
+    } catch (...) {
+      road_promise.set_exception(std::current_exception());  // the loading thread stops too
+      throw;
+    }
+    const RoadGeometry& road = *road_ready.get();
     SceneGeometry scene = RoadScene(road, options_.seed);
     Impl::LaneScene in;
     if (placed.valid()) {

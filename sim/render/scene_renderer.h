@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -71,6 +72,9 @@ class SceneRenderer {
   // Builds the scene and the GL context. Throws InputError naming the file for a missing
   // scene folder, a broken mesh or a missing texture.
   SceneRenderer(const RendererOptions& options, const RoadGeometry& road);
+  // The same with the road geometry built by build_road on this thread, while the render lanes
+  // make their contexts and the scene's mesh files load (they do not need the road).
+  SceneRenderer(const RendererOptions& options, std::function<RoadGeometry()> build_road);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
@@ -117,6 +121,8 @@ class SceneRenderer {
   cv::Mat RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
 
  private:
+  SceneRenderer(const RendererOptions& options, const std::function<RoadGeometry()>& build_road,
+                const RoadGeometry* given_road);
   cv::Mat RenderBands(const std::vector<std::vector<Rigid3d>>& bands, int64_t frame_index);
   // Thins each band's sub-frames (max_subframe_step_px); meters the first frame's gain.
   std::vector<std::vector<Rigid3d>> PrepareBands(const std::vector<std::vector<Rigid3d>>& bands,

@@ -116,7 +116,8 @@ class ImageSource {
       o.blur = args.blur;
       if (args.max_subframe_step_px) o.max_subframe_step_px = *args.max_subframe_step_px;
       o.pipelined = pipelined;
-      renderer_ = std::make_unique<sim::SceneRenderer>(o, road.BuildGeometry());
+      // The road geometry is built inside, beside the render lanes' set-up and the assets.
+      renderer_ = std::make_unique<sim::SceneRenderer>(o, [&road] { return road.BuildGeometry(); });
     }
 #else
     (void)s;
