@@ -53,26 +53,101 @@ void FlowMatcher::PushFrame(const cv::Mat& grey) {
   has_current_ = true;
   if (options_.global_shift) {
     std::swap(prev_small_, cur_small_);
+    std::swap(prev_spectrum_, cur_spectrum_);
+    cur_spectrum_.release();
     constexpr double kSmallWidth = 320.0;
     small_scale_ = std::min(1.0, kSmallWidth / grey.cols);
     cv::Mat small;
     cv::resize(filtered, small, cv::Size(), small_scale_, small_scale_, cv::INTER_AREA);
-    small.convertTo(cur_small_, CV_64F);
-    if (hanning_.size() != cur_small_.size()) {
-      cv::createHanningWindow(hanning_, cur_small_.size(), CV_64F);
-    }
+    if (hanning_.size() != small.size()) cv::createHanningWindow(hanning_, small.size(), CV_32F);
+    small.convertTo(cur_small_, CV_32F);
+    cur_small_ = cur_small_.mul(hanning_);
   }
 }
+
+namespace {
+
+// Weighted centroid of the non-negative correlation values in a 5x5 window around the peak,
+// wrapping around the borders (the correlation is circular); its sum is the peak's response.
+cv::Point2d PeakCentroid(const cv::Mat& corr, cv::Point peak, double* response) {
+  constexpr int kHalf = 2;
+  double sum = 0.0, sx = 0.0, sy = 0.0;
+  for (int dy = -kHalf; dy <= kHalf; ++dy) {
+    const int y = (peak.y + dy + corr.rows) % corr.rows;
+    for (int dx = -kHalf; dx <= kHalf; ++dx) {
+      const int x = (peak.x + dx + corr.cols) % corr.cols;
+      const double v = std::max(0.0f, corr.at<float>(y, x));
+      sum += v;
+      sx += v * (peak.x + dx);
+      sy += v * (peak.y + dy);
+    }
+  }
+  *response = sum;
+  if (sum <= 0.0) return cv::Point2d(peak);
+  return {sx / sum, sy / sum};
+}
+
+// Phase correlation: the normalised cross-power spectrum conj(F_a) F_b transforms back to a
+// peak at the shift from a to b. Spectra are computed on first use and kept by the caller.
+std::optional<cv::Point2d> PhaseShift(const cv::Mat& small_a, cv::Mat* spectrum_a,
+                                      const cv::Mat& small_b, cv::Mat* spectrum_b,
+                                      double min_response) {
+  if (spectrum_a->empty()) cv::dft(small_a, *spectrum_a, cv::DFT_COMPLEX_OUTPUT);
+  if (spectrum_b->empty()) cv::dft(small_b, *spectrum_b, cv::DFT_COMPLEX_OUTPUT);
+  cv::Mat cross(spectrum_b->size(), CV_32FC2);
+  for (int y = 0; y < cross.rows; ++y) {
+    const auto* a = spectrum_a->ptr<cv::Vec2f>(y);
+    const auto* b = spectrum_b->ptr<cv::Vec2f>(y);
+    auto* c = cross.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < cross.cols; ++x) {
+      const float re = a[x][0] * b[x][0] + a[x][1] * b[x][1];
+      const float im = a[x][0] * b[x][1] - a[x][1] * b[x][0];
+      const float mag = std::sqrt(re * re + im * im);
+      const float inv = mag > 1e-20f ? 1.0f / mag : 0.0f;
+      c[x] = cv::Vec2f(re * inv, im * inv);
+    }
+  }
+  cv::Mat corr;
+  cv::idft(cross, corr, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
+  cv::Point peak;
+  cv::minMaxLoc(corr, nullptr, nullptr, nullptr, &peak);
+  double response = 0.0;
+  cv::Point2d shift = PeakCentroid(corr, peak, &response);
+  if (!(response >= min_response)) return std::nullopt;
+  // Circular: a peak past the middle is a negative shift.
+  if (shift.x > corr.cols / 2.0) shift.x -= corr.cols;
+  if (shift.y > corr.rows / 2.0) shift.y -= corr.rows;
+  return shift;
+}
+
+}  // namespace
 
 std::optional<cv::Point2d> FlowMatcher::GlobalShift() const {
   if (!options_.global_shift || !has_previous_ || prev_small_.size() != cur_small_.size() ||
       cur_small_.empty()) {
     return std::nullopt;
   }
-  double response = 0.0;
-  const cv::Point2d shift = cv::phaseCorrelate(prev_small_, cur_small_, hanning_, &response);
-  if (!(response >= options_.global_shift_min_response)) return std::nullopt;
-  return shift / small_scale_;
+  const std::optional<cv::Point2d> shift = PhaseShift(
+      prev_small_, &prev_spectrum_, cur_small_, &cur_spectrum_, options_.global_shift_min_response);
+  if (!shift) return std::nullopt;
+  return *shift / small_scale_;
+}
+
+void FlowMatcher::KeepAnchor() {
+  anchor_small_ = cur_small_.clone();
+  anchor_spectrum_.release();
+}
+
+std::optional<cv::Point2d> FlowMatcher::ShiftFromAnchor() const {
+  if (!options_.global_shift || anchor_small_.empty() ||
+      anchor_small_.size() != cur_small_.size()) {
+    return std::nullopt;
+  }
+  const std::optional<cv::Point2d> shift =
+      PhaseShift(anchor_small_, &anchor_spectrum_, cur_small_, &cur_spectrum_,
+                 options_.global_shift_min_response);
+  if (!shift) return std::nullopt;
+  return *shift / small_scale_;
 }
 
 namespace {

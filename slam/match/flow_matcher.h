@@ -63,13 +63,22 @@ class FlowMatcher {
   // previous frame is near x + shift in the current one). Empty without a previous frame, with
   // Flow.globalShift off, or when the correlation peak is weak.
   std::optional<cv::Point2d> GlobalShift() const;
+  // Keeps the current frame as the anchor (e.g. the last tracked frame); ShiftFromAnchor is then
+  // GlobalShift from the anchor to whatever frame is current, however many frames later.
+  void KeepAnchor();
+  std::optional<cv::Point2d> ShiftFromAnchor() const;
 
   const FlowOptions& options() const { return options_; }
 
  private:
   FlowOptions options_;
   std::vector<cv::Mat> prev_pyramid_, cur_pyramid_;
-  cv::Mat prev_small_, cur_small_, hanning_;  // CV_64F, for GlobalShift
+  // GlobalShift: the frames downsampled and Hann-windowed (CV_32F), and their spectra
+  // (CV_32FC2, computed on first use and kept, so each frame is transformed once).
+  cv::Mat prev_small_, cur_small_, hanning_;
+  mutable cv::Mat prev_spectrum_, cur_spectrum_;
+  cv::Mat anchor_small_;
+  mutable cv::Mat anchor_spectrum_;
   double small_scale_ = 1.0;
   cv::Size image_size_;
   bool has_previous_ = false;

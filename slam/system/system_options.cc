@@ -82,6 +82,14 @@ const std::map<std::string, Setter>& ProjectKeys() {
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_only = AsBool(k, v); }},
       {"Flow.localPoints",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_local_points = AsBool(k, v); }},
+      {"Flow.recover",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_recover = AsBool(k, v); }},
+      {"Flow.recoverSeconds",
+       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_recover_s = AsReal(k, v); }},
+      {"Flow.recoverInliers",
+       [](auto& k, auto& v, SystemOptions* o) {
+         o->tracking.flow_recover_min_inliers = AsInt(k, v);
+       }},
       {"Flow.onDemand",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_on_demand = AsBool(k, v); }},
       {"Flow.gateRatio",

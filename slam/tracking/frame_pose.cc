@@ -29,4 +29,18 @@ int OptimizeFramePose(Frame* frame) {
   return r.num_inliers;
 }
 
+int DropOutliers(Frame* frame) {
+  int n = 0;
+  for (int i = 0; i < frame->N(); ++i) {
+    if (!frame->map_points[i]) continue;
+    if (frame->outlier[i]) {
+      frame->map_points[i] = nullptr;
+      frame->outlier[i] = false;
+    } else {
+      ++n;
+    }
+  }
+  return n;
+}
+
 }  // namespace abslam

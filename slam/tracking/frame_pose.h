@@ -11,4 +11,8 @@ namespace abslam {
 // fewer than 3 matches).
 int OptimizeFramePose(Frame* frame);
 
+// Unmatches the points OptimizeFramePose marked as outliers (clearing the marks) and returns
+// the number of matches left.
+int DropOutliers(Frame* frame);
+
 }  // namespace abslam

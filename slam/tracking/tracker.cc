@@ -27,6 +27,12 @@ void TrackingOptions::Check() const {
           "Flow.gateMin: expected an integer >= 0, got " + std::to_string(flow_gate_min));
   Require(flow_max_chain >= 0 && flow_max_chain <= 1000,
           "Flow.maxChain: expected an integer in [0, 1000], got " + std::to_string(flow_max_chain));
+  Require(flow_recover_s > 0.0 && flow_recover_s <= 60.0,
+          "Flow.recoverSeconds: expected a real in (0, 60] seconds, got " +
+              std::to_string(flow_recover_s));
+  Require(flow_recover_min_inliers >= 10 && flow_recover_min_inliers <= 1000,
+          "Flow.recoverInliers: expected an integer in [10, 1000], got " +
+              std::to_string(flow_recover_min_inliers));
   Require(flow_seed_budget >= 0 && flow_seed_budget <= 10000,
           "Flow.seedBudget: expected an integer in [0, 10000], got " +
               std::to_string(flow_seed_budget));
@@ -381,7 +387,6 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
     const bool near_reloc = frame->id < last_reloc_frame_id_ + 2;
     if (velocity_ && !near_reloc && last_frame_ && last_frame_->cam_from_world) {
       if (flow_ && flow_->HasPrevious()) {
-        CorrectVelocityByImageShift(*frame);
         ok = TrackWithFlowOnDemand(frame, out);
       } else {
         ok = TrackWithMotionModel(frame, out);
@@ -398,7 +403,7 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
       lost_timestamp_ns_ = frame->timestamp_ns;
     }
   } else if (state_ == TrackState::kRecentlyLost) {
-    ok = Relocalize(frame, out);
+    ok = RecoverFromAnchor(frame, out) || Relocalize(frame, out);
     relocalized = ok;
     if (!ok && frame->timestamp_ns - lost_timestamp_ns_ >
                    static_cast<int64_t>(options_.lost_timeout_s * 1e9)) {
@@ -427,6 +432,7 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
   }
   if (ok) {
     last_known_center_ = frame->CameraCenter();
+    KeepAnchor(*frame);
     AdvanceSeeds(*frame);
     if (NeedNewKeyFrame(*frame)) {
       KeyFrame* kf = CreateNewKeyFrame(frame);

@@ -43,6 +43,17 @@ struct TrackingOptions {
   // and the one the constant-velocity model predicts for the last frame's optical axis differ by
   // more than this, the predicted rotation is turned to agree before ORB and KLT use it.
   double flow_shift_tolerance_px = 8.0;
+  // Flow.recover / Flow.recoverSeconds / Flow.recoverInliers: once lost, each frame up to
+  // recoverSeconds after the last tracked one is first searched from a predicted pose, before
+  // relocalisation: the last tracked pose, moved on by its velocity's translation for every
+  // frame since and turned by the image shift between that frame and this one
+  // (Flow.globalShift). Accepted with recoverInliers inliers after a wide and two narrower
+  // projection searches of its local map. A shaken camera loses single frames to blur;
+  // relocalising against keyframes fails while the view stays blurred or turned, and the
+  // prediction bridges the gap.
+  bool flow_recover = true;
+  double flow_recover_s = 2.0;
+  int flow_recover_min_inliers = 40;
   // Flow.flowOnly: keep tracks that found no ORB keypoint as observations at the tracked spot.
   bool flow_only = true;
   // Flow.maxChain: a flow-only observation is tracked on by flow at most this many frames in a
@@ -160,6 +171,9 @@ class Tracker {
   void ResetInitialization();
   // tracker_reloc.cc
   bool Relocalize(Frame* frame, TrackOutput* out);
+  // tracker_recover.cc (Flow.recover): the lost frame searched from the anchor's prediction.
+  bool RecoverFromAnchor(Frame* frame, TrackOutput* out);
+  void KeepAnchor(const Frame& frame);
   // tracker_flow.cc
   bool TrackWithFlow(Frame* frame, TrackOutput* out);
   // Flow candidates beyond the last frame's matches: local-map points projected into it.
@@ -168,8 +182,12 @@ class Tracker {
                              std::vector<float>* cand_score) const;
   // AB mode: ORB first when the flow is idle, the flow path when ORB is in trouble.
   bool TrackWithFlowOnDemand(Frame* frame, TrackOutput* out);
-  // Turns velocity_'s rotation to the measured global image shift (Flow.shiftTolerance).
-  void CorrectVelocityByImageShift(const Frame& frame);
+  // Turns velocity_'s rotation to the measured global image shift (Flow.shiftTolerance) when
+  // ORB's projection search agrees. n_plain: that search's matches with the current velocity
+  // if already run (< 0: run it here). Returns true when turned; `turned`, if given, then holds
+  // the frame after the search with the turned velocity and *n_turned its matches.
+  bool CorrectVelocityByImageShift(const Frame& frame, int n_plain = -1, Frame* turned = nullptr,
+                                   int* n_turned = nullptr);
   bool OrbHealthy(int n_orb_matches, int n_features) const;
   int NumFlowCandidates() const;
   // Flow.triangulate: carries the seeds from the last frame into `frame` (tracked, pose set).
@@ -220,6 +238,16 @@ class Tracker {
   int64_t lost_timestamp_ns_ = 0;
   int last_inliers_ = 0;
   std::optional<Eigen::Vector3d> last_known_center_;  // relocalisation searches near it
+  // Flow.recover: the last tracked frame (its image is the flow matcher's anchor).
+  struct Anchor {
+    EntityId frame_id;
+    int64_t timestamp_ns;
+    Rigid3d cam_from_world;
+    Eigen::Vector3d step;  // velocity's translation per frame (cam_cur_from_cam_last)
+    KeyFrame* reference_kf;
+    const Map* map;
+  };
+  std::optional<Anchor> anchor_;
 
   std::vector<KeyFrame*> local_keyframes_;
   std::vector<MapPoint*> local_points_;

@@ -49,35 +49,46 @@ bool Tracker::OrbHealthy(int n_orb_matches, int n_features) const {
          n_orb_matches >= options_.flow_gate_ratio * static_cast<double>(last_orb_matches_);
 }
 
-void Tracker::CorrectVelocityByImageShift(const Frame& frame) {
+bool Tracker::CorrectVelocityByImageShift(const Frame& frame, int n_plain, Frame* turned,
+                                          int* n_turned) {
+  if (!velocity_) return false;
   const std::optional<cv::Point2d> shift = flow_->GlobalShift();
-  if (!shift || !velocity_) return;
+  if (!shift) return false;
   // Where the last frame's optical axis lands in this frame: the predicted shift of the far
   // scene, which the correlation of the whole image mostly measures.
   const Eigen::Vector3d axis = velocity_->rotation * Eigen::Vector3d::UnitZ();
-  if (axis.z() < 0.5) return;
+  if (axis.z() < 0.5) return false;
   const double fx = camera_.fx, fy = camera_.fy;
   const Eigen::Vector2d predicted(fx * axis.x() / axis.z(), fy * axis.y() / axis.z());
   const Eigen::Vector2d measured(shift->x, shift->y);
-  if ((measured - predicted).norm() <= options_.flow_shift_tolerance_px) return;
+  if ((measured - predicted).norm() <= options_.flow_shift_tolerance_px) return false;
   const Eigen::Vector3d target = Eigen::Vector3d(measured.x() / fx, measured.y() / fy, 1.0);
   const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(axis, target);
   // Near structure (a road filling the lower image) moves the correlation peak too, so the turn
   // is kept only where ORB's projection search clearly agrees: 20 % and 5 matches more than from
   // the plain model (on shaken KITTI a right turn typically doubles them; a tie is noise).
   UpdateLastFrame();
-  Frame plain = frame, turned = frame;
-  const int n_plain = MotionModelSearch(&plain, kMotionModelTh);
+  if (n_plain < 0) {
+    Frame plain = frame;
+    n_plain = MotionModelSearch(&plain, kMotionModelTh);
+  }
   const Rigid3d original = *velocity_;
   velocity_ = Rigid3d(turn, Eigen::Vector3d::Zero()) * original;
-  const int n_turned = MotionModelSearch(&turned, kMotionModelTh);
-  const bool keep = n_turned > n_plain + std::max(5, n_plain / 5);
+  Frame searched = frame;
+  const int n = MotionModelSearch(&searched, kMotionModelTh);
+  const bool keep = n > n_plain + std::max(5, n_plain / 5);
   spdlog::debug(
       "frame {}: image shift ({:.0f}, {:.0f}) px, motion model ({:.0f}, {:.0f}): {} ({} "
       "ORB matches against {})",
       frame.id, measured.x(), measured.y(), predicted.x(), predicted.y(), keep ? "turned" : "kept",
-      n_turned, n_plain);
-  if (!keep) velocity_ = original;
+      n, n_plain);
+  if (!keep) {
+    velocity_ = original;
+    return false;
+  }
+  if (turned) *turned = std::move(searched);
+  if (n_turned) *n_turned = n;
+  return true;
 }
 
 int Tracker::NumFlowCandidates() const {
@@ -90,9 +101,13 @@ int Tracker::NumFlowCandidates() const {
 }
 
 bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
-  if (!options_.flow_on_demand) return TrackWithFlow(frame, out);
+  if (!options_.flow_on_demand) {
+    CorrectVelocityByImageShift(*frame);
+    return TrackWithFlow(frame, out);
+  }
   bool ok = false;
   bool done = false;
+  bool shift_checked = false;
   if (!flow_active_) {
     // ORB-SLAM3's motion-model step on a trial copy: if it is short, the frame and the map
     // points are untouched (no outliers discarded) and the flow path starts from scratch.
@@ -100,6 +115,18 @@ bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
     UpdateLastFrame();
     Frame trial = *frame;
     out->n_orb_matches = MotionModelSearch(&trial, kMotionModelTh);
+    // The image-shift check (a phase correlation, ~3.5 ms on one core) only where ORB is not
+    // comfortable: a calm frame pays nothing for it, a shaken one may track with the turn.
+    if (!(OrbHealthy(out->n_orb_matches, trial.N()) &&
+          out->n_orb_matches >= options_.flow_calm_min)) {
+      shift_checked = true;
+      Frame turned;
+      int n_turned = 0;
+      if (CorrectVelocityByImageShift(*frame, out->n_orb_matches, &turned, &n_turned)) {
+        trial = std::move(turned);
+        out->n_orb_matches = n_turned;
+      }
+    }
     if (OrbHealthy(out->n_orb_matches, trial.N())) {
       OptimizeFramePose(&trial);
       int n_good = 0;
@@ -127,8 +154,12 @@ bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
       flow_active_ = true;
       flow_calm_ = 0;
     }
+  } else {
+    shift_checked = true;
+    CorrectVelocityByImageShift(*frame);
   }
   if (!done) {
+    if (!shift_checked) CorrectVelocityByImageShift(*frame);
     ok = TrackWithFlow(frame, out);
     // Off again only when ORB alone is comfortable (the budget's notion), not merely healthy:
     // the hysteresis band keeps a struggling ORB from switching the flow off and on.

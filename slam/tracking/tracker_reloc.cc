@@ -16,20 +16,6 @@ namespace {
 
 constexpr int kRelocCandidates = 8;  // keyframes tried per frame, nearest first
 
-int DropOutliers(Frame* frame) {
-  int n = 0;
-  for (int i = 0; i < frame->N(); ++i) {
-    if (!frame->map_points[i]) continue;
-    if (frame->outlier[i]) {
-      frame->map_points[i] = nullptr;
-      frame->outlier[i] = false;
-    } else {
-      ++n;
-    }
-  }
-  return n;
-}
-
 std::set<MapPoint*, ById> FoundSet(const Frame& frame) {
   std::set<MapPoint*, ById> found;
   for (MapPoint* p : frame.map_points) {

@@ -110,6 +110,31 @@ TEST(FlowMatcher, GlobalShiftMeasuresShiftsBeyondThePyramidsReach) {
   EXPECT_FALSE(disabled.GlobalShift().has_value());
 }
 
+TEST(FlowMatcher, GlobalShiftReusesEachFramesSpectrumAndMatchesAFreshMatcher) {
+  // Each frame is transformed once and its spectrum kept for the next call; a matcher that
+  // skipped calls (spectra computed late) and one that called every frame must agree exactly,
+  // and a sub-pixel shift comes out within half a pixel at 640 px (the correlation runs at 320).
+  const cv::Mat a = Texture(640, 480, 11);
+  const cv::Mat b = Shift(a, 12.5f, 7.25f), c = Shift(a, -20.f, 31.f);
+  FlowMatcher every(FlowOptions{}), late(FlowOptions{});
+  every.PushFrame(a);
+  late.PushFrame(a);
+  every.PushFrame(b);
+  late.PushFrame(b);
+  const std::optional<cv::Point2d> ab = every.GlobalShift();
+  ASSERT_TRUE(ab.has_value());
+  EXPECT_NEAR(ab->x, 12.5, 0.5);
+  EXPECT_NEAR(ab->y, 7.25, 0.5);
+  EXPECT_EQ(*every.GlobalShift(), *ab);  // a second call: same figure from the kept spectra
+  every.PushFrame(c);
+  late.PushFrame(c);
+  const std::optional<cv::Point2d> bc = every.GlobalShift(), bc_late = late.GlobalShift();
+  ASSERT_TRUE(bc.has_value() && bc_late.has_value());
+  EXPECT_EQ(*bc, *bc_late);
+  EXPECT_NEAR(bc->x, -32.5, 0.5);
+  EXPECT_NEAR(bc->y, 23.75, 0.5);
+}
+
 TEST(FlowMatcher, SnapsToNearestKeypointWithinRadius) {
   const cv::Mat a = Texture(320, 240, 5);
   FlowMatcher flow(FlowOptions{});

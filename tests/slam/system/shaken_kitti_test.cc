@@ -3,6 +3,9 @@
 // There ORB's two-view matches against the reference (100-250 of 2000 keypoints, snapped up to
 // 3 px off) give ambiguous or low-parallax solutions for 30 frames; the live KLT tracks at their
 // sub-pixel positions (Flow.initGeometry) give an unambiguous solution within the first dozen.
+// At 6 deg (seed 0) single frames are lost to blur and turn, and relocalisation against
+// keyframes fails for the whole timeout while the view stays shaken; the search from the last
+// tracked pose, turned by the measured image shift (Flow.recover), takes them back.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -25,13 +28,14 @@ struct ShakenRun {
   double completion = 0.0;
 };
 
-ShakenRun RunAb(const fs::path& dir, bool init_geometry) {
+ShakenRun RunAb(const fs::path& dir, bool init_geometry, bool recover = true) {
   const Sequence seq = OpenSequence(dir);
   Settings settings;
   settings.n_features = 2000;  // the original's (1226 px wide), as the stress runs it
   SystemOptions options = MakeSystemOptions(seq, &settings, /*ab_mode=*/true);
   options.deterministic = true;
   options.tracking.flow_init_geometry = init_geometry;
+  options.tracking.flow_recover = recover;
   std::vector<StampedPose> trajectory;
   std::vector<FrameStats> stats;
   RunSequence(seq, options, &trajectory, &stats);
@@ -50,17 +54,23 @@ ShakenRun RunAb(const fs::path& dir, bool init_geometry) {
   return r;
 }
 
-TEST(ShakenKitti, AbInitialisesFromTrackGeometryAndCompletesAtFiveDegrees) {
-  if (!fs::is_directory(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+fs::path ShakenClip(double amplitude_deg) {
   const fs::path dir =
-      fs::temp_directory_path() / ("abslam-shaken-kitti-" + std::to_string(::getpid()));
+      fs::temp_directory_path() / ("abslam-shaken-kitti-" + std::to_string(::getpid()) + "-" +
+                                   std::to_string(int(amplitude_deg)));
   fs::remove_all(dir);
   ShakeOptions shake;
-  shake.vibration.amplitude_deg = 5.0;
+  shake.vibration.amplitude_deg = amplitude_deg;
   shake.vibration.seed = 0;
   shake.exposure_ms = 10.0;
   const ShakeSummary s = ShakeSequence(kClip, dir, shake);
-  ASSERT_EQ(s.frames, 160);
+  EXPECT_EQ(s.frames, 160);
+  return dir;
+}
+
+TEST(ShakenKitti, AbInitialisesFromTrackGeometryAndCompletesAtFiveDegrees) {
+  if (!fs::is_directory(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  const fs::path dir = ShakenClip(5.0);
 
   const ShakenRun with = RunAb(dir, true);
   const ShakenRun without = RunAb(dir, false);
@@ -73,6 +83,18 @@ TEST(ShakenKitti, AbInitialisesFromTrackGeometryAndCompletesAtFiveDegrees) {
   EXPECT_LE(with.first_tracked, 12);
   EXPECT_LT(with.first_tracked, without.first_tracked);
   EXPECT_GE(with.completion, 0.9);
+}
+
+TEST(ShakenKitti, AbRecoversLostFramesFromThePredictedPoseAtSixDegrees) {
+  if (!fs::is_directory(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  const fs::path dir = ShakenClip(6.0);
+  const ShakenRun with = RunAb(dir, true, true);
+  const ShakenRun without = RunAb(dir, true, false);
+  std::printf("6 deg s0: completion %.3f / %.3f (recovery on / off)\n", with.completion,
+              without.completion);
+  fs::remove_all(dir);
+  EXPECT_GE(with.completion, 0.9);
+  EXPECT_LT(without.completion, 0.9);
 }
 
 }  // namespace
