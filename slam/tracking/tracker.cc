@@ -88,6 +88,7 @@ void Tracker::StartNewMapIfLost(int64_t timestamp_ns) {
   state_ = TrackState::kNotInitialized;
   last_frame_.reset();
   velocity_.reset();
+  anchor_.reset();
   reference_kf_ = nullptr;
   local_keyframes_.clear();
   local_points_.clear();
