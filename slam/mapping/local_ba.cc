@@ -2,6 +2,8 @@
 // covisibles are optimised, the other observers of their points are fixed, and so is the map's
 // first keyframe. The problem is copied out, solved with the map mutex released, then written
 // back; observations with chi2 > 5.991 or negative depth are erased.
+#include <spdlog/spdlog.h>
+
 #include <map>
 
 #include "slam/mapping/local_mapper.h"
@@ -91,9 +93,25 @@ void LocalMapper::LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mute
     p->EraseObservation(okf);
     ++stats->ba_outliers;
   }
+  // The largest keyframe move is the first sign of a map going wrong (a keyframe jumping by
+  // several frame steps), so it is logged.
+  double max_move = 0.0;
+  const KeyFrame* max_kf = nullptr;
   for (KeyFrame* k : local) {
-    if (!k->bad() && k != map->origin()) k->SetPose(problem.poses[pose_index[k]].cam_from_world);
+    if (k->bad() || k == map->origin()) continue;
+    const Eigen::Vector3d before = k->CameraCenter();
+    k->SetPose(problem.poses[pose_index[k]].cam_from_world);
+    const double move = (k->CameraCenter() - before).norm();
+    if (move > max_move) {
+      max_move = move;
+      max_kf = k;
+    }
   }
+  spdlog::debug(
+      "local BA at keyframe {}: {} local, {} fixed keyframes, {} observations; largest move "
+      "{:.4f} (keyframe {})",
+      kf->id(), local.size(), fixed.size(), problem.observations.size(), max_move,
+      max_kf ? static_cast<int64_t>(max_kf->id()) : -1);
   for (size_t pi = 0; pi < points.size(); ++pi) {
     MapPoint* p = points[pi];
     if (p->bad()) continue;
