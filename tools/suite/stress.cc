@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace abslam::suite {
@@ -123,6 +124,12 @@ std::string Tick(double v) {
   return buf;
 }
 
+size_t MaxLength(const std::vector<std::string>& names) {
+  size_t n = 0;
+  for (const std::string& name : names) n = std::max(n, name.size());
+  return n;
+}
+
 // One panel at (x0, y0) of size w x h; values as [mode][amplitude index].
 void Panel(std::ostringstream& s, double x0, double y0, double w, double h,
            const std::string& title, const std::vector<double>& xs,
@@ -153,6 +160,44 @@ void Panel(std::ostringstream& s, double x0, double y0, double w, double h,
     << F(py(ref)) << "' stroke='#888' stroke-dasharray='5,4'/><text x='" << F(x0 + w - 4) << "' y='"
     << F(py(ref) - 4) << "' text-anchor='end' font-size='11' fill='#666'>" << ref_label
     << "</text>";
+  // The legend goes to the corner where it hides the fewest curve samples (points and 8 samples
+  // along each segment): the curves usually start together at one corner.
+  const double legend_w = 24.0 + 42.0 + 8.0 * MaxLength(modes),
+               legend_h = 8.0 + 16.0 * modes.size();
+  struct Corner {
+    double x, y;
+  };
+  const Corner corners[] = {{x0 + w - legend_w - 6, y0 + 6},
+                            {x0 + w - legend_w - 6, y0 + h - legend_h - 6},
+                            {x0 + 6, y0 + h - legend_h - 6},
+                            {x0 + 6, y0 + 6}};
+  Corner legend = corners[0];
+  int least = std::numeric_limits<int>::max();
+  for (const Corner& c : corners) {
+    int hidden = 0;
+    auto count = [&](double x, double y) {
+      hidden += (x >= c.x - 4 && x <= c.x + legend_w + 4 && y >= c.y - 4 && y <= c.y + legend_h + 4)
+                    ? 1
+                    : 0;
+    };
+    for (size_t m = 0; m < modes.size(); ++m) {
+      for (size_t i = 0; i < xs.size(); ++i) {
+        if (!std::isfinite(ys[m][i])) continue;
+        count(px(xs[i]), py(ys[m][i]));
+        if (i + 1 < xs.size() && std::isfinite(ys[m][i + 1])) {
+          for (int k = 1; k < 8; ++k) {
+            const double t = k / 8.0;
+            count(px(xs[i]) + t * (px(xs[i + 1]) - px(xs[i])),
+                  py(ys[m][i]) + t * (py(ys[m][i + 1]) - py(ys[m][i])));
+          }
+        }
+      }
+    }
+    if (hidden < least) {
+      least = hidden;
+      legend = c;
+    }
+  }
   for (size_t m = 0; m < modes.size(); ++m) {
     const char* color = kModeColor[m % 4];
     std::string path;
@@ -165,9 +210,15 @@ void Panel(std::ostringstream& s, double x0, double y0, double w, double h,
     }
     if (!path.empty())
       s << "<path d='" << path << "' fill='none' stroke='" << color << "' stroke-width='2'/>";
-    s << "<line x1='" << F(x0 + 12) << "' x2='" << F(x0 + 36) << "' y1='" << F(y0 + 16 + 16 * m)
-      << "' y2='" << F(y0 + 16 + 16 * m) << "' stroke='" << color << "' stroke-width='2'/><text x='"
-      << F(x0 + 42) << "' y='" << F(y0 + 20 + 16 * m) << "' font-size='12'>" << modes[m]
+  }
+  s << "<rect x='" << F(legend.x) << "' y='" << F(legend.y) << "' width='" << F(legend_w)
+    << "' height='" << F(legend_h) << "' fill='white' fill-opacity='0.85' stroke='#bbb'/>";
+  for (size_t m = 0; m < modes.size(); ++m) {
+    const char* color = kModeColor[m % 4];
+    const double row_y = legend.y + 12 + 16 * m;
+    s << "<line x1='" << F(legend.x + 8) << "' x2='" << F(legend.x + 32) << "' y1='" << F(row_y)
+      << "' y2='" << F(row_y) << "' stroke='" << color << "' stroke-width='2'/><text x='"
+      << F(legend.x + 38) << "' y='" << F(row_y + 4) << "' font-size='12'>" << modes[m]
       << "</text>";
   }
 }
