@@ -4,12 +4,49 @@
 // back; observations with chi2 > 5.991 or negative depth are erased.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <limits>
 #include <map>
 
 #include "slam/mapping/local_mapper.h"
 #include "slam/optimize/bundle_adjuster.h"
 
 namespace abslam {
+
+bool LocalBaDiverged(const std::vector<KeyFrame*>& local,
+                     const std::vector<Rigid3d>& solved_cam_from_world, const KeyFrame* origin,
+                     EntityId at_kf) {
+  if (local.size() < 3 || solved_cam_from_world.size() != local.size()) return false;
+  std::vector<double> spacing;
+  for (const KeyFrame* a : local) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const KeyFrame* b : local) {
+      if (a != b) nearest = std::min(nearest, (a->CameraCenter() - b->CameraCenter()).norm());
+    }
+    spacing.push_back(nearest);
+  }
+  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+  const double median_spacing = spacing[spacing.size() / 2];
+  double max_move = 0.0;
+  const KeyFrame* max_kf = nullptr;
+  for (size_t i = 0; i < local.size(); ++i) {
+    const KeyFrame* k = local[i];
+    if (k->bad() || k == origin) continue;
+    const double move = (solved_cam_from_world[i].Inverse().translation - k->CameraCenter()).norm();
+    if (move > max_move) {
+      max_move = move;
+      max_kf = k;
+    }
+  }
+  const bool diverged = median_spacing > 0.0 && max_move > kLocalBaMaxMoveSpacings * median_spacing;
+  spdlog::log(diverged ? spdlog::level::warn : spdlog::level::debug,
+              "local BA at keyframe {}: largest keyframe move {:.4f} (keyframe {}), {:.1f} "
+              "spacings{}",
+              at_kf, max_move, max_kf ? static_cast<int64_t>(max_kf->id()) : -1,
+              median_spacing > 0.0 ? max_move / median_spacing : 0.0,
+              diverged ? ": diverged, result discarded" : "");
+  return diverged;
+}
 
 void LocalMapper::LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mutex>* lock,
                                         const std::atomic<bool>* abort, MappingStats* stats) {
@@ -81,6 +118,12 @@ void LocalMapper::LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mute
   const BaSummary summary = SolveBundleAdjustment(camera, &problem, options);
   lock->lock();
 
+  std::vector<Rigid3d> solved;
+  for (KeyFrame* k : local) solved.push_back(problem.poses[pose_index[k]].cam_from_world);
+  if (LocalBaDiverged(local, solved, map->origin(), kf->id())) {
+    ++stats->ba_rejected;
+    return;
+  }
   for (size_t o = 0; o < obs_refs.size() && o < summary.chi2.size(); ++o) {
     const bool outlier = summary.chi2[o] > 5.991 || !summary.positive_depth[o];
     if (!outlier) continue;
@@ -93,25 +136,9 @@ void LocalMapper::LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mute
     p->EraseObservation(okf);
     ++stats->ba_outliers;
   }
-  // The largest keyframe move is the first sign of a map going wrong (a keyframe jumping by
-  // several frame steps), so it is logged.
-  double max_move = 0.0;
-  const KeyFrame* max_kf = nullptr;
   for (KeyFrame* k : local) {
-    if (k->bad() || k == map->origin()) continue;
-    const Eigen::Vector3d before = k->CameraCenter();
-    k->SetPose(problem.poses[pose_index[k]].cam_from_world);
-    const double move = (k->CameraCenter() - before).norm();
-    if (move > max_move) {
-      max_move = move;
-      max_kf = k;
-    }
+    if (!k->bad() && k != map->origin()) k->SetPose(problem.poses[pose_index[k]].cam_from_world);
   }
-  spdlog::debug(
-      "local BA at keyframe {}: {} local, {} fixed keyframes, {} observations; largest move "
-      "{:.4f} (keyframe {})",
-      kf->id(), local.size(), fixed.size(), problem.observations.size(), max_move,
-      max_kf ? static_cast<int64_t>(max_kf->id()) : -1);
   for (size_t pi = 0; pi < points.size(); ++pi) {
     MapPoint* p = points[pi];
     if (p->bad()) continue;

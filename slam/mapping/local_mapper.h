@@ -12,6 +12,17 @@
 
 namespace abslam {
 
+// Local BA's divergence check: a solution that moves a local keyframe (other than the map's
+// origin) by more than kLocalBaMaxMoveSpacings times the median distance of the local keyframes
+// to their nearest local neighbour has diverged (an under-constrained keyframe sliding off with
+// its new points), and is discarded. Healthy runs move keyframes by about one spacing at most
+// (shaken KITTI: <= 0.13 at spacings near 0.1); the diverged solutions seen moved a new keyframe
+// by 114 and 139, and the map never recovered (ATE 19 %). solved_cam_from_world[i] is local[i]'s.
+inline constexpr double kLocalBaMaxMoveSpacings = 10.0;
+bool LocalBaDiverged(const std::vector<KeyFrame*>& local,
+                     const std::vector<Rigid3d>& solved_cam_from_world, const KeyFrame* origin,
+                     EntityId at_kf);
+
 struct MappingOptions {
   int triangulation_neighbours = 30;  // mono: 30 best covisibles
   int fuse_neighbours = 30;           // first-level targets of SearchInNeighbors
@@ -36,6 +47,7 @@ struct MappingOptions {
 
 struct MappingStats {
   int new_points = 0, culled_points = 0, fused = 0, culled_keyframes = 0, ba_outliers = 0;
+  int ba_rejected = 0;  // local BAs discarded as diverged (local_ba.cc)
 };
 
 class LocalMapper {
