@@ -115,7 +115,7 @@ bool Tracker::TrackWithFlowOnDemand(Frame* frame, TrackOutput* out) {
     UpdateLastFrame();
     Frame trial = *frame;
     out->n_orb_matches = MotionModelSearch(&trial, kMotionModelTh);
-    // The image-shift check (a phase correlation, ~3.5 ms on one core) only where ORB is not
+    // The image-shift check (a phase correlation, ~1.5-2 ms on one core) only where ORB is not
     // comfortable: a calm frame pays nothing for it, a shaken one may track with the turn.
     if (!(OrbHealthy(out->n_orb_matches, trial.N()) &&
           out->n_orb_matches >= options_.flow_calm_min)) {
