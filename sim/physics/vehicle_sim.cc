@@ -89,7 +89,7 @@ VehicleSimOptions VehicleSimOptionsFromScenario(const Scenario& s, double subste
   return o;
 }
 
-VehicleSim::VehicleSim(const Road& road, const VehicleSimOptions& options)
+VehicleSim::VehicleSim(const Road& road, const TriangleSoup& soup, const VehicleSimOptions& options)
     : road_(road),
       options_(options),
       bt_(std::make_unique<Bullet>()),
@@ -100,7 +100,6 @@ VehicleSim::VehicleSim(const Road& road, const VehicleSimOptions& options)
   b.world.setGravity(btVector3(0, 0, -options_.gravity_mps2));
 
   // Ground: the road triangles (same vertices as the render mesh).
-  const TriangleSoup soup = road.BuildCollision();
   for (const auto& v : soup.vertices) b.vertices.insert(b.vertices.end(), {v.x(), v.y(), v.z()});
   b.indices.assign(soup.indices.begin(), soup.indices.end());
   btIndexedMesh part;

@@ -44,7 +44,10 @@ struct SubstepState {
 
 class VehicleSim {
  public:
-  VehicleSim(const Road& road, const VehicleSimOptions& options);
+  VehicleSim(const Road& road, const VehicleSimOptions& options)
+      : VehicleSim(road, road.BuildCollision(), options) {}
+  // ground: road.BuildCollision(), or Road::CollisionSoup of a BuildGeometry() already made.
+  VehicleSim(const Road& road, const TriangleSoup& ground, const VehicleSimOptions& options);
   ~VehicleSim();
   VehicleSim(const VehicleSim&) = delete;
   VehicleSim& operator=(const VehicleSim&) = delete;

@@ -299,10 +299,9 @@ RoadGeometry Road::BuildGeometry() const {
   return geometry;
 }
 
-TriangleSoup Road::BuildCollision() const {
+TriangleSoup Road::CollisionSoup(const RoadGeometry& g) {
   // Exactly the render vertices (float) widened to double: what the camera sees is what the
   // wheels hit, bit for bit.
-  const RoadGeometry g = BuildGeometry();
   TriangleSoup soup;
   for (const Mesh& m : g.meshes) {
     const uint32_t base = uint32_t(soup.vertices.size());

@@ -54,7 +54,9 @@ class Road {
   // Render meshes (RoadMaterial slots, chunks of ~25 m) and centreline samples every 1 m.
   RoadGeometry BuildGeometry() const;
   // Every triangle of BuildGeometry() (same vertices, double precision) for the physics.
-  TriangleSoup BuildCollision() const;
+  TriangleSoup BuildCollision() const { return CollisionSoup(BuildGeometry()); }
+  // The same from a BuildGeometry() result, for a caller that needs both (one build).
+  static TriangleSoup CollisionSoup(const RoadGeometry& geometry);
 
  private:
   struct Wave {

@@ -98,8 +98,10 @@ double ThreadsCpuSeconds(const std::string& prefix) {
 class ImageSource {
  public:
   // pipelined: frames will come through Submit/Retrieve.
-  ImageSource(const sim::Scenario& s, const PinholeCamera& camera, const sim::Road& road,
-              const GenerateArgs& args, bool pipelined)
+  // road: the road's meshes (sim::Road::BuildGeometry), built on another thread.
+  ImageSource(const sim::Scenario& s, const PinholeCamera& camera,
+              const std::shared_future<sim::RoadGeometry>& road, const GenerateArgs& args,
+              bool pipelined)
       : camera_(camera) {
 #ifdef ABSLAM_HAVE_SIM_RENDER
     if (!args.placeholder) {
@@ -116,8 +118,8 @@ class ImageSource {
       o.blur = args.blur;
       if (args.max_subframe_step_px) o.max_subframe_step_px = *args.max_subframe_step_px;
       o.pipelined = pipelined;
-      // The road geometry is built inside, beside the render lanes' set-up and the assets.
-      renderer_ = std::make_unique<sim::SceneRenderer>(o, [&road] { return road.BuildGeometry(); });
+      // The road geometry is awaited inside, beside the render lanes' set-up and the assets.
+      renderer_ = std::make_unique<sim::SceneRenderer>(o, [road] { return road.get(); });
     }
 #else
     (void)s;
@@ -280,13 +282,17 @@ int RunGenerate(const GenerateArgs& args) {
   // belongs to the middle row. Rendered as horizontal bands, each at its own exposure time.
   const double readout_s = scenario.camera.rolling_shutter_ms * 1e-3;
   const bool pipelined = !args.depth && readout_s <= 0.0;
-  // The renderer's scene is built on another thread while this one sets up the vehicle (both
-  // take a few hundred ms, independent of each other).
+  // The road's meshes are built once, on a thread of their own: the renderer draws them and the
+  // vehicle drives on them (the same vertices). The renderer's scene is built on another thread
+  // while this one sets up the vehicle (both take a few hundred ms, independent of each other).
+  const std::shared_future<sim::RoadGeometry> road_geometry =
+      std::async(std::launch::async, [&road] { return road.BuildGeometry(); }).share();
   std::future<std::unique_ptr<ImageSource>> source_future = std::async(std::launch::async, [&] {
-    return std::make_unique<ImageSource>(scenario, camera, road, args, pipelined);
+    return std::make_unique<ImageSource>(scenario, camera, road_geometry, args, pipelined);
   });
   const int64_t half_exposure_steps = int64_t(std::ceil(0.5 * (exposure_s + readout_s) / h)) + 1;
-  sim::VehicleSim vehicle(road, sim::VehicleSimOptionsFromScenario(scenario, h));
+  sim::VehicleSim vehicle(road, sim::Road::CollisionSoup(road_geometry.get()),
+                          sim::VehicleSimOptionsFromScenario(scenario, h));
   auto t0 = Clock::now();
   vehicle.Start(-half_exposure_steps - 1);
   sim::StateHistory history;
