@@ -121,8 +121,6 @@ class MapReader {
   std::string source_;
 };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 std::vector<Eigen::Vector2d> ParseRoute(const YAML::Node& n, const MapReader& road) {
   const std::string key = road.Key("route");
   if (!n.IsSequence()) road.Fail(key, "a list of [x, y] waypoints in metres", n);

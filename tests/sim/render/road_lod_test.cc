@@ -127,10 +127,10 @@ TEST(RoadLod, GroundChunksAreFansFarAwayWithTheFineBoundary) {
     EXPECT_EQ(fine.lod_level, 0);
     EXPECT_EQ(fine.lod_count, 2);
     EXPECT_EQ(coarse.lod_level, 2);
-    const double a = UpArea(fine);
-    EXPECT_NEAR(UpArea(coarse), a, 1e-2);
+    const double a = UpArea(fine), c = UpArea(coarse);
+    EXPECT_NEAR(c, a, 1e-2);
     fine_area += a;
-    coarse_area += a;
+    coarse_area += c;
     // Every fine boundary vertex is a coarse vertex (no T-junctions between levels).
     Eigen::Vector3f lo = fine.positions.front(), hi = fine.positions.back();
     size_t on_boundary = 0;
@@ -143,6 +143,7 @@ TEST(RoadLod, GroundChunksAreFansFarAwayWithTheFineBoundary) {
     EXPECT_EQ(coarse.positions.size(), on_boundary + 1);  // plus the centre
   }
   EXPECT_NEAR(fine_area, 200.0 * 120.0, 1e-1);
+  EXPECT_NEAR(coarse_area, 200.0 * 120.0, 1e-1);
   SceneGeometry not_a_grid;
   not_a_grid.meshes = {Strip(4, 3)};
   not_a_grid.meshes[0].material = 2;
