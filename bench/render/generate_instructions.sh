@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Instructions per generated frame: a cost figure for `abslam generate` that does not move with
-# the machine's speed. On the shared 2-core VMs the same binary's frames/s varies by 20-30 %
-# within an hour (113-155 frames/s, 2026-12-12), so A/B timings of a renderer change need many
-# interleaved runs; the instruction count (valgrind's cachegrind, JIT code included) differs by
-# well under 1 % between runs.
+# the machine's speed. On the shared 2-core VMs the same build's frames/s moved by up to 45 %
+# within an hour (110-160 frames/s, 2026-12-12/13), so A/B timings of a renderer change need
+# many interleaved runs; the instruction count (valgrind's cachegrind, JIT code included)
+# differed by 0.01 % between runs.
 #
 #   bench/render/generate_instructions.sh ABSLAM SCENARIO.yaml [SHORT_S LONG_S]
 #
