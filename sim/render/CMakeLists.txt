@@ -12,6 +12,7 @@ abslam_module(NAME sim_render
     gl_util.cc
     procedural.cc
     render_lane.cc
+    render_process.cc
     road_lod.cc
     scene_loader.cc
     scene_renderer.cc

@@ -6,9 +6,15 @@
 #include <GL/osmesa.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <stdexcept>
 
 namespace abslam::sim {
+namespace {
+std::atomic<bool> g_ever_created{false};
+}  // namespace
+
+bool OffscreenContext::EverCreated() { return g_ever_created.load(); }
 
 OffscreenContext::OffscreenContext(int width, int height) : width_(width), height_(height) {
   const int attribs[] = {OSMESA_FORMAT,
@@ -26,6 +32,7 @@ OffscreenContext::OffscreenContext(int width, int height) : width_(width), heigh
                          OSMESA_CONTEXT_MINOR_VERSION,
                          3,
                          0};
+  g_ever_created.store(true);
   ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
   if (ctx_ == nullptr) throw std::runtime_error("OSMesa: cannot create a GL 3.3 core context");
   buffer_.resize(static_cast<size_t>(width_) * height_ * 4);

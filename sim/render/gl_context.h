@@ -18,6 +18,9 @@ class OffscreenContext {
   void MakeCurrent();
   const std::string& renderer_name() const { return renderer_name_; }
   const std::string& version() const { return version_; }
+  // Whether this process has ever asked OSMesa for a context (render_process.h: forking is
+  // safe only before).
+  static bool EverCreated();
 
  private:
   void* ctx_ = nullptr;  // OSMesaContext

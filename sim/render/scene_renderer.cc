@@ -15,6 +15,7 @@
 #include "sim/render/gl_renderer.h"
 #include "sim/render/procedural.h"
 #include "sim/render/render_lane.h"
+#include "sim/render/render_process.h"
 #include "sim/render/road_lod.h"
 #include "sim/render/scene_loader.h"
 #include "slam/util/error.h"
@@ -190,6 +191,7 @@ void RendererOptions::Check() const {
   Require(blur == "render" || blur == "reproject",
           "blur: expected render | reproject, got '" + blur + "'");
   Require(!scene.empty(), "scene: expected a scene name (or 'none')");
+  Require(render_processes >= 0 && render_processes <= 16, "render_processes: expected 0..16");
 }
 
 struct SceneRenderer::Impl {
@@ -206,11 +208,16 @@ struct SceneRenderer::Impl {
   };
   std::shared_future<LaneScene> ready;  // kept until lane 1 has started
   int next_lane = 0;
+  // Worker processes for pipelined grey frames (RendererOptions::render_processes); the lanes
+  // then start only if a synchronous call needs lane 0.
+  std::unique_ptr<RenderProcesses> processes;
+  int next_worker = 0;
   float ae_gain = -1.f;  // auto exposure state, < 0 before the first frame
   struct Queued {
     int64_t frame_index = 0;
     std::future<cv::Mat> image;  // grey: linear luminance; colour: the finished image
     bool linear = false;
+    int worker = -1;  // >= 0: the image comes from that worker process instead
   };
   std::deque<Queued> queued;  // submitted, not yet retrieved (oldest first)
   double sensor_s = 0.0;      // CPU sensor model of pipelined exposures
@@ -229,7 +236,8 @@ struct SceneRenderer::Impl {
   }
   // Runs fn on lane 0 and waits for it.
   template <typename T>
-  T OnLane0(std::function<T(GlRenderer&)> fn) {
+  T OnLane0(std::function<T(GlRenderer&)> fn, const RendererOptions& o) {
+    if (!lanes[0]) lanes[0] = MakeLane(o);  // with worker processes: made when first needed
     return lanes[0]->Run<T>(std::move(fn)).get();
   }
 };
@@ -250,9 +258,13 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
   d.appearance = AppearanceFor(options_.time_of_day, options_.weather, options_.seed);
   std::promise<Impl::LaneScene> ready;
   d.ready = ready.get_future().share();
-  d.lanes[0] = d.MakeLane(options_);
-  if (options_.pipelined) {
-    for (int i = 1; i < kLanes; ++i) d.lanes[i] = d.MakeLane(options_);
+  const bool use_processes = options_.pipelined && options_.grey && options_.render_processes > 0 &&
+                             RenderProcesses::CanFork();
+  if (!use_processes) {
+    d.lanes[0] = d.MakeLane(options_);
+    if (options_.pipelined) {
+      for (int i = 1; i < kLanes; ++i) d.lanes[i] = d.MakeLane(options_);
+    }
   }
   RoadGeometry built_road;  // outlives the loading thread below
   std::promise<const RoadGeometry*> road_promise;
@@ -289,7 +301,20 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
     spdlog::info("render: scene '{}' ({} / {}), {} triangles, {} textures", options_.scene,
                  options_.time_of_day, options_.weather, GlRenderer::TriangleCount(*in.scene),
                  scene.textures.size());
+    RenderProcesses::Setup setup{options_.camera, in.scene, d.appearance, in.lamps};
     ready.set_value(std::move(in));
+    if (use_processes) {
+      // Forked once the scene is prepared: each worker starts with it in its memory.
+      const int workers = options_.render_processes;
+      try {
+        d.processes = std::make_unique<RenderProcesses>(setup, workers,
+                                                        (kMaxInFlight + workers - 1) / workers);
+      } catch (const std::runtime_error& e) {
+        spdlog::warn("render: {}; rendering on threads instead", e.what());
+        d.lanes[0] = d.MakeLane(options_);
+        for (int i = 1; i < kLanes; ++i) d.lanes[i] = d.MakeLane(options_);
+      }
+    }
   } catch (...) {
     ready.set_exception(std::current_exception());  // the lanes stop with it
     throw;
@@ -323,10 +348,13 @@ std::vector<std::vector<Rigid3d>> SceneRenderer::PrepareBands(
     // Like a real camera, the gain comes from the frames before; the first frame is metered.
     const std::vector<Rigid3d>& mid = bands[bands.size() / 2];
     const Rigid3d& pose = mid[mid.size() / 2];
-    const float mean = d.OnLane0<float>([&](GlRenderer& gl) {
-      gl.RenderLinear({pose}, time_s);
-      return gl.MeanLuminance();
-    });
+    const float mean = d.processes ? d.processes->Meter(pose, time_s)
+                                   : d.OnLane0<float>(
+                                         [&](GlRenderer& gl) {
+                                           gl.RenderLinear({pose}, time_s);
+                                           return gl.MeanLuminance();
+                                         },
+                                         options_);
     d.ae_gain =
         std::clamp(d.appearance.target_mean / std::max(mean, 1e-6f), 0.5f, d.appearance.max_gain);
   }
@@ -374,7 +402,7 @@ cv::Mat SceneRenderer::RenderBands(const std::vector<std::vector<Rigid3d>>& band
   const SensorSettings s = SensorFor(frame_index);
   const bool reproject = options_.blur == "reproject";
   cv::Mat img = d.OnLane0<cv::Mat>(
-      [&](GlRenderer& gl) { return gl.RenderRows(thinned, time_s, s, reproject); });
+      [&](GlRenderer& gl) { return gl.RenderRows(thinned, time_s, s, reproject); }, options_);
   UpdateAutoExposure(img, s);
   return img;
 }
@@ -394,11 +422,20 @@ void SceneRenderer::SubmitExposure(const std::vector<Rigid3d>& world_from_cam_su
   } else {
     const double time_s = static_cast<double>(frame_index) / options_.fps;
     std::vector<std::vector<Rigid3d>> bands = PrepareBands({world_from_cam_subframes}, time_s);
+    const bool reproject = options_.blur == "reproject";
+    if (d.processes) {
+      q.worker = d.next_worker;
+      d.processes->Submit(q.worker, bands, time_s, reproject);
+      d.next_worker = (d.next_worker + 1) % d.processes->workers();
+      q.linear = true;
+      d.queued.push_back(std::move(q));
+      return;
+    }
+    if (!d.lanes[0]) d.lanes[0] = d.MakeLane(options_);
     if (!d.lanes[1]) {
       for (int i = 1; i < kLanes; ++i) d.lanes[i] = d.MakeLane(options_);
       d.ready = {};
     }
-    const bool reproject = options_.blur == "reproject";
     q.image = d.lanes[d.next_lane]->Run<cv::Mat>(
         [bands = std::move(bands), time_s, reproject](GlRenderer& gl) {
           return gl.RenderRowsLinear(bands, time_s, reproject);
@@ -414,7 +451,7 @@ cv::Mat SceneRenderer::RetrieveExposure() {
   Require(!d.queued.empty(), "RetrieveExposure: no frame in flight");
   Impl::Queued q = std::move(d.queued.front());
   d.queued.pop_front();
-  cv::Mat result = q.image.get();
+  cv::Mat result = q.worker >= 0 ? d.processes->Retrieve(q.worker) : q.image.get();
   if (!q.linear) return result;
   const auto t0 = std::chrono::steady_clock::now();
   const SensorSettings s = SensorFor(q.frame_index);
@@ -428,29 +465,40 @@ int SceneRenderer::exposures_in_flight() const { return static_cast<int>(impl_->
 
 const RenderTimings& SceneRenderer::timings() const {
   Impl& d = *impl_;
-  d.timings = d.lanes[0]->timings();
-  for (int i = 1; i < kLanes; ++i) {
-    if (d.lanes[i]) d.timings += d.lanes[i]->timings();
+  d.timings = d.processes ? d.processes->timings() : RenderTimings{};
+  for (const auto& lane : d.lanes) {
+    if (lane) d.timings += lane->timings();
   }
   d.timings.sensor_s += d.sensor_s;
   return d.timings;
+}
+
+int SceneRenderer::render_processes() const {
+  return impl_->processes ? impl_->processes->workers() : 0;
+}
+
+double SceneRenderer::render_processes_cpu_seconds() const {
+  return impl_->processes ? impl_->processes->cpu_seconds() : 0.0;
 }
 
 double SceneRenderer::exposure_factor() const { return impl_->appearance.exposure_factor; }
 
 cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {
   Require(impl_->queued.empty() || !options_.grey, "RenderDepth: pipelined exposures in flight");
-  return impl_->OnLane0<cv::Mat>([&](GlRenderer& gl) { return gl.RenderDepth(world_from_cam); });
+  return impl_->OnLane0<cv::Mat>([&](GlRenderer& gl) { return gl.RenderDepth(world_from_cam); },
+                                 options_);
 }
 
 cv::Mat SceneRenderer::RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes,
                                     int64_t frame_index) {
   Require(impl_->queued.empty() || !options_.grey, "RenderLinear: pipelined exposures in flight");
   const double time_s = static_cast<double>(frame_index) / options_.fps;
-  return impl_->OnLane0<cv::Mat>([&](GlRenderer& gl) {
-    gl.RenderLinear(world_from_cam_subframes, time_s);
-    return gl.ReadLinear();
-  });
+  return impl_->OnLane0<cv::Mat>(
+      [&](GlRenderer& gl) {
+        gl.RenderLinear(world_from_cam_subframes, time_s);
+        return gl.ReadLinear();
+      },
+      options_);
 }
 
 }  // namespace abslam::sim

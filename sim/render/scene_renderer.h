@@ -64,6 +64,11 @@ struct RendererOptions {
   // Frames will come through SubmitExposure: the second render lane is set up at once, beside
   // the first and while the scene is built, instead of on the first submitted frame.
   bool pipelined = false;
+  // Pipelined grey frames are rendered by this many forked worker processes
+  // (render_process.h) instead of the render lanes: about 1.3-1.5x the frames per second on 2
+  // cores, same bytes. 0 = lanes. Falls back to the lanes when this process has made an OSMesa
+  // context before (a fork would not have its rasteriser) or cannot fork.
+  int render_processes = 0;
   void Check() const;
 };
 
@@ -117,6 +122,9 @@ class SceneRenderer {
   int last_subframes() const { return last_subframes_; }
   // Scene / blur / sensor time summed over every exposure so far (gl_renderer.h).
   const RenderTimings& timings() const;
+  // Worker processes in use (render_processes, or 0 after a fall-back) and their CPU time.
+  int render_processes() const;
+  double render_processes_cpu_seconds() const;
   // Linear radiance of an exposure before gain and noise, CV_32FC3 RGB (tests).
   cv::Mat RenderLinear(const std::vector<Rigid3d>& world_from_cam_subframes, int64_t frame_index);
 

@@ -60,6 +60,7 @@ struct GenerateArgs {
   std::string scenes_root;
   std::string blur = "reproject";  // exposure blur method (sim/render/scene_renderer.h)
   std::optional<double> max_subframe_step_px;
+  int render_processes = 2;  // sim::RendererOptions::render_processes
   std::string preview;  // contact sheet PNG, written beside the sequence (not inside: the manifest
                         // covers the folder)
 };
@@ -118,6 +119,7 @@ class ImageSource {
       o.blur = args.blur;
       if (args.max_subframe_step_px) o.max_subframe_step_px = *args.max_subframe_step_px;
       o.pipelined = pipelined;
+      o.render_processes = args.render_processes;
       // The road geometry is awaited inside, beside the render lanes' set-up and the assets.
       renderer_ = std::make_unique<sim::SceneRenderer>(o, [road] { return road.get(); });
     }
@@ -139,6 +141,19 @@ class ImageSource {
     }
 #endif
     return st;
+  }
+  // Render worker processes in use, and their CPU seconds so far (0 when rendering in-process).
+  int RenderProcesses() const {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) return renderer_->render_processes();
+#endif
+    return 0;
+  }
+  double RenderProcessesCpuSeconds() const {
+#ifdef ABSLAM_HAVE_SIM_RENDER
+    if (renderer_) return renderer_->render_processes_cpu_seconds();
+#endif
+    return 0.0;
   }
 
   cv::Mat Exposure(const std::vector<Rigid3d>& poses, int64_t index) {
@@ -424,26 +439,38 @@ int RunGenerate(const GenerateArgs& args) {
   const StageTimes st = source.Stages();
   const double raster_cpu_s = ThreadsCpuSeconds("llvmpipe");
   const double lanes_cpu_s = ThreadsCpuSeconds("render-lane");
+  const int workers = source.RenderProcesses();
+  const double workers_cpu_s = source.RenderProcessesCpuSeconds();
+  const double cpu_s = double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec + workers_cpu_s;
+  // Render workers (processes) do what the lanes and the rasteriser threads do in-process.
+  char render_cpu[160];
+  if (workers > 0) {
+    std::snprintf(render_cpu, sizeof render_cpu, "%d render processes %.2f ms (one thread each)",
+                  workers, 1e3 * workers_cpu_s / n);
+  } else {
+    std::snprintf(render_cpu, sizeof render_cpu, "render lanes %.2f ms, rasteriser threads %.2f ms",
+                  1e3 * lanes_cpu_s / n, 1e3 * raster_cpu_s / n);
+  }
   // Cost split per frame. Wall times of the stages: physics (this thread); render (scene
   // sub-frames: GL calls, llvmpipe's vertex processing and binning, waiting for its rasteriser
   // threads, except with one sub-frame: then that wait is in the read-back) and blur (gather or
   // accumulation, read-back included), on the render lanes when
   // frames are pipelined; sensor (noise, 8-bit encoding). Then CPU per thread group: this thread
   // (physics, sensor, and the time it waited for frames), the render lanes (GL calls, vertex
-  // work, binning), llvmpipe's rasteriser threads (pixels), the writer's PNG encoder.
+  // work, binning), llvmpipe's rasteriser threads (pixels), or the render worker processes
+  // (all of that), the writer's PNG encoder; the total includes the worker processes.
   std::printf(
       "generate: %zu frames, %.1f m, %.2f s simulated, %.2f s wall, %.1f fps (%.1f after set-up) "
       "(per frame: physics %.2f ms, render %.2f ms (%.2f sub-frames, %.0f triangles drawn), "
       "blur %.2f ms, sensor %.2f ms; cpu: %.2f ms in this thread (waited %.2f ms for frames), "
-      "render lanes %.2f ms, rasteriser threads %.2f ms, encode %.2f ms on the writer thread; "
+      "%s, encode %.2f ms on the writer thread; "
       "process cpu %.2f s = %.2f ms per frame, set-up %.2f s%s) -> %s\n",
       meta.frames.size(), path_length, meta.simulated_s, wall, n / wall,
       n / std::max(1e-9, wall - costs.setup_s), 1e3 * costs.physics_s / n, 1e3 * st.scene_s / n,
       double(st.subframes) / n, double(st.triangles) / n, 1e3 * st.blur_s / n,
-      1e3 * st.sensor_s / n, 1e3 * ThreadCpuSeconds() / n, 1e3 * costs.wait_s / n,
-      1e3 * lanes_cpu_s / n, 1e3 * raster_cpu_s / n, 1e3 * writer.encode_seconds() / n,
-      double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec, 1e3 * (double(cpu.tv_sec) + 1e-9 * cpu.tv_nsec) / n,
-      costs.setup_s, source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+      1e3 * st.sensor_s / n, 1e3 * ThreadCpuSeconds() / n, 1e3 * costs.wait_s / n, render_cpu,
+      1e3 * writer.encode_seconds() / n, cpu_s, 1e3 * cpu_s / n, costs.setup_s,
+      source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
   return 0;
 }
 
@@ -482,6 +509,12 @@ Command AddGenerate(CLI::App& parent) {
                    "blur sub-frames are thinned until consecutive ones move the image by at "
                    "most this many pixels (default 1.5; 0 = every one of the 9 poses)")
       ->check(CLI::NonNegativeNumber);
+  cmd.app
+      ->add_option("--render-processes", args->render_processes,
+                   "render frames in this many worker processes, each on one thread (default 2; "
+                   "0 = two render threads in this process sharing llvmpipe's rasteriser; the "
+                   "images are the same)")
+      ->check(CLI::Range(0, 16));
   cmd.app->add_option("--scenes", args->scenes_root,
                       "folder holding scenes/<name> (default: the source tree's)");
   cmd.app->add_flag(

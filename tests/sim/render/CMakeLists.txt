@@ -8,3 +8,5 @@ abslam_test(NAME test_render_closed_surfaces SOURCES closed_surfaces_test.cc DEP
 abslam_test(NAME test_render_pipeline SOURCES pipeline_test.cc DEPS sim_render ${OpenCV_LIBS}
             LABELS unit)
 abslam_test(NAME test_render_road_lod SOURCES road_lod_test.cc DEPS sim_render LABELS unit)
+abslam_test(NAME test_render_process SOURCES render_process_test.cc DEPS sim_render ${OpenCV_LIBS}
+            LABELS unit)

@@ -9,12 +9,6 @@
 namespace abslam::sim {
 namespace {
 
-std::vector<Rigid3d> Exposure(double x, int subframes) {
-  std::vector<Rigid3d> poses;
-  for (int k = 0; k < subframes; ++k) poses.push_back(testing::CameraAt(x + 0.01 * k));
-  return poses;
-}
-
 void ExpectPipelinedEqualsSequential(const std::string& time_of_day, int subframes) {
   const RoadGeometry road = testing::StraightRoad();
   RendererOptions o = testing::Options("town");
@@ -25,12 +19,13 @@ void ExpectPipelinedEqualsSequential(const std::string& time_of_day, int subfram
   {
     SceneRenderer renderer(o, road);
     for (int k = 0; k < frames; ++k) {
-      sequential.push_back(renderer.RenderExposure(Exposure(10.0 + 3.0 * k, subframes), k));
+      sequential.push_back(
+          renderer.RenderExposure(testing::Exposure(10.0 + 3.0 * k, subframes), k));
     }
   }
   SceneRenderer renderer(o, road);
   for (int k = 0; k < frames; ++k) {
-    renderer.SubmitExposure(Exposure(10.0 + 3.0 * k, subframes), k);
+    renderer.SubmitExposure(testing::Exposure(10.0 + 3.0 * k, subframes), k);
     if (renderer.exposures_in_flight() == SceneRenderer::kMaxInFlight) {
       pipelined.push_back(renderer.RetrieveExposure());
     }
@@ -42,8 +37,8 @@ void ExpectPipelinedEqualsSequential(const std::string& time_of_day, int subfram
     EXPECT_EQ(cv::norm(pipelined[k], sequential[k], cv::NORM_INF), 0.0) << "frame " << k;
   }
   // A synchronous call with frames in flight is refused, not silently reordered.
-  renderer.SubmitExposure(Exposure(10.0, 1), 0);
-  EXPECT_ANY_THROW(renderer.RenderExposure(Exposure(10.0, 1), 0));
+  renderer.SubmitExposure(testing::Exposure(10.0, 1), 0);
+  EXPECT_ANY_THROW(renderer.RenderExposure(testing::Exposure(10.0, 1), 0));
   renderer.RetrieveExposure();
 }
 

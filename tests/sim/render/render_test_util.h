@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "sim/render/scene_renderer.h"
 #include "sim/render/synthetic_road.h"
@@ -28,6 +29,13 @@ inline Rigid3d CameraAt(double x, double y = 0.0, double height = 1.6, double pi
   const Eigen::Matrix3d pitch =
       Eigen::AngleAxisd(-pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
   return Rigid3d(Eigen::Matrix3d(yaw * world_from_level * pitch), Eigen::Vector3d(x, y, height));
+}
+
+// One exposure's sub-frame poses: `subframes` cameras 1 cm apart from x along the road.
+inline std::vector<Rigid3d> Exposure(double x, int subframes) {
+  std::vector<Rigid3d> poses;
+  for (int k = 0; k < subframes; ++k) poses.push_back(CameraAt(x + 0.01 * k));
+  return poses;
 }
 
 inline RoadGeometry StraightRoad(double length_m = 400.0) {
