@@ -43,7 +43,11 @@ if [[ $status -ne 0 ]]; then
   cat "$work/log.$short" "$work/log.$long" >&2
   exit 1
 fi
-instructions() { grep "I *refs" "$work/log.$1" | tail -1 | sed 's/.*refs: *//; s/,//g'; }
+# Summed over the generator and its forked render workers (each prints its own total; a
+# worker's includes the generator's count at the fork, which cancels out in the difference).
+instructions() {
+  grep "I *refs" "$work/log.$1" | sed 's/.*refs: *//; s/,//g' | awk '{ s += $1 } END { printf "%.0f\n", s }'
+}
 frames() { grep -o "^generate: [0-9]* frames" "$work/log.$1" | grep -o "[0-9]*"; }
 di=$(($(instructions "$long") - $(instructions "$short")))
 df=$(($(frames "$long") - $(frames "$short")))

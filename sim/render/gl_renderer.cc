@@ -122,6 +122,14 @@ cv::Mat GlRenderer::RenderRowsLinear(const std::vector<std::vector<Rigid3d>>& po
   return d.ReadLinearGrey();
 }
 
+void GlRenderer::RenderRowsLinear(const std::vector<std::vector<Rigid3d>>& poses_per_band,
+                                  double time_s, bool reproject, float* out) {
+  Impl& d = *impl_;
+  if (!d.grey) throw std::logic_error("RenderRowsLinear: grey renderers only");
+  d.DrawBands(poses_per_band, time_s, reproject);
+  d.ReadLinearGrey(out);
+}
+
 RenderTimings& RenderTimings::operator+=(const RenderTimings& o) {
   scene_s += o.scene_s;
   blur_s += o.blur_s;

@@ -67,6 +67,9 @@ class GlRenderer {
   // (CV_32F); EncodeSensorGrey (sensor_encode.h) turns it into RenderRows' bytes.
   cv::Mat RenderRowsLinear(const std::vector<std::vector<Rigid3d>>& poses_per_band, double time_s,
                            bool reproject = false);
+  // The same read back into `out`: width x height floats, row 0 first (shared memory).
+  void RenderRowsLinear(const std::vector<std::vector<Rigid3d>>& poses_per_band, double time_s,
+                        bool reproject, float* out);
   // The same exposure in linear light only (metering, tests); read it with ReadLinear.
   void RenderLinear(const std::vector<Rigid3d>& world_from_cam, double time_s);
   // Mean linear luminance of the last RenderLinear (from a 1/8 downsample).

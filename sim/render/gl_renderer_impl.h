@@ -519,9 +519,10 @@ struct GlRenderer::Impl {
   }
 
   // Grey: linear luminance of the last exposure; the read-back closes the blur stage.
-  cv::Mat ReadLinearGrey() {
+  // Into `out` (w x h floats) when given, else into a new CV_32F image.
+  cv::Mat ReadLinearGrey(float* out = nullptr) {
     glBindFramebuffer(GL_FRAMEBUFFER, targets.out_linear.fbo);
-    cv::Mat linear(h, w, CV_32F);
+    cv::Mat linear = out != nullptr ? cv::Mat(h, w, CV_32F, out) : cv::Mat(h, w, CV_32F);
     glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, linear.data);
     Lap(&timings.blur_s, false);
     return linear;

@@ -128,11 +128,7 @@ double ProcessCpuSeconds() {
           reply.mean = gl->MeanLuminance();
         } else if (rq.kind == kRender) {
           if (rq.slot >= static_cast<uint32_t>(jobs)) throw std::logic_error("request: bad slot");
-          const cv::Mat img = gl->RenderRowsLinear(bands, rq.time_s, rq.reproject != 0);
-          if (img.type() != CV_32F || !img.isContinuous() || img.total() != slot_floats) {
-            throw std::logic_error("render: unexpected read-back size");
-          }
-          std::memcpy(slots + rq.slot * slot_floats, img.ptr<float>(), slot_floats * sizeof(float));
+          gl->RenderRowsLinear(bands, rq.time_s, rq.reproject != 0, slots + rq.slot * slot_floats);
         } else {
           throw std::logic_error("request: unknown kind " + std::to_string(rq.kind));
         }
@@ -309,10 +305,7 @@ cv::Mat RenderProcesses::Retrieve(int worker) {
   const int64_t job = k.retrieved;
   Await(worker, job);
   ++k.retrieved;
-  cv::Mat img(h_, w_, CV_32F);
-  std::memcpy(img.ptr<float>(), k.slots + (job % jobs_per_worker_) * slot_floats_,
-              slot_floats_ * sizeof(float));
-  return img;
+  return cv::Mat(h_, w_, CV_32F, k.slots + (job % jobs_per_worker_) * slot_floats_);
 }
 
 float RenderProcesses::Meter(const Rigid3d& world_from_cam, double time_s) {

@@ -55,7 +55,8 @@ class RenderProcesses {
   // Queues one exposure (GlRenderer::RenderRowsLinear) on `worker`.
   void Submit(int worker, const std::vector<std::vector<Rigid3d>>& bands, double time_s,
               bool reproject);
-  // The oldest frame submitted to `worker`: linear luminance, CV_32F.
+  // The oldest frame submitted to `worker`: linear luminance, CV_32F, in the shared memory
+  // itself (no copy): valid until jobs_per_worker more frames are submitted to that worker.
   cv::Mat Retrieve(int worker);
   // Mean linear luminance of one sub-frame (auto-exposure metering), on worker 0; nothing may be
   // in flight there.
