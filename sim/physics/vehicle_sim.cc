@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 
 #include "slam/util/error.h"
 
@@ -18,9 +19,13 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 const btCollisionObject* g_ground_object = nullptr;
+// The ground's internal-edge info is generated on a thread of its own (~40 ms of set-up off the
+// critical path): only chassis-ground contacts read it (the wheels are raycasts), and they wait.
+const std::shared_future<void>* g_edge_info_ready = nullptr;
 
 bool AdjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int part0,
                          int index0, const btCollisionObjectWrapper* w1, int part1, int index1) {
+  if (g_edge_info_ready != nullptr) g_edge_info_ready->wait();
   if (w1->getCollisionObject() == g_ground_object) {
     btAdjustInternalEdgeContacts(cp, w1, w0, part1, index1);
   } else if (w0->getCollisionObject() == g_ground_object) {
@@ -67,8 +72,11 @@ struct VehicleSim::Bullet {
   std::unique_ptr<btRigidBody> chassis;
   std::unique_ptr<btDefaultVehicleRaycaster> raycaster;
   std::unique_ptr<btRaycastVehicle> vehicle;
+  std::shared_future<void> edge_info_ready;  // last: finished before the shape and map go
 
   ~Bullet() {
+    if (edge_info_ready.valid()) edge_info_ready.wait();
+    if (g_edge_info_ready == &edge_info_ready) g_edge_info_ready = nullptr;
     if (vehicle) world.removeVehicle(vehicle.get());
     if (chassis) world.removeRigidBody(chassis.get());
     if (ground) world.removeRigidBody(ground.get());
@@ -116,12 +124,17 @@ VehicleSim::VehicleSim(const Road& road, const TriangleSoup& soup, const Vehicle
   b.ground_shape = std::make_unique<btBvhTriangleMeshShape>(b.mesh.get(), true);
   b.ground_shape->setMargin(0.0);
   b.edge_info = std::make_unique<btTriangleInfoMap>();
-  btGenerateInternalEdgeInfo(b.ground_shape.get(), b.edge_info.get());
+  // Reads the BVH only, as the wheels' raycasts do meanwhile.
+  b.edge_info_ready =
+      std::async(std::launch::async, [shape = b.ground_shape.get(), map = b.edge_info.get()] {
+        btGenerateInternalEdgeInfo(shape, map);
+      }).share();
   b.ground = std::make_unique<btRigidBody>(0.0, nullptr, b.ground_shape.get());
   b.ground->setCollisionFlags(b.ground->getCollisionFlags() |
                               btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
   b.world.addRigidBody(b.ground.get());
   g_ground_object = b.ground.get();
+  g_edge_info_ready = &b.edge_info_ready;
   gContactAddedCallback = AdjustInternalEdges;
 
   // Chassis: a box lifted above the centre of mass (compound trick), Bullet frame x right,

@@ -18,6 +18,7 @@
 #include "sim/render/render_process.h"
 #include "sim/render/road_lod.h"
 #include "sim/render/scene_loader.h"
+#include "sim/render/sensor_encode.h"
 #include "slam/util/error.h"
 
 namespace abslam::sim {
@@ -256,6 +257,9 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
   options_.Check();
   Impl& d = *impl_;
   d.appearance = AppearanceFor(options_.time_of_day, options_.weather, options_.seed);
+  // The sensor's noise table (~50 ms: a million Box-Muller values), beside the scene build;
+  // render workers forked below then inherit it instead of each computing their own.
+  std::future<void> noise_table = std::async(std::launch::async, [] { NoiseTable(); });
   std::promise<Impl::LaneScene> ready;
   d.ready = ready.get_future().share();
   const bool use_processes = options_.pipelined && options_.grey && options_.render_processes > 0 &&
@@ -303,6 +307,7 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
                  scene.textures.size());
     RenderProcesses::Setup setup{options_.camera, in.scene, d.appearance, in.lamps};
     ready.set_value(std::move(in));
+    noise_table.get();
     if (use_processes) {
       // Forked once the scene is prepared: each worker starts with it in its memory.
       const int workers = options_.render_processes;
