@@ -15,6 +15,7 @@ std::atomic<bool> g_ever_created{false};
 }  // namespace
 
 bool OffscreenContext::EverCreated() { return g_ever_created.load(); }
+void OffscreenContext::MarkWillCreate() { g_ever_created.store(true); }
 
 OffscreenContext::OffscreenContext(int width, int height) : width_(width), height_(height) {
   const int attribs[] = {OSMESA_FORMAT,

@@ -18,9 +18,10 @@ class OffscreenContext {
   void MakeCurrent();
   const std::string& renderer_name() const { return renderer_name_; }
   const std::string& version() const { return version_; }
-  // Whether this process has ever asked OSMesa for a context (render_process.h: forking is
-  // safe only before).
+  // Whether this process has ever asked OSMesa for a context, or said it will
+  // (MarkWillCreate: a thread about to make one); render_process.h forks only before.
   static bool EverCreated();
+  static void MarkWillCreate();
 
  private:
   void* ctx_ = nullptr;  // OSMesaContext

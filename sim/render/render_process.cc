@@ -1,5 +1,6 @@
 #include "sim/render/render_process.h"
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
@@ -24,23 +25,27 @@ enum Kind : uint32_t { kRender = 1, kMeter = 2 };
 
 // A request is this header, `bands` uint32 pose counts, then 7 doubles per pose (quaternion
 // x y z w, translation): the exact bits the caller gave.
-struct Request {
+struct Request {  // no padding: every byte sent is defined
+  double time_s = 0.0;
   uint32_t kind = 0;
   uint32_t slot = 0;  // kRender: the shared image slot to fill
   uint32_t reproject = 0;
   uint32_t bands = 0;
   uint32_t poses = 0;  // over all bands
-  double time_s = 0.0;
+  uint32_t unused = 0;
 };
+static_assert(sizeof(Request) == 32, "Request has padding");
 
 // A reply is this header, then message_bytes of error message when !ok.
-struct ReplyHeader {
+struct ReplyHeader {  // no padding either
   uint32_t ok = 0;
   uint32_t message_bytes = 0;
   float mean = 0.f;  // kMeter
+  uint32_t unused = 0;
   RenderTimings timings;
   double cpu_s = 0.0;  // the worker's process CPU time so far
 };
+static_assert(sizeof(ReplyHeader) == 16 + sizeof(RenderTimings) + 8, "ReplyHeader has padding");
 
 bool WriteAll(int fd, const void* data, size_t n) {
   const char* p = static_cast<const char*>(data);
@@ -73,17 +78,8 @@ double ProcessCpuSeconds() {
 }
 
 // The worker: sets up its renderer, then serves requests until the parent closes the socket.
-// It ends with _exit: the parent's atexit handlers, static destructors and stdio buffers are
-// not the child's to run.
-[[noreturn]] void WorkerMain(int fd, float* slots, size_t slot_floats, int jobs,
-                             const RenderProcesses::Setup& setup) {
-  // No PR_SET_PDEATHSIG: it fires when the forking *thread* ends. The socket serves instead:
-  // when the generator exits or dies, its end closes and the worker's next read ends it.
-  // A terminal's Ctrl-C reaches the whole process group: the parent handles it (removes its
-  // partial output) and closes the socket, which ends the worker.
-  ::signal(SIGINT, SIG_IGN);
-  ::signal(SIGTERM, SIG_IGN);
-  ::setenv("LP_NUM_THREADS", "0", 1);  // read when this process makes its OSMesa screen
+void ServeRequests(int fd, float* slots, size_t slot_floats, int jobs,
+                   const RenderProcesses::Setup& setup) {
   std::unique_ptr<GlRenderer> gl;
   std::string setup_error;
   try {
@@ -99,12 +95,12 @@ double ProcessCpuSeconds() {
   std::vector<std::vector<Rigid3d>> bands;
   for (;;) {
     Request rq;
-    if (!ReadAll(fd, &rq, sizeof rq)) ::_exit(0);
+    if (!ReadAll(fd, &rq, sizeof rq)) return;
     counts.resize(rq.bands);
     raw.resize(static_cast<size_t>(rq.poses) * 7);
     if (!ReadAll(fd, counts.data(), counts.size() * sizeof(uint32_t)) ||
         !ReadAll(fd, raw.data(), raw.size() * sizeof(double))) {
-      ::_exit(0);
+      return;
     }
     ReplyHeader reply;
     std::string message = setup_error;
@@ -141,10 +137,37 @@ double ProcessCpuSeconds() {
     if (gl) reply.timings = gl->timings();
     reply.cpu_s = ProcessCpuSeconds();
     if (!WriteAll(fd, &reply, sizeof reply) || !WriteAll(fd, message.data(), message.size())) {
-      ::_exit(0);
+      return;
     }
   }
 }
+
+// It ends with _exit, whatever happens: the parent's atexit handlers, static destructors, stdio
+// buffers and sanitizer exit checks are not the child's to run.
+[[noreturn]] void WorkerMain(int fd, float* slots, size_t slot_floats, int jobs,
+                             const RenderProcesses::Setup& setup) {
+  // Only the worker's own socket end stays open (as fd 3): an inherited copy of any other
+  // socket (another worker's parent end) would keep that worker from seeing its parent close.
+  if (::dup2(fd, 3) < 0) ::_exit(3);
+  ::close_range(4, ~0U, 0);
+  // No PR_SET_PDEATHSIG: it fires when the forking *thread* ends. The socket serves instead:
+  // when the generator exits or dies, its end closes and the worker's next read ends it.
+  // A terminal's Ctrl-C reaches the whole process group: the parent handles it (removes its
+  // partial output) and closes the socket, which ends the worker.
+  ::signal(SIGINT, SIG_IGN);
+  ::signal(SIGTERM, SIG_IGN);
+  ::setenv("LP_NUM_THREADS", "0", 1);  // read when this process makes its OSMesa screen
+  try {
+    ServeRequests(3, slots, slot_floats, jobs, setup);
+  } catch (...) {
+    ::_exit(1);
+  }
+  ::_exit(0);
+}
+
+// How long a worker may take to answer one request before it is taken for hung (a 640x480
+// frame takes milliseconds; an 8192 x 8192 one with every blur sub-frame drawn, seconds).
+constexpr int kReplyTimeoutS = 300;
 
 }  // namespace
 
@@ -171,7 +194,7 @@ RenderProcesses::RenderProcesses(const Setup& setup, int workers, int jobs_per_w
   for (int i = 0; i < workers; ++i) {
     Worker k;
     int sv[2];
-    if (::socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0) {
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
       Stop();
       throw std::runtime_error(std::string("render processes: socketpair: ") +
                                std::strerror(errno));
@@ -193,13 +216,7 @@ RenderProcesses::RenderProcesses(const Setup& setup, int workers, int jobs_per_w
       Stop();
       throw std::runtime_error(std::string("render processes: fork: ") + std::strerror(err));
     }
-    if (pid == 0) {
-      // The earlier workers' parent ends: held here, they would keep those workers from seeing
-      // the parent close them.
-      for (const Worker& other : workers_) ::close(other.fd);
-      ::close(sv[0]);
-      WorkerMain(sv[1], k.slots, slot_floats_, jobs_per_worker, setup);
-    }
+    if (pid == 0) WorkerMain(sv[1], k.slots, slot_floats_, jobs_per_worker, setup);
     ::close(sv[1]);
     k.pid = pid;
     k.fd = sv[0];
@@ -215,11 +232,11 @@ void RenderProcesses::Stop() {
     if (k.fd >= 0) ::close(k.fd);
     k.fd = -1;
   }
+  // A worker ends once it has finished the frame in hand; one that has not within 10 s is killed.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   for (Worker& k : workers_) {
     if (k.pid > 0) {
-      // A worker ends once it has finished the frame in hand; one that does not is killed.
       int status = 0;
-      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
       while (::waitpid(k.pid, &status, WNOHANG) == 0) {
         if (std::chrono::steady_clock::now() > deadline) {
           ::kill(k.pid, SIGKILL);
@@ -261,14 +278,37 @@ void RenderProcesses::Submit(int worker, const std::vector<std::vector<Rigid3d>>
   if (!WriteAll(k.fd, &rq, sizeof rq) ||
       !WriteAll(k.fd, counts.data(), counts.size() * sizeof(uint32_t)) ||
       !WriteAll(k.fd, raw.data(), raw.size() * sizeof(double))) {
-    Await(worker, k.retrieved);  // throws with the worker's fate
-    throw std::runtime_error("render worker " + std::to_string(worker) + ": lost the request");
+    throw std::runtime_error(Fate(worker, k.submitted));
   }
   ++k.submitted;
 }
 
+std::string RenderProcesses::Fate(int worker, int64_t job) {
+  Worker& k = workers_.at(static_cast<size_t>(worker));
+  const std::string who =
+      "render worker " + std::to_string(worker) + " (pid " + std::to_string(k.pid) + ")";
+  int status = 0;
+  std::string fate = "closed its socket";
+  if (k.pid > 0 && ::waitpid(k.pid, &status, 0) == k.pid) {
+    k.pid = -1;
+    fate = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                               : "exited with status " + std::to_string(WEXITSTATUS(status));
+  }
+  return who + " " + fate + " before frame job " + std::to_string(job) + " was done";
+}
+
 RenderProcesses::Reply RenderProcesses::Await(int worker, int64_t job) {
   Worker& k = workers_.at(static_cast<size_t>(worker));
+  pollfd p{k.fd, POLLIN, 0};
+  int ready = 0;
+  do {
+    ready = ::poll(&p, 1, kReplyTimeoutS * 1000);
+  } while (ready < 0 && errno == EINTR);
+  if (ready == 0) {
+    ::kill(k.pid, SIGKILL);
+    throw std::runtime_error(Fate(worker, job) + " (no answer in " +
+                             std::to_string(kReplyTimeoutS) + " s: it was killed)");
+  }
   ReplyHeader header;
   std::string message;
   bool read = ReadAll(k.fd, &header, sizeof header);
@@ -276,22 +316,12 @@ RenderProcesses::Reply RenderProcesses::Await(int worker, int64_t job) {
     message.resize(header.message_bytes);
     read = ReadAll(k.fd, message.data(), message.size());
   }
-  const std::string who =
-      "render worker " + std::to_string(worker) + " (pid " + std::to_string(k.pid) + ")";
-  if (!read) {
-    int status = 0;
-    std::string fate = "closed its socket";
-    if (k.pid > 0 && ::waitpid(k.pid, &status, 0) == k.pid) {
-      k.pid = -1;
-      fate = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
-                                 : "exited with status " + std::to_string(WEXITSTATUS(status));
-    }
-    throw std::runtime_error(who + " " + fate + " before frame job " + std::to_string(job) +
-                             " was done");
-  }
+  if (!read) throw std::runtime_error(Fate(worker, job));
   k.timings = header.timings;
   k.cpu_s = header.cpu_s;
-  if (header.ok == 0) throw std::runtime_error(who + ": " + message);
+  if (header.ok == 0) {
+    throw std::runtime_error("render worker " + std::to_string(worker) + ": " + message);
+  }
   Reply reply;
   reply.mean = header.mean;
   return reply;
@@ -329,8 +359,7 @@ float RenderProcesses::Meter(const Rigid3d& world_from_cam, double time_s) {
                          world_from_cam.translation.z()};
   if (!WriteAll(k.fd, &rq, sizeof rq) || !WriteAll(k.fd, &count, sizeof count) ||
       !WriteAll(k.fd, raw, sizeof raw)) {
-    Await(0, k.retrieved);  // throws with the worker's fate
-    throw std::runtime_error("render worker 0: lost the metering request");
+    throw std::runtime_error(Fate(0, k.submitted));
   }
   return Await(0, k.retrieved).mean;
 }

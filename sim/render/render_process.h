@@ -56,7 +56,7 @@ class RenderProcesses {
   void Submit(int worker, const std::vector<std::vector<Rigid3d>>& bands, double time_s,
               bool reproject);
   // The oldest frame submitted to `worker`: linear luminance, CV_32F, in the shared memory
-  // itself (no copy): valid until jobs_per_worker more frames are submitted to that worker.
+  // itself (no copy): valid until the next Submit to that worker.
   cv::Mat Retrieve(int worker);
   // Mean linear luminance of one sub-frame (auto-exposure metering), on worker 0; nothing may be
   // in flight there.
@@ -75,7 +75,10 @@ class RenderProcesses {
     double cpu_s = 0.0;
   };
   struct Reply;
+  // The next reply of `worker` (for its job `job`); throws when it fails, dies or hangs.
   Reply Await(int worker, int64_t job);
+  // What became of a worker whose socket failed (it is reaped), as an error message.
+  std::string Fate(int worker, int64_t job);
   void Stop();
 
   int w_ = 0, h_ = 0, jobs_per_worker_ = 0;

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "sim/render/appearance.h"
+#include "sim/render/gl_context.h"
 #include "sim/render/gl_renderer.h"
 #include "sim/render/procedural.h"
 #include "sim/render/render_lane.h"
@@ -225,6 +226,7 @@ struct SceneRenderer::Impl {
   RenderTimings timings;      // sum over the lanes, refreshed by SceneRenderer::timings()
 
   std::unique_ptr<RenderLane> MakeLane(const RendererOptions& o) const {
+    OffscreenContext::MarkWillCreate();  // at once: the lane's thread makes it later
     return std::make_unique<RenderLane>(
         [camera = o.camera, grey = o.grey, ready = ready, appearance = appearance] {
           auto gl = std::make_unique<GlRenderer>(camera, grey);
@@ -261,6 +263,7 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
   // render workers forked below then inherit it instead of each computing their own.
   std::future<void> noise_table = std::async(std::launch::async, [] { NoiseTable(); });
   std::promise<Impl::LaneScene> ready;
+  bool ready_set = false;  // a later failure must not set the promise a second time
   d.ready = ready.get_future().share();
   const bool use_processes = options_.pipelined && options_.grey && options_.render_processes > 0 &&
                              RenderProcesses::CanFork();
@@ -307,6 +310,7 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
                  scene.textures.size());
     RenderProcesses::Setup setup{options_.camera, in.scene, d.appearance, in.lamps};
     ready.set_value(std::move(in));
+    ready_set = true;
     noise_table.get();
     if (use_processes) {
       // Forked once the scene is prepared: each worker starts with it in its memory.
@@ -321,7 +325,7 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
       }
     }
   } catch (...) {
-    ready.set_exception(std::current_exception());  // the lanes stop with it
+    if (!ready_set) ready.set_exception(std::current_exception());  // the lanes stop with it
     throw;
   }
   if (d.lanes[1]) d.ready = {};

@@ -60,7 +60,15 @@ struct GenerateArgs {
   std::string scenes_root;
   std::string blur = "reproject";  // exposure blur method (sim/render/scene_renderer.h)
   std::optional<double> max_subframe_step_px;
-  int render_processes = 2;  // sim::RendererOptions::render_processes
+  // sim::RendererOptions::render_processes. The fork happens while other threads of this
+  // process run (the vehicle's set-up): glibc keeps malloc and stdio consistent across it, but
+  // GCC 12's AddressSanitizer runtime has no fork handler (its allocator lock could be held by
+  // another thread), so sanitizer builds render on threads unless told otherwise.
+#if defined(__SANITIZE_ADDRESS__)
+  int render_processes = 0;
+#else
+  int render_processes = 2;
+#endif
   std::string preview;  // contact sheet PNG, written beside the sequence (not inside: the manifest
                         // covers the folder)
 };
@@ -510,10 +518,12 @@ Command AddGenerate(CLI::App& parent) {
                    "most this many pixels (default 1.5; 0 = every one of the 9 poses)")
       ->check(CLI::NonNegativeNumber);
   cmd.app
-      ->add_option("--render-processes", args->render_processes,
-                   "render frames in this many worker processes, each on one thread (default 2; "
-                   "0 = two render threads in this process sharing llvmpipe's rasteriser; the "
-                   "images are the same)")
+      ->add_option(
+          "--render-processes", args->render_processes,
+          "render frames in this many worker processes, each on one thread (default 2, 0 in "
+          "sanitizer builds; "
+          "0 = two render threads in this process sharing llvmpipe's rasteriser; the "
+          "images are the same)")
       ->check(CLI::Range(0, 16));
   cmd.app->add_option("--scenes", args->scenes_root,
                       "folder holding scenes/<name> (default: the source tree's)");

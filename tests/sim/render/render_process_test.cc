@@ -82,11 +82,13 @@ TEST(RenderProcesses, AWorkerThatDiesIsNamedAtTheNextRetrieve) {
   ASSERT_EQ(linear.type(), CV_32F);
   ASSERT_EQ(linear.rows, setup.camera.height);
   EXPECT_GT(cv::mean(linear)[0], 0.01);  // lit road and ground
-  workers.Submit(0, {testing::Exposure(12.0, 1)}, 0.0, true);
+  // Killed before the request: whether the write still lands in the socket or not, the worker
+  // never serves it, and the error names it and its fate.
   ASSERT_EQ(::kill(workers.pid(0), SIGKILL), 0);
   try {
+    workers.Submit(0, {testing::Exposure(12.0, 1)}, 0.0, true);
     workers.Retrieve(0);
-    ADD_FAILURE() << "Retrieve returned a frame from a killed worker";
+    ADD_FAILURE() << "a killed worker's frame came back";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("render worker 0"), std::string::npos) << what;
