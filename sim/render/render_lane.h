@@ -2,6 +2,8 @@
 // waits for every frame queued on the process's rasteriser threads when one is read back, so
 // the generator pipelines with two lanes (two contexts, two threads): one lane's vertex work
 // and binning overlap the other's rasterisation. Tasks run in the order they were queued.
+// The generator's pipelined frames go to forked worker processes instead when it can
+// (render_process.h: one rasteriser each, faster on 2 cores); lanes serve the rest.
 #pragma once
 
 #include <condition_variable>
