@@ -4,8 +4,8 @@
 // Frames are pipelined: up to SceneRenderer::kMaxInFlight frames are queued to the renderer's
 // two worker processes (--render-processes; or its two render lanes, threads, with 0) before
 // the oldest is read back, so that simulation, rendering, sensor model and encoding overlap (not
-// with --depth or a rolling shutter: those render one frame at a time). Set-up overlaps too: the renderer's scene is built on a thread of its own
-// while the vehicle is set up.
+// with --depth or a rolling shutter: those render one frame at a time). Set-up overlaps too:
+// the renderer's scene is built on a thread of its own while the vehicle is set up.
 // camera.rolling_shutter_ms > 0: rows are read out top to bottom over that time; the frame
 // timestamp and its ground-truth pose are those of the middle row.
 #include <spdlog/spdlog.h>
