@@ -4,6 +4,7 @@
 // that had finished: the finished job is reused (not run again) and the report lists every job.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 
 #include <chrono>
 #include <filesystem>
@@ -26,22 +27,25 @@ void Write(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
-// Long enough that a kill after ~1 s lands mid-way: 60000 placeholder frames at 320x240 (the
-// generator writes thousands of them per second on an idle machine since its own PNG encoder).
+// Long enough that a kill after ~1 s lands mid-way: 8000 placeholder frames at 320x240 (800 m at
+// 1 m/s; ~1000 frames/s, physics-bound). It must be a valid scenario (duration_s <= 3600): an
+// invalid one exits 2 at once, and every check below would pass without a kill mid-way.
 const char* kLongScenario = R"(name: interrupt-long
-duration_s: 6000
+duration_s: 3600
+vehicle: {speed_mps: 1}
 camera: {width: 320, height: 240, fps: 10, exposure_ms: 0}
 road: {route: [[0, 0], [800, 0]], bumps: []}
 )";
 
-// Waits until `dir` holds an entry (the staging folder) or `max_s` passes.
-void WaitForEntry(const fs::path& dir, double max_s) {
+// Waits until `dir` holds an entry (the staging folder) or `max_s` passes; true if it did.
+bool WaitForEntry(const fs::path& dir, double max_s) {
   const auto t0 = Clock::now();
   while (std::chrono::duration<double>(Clock::now() - t0).count() < max_s) {
     std::error_code ec;
-    if (fs::directory_iterator(dir, ec) != fs::directory_iterator()) return;
+    if (fs::directory_iterator(dir, ec) != fs::directory_iterator()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  return false;
 }
 
 class GenerateKilled : public ::testing::TestWithParam<int> {};
@@ -55,8 +59,10 @@ TEST_P(GenerateKilled, LeavesNoFolderThatLooksComplete) {
   const pid_t pid = SpawnAbslam({"generate", (dir / "s.yaml").string(), "-o",
                                  (out_parent / "seq").string(), "--quiet", "--placeholder-images"},
                                 dir, dir / "stdout.txt", dir / "stderr.txt");
-  WaitForEntry(out_parent, 20.0);
+  ASSERT_TRUE(WaitForEntry(out_parent, 20.0)) << "generate made no staging folder";
   std::this_thread::sleep_for(std::chrono::milliseconds(700));  // some frames written
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "generate ended before the signal";
   ASSERT_EQ(::kill(pid, sig), 0);
   const CliResult r = WaitAbslam(pid, 60.0, dir / "stdout.txt", dir / "stderr.txt");
   ASSERT_FALSE(r.timed_out) << "generate did not stop on signal " << sig;
@@ -66,7 +72,7 @@ TEST_P(GenerateKilled, LeavesNoFolderThatLooksComplete) {
   if (sig != SIGKILL) {
     EXPECT_TRUE(Listing(out_parent).empty()) << "staging folder left after signal " << sig << ": "
                                              << ::testing::PrintToString(Listing(out_parent));
-    EXPECT_NE(r.code, 0) << "an interrupted generate must not report success";
+    EXPECT_EQ(r.code, 128 + sig) << "an interrupted generate reports the signal";
   }
   fs::remove_all(dir);
 }
