@@ -122,15 +122,20 @@ std::optional<cv::Point2d> PhaseShift(const cv::Mat& small_a, cv::Mat* spectrum_
 
 }  // namespace
 
-std::optional<cv::Point2d> FlowMatcher::GlobalShift() const {
-  if (!options_.global_shift || !has_previous_ || prev_small_.size() != cur_small_.size() ||
-      cur_small_.empty()) {
+std::optional<cv::Point2d> FlowMatcher::ShiftFrom(const cv::Mat& from_small,
+                                                  cv::Mat* from_spectrum) const {
+  if (!options_.global_shift || from_small.empty() || from_small.size() != cur_small_.size()) {
     return std::nullopt;
   }
   const std::optional<cv::Point2d> shift = PhaseShift(
-      prev_small_, &prev_spectrum_, cur_small_, &cur_spectrum_, options_.global_shift_min_response);
+      from_small, from_spectrum, cur_small_, &cur_spectrum_, options_.global_shift_min_response);
   if (!shift) return std::nullopt;
   return *shift / small_scale_;
+}
+
+std::optional<cv::Point2d> FlowMatcher::GlobalShift() const {
+  if (!has_previous_) return std::nullopt;
+  return ShiftFrom(prev_small_, &prev_spectrum_);
 }
 
 void FlowMatcher::KeepAnchor() {
@@ -139,15 +144,7 @@ void FlowMatcher::KeepAnchor() {
 }
 
 std::optional<cv::Point2d> FlowMatcher::ShiftFromAnchor() const {
-  if (!options_.global_shift || anchor_small_.empty() ||
-      anchor_small_.size() != cur_small_.size()) {
-    return std::nullopt;
-  }
-  const std::optional<cv::Point2d> shift =
-      PhaseShift(anchor_small_, &anchor_spectrum_, cur_small_, &cur_spectrum_,
-                 options_.global_shift_min_response);
-  if (!shift) return std::nullopt;
-  return *shift / small_scale_;
+  return ShiftFrom(anchor_small_, &anchor_spectrum_);
 }
 
 namespace {

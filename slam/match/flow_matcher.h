@@ -71,6 +71,10 @@ class FlowMatcher {
   const FlowOptions& options() const { return options_; }
 
  private:
+  // Phase-correlation shift from `from_small` (spectrum cached in *from_spectrum) to the
+  // current frame; GlobalShift and ShiftFromAnchor differ only in where they start.
+  std::optional<cv::Point2d> ShiftFrom(const cv::Mat& from_small, cv::Mat* from_spectrum) const;
+
   FlowOptions options_;
   std::vector<cv::Mat> prev_pyramid_, cur_pyramid_;
   // GlobalShift: the frames downsampled and Hann-windowed (CV_32F), and their spectra
