@@ -249,8 +249,8 @@ SceneRenderer::SceneRenderer(const RendererOptions& options, const RoadGeometry&
     : SceneRenderer(options, nullptr, &road) {}
 
 SceneRenderer::SceneRenderer(const RendererOptions& options,
-                             std::function<RoadGeometry()> build_road)
-    : SceneRenderer(options, std::move(build_road), nullptr) {}
+                             const std::function<RoadGeometry()>& build_road)
+    : SceneRenderer(options, build_road, nullptr) {}
 
 SceneRenderer::SceneRenderer(const RendererOptions& options,
                              const std::function<RoadGeometry()>& build_road,

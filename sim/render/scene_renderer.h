@@ -79,7 +79,7 @@ class SceneRenderer {
   SceneRenderer(const RendererOptions& options, const RoadGeometry& road);
   // The same with the road geometry built by build_road on this thread, while the render lanes
   // make their contexts and the scene's mesh files load (they do not need the road).
-  SceneRenderer(const RendererOptions& options, std::function<RoadGeometry()> build_road);
+  SceneRenderer(const RendererOptions& options, const std::function<RoadGeometry()>& build_road);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;

@@ -156,7 +156,7 @@ class KeypointGrid {
       : kps_(kps), cell_(std::max(cell, 1.0f)) {
     cols_ = std::max(1, static_cast<int>(std::ceil(size.width / cell_)));
     rows_ = std::max(1, static_cast<int>(std::ceil(size.height / cell_)));
-    cells_.assign(static_cast<size_t>(cols_ * rows_), {});
+    cells_.assign(static_cast<size_t>(cols_) * static_cast<size_t>(rows_), {});
     for (size_t i = 0; i < kps.size(); ++i) {
       const int cx = std::clamp(static_cast<int>(kps[i].pt.x / cell_), 0, cols_ - 1);
       const int cy = std::clamp(static_cast<int>(kps[i].pt.y / cell_), 0, rows_ - 1);
