@@ -1,5 +1,5 @@
 // abslam stress: sweep the shake amplitude of one scenario (or, for a recorded sequence
-// folder, the degrees of `abslam shake`) per mode; breakdown amplitude per mode and curves.
+// folder, the degrees of `abslam shake`) per system; breakdown amplitude per system and curves.
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -13,6 +13,7 @@ namespace abslam::cli {
 
 Command AddStress(CLI::App& parent) {
   auto o = std::make_shared<suite::StressOptions>();
+  auto quiet = std::make_shared<bool>(false);
   Command cmd;
   cmd.app = parent.add_subcommand(
       "stress",
@@ -26,7 +27,10 @@ Command AddStress(CLI::App& parent) {
   app->add_option("--amplitudes", o->amplitudes,
                   "shake.scale values (degrees for a sequence folder)")
       ->capture_default_str();
-  app->add_option("--modes", o->modes, "comma-separated SLAM modes")->capture_default_str();
+  app->add_option("--systems,--modes", o->modes,
+                  "comma-separated systems: orb, ab, NAME (systems/NAME.yaml) or a system file")
+      ->capture_default_str();
+  app->add_flag("--quiet", *quiet, "no progress display and no per-job lines");
   app->add_option("--seeds", o->seeds,
                   "seeds per amplitude: vibration seeds of a sequence folder's shaken copies, or "
                   "generate --seed 0..N-1 for a scenario (1 = the scenario's own seed)")
@@ -44,7 +48,8 @@ Command AddStress(CLI::App& parent) {
   app->add_flag("--resume", o->runner.resume, "keep the results of jobs that completed before");
   app->add_option("--abslam", o->runner.abslam_exe, "program whose subcommands are called")
       ->group("");
-  cmd.run = [o] {
+  cmd.run = [o, quiet] {
+    o->runner.progress = DetectProgressStyle(stderr, *quiet);
     if (o->runner.abslam_exe == "/proc/self/exe") {
       std::error_code ec;
       const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);

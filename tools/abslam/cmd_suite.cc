@@ -1,5 +1,6 @@
-// abslam suite / abslam suite merge: generate -> run --deterministic -> eval for every
-// scenario x mode, baseline comparison and the report (SPEC.md sections 1 and 6).
+// abslam suite / abslam suite merge: generate -> run -> eval for every scenario x system x repeat,
+// baseline comparison and the report (docs/systems.md, docs/formats.md).
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -52,6 +53,7 @@ Command AddSuite(CLI::App& parent) {
   auto opts = std::make_shared<suite::SuiteOptions>();
   auto merge = std::make_shared<suite::MergeOptions>();
   auto merge_dirs = std::make_shared<std::vector<std::string>>();
+  auto quiet = std::make_shared<bool>(false);
   Command cmd;
   cmd.app = parent.add_subcommand("suite",
                                   "generate -> run -> eval for every scenario x mode, compare with "
@@ -59,7 +61,10 @@ Command AddSuite(CLI::App& parent) {
   CLI::App* app = cmd.app;
   opts->runner.parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app->add_option("scenarios", opts->inputs, "scenario files or folders (default: scenarios/)");
-  app->add_option("--modes", opts->modes, "comma-separated SLAM modes")->capture_default_str();
+  app->add_option("--systems,--modes", opts->modes,
+                  "comma-separated systems: orb, ab, NAME (systems/NAME.yaml) or a system file")
+      ->capture_default_str();
+  app->add_flag("--quiet", *quiet, "no progress display and no per-job lines");
   app->add_option("--baseline", opts->baseline,
                   "baseline file (default: scenarios/baseline.json if present)");
   app->add_flag("--no-baseline", opts->no_baseline,
@@ -78,7 +83,8 @@ Command AddSuite(CLI::App& parent) {
   m->add_option("--report", merge->report_dir, "merged report folder")->capture_default_str();
   m->add_option("--baseline", merge->baseline, "re-compare the merged results with this baseline");
 
-  cmd.run = [opts, merge, merge_dirs, m] {
+  cmd.run = [opts, merge, merge_dirs, m, quiet] {
+    opts->runner.progress = DetectProgressStyle(stderr, *quiet);
     const std::string line = Joined(0);
     if (m->parsed()) {
       for (const auto& d : *merge_dirs) merge->shard_dirs.emplace_back(d);

@@ -1,8 +1,11 @@
-# abslam_suite: job model, process runner, scheduler, cache, baseline, shards, merge and the
-# report writers behind `abslam suite` and `abslam stress` (issue 8).
+# abslam_suite: job model, SLAM systems as plug-ins (system files, process runner, output
+# normalisation, aggregation), scheduler, cache, baseline, shards, merge, progress display and
+# the report writers behind `abslam suite` and `abslam stress` (docs/systems.md).
 abslam_module(NAME abslam_suite
-  SOURCES job.cc process.cc results.cc runner.cc report.cc stress.cc suite.cc
-  DEPS sim_scenario slam_feature slam_io slam_util nlohmann_json::nlohmann_json spdlog::spdlog yaml-cpp Threads::Threads)
+  SOURCES aggregate.cc job.cc process.cc progress.cc results.cc runner.cc report.cc stress.cc
+          suite.cc system.cc system_inputs.cc system_output.cc
+  DEPS sim_scenario sim_writer slam_eval slam_feature slam_io slam_util nlohmann_json::nlohmann_json
+       spdlog::spdlog yaml-cpp Threads::Threads)
 target_compile_definitions(abslam_suite PRIVATE ABSLAM_VERSION="${PROJECT_VERSION}"
   ABSLAM_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
 # The generator fingerprint (cmake/Fingerprint.cmake) for the sequence cache keys; recomputed

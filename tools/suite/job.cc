@@ -75,7 +75,13 @@ std::string Job::SequenceId() const {
   return id;
 }
 
-std::string Job::Id() const { return SequenceId() + "__" + mode; }
+std::string Job::Id() const {
+  std::string id = SequenceId() + "__" + mode;
+  if (system && system->Runs() > 1) id += "__r" + std::to_string(repeat);
+  return id;
+}
+
+int Job::RunSeed() const { return seed.value_or(0) * 1000 + repeat; }
 
 std::string Job::CacheKey() const {
   std::ostringstream key;
@@ -88,18 +94,6 @@ std::string Job::CacheKey() const {
   if (input.is_sequence) key << "--exposure-ms=" << FormatNumber(exposure_ms) << "\n";
   key << input.content;
   return SequenceId() + "-" + ContentHash(key.str()).substr(0, 16);
-}
-
-std::vector<std::string> ParseModes(const std::string& text) {
-  std::vector<std::string> modes;
-  for (const auto& m : SplitComma(text)) {
-    if (m != "orb" && m != "ab") {
-      throw InputError("--modes: unknown mode '" + m + "' (expected orb or ab, comma-separated)");
-    }
-    if (std::find(modes.begin(), modes.end(), m) == modes.end()) modes.push_back(m);
-  }
-  if (modes.empty()) throw InputError("--modes: empty list (expected orb, ab or orb,ab)");
-  return modes;
 }
 
 std::vector<double> ParseAmplitudes(const std::string& text) {
@@ -232,21 +226,35 @@ std::vector<SuiteInput> CollectScenarios(const std::vector<std::string>& paths,
   return inputs;
 }
 
+void AddSystemJobs(const Job& base, const SystemSpec& system, std::vector<Job>* jobs) {
+  const auto spec = std::make_shared<const SystemSpec>(system);
+  for (int r = 0; r < system.Runs(); ++r) {
+    Job j = base;
+    j.index = static_cast<int>(jobs->size());
+    j.mode = system.name;
+    j.system = spec;
+    j.repeat = r;
+    jobs->push_back(std::move(j));
+  }
+}
+
 std::vector<Job> MakeSuiteJobs(const std::vector<SuiteInput>& inputs,
-                               const std::vector<std::string>& modes,
+                               const std::vector<SystemSpec>& systems,
                                std::optional<double> duration_s) {
   std::vector<Job> jobs;
   for (const auto& in : inputs) {
-    for (const auto& m : modes) {
-      Job j;
-      j.index = static_cast<int>(jobs.size());
-      j.input = in;
-      j.mode = m;
-      j.duration_s = duration_s;
-      jobs.push_back(std::move(j));
-    }
+    Job base;
+    base.input = in;
+    base.duration_s = duration_s;
+    for (const auto& s : systems) AddSystemJobs(base, s, &jobs);
   }
   return jobs;
+}
+
+std::vector<std::string> SystemNames(const std::vector<SystemSpec>& systems) {
+  std::vector<std::string> names;
+  for (const auto& s : systems) names.push_back(s.name);
+  return names;
 }
 
 }  // namespace abslam::suite

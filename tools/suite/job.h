@@ -1,13 +1,16 @@
 // The suite's job model: inputs (scenario files or recorded sequence folders), the jobs
-// (input x mode [x amplitude x seed]), the content-hash cache key of each job's sequence, and the
-// deterministic shard share. No I/O beyond reading the inputs.
+// (input x system x repeat [x amplitude x seed]), the content-hash cache key of each job's
+// sequence, and the deterministic shard share. No I/O beyond reading the inputs.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "tools/suite/system.h"
 
 namespace abslam::suite {
 
@@ -22,14 +25,19 @@ struct SuiteInput {
 struct Job {
   int index = 0;  // position in the full, unsharded job list
   SuiteInput input;
-  std::string mode;                  // "orb" | "ab"
-  std::optional<double> amplitude;   // stress: shake.scale, or degrees for a sequence
-  std::optional<int> seed;           // stress on a sequence: vibration seed
-  std::optional<double> duration_s;  // generate --duration
-  double exposure_ms = 10.0;         // shake --exposure-ms (sequences only)
+  std::string mode;  // the system's name ("orb", "ab", or a system file's name)
+  std::shared_ptr<const SystemSpec> system;  // set by MakeSuiteJobs / MakeStressJobs
+  int repeat = 0;                            // 0 .. system->Runs() - 1
+  std::optional<double> amplitude;           // stress: shake.scale, or degrees for a sequence
+  std::optional<int> seed;                   // stress on a sequence: vibration seed
+  std::optional<double> duration_s;          // generate --duration
+  double exposure_ms = 10.0;                 // shake --exposure-ms (sequences only)
 
-  // Folder-safe unique id, e.g. "bumpy-day__ab" or "kitti-07__a2__s1__orb".
+  // Folder-safe unique id, e.g. "bumpy-day__ab", "kitti-07__a2__s1__orb", or with repeats
+  // "bumpy-day__orbslam3-mono__r2".
   std::string Id() const;
+  // The value of {seed}: 1000 x the stress seed (0 without one) + the repeat.
+  int RunSeed() const;
   // Id of the sequence this job runs on (shared by the modes of one input/amplitude/seed).
   std::string SequenceId() const;
   // Hash of the input content, the generate/shake overrides, the abslam version string and the
@@ -46,9 +54,6 @@ std::string GeneratorFingerprint();
 // 128-bit content hash as 32 hex digits (two independent FNV-1a 64 lanes). Not cryptographic:
 // it only keys a local cache.
 std::string ContentHash(const std::string& data);
-
-// Parses "orb,ab". Throws InputError naming the unknown mode; an empty list is an error too.
-std::vector<std::string> ParseModes(const std::string& text);
 
 // Parses "0,0.5,1,2,4" (non-negative, strictly increasing after sorting duplicates away).
 std::vector<double> ParseAmplitudes(const std::string& text);
@@ -81,9 +86,15 @@ struct InputProblem {
 std::vector<SuiteInput> CollectScenarios(const std::vector<std::string>& paths,
                                          std::vector<InputProblem>* problems);
 
-// input-major, mode-minor: index i = input * modes + mode.
+// Input-major, then system, then repeat: every repeat of a system is a job of its own.
 std::vector<Job> MakeSuiteJobs(const std::vector<SuiteInput>& inputs,
-                               const std::vector<std::string>& modes,
+                               const std::vector<SystemSpec>& systems,
                                std::optional<double> duration_s);
+
+// Appends one job per run of `system` (repeats), copies of `base` numbered on from the list.
+void AddSystemJobs(const Job& base, const SystemSpec& system, std::vector<Job>* jobs);
+
+// The system's name of each spec, in order.
+std::vector<std::string> SystemNames(const std::vector<SystemSpec>& systems);
 
 }  // namespace abslam::suite

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,8 +15,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
+
+extern char** environ;
 
 namespace abslam::suite {
 namespace {
@@ -100,19 +105,6 @@ bool WaitForExit(pid_t pid, Clock::time_point start, double timeout_s) {
   }
 }
 
-// Finds a program without a slash on PATH (before fork: execvp is not async-signal-safe).
-std::string ResolveProgram(const std::string& name) {
-  if (name.find('/') != std::string::npos) return name;
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "/usr/bin:/bin");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return name;
-}
-
 std::string QuoteForLog(const std::vector<std::string>& argv) {
   std::string line;
   for (const auto& a : argv) {
@@ -124,6 +116,20 @@ std::string QuoteForLog(const std::vector<std::string>& argv) {
 }
 
 }  // namespace
+
+std::string FindOnPath(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0 && std::filesystem::is_regular_file(candidate)) {
+      return candidate;
+    }
+  }
+  return name;
+}
 
 void KillChildrenOnTermination() {
   struct sigaction sa {};
@@ -157,7 +163,7 @@ ProcessResult RunProcess(const std::vector<std::string>& argv,
   const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (log_fd < 0) return result;
   // Everything the child needs is prepared before fork: it only calls async-signal-safe code.
-  const std::string program = ResolveProgram(argv[0]);
+  const std::string program = FindOnPath(argv[0]);  // before fork: execvp is not async-signal-safe
   std::vector<char*> cargv;
   for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
   cargv.push_back(nullptr);
@@ -202,6 +208,145 @@ ProcessResult RunProcess(const std::vector<std::string>& argv,
   {
     std::ofstream log(log_path, std::ios::app);
     log << "# " << result.Describe() << ", " << result.wall_s << " s\n";
+  }
+  return result;
+}
+
+SpawnResult SpawnSystem(const std::vector<std::string>& argv, const SpawnOptions& o) {
+  SpawnResult result;
+  if (argv.empty()) {
+    result.spawn_error = "empty argv";
+    return result;
+  }
+  {
+    std::ofstream log(o.log_path, std::ios::app);
+    log << "$ " << QuoteForLog(argv) << "\n";
+  }
+  const int log_fd = ::open(o.log_path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (log_fd < 0) {
+    result.spawn_error = "cannot open " + o.log_path.string() + ": " + std::strerror(errno);
+    return result;
+  }
+  int pipe_fd[2];
+  if (::pipe2(pipe_fd, O_CLOEXEC) != 0) {
+    ::close(log_fd);
+    result.spawn_error = std::string("pipe: ") + std::strerror(errno);
+    return result;
+  }
+  // The environment: the suite's, with the system's own variables on top.
+  std::map<std::string, std::string> env;
+  for (char** e = environ; e && *e; ++e) {
+    const std::string kv(*e);
+    const auto eq = kv.find('=');
+    if (eq != std::string::npos) env[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  for (const auto& [k, v] : o.env) env[k] = v;
+  std::vector<std::string> env_strings;
+  for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
+  std::vector<char*> cenv, cargv;
+  for (auto& e : env_strings) cenv.push_back(e.data());
+  cenv.push_back(nullptr);
+  std::vector<std::string> args = argv;
+  for (auto& a : args) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 2);
+  if (!o.cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, o.cwd.c_str());
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, all;
+  sigemptyset(&none);
+  sigfillset(&all);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &all);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  const auto start = Clock::now();
+  pid_t pid = -1;
+  const int rc = ::posix_spawn(&pid, args[0].c_str(), &actions, &attr, cargv.data(), cenv.data());
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  ::close(pipe_fd[1]);
+  if (rc != 0) {
+    ::close(pipe_fd[0]);
+    ::close(log_fd);
+    result.spawn_error = args[0] + ": " + std::strerror(rc);
+    return result;
+  }
+  RegisterChild(pid);
+  result.started = true;
+  char buf[65536];
+  // Copies what the child wrote so far into the log, up to the cap. False at EOF.
+  auto drain = [&](int wait_ms) {
+    pollfd pfd{pipe_fd[0], POLLIN, 0};
+    if (::poll(&pfd, 1, wait_ms) <= 0) return true;
+    const ssize_t n = ::read(pipe_fd[0], buf, sizeof(buf));
+    if (n <= 0) return n < 0 && errno == EINTR;
+    const size_t keep =
+        std::min<size_t>(n, o.log_cap_bytes - std::min(o.log_cap_bytes, result.log_bytes));
+    if (keep > 0 && ::write(log_fd, buf, keep) == static_cast<ssize_t>(keep)) {
+      result.log_bytes += keep;
+    }
+    result.log_dropped += static_cast<size_t>(n) - keep;
+    return true;
+  };
+  auto exited = [&] {
+    siginfo_t info{};
+    return ::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+           info.si_pid == pid;
+  };
+  bool pipe_open = true, term_sent = false;
+  Clock::time_point term_at;
+  for (;;) {
+    if (exited()) break;
+    const double t = SecondsSince(start);
+    if (!term_sent && o.timeout_s > 0 && t >= o.timeout_s) {
+      ::kill(-pid, SIGTERM);
+      term_sent = true;
+      term_at = Clock::now();
+    }
+    if (term_sent && SecondsSince(term_at) >= o.grace_s) break;
+    if (pipe_open) {
+      pipe_open = drain(20);
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  // Whatever is left of the group (the process itself on timeout, or children it forked).
+  ::kill(-pid, SIGKILL);
+  int status = 0;
+  rusage usage{};
+  while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+  }
+  UnregisterChild(pid);
+  // The group is dead: the rest of the pipe is there at once.
+  const auto drain_start = Clock::now();
+  while (pipe_open && SecondsSince(drain_start) < 2.0) pipe_open = drain(50);
+  ::close(pipe_fd[0]);
+  if (result.log_dropped > 0) {
+    const std::string note = "\n# log capped at " + std::to_string(o.log_cap_bytes) + " bytes; " +
+                             std::to_string(result.log_dropped) + " bytes dropped\n";
+    ssize_t ignored = ::write(log_fd, note.data(), note.size());
+    (void)ignored;
+  }
+  ::close(log_fd);
+  result.wall_s = SecondsSince(start);
+  result.peak_rss_kb = usage.ru_maxrss;
+  result.timed_out = term_sent;
+  if (WIFEXITED(status)) {
+    result.exited = !result.timed_out;
+    result.exit_code = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    result.term_signal = WTERMSIG(status);
+  }
+  {
+    std::ofstream log(o.log_path, std::ios::app);
+    log << "\n# " << result.Describe() << ", " << result.wall_s << " s\n";
   }
   return result;
 }

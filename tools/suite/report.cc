@@ -19,16 +19,6 @@ using nlohmann::json;
 
 namespace {
 
-double Value(const Record& r, const char* key, const char* sub = nullptr) {
-  if (!r.contains(key)) return std::nan("");
-  const json* v = &r[key];
-  if (sub) {
-    if (!v->is_object() || !v->contains(sub)) return std::nan("");
-    v = &(*v)[sub];
-  }
-  return v->is_number() ? v->get<double>() : std::nan("");
-}
-
 std::string Fmt(double v, int precision = 3) {
   if (!std::isfinite(v)) return "–";
   char buf[64];
@@ -59,8 +49,27 @@ std::string Html(const std::string& s) {
   return out;
 }
 
-std::string ModeLabel(const std::string& mode) {
-  return mode == "ab" ? "ORB-SLAM3AB (ab)" : mode == "orb" ? "ORB-SLAM3 (orb)" : mode;
+// The system's label: what it is (SystemSpec::Label), for the built-in modes without a table.
+std::string Label(const ReportInfo& info, const std::string& system) {
+  const auto it = info.labels.find(system);
+  if (it != info.labels.end()) return it->second;
+  if (auto builtin = BuiltinSystem(system)) return builtin->Label();
+  return system;
+}
+
+const Aggregate* FindAggregate(const ReportInfo& info, const std::string& scenario,
+                               const std::string& system) {
+  for (const auto& a : info.aggregates) {
+    if (!a.amplitude && a.scenario == scenario && a.system == system) return &a;
+  }
+  return nullptr;
+}
+
+// A built-in run that regressed, or an aggregate that did.
+bool CellRegressed(const std::map<std::string, const Record*>& row, const Aggregate& a,
+                   const std::string& system) {
+  const auto it = row.find(system);
+  return a.Regressed() || (it != row.end() && IsRegression(*it->second));
 }
 
 double CellNum(const json& cell, const char* key) {
@@ -109,6 +118,36 @@ std::string MachineLine(const json& m) {
 }
 
 // ---------------------------------------------------------------- markdown
+std::string Outcomes(const Aggregate& a) {
+  std::string out;
+  for (const auto& [name, n] : a.outcomes) {
+    out += (out.empty() ? "" : ", ") + name + " " + std::to_string(n);
+  }
+  return out;
+}
+
+std::string Range(const Spread& s, int precision) {
+  if (!std::isfinite(s.median)) return "–";
+  return Fmt(s.median, precision) + " [" + Fmt(s.min, precision) + ", " + Fmt(s.max, precision) +
+         "]";
+}
+
+std::string AggregatesMarkdown(const ReportInfo& info) {
+  std::ostringstream md;
+  md << "## Per system (success: outcome ok or ok_nonzero_exit, completion >= 0.9, ATE <= 3 %; "
+        "median [min, max] over the successful runs)\n\n"
+        "| input | system | success | outcomes | ATE % | RPE m | completion | scale |\n"
+        "|---|---|---:|---|---:|---:|---:|---:|\n";
+  for (const auto& a : info.aggregates) {
+    if (a.amplitude) continue;
+    md << "| `" << a.scenario << "` | " << Label(info, a.system) << " | " << a.successes << "/"
+       << a.runs << " | " << Outcomes(a) << " | " << Range(a.ate_pct, 3) << " | " << Range(a.rpe, 4)
+       << " | " << Range(a.completion, 3) << " | " << Fmt(a.scale_median, 3) << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
 std::string Markdown(const std::vector<Record>& records, const ReportInfo& info) {
   std::ostringstream md;
   const Counts c = Count(records);
@@ -127,7 +166,7 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
        << ". Breakdown = smallest amplitude with "
        << "completion < 0.9 or ATE > 3 % of the path.\n\n";
     for (const auto& [mode, b] : info.stress["breakdown"].items()) {
-      md << "- **" << ModeLabel(mode) << "** breakdown amplitude: "
+      md << "- **" << Label(info, mode) << "** breakdown amplitude: "
          << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3))
          << "\n";
     }
@@ -150,8 +189,9 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
     }
     md << "\n![stress curves](stress.svg)\n\n";
   } else {
-    md << "## Summary (ATE and RPE rmse in metres; x = failed run)\n\n| scenario |";
-    for (const auto& m : info.modes) md << " " << ModeLabel(m) << " ATE | RPE |";
+    md << "## Summary (median ATE and RPE rmse in metres over the successful runs; (k/N) = "
+          "success rate under 1, x = no success)\n\n| scenario |";
+    for (const auto& m : info.modes) md << " " << Label(info, m) << " ATE | RPE |";
     md << "\n|---|";
     for (size_t i = 0; i < info.modes.size(); ++i) md << "---:|---:|";
     md << "\n";
@@ -159,21 +199,20 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
     for (const auto& s : t.rows) {
       md << "| `" << s << "` |";
       for (const auto& m : info.modes) {
-        auto it = t.cells.at(s).find(m);
-        if (it == t.cells.at(s).end()) {
+        const Aggregate* a = FindAggregate(info, s, m);
+        if (!a) {
           md << " | |";
-        } else if (Failed(*it->second)) {
-          md << " x | x |";
-        } else {
-          const bool reg = IsRegression(*it->second);
-          const std::string w = reg ? "**" : "";
-          md << " " << w << Fmt(Value(*it->second, "ate", "rmse")) << w << (reg ? " ⚠" : "")
-             << " | " << w << Fmt(Value(*it->second, "rpe_trans", "rmse")) << w << " |";
+          continue;
         }
+        const bool reg = CellRegressed(t.cells.at(s), *a, m);
+        const std::string w = reg && a->successes ? "**" : "";
+        md << " " << w << a->Cell(a->ate_m.median) << w << (reg ? " ⚠" : "") << " | " << w
+           << a->Cell(a->rpe.median) << w << " |";
       }
       md << "\n";
     }
     md << "\n";
+    md << AggregatesMarkdown(info);
   }
   md << "## Regressions\n\n";
   int n_reg = 0;
@@ -185,27 +224,42 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
       md << " " << reason.get<std::string>() << ";";
     md << " log `" << r.value("log", "") << "`\n";
   }
+  for (const auto& a : info.aggregates) {
+    if (!a.Regressed()) continue;
+    ++n_reg;
+    md << "- ⚠ **" << a.scenario << " / " << a.system << "**";
+    if (!a.success_reasons.empty()) md << " success rate:";
+    for (const auto& reason : a.success_reasons) md << " " << reason << ";";
+    if (!a.figure_reasons.empty()) md << " figures:";
+    for (const auto& reason : a.figure_reasons) md << " " << reason << ";";
+    md << "\n";
+  }
   if (n_reg == 0) md << "None.\n";
   md << "\n## Failed runs\n\n";
   int n_failed = 0;
   for (const auto& r : records) {
     if (!Failed(r)) continue;
     ++n_failed;
-    md << "- x **" << r.value("job_id", "")
-       << "**: " << r.value("error", "completion " + Fmt(Value(r, "completion"))) << "; log `"
-       << r.value("log", "") << "`\n";
+    md << "- x **" << r.value("job_id", "") << "**: " << r.value("outcome", "failed") << ", "
+       << r.value("error", r.value("note", "completion " + Fmt(RecordNumber(r, "completion"))))
+       << "; log `" << r.value("log", "") << "`\n";
   }
   if (n_failed == 0) md << "None.\n";
-  md << "\n## All runs\n\n| run | status | completion | ATE m | ATE % | RPE m | RPE deg | frames | "
+  md << "\n## All runs\n\n| run | status | outcome | completion | ATE m | ATE % | RPE m | RPE deg "
+        "| frames | "
         "track ms median | track ms p95 | fps | wall s "
-        "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "|\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : records) {
+    const std::string outcome = r.value("outcome", "");
     md << "| `" << r.value("job_id", "") << "` | " << r.value("status", "") << " | "
-       << Fmt(Value(r, "completion")) << " | " << Fmt(Value(r, "ate", "rmse")) << " | "
-       << Fmt(Value(r, "ate_pct")) << " | " << Fmt(Value(r, "rpe_trans", "rmse"), 4) << " | "
-       << Fmt(Value(r, "rpe_rot_deg", "rmse"), 3) << " | " << Fmt(Value(r, "frames"), 0) << " | "
-       << Fmt(Value(r, "track_ms_median"), 2) << " | " << Fmt(Value(r, "track_ms_p95"), 2) << " | "
-       << Fmt(Value(r, "fps"), 1) << " | " << Fmt(Value(r, "wall_s"), 1) << " |\n";
+       << (outcome == "ok_nonzero_exit" ? "**ok_nonzero_exit** ⚠" : outcome) << " | "
+       << Fmt(RecordNumber(r, "completion")) << " | " << Fmt(RecordNumber(r, "ate", "rmse"))
+       << " | " << Fmt(RecordNumber(r, "ate_pct")) << " | "
+       << Fmt(RecordNumber(r, "rpe_trans", "rmse"), 4) << " | "
+       << Fmt(RecordNumber(r, "rpe_rot_deg", "rmse"), 3) << " | "
+       << Fmt(RecordNumber(r, "frames"), 0) << " | " << Fmt(RecordNumber(r, "track_ms_median"), 2)
+       << " | " << Fmt(RecordNumber(r, "track_ms_p95"), 2) << " | "
+       << Fmt(RecordNumber(r, "fps"), 1) << " | " << Fmt(RecordNumber(r, "wall_s"), 1) << " |\n";
   }
   md << "\n## Trajectories\n\n";
   for (const auto& r : records) {
@@ -239,12 +293,12 @@ std::string HtmlStress(const ReportInfo& info) {
     << ". Breakdown = smallest amplitude with completion &lt; 0.9 "
     << "or ATE &gt; 3 % of the path.</p><ul>";
   for (const auto& [mode, b] : info.stress["breakdown"].items()) {
-    h << "<li><b>" << Html(ModeLabel(mode)) << "</b> breakdown amplitude: "
+    h << "<li><b>" << Html(Label(info, mode)) << "</b> breakdown amplitude: "
       << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3))
       << "</li>";
   }
   h << "</ul><table><tr><th rowspan=2>amplitude</th>";
-  for (const auto& m : info.modes) h << "<th colspan=4>" << Html(ModeLabel(m)) << "</th>";
+  for (const auto& m : info.modes) h << "<th colspan=4>" << Html(Label(info, m)) << "</th>";
   h << "</tr><tr>";
   for (size_t i = 0; i < info.modes.size(); ++i)
     h << "<th>completion</th><th>runs ok</th><th>ATE %</th><th>RPE m</th>";
@@ -269,12 +323,12 @@ std::string HtmlStress(const ReportInfo& info) {
 
 std::string HtmlSummary(const std::vector<Record>& records, const ReportInfo& info) {
   std::ostringstream h;
-  h << "<h2>Summary</h2><p class=\"meta\">ATE and RPE (translation) rmse in metres, "
-       "Sim(3)-aligned. "
-    << "x = failed run (completion &lt; 0.9 or crash). Red = regression against the baseline. Bold "
-       "= best.</p>";
+  h << "<h2>Summary</h2><p class=\"meta\">Median ATE and RPE (translation) rmse in metres over "
+       "the successful runs, Sim(3)-aligned. A run succeeds with outcome ok or ok_nonzero_exit, "
+       "completion &ge; 0.9 and ATE &le; 3 % of the path. (k/N) = success rate under 1, x = no "
+       "success. Red = regression against the baseline. Bold = best.</p>";
   h << "<table><tr><th rowspan=2>scenario</th>";
-  for (const auto& m : info.modes) h << "<th colspan=2>" << Html(ModeLabel(m)) << "</th>";
+  for (const auto& m : info.modes) h << "<th colspan=2>" << Html(Label(info, m)) << "</th>";
   h << "</tr><tr>";
   for (size_t i = 0; i < info.modes.size(); ++i) h << "<th>ATE</th><th>RPE</th>";
   h << "</tr>";
@@ -282,25 +336,29 @@ std::string HtmlSummary(const std::vector<Record>& records, const ReportInfo& in
   for (const auto& s : t.rows) {
     const auto& row = t.cells.at(s);
     double best_ate = INFINITY, best_rpe = INFINITY;
-    for (const auto& [m, r] : row) {
-      if (Failed(*r)) continue;
-      best_ate = std::min(best_ate, Value(*r, "ate", "rmse"));
-      best_rpe = std::min(best_rpe, Value(*r, "rpe_trans", "rmse"));
+    int present = 0;
+    for (const auto& m : info.modes) {
+      const Aggregate* a = FindAggregate(info, s, m);
+      if (!a) continue;
+      ++present;
+      if (a->successes == 0) continue;
+      best_ate = std::min(best_ate, a->ate_m.median);
+      best_rpe = std::min(best_rpe, a->rpe.median);
     }
     h << "<tr><td><code>" << Html(s) << "</code></td>";
     for (const auto& m : info.modes) {
-      auto it = row.find(m);
-      if (it == row.end()) {
+      const Aggregate* a = FindAggregate(info, s, m);
+      if (!a) {
         h << "<td></td><td></td>";
-      } else if (Failed(*it->second)) {
+      } else if (a->successes == 0) {
         h << "<td class=x>x</td><td class=x>x</td>";
       } else {
-        const std::string cls = IsRegression(*it->second) ? "n reg" : "n";
-        const double ate = Value(*it->second, "ate", "rmse"),
-                     rpe = Value(*it->second, "rpe_trans", "rmse");
-        const bool several = row.size() > 1;
+        const std::string cls = CellRegressed(row, *a, m) ? "n reg" : "n";
+        const double ate = a->ate_m.median, rpe = a->rpe.median;
+        const bool several = present > 1;
         auto cell = [&](double v, bool best) {
-          return "<td class=\"" + cls + "\">" + (best ? "<b>" + Fmt(v) + "</b>" : Fmt(v)) + "</td>";
+          const std::string text = Html(a->Cell(v));
+          return "<td class=\"" + cls + "\">" + (best ? "<b>" + text + "</b>" : text) + "</td>";
         };
         h << cell(ate, several && ate == best_ate) << cell(rpe, several && rpe == best_rpe);
       }
@@ -308,10 +366,22 @@ std::string HtmlSummary(const std::vector<Record>& records, const ReportInfo& in
     h << "</tr>";
   }
   h << "</table>";
+  h << "<h2>Per system</h2><table><tr><th>input</th><th>system</th><th>success</th>"
+       "<th>outcomes</th><th>ATE % median [min, max]</th><th>RPE m</th><th>completion</th>"
+       "<th>scale</th></tr>";
+  for (const auto& a : info.aggregates) {
+    if (a.amplitude) continue;
+    h << "<tr" << (a.Regressed() ? " class=reg" : "") << "><td><code>" << Html(a.scenario)
+      << "</code></td><td>" << Html(Label(info, a.system)) << "</td><td class=n>" << a.successes
+      << "/" << a.runs << "</td><td>" << Html(Outcomes(a)) << "</td><td class=n>"
+      << Range(a.ate_pct, 3) << "</td><td class=n>" << Range(a.rpe, 4) << "</td><td class=n>"
+      << Range(a.completion, 3) << "</td><td class=n>" << Fmt(a.scale_median, 3) << "</td></tr>";
+  }
+  h << "</table>";
   return h.str();
 }
 
-std::string HtmlRuns(const std::vector<Record>& records) {
+std::string HtmlRuns(const std::vector<Record>& records, const ReportInfo& info) {
   std::ostringstream h;
   h << "<h2>Regressions</h2>";
   int n = 0;
@@ -323,27 +393,39 @@ std::string HtmlRuns(const std::vector<Record>& records) {
     h << "log <a href=\"" << Html(r.value("log", "")) << "\">" << Html(r.value("log", ""))
       << "</a></div>";
   }
+  for (const auto& a : info.aggregates) {
+    if (!a.Regressed()) continue;
+    ++n;
+    h << "<div class=warn>&#9888; <b>" << Html(a.scenario + " / " + a.system) << "</b>: ";
+    if (!a.success_reasons.empty()) h << "success rate: ";
+    for (const auto& reason : a.success_reasons) h << Html(reason) << "; ";
+    if (!a.figure_reasons.empty()) h << "figures: ";
+    for (const auto& reason : a.figure_reasons) h << Html(reason) << "; ";
+    h << "</div>";
+  }
   if (n == 0) h << "<p>None.</p>";
-  h << "<h2>All runs</h2><table><tr><th>run</th><th>status</th><th>completion</th><th>ATE "
-       "m</th><th>ATE %</th>"
+  h << "<h2>All runs</h2><table><tr><th>run</th><th>status</th><th>outcome</th>"
+       "<th>completion</th><th>ATE m</th><th>ATE %</th>"
        "<th>RPE m</th><th>RPE deg</th><th>frames</th><th>track ms median</th><th>track ms "
        "p95</th><th>fps</th>"
        "<th>wall s</th><th>note</th></tr>";
   for (const auto& r : records) {
     const std::string status = r.value("status", "");
     h << "<tr" << (IsRegression(r) ? " class=reg" : "") << "><td><code>"
-      << Html(r.value("job_id", "")) << "</code></td><td>" << StatusSpan(status) << "</td>";
+      << Html(r.value("job_id", "")) << "</code></td><td>" << StatusSpan(status) << "</td><td>"
+      << Html(r.value("outcome", ""))
+      << (r.value("outcome", "") == "ok_nonzero_exit" ? " &#9888;" : "") << "</td>";
     for (const auto& [v, p] :
-         std::vector<std::pair<double, int>>{{Value(r, "completion"), 3},
-                                             {Value(r, "ate", "rmse"), 3},
-                                             {Value(r, "ate_pct"), 3},
-                                             {Value(r, "rpe_trans", "rmse"), 4},
-                                             {Value(r, "rpe_rot_deg", "rmse"), 3},
-                                             {Value(r, "frames"), 0},
-                                             {Value(r, "track_ms_median"), 2},
-                                             {Value(r, "track_ms_p95"), 2},
-                                             {Value(r, "fps"), 1},
-                                             {Value(r, "wall_s"), 1}}) {
+         std::vector<std::pair<double, int>>{{RecordNumber(r, "completion"), 3},
+                                             {RecordNumber(r, "ate", "rmse"), 3},
+                                             {RecordNumber(r, "ate_pct"), 3},
+                                             {RecordNumber(r, "rpe_trans", "rmse"), 4},
+                                             {RecordNumber(r, "rpe_rot_deg", "rmse"), 3},
+                                             {RecordNumber(r, "frames"), 0},
+                                             {RecordNumber(r, "track_ms_median"), 2},
+                                             {RecordNumber(r, "track_ms_p95"), 2},
+                                             {RecordNumber(r, "fps"), 1},
+                                             {RecordNumber(r, "wall_s"), 1}}) {
       h << "<td class=n>" << Fmt(v, p) << "</td>";
     }
     h << "<td>" << Html(r.value("error", r.value("note", ""))) << " <a href=\""
@@ -392,7 +474,7 @@ std::string HtmlPage(const fs::path& dir, const std::vector<Record>& records,
   } else {
     h << HtmlSummary(records, info);
   }
-  h << HtmlRuns(records) << HtmlPlots(dir, records) << "</body></html>\n";
+  h << HtmlRuns(records, info) << HtmlPlots(dir, records) << "</body></html>\n";
   return h.str();
 }
 
@@ -478,11 +560,20 @@ void WriteReport(const fs::path& dir, const std::vector<Record>& records, const 
   root["machine"] = info.machine;
   root["wall_s"] = info.wall_s;
   root["modes"] = info.modes;
+  json systems = json::array();
+  for (const auto& m : info.modes) systems.push_back({{"name", m}, {"label", Label(info, m)}});
+  root["systems"] = systems;
+  json aggregates = json::array();
+  for (const auto& a : info.aggregates) aggregates.push_back(AggregateJson(a));
+  root["aggregates"] = aggregates;
   if (!info.command_line.empty()) root["command"] = info.command_line;
   if (!info.baseline_path.empty()) root["baseline"] = info.baseline_path;
   json regressions = json::array();
   for (const auto& r : records) {
     if (IsRegression(r)) regressions.push_back(r.value("job_id", ""));
+  }
+  for (const auto& a : info.aggregates) {
+    if (a.Regressed()) regressions.push_back(a.scenario + "/" + a.system);
   }
   root["regressions"] = regressions;
   if (!info.problems.empty()) root["bad_inputs"] = info.problems;

@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "tools/suite/aggregate.h"
 #include "tools/suite/results.h"
 
 namespace abslam::suite {
@@ -19,7 +21,9 @@ struct StressCurve;  // stress.h
 struct ReportInfo {
   std::string kind = "suite";  // "suite" | "stress"
   std::string title = "abslam suite";
-  std::vector<std::string> modes = {"orb", "ab"};
+  std::vector<std::string> modes = {"orb", "ab"};  // system names, in column order
+  std::map<std::string, std::string> labels;       // system name -> what it is (Label())
+  std::vector<Aggregate> aggregates;               // per input x system
   double wall_s = 0.0;
   std::string commit;      // git rev-parse HEAD, or "unknown"
   nlohmann::json machine;  // MachineInfo()

@@ -10,6 +10,7 @@
 #include "slam/io/trajectory_io.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
+#include "tools/suite/aggregate.h"
 
 namespace abslam::suite {
 namespace fs = std::filesystem;
@@ -82,6 +83,14 @@ std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
   return stats;
 }
 
+double RecordNumber(const Record& r, const char* key, const char* sub) {
+  const json* v = r.contains(key) ? &r[key] : nullptr;
+  if (v && sub) v = v->is_object() && v->contains(sub) ? &(*v)[sub] : nullptr;
+  return v && v->is_number() ? v->get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
 double Percentile(std::vector<double> values, double p) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(values.begin(), values.end());
@@ -144,12 +153,6 @@ json ToleranceJson(const Tolerance& t) {
           {"rpe_abs", t.rpe_abs}};
 }
 
-double Get(const Record& r, const char* key, const char* sub = nullptr) {
-  const json* v = r.contains(key) ? &r[key] : nullptr;
-  if (v && sub) v = v->is_object() && v->contains(sub) ? &(*v)[sub] : nullptr;
-  return v && v->is_number() ? v->get<double>() : std::numeric_limits<double>::quiet_NaN();
-}
-
 }  // namespace
 
 const BaselineEntry* Baseline::Find(const std::string& scenario, const std::string& mode,
@@ -181,11 +184,31 @@ Baseline LoadBaseline(const fs::path& path) {
     const json& r = root["runs"][i];
     const std::string p = "runs[" + std::to_string(i) + "]";
     s.OnlyKeys(r, p,
-               {"scenario", "mode", "duration_s", "completion", "ate_pct", "rpe", "tolerance"});
+               {"scenario", "mode", "system", "duration_s", "completion", "ate_pct", "rpe",
+                "success_rate", "runs", "tolerance"});
     BaselineEntry e;
     e.scenario = s.String(r, p, "scenario");
-    e.mode = s.String(r, p, "mode");
-    if (e.mode != "orb" && e.mode != "ab") s.Fail(p + ".mode", "expected orb or ab");
+    if (r.contains("mode") == r.contains("system")) {
+      s.Fail(p, "expected one of mode (orb, ab) or system (a system's name)");
+    }
+    if (r.contains("mode")) {
+      e.mode = s.String(r, p, "mode");
+      if (e.mode != "orb" && e.mode != "ab") s.Fail(p + ".mode", "expected orb or ab");
+    } else {
+      e.mode = s.String(r, p, "system");
+      if (e.mode.empty()) s.Fail(p + ".system", "expected a system's name");
+    }
+    if (r.contains("success_rate")) {
+      e.success_rate = s.Number(r, p, "success_rate");
+      if (*e.success_rate < 0 || *e.success_rate > 1) {
+        s.Fail(p + ".success_rate", "expected a fraction from 0 to 1");
+      }
+    }
+    if (r.contains("runs")) {
+      const double n = s.Number(r, p, "runs");
+      if (n < 1 || n != std::floor(n) || n > 1e6) s.Fail(p + ".runs", "expected a count >= 1");
+      e.runs = static_cast<int>(n);
+    }
     if (r.contains("duration_s")) e.duration_s = s.Number(r, p, "duration_s");
     e.completion = s.Number(r, p, "completion");
     e.ate_pct = s.Number(r, p, "ate_pct");
@@ -207,11 +230,14 @@ std::string BaselineToJson(const Baseline& b) {
   });
   auto round6 = [](double v) { return std::round(v * 1e6) / 1e6; };
   for (const auto& e : sorted) {
-    json r = {{"scenario", e.scenario}, {"mode", e.mode}};
+    const bool builtin = e.mode == "orb" || e.mode == "ab";
+    json r = {{"scenario", e.scenario}, {builtin ? "mode" : "system", e.mode}};
     if (e.duration_s) r["duration_s"] = *e.duration_s;
     r.update(json{{"completion", round6(e.completion)},
                   {"ate_pct", round6(e.ate_pct)},
                   {"rpe", round6(e.rpe)}});
+    if (e.success_rate) r["success_rate"] = round6(*e.success_rate);
+    if (e.runs != 1) r["runs"] = e.runs;
     if (e.tolerance) r["tolerance"] = ToleranceJson(*e.tolerance);
     runs.push_back(r);
   }
@@ -222,43 +248,64 @@ std::string BaselineToJson(const Baseline& b) {
 }
 
 void UpdateBaseline(const std::vector<Record>& records, Baseline* baseline) {
-  for (const auto& r : records) {
-    if (r.contains("amplitude") || !r.contains("scenario") || !r.contains("mode")) continue;
-    BaselineEntry e;
-    e.scenario = r["scenario"].get<std::string>();
-    e.mode = r["mode"].get<std::string>();
-    if (r.contains("duration_s") && r["duration_s"].is_number())
-      e.duration_s = r["duration_s"].get<double>();
-    e.completion = Get(r, "completion");
-    if (!std::isfinite(e.completion)) e.completion = 0.0;
-    e.ate_pct = Get(r, "ate_pct");
-    e.rpe = Get(r, "rpe_trans", "rmse");
-    // A failed run has no meaningful error figures: store large ones so the next pass is no
-    // regression.
-    if (!std::isfinite(e.ate_pct)) e.ate_pct = 1e6;
-    if (!std::isfinite(e.rpe)) e.rpe = 1e6;
-    bool replaced = false;
+  auto put = [&](BaselineEntry e) {
     for (auto& old : baseline->entries) {
       if (old.scenario == e.scenario && old.mode == e.mode && old.duration_s == e.duration_s) {
         e.tolerance = old.tolerance;
         old = e;
-        replaced = true;
+        return;
       }
     }
-    if (!replaced) baseline->entries.push_back(e);
+    baseline->entries.push_back(e);
+  };
+  std::vector<Record> plain;
+  for (const auto& r : records) {
+    if (r.contains("amplitude") || !r.contains("scenario") || !r.contains("mode")) continue;
+    plain.push_back(r);
+  }
+  for (const Aggregate& a : AggregateRecords(plain)) {
+    BaselineEntry e;
+    e.scenario = a.scenario;
+    e.mode = a.system;
+    e.duration_s = a.duration_s;
+    e.runs = a.runs;
+    e.success_rate = a.SuccessRate();
+    if (a.runs == 1) {
+      // One run: its own figures, also when it failed (completion as it was).
+      const Record* r = nullptr;
+      for (const auto& p : plain) {
+        if (p.value("job_id", "") == a.job_ids.front()) r = &p;
+      }
+      e.completion = r ? RecordNumber(*r, "completion") : 0.0;
+      e.ate_pct = r ? RecordNumber(*r, "ate_pct") : NAN;
+      e.rpe = r ? RecordNumber(*r, "rpe_trans", "rmse") : NAN;
+    } else {
+      e.completion = a.completion.median;
+      e.ate_pct = a.ate_pct.median;
+      e.rpe = a.rpe.median;
+    }
+    if (!std::isfinite(e.completion)) e.completion = 0.0;
+    // No meaningful error figures (a failed run, no success): large ones, so that the next pass
+    // is no figure regression.
+    if (!std::isfinite(e.ate_pct)) e.ate_pct = 1e6;
+    if (!std::isfinite(e.rpe)) e.rpe = 1e6;
+    put(e);
   }
 }
 
 void AssignStatus(const Baseline* baseline, Record* record) {
   Record& r = *record;
-  const double completion = Get(r, "completion");
+  const double completion = RecordNumber(r, "completion");
   const bool errored = r.contains("error");
   const bool failed = errored || !std::isfinite(completion) || completion < kMinCompletion;
   r["status"] = failed ? "failed" : "pass";
   r.erase("regression_reasons");
   r.erase("regressed");
   r.erase("baseline");
-  if (!baseline || r.contains("amplitude")) return;
+  // Systems other than the built-in modes are compared as aggregates of their runs
+  // (CompareAggregate), not run by run.
+  const std::string mode = r.value("mode", "");
+  if (!baseline || r.contains("amplitude") || (mode != "orb" && mode != "ab")) return;
   std::optional<double> duration;
   if (r.contains("duration_s") && r["duration_s"].is_number())
     duration = r["duration_s"].get<double>();
@@ -276,14 +323,14 @@ void AssignStatus(const Baseline* baseline, Record* record) {
   }
   const bool base_completed = e->completion >= kMinCompletion;
   if (!failed) {
-    const double ate = Get(r, "ate_pct");
+    const double ate = RecordNumber(r, "ate_pct");
     const double ate_max = e->ate_pct * (1 + tol.ate_pct_rel) + tol.ate_pct_abs;
     if (!(ate <= ate_max)) {
       std::snprintf(buf, sizeof(buf), "ATE %.3f %% > %.3f %% (baseline %.3f %%)", ate, ate_max,
                     e->ate_pct);
       reasons.push_back(buf);
     }
-    const double rpe = Get(r, "rpe_trans", "rmse");
+    const double rpe = RecordNumber(r, "rpe_trans", "rmse");
     const double rpe_max = e->rpe * (1 + tol.rpe_rel) + tol.rpe_abs;
     if (!(rpe <= rpe_max)) {
       std::snprintf(buf, sizeof(buf), "RPE %.4f m > %.4f m (baseline %.4f m)", rpe, rpe_max,

@@ -29,6 +29,11 @@ struct TrackStats {
 // missing or malformed.
 std::optional<TrackStats> ReadStatsCsv(const std::filesystem::path& path);
 
+// The number at record[key] (or record[key][sub]); NaN when missing or not a number.
+double RecordNumber(const Record& record, const char* key, const char* sub = nullptr);
+// A finite number, or JSON null.
+nlohmann::json NumberOrNull(double value);
+
 // Linear-interpolated percentile, p in [0, 100]; NaN for an empty list.
 double Percentile(std::vector<double> values, double p);
 
@@ -40,8 +45,12 @@ struct Tolerance {
   double rpe_abs = 0.002;        // ... plus this many metres
 };
 
+// One scenario x system. `mode` is the system's name (the key is "mode" for the built-in modes,
+// "system" for the others; both are read).
 struct BaselineEntry {
   std::string scenario, mode;
+  std::optional<double> success_rate;  // k/N of the runs; absent in entries of one run
+  int runs = 1;
   std::optional<double> duration_s;  // set: figures of runs cut with --duration (short suites)
   double completion = 0.0, ate_pct = 0.0, rpe = 0.0;  // rpe = rpe_trans.rmse
   std::optional<Tolerance> tolerance;                 // overrides the file's default
@@ -59,7 +68,8 @@ struct Baseline {
 Baseline LoadBaseline(const std::filesystem::path& path);
 std::string BaselineToJson(const Baseline& baseline);
 
-// Replaces or adds the entries of the given (non-stress) records; keeps the others.
+// Replaces or adds the entries of the given (non-stress) records; keeps the others. Records of
+// a system with several runs are entered as their aggregate (success rate, median figures).
 void UpdateBaseline(const std::vector<Record>& records, Baseline* baseline);
 
 // Sets record["status"] (pass | regression | failed) and, against a baseline entry,

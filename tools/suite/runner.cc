@@ -12,11 +12,16 @@
 #include <mutex>
 #include <thread>
 
+#include "sim/writer/sha256.h"
+#include "slam/eval/trajectory.h"
 #include "slam/feature/orb_extractor.h"
 #include "slam/io/sequence.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 #include "tools/suite/process.h"
+#include "tools/suite/progress.h"
+#include "tools/suite/system_inputs.h"
+#include "tools/suite/system_output.h"
 
 namespace abslam::suite {
 namespace fs = std::filesystem;
@@ -112,6 +117,8 @@ Record BaseRecord(const Job& job) {
   Record r;
   r["scenario"] = job.input.name;
   r["mode"] = job.mode;
+  r["system"] = job.mode;
+  r["repeat"] = job.repeat;
   if (job.amplitude) r["amplitude"] = *job.amplitude;
   if (job.seed) r["seed"] = *job.seed;
   if (job.duration_s) r["duration_s"] = *job.duration_s;
@@ -142,13 +149,177 @@ fs::path ShakenRunSettings(const Job& job, const fs::path& dir) {
   return path;
 }
 
+// `abslam eval` of dir/traj.txt against the sequence's ground truth; its JSON goes into the
+// record. A missing trajectory, or one eval cannot pair, is completion 0 with a note. True when
+// eval gave figures.
+bool EvaluateInto(const fs::path& dir, const fs::path& seq_dir, const RunnerOptions& o,
+                  double time_left_s, Record* record) {
+  Record& r = *record;
+  const fs::path log = dir / "log.txt";
+  const bool has_traj =
+      fs::is_regular_file(dir / "traj.txt") && fs::file_size(dir / "traj.txt") > 0;
+  std::vector<std::string> eval = {o.abslam_exe,
+                                   "eval",
+                                   (seq_dir / "groundtruth.txt").string(),
+                                   (dir / "traj.txt").string(),
+                                   "--json",
+                                   (dir / "eval.json").string()};
+  if (o.plots) eval.insert(eval.end(), {"--plot", (dir / "traj.png").string()});
+  const ProcessResult ev =
+      has_traj ? RunProcess(eval, log, time_left_s > 1 ? time_left_s : 1) : ProcessResult{};
+  if (has_traj && ev.Ok() && fs::is_regular_file(dir / "eval.json")) {
+    try {
+      const json e = json::parse(ReadFileToString(dir / "eval.json"));
+      for (const auto& [k, v] : e.items()) {
+        if (!r.contains(k)) r[k] = v;
+      }
+    } catch (const std::exception& ex) {
+      r["error"] = std::string("eval JSON unreadable: ") + ex.what();
+    }
+  } else if (!has_traj || (ev.exited && ev.exit_code != 0)) {
+    // Nothing tracked (or nothing eval could pair): a failed run, not a crash.
+    r["completion"] = 0.0;
+    r["note"] = has_traj ? "eval " + ev.Describe() + " (see log)" : "no trajectory";
+  } else {
+    r["error"] = "eval " + ev.Describe();
+  }
+  return r.contains("ate_pct") && !r.contains("error");
+}
+
+// sha256 of a program file, computed once per path.
+std::string ProgramSha256(const fs::path& program) {
+  static std::mutex mu;
+  static std::map<std::string, std::string> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(program.string());
+  if (it != cache.end()) return it->second;
+  std::ifstream in(program, std::ios::binary);
+  std::string hex;
+  if (in) {
+    sim::Sha256 sha;
+    std::vector<char> buf(1 << 20);
+    while (in) {
+      in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+      if (in.gcount() > 0) sha.Update(buf.data(), static_cast<size_t>(in.gcount()));
+    }
+    hex = sha.HexDigest();
+  }
+  cache[program.string()] = hex;
+  return hex;
+}
+
+std::pair<double, double> GroundTruthRange(const fs::path& seq_dir) {
+  const eval::Trajectory gt = eval::ReadTumTrajectory(seq_dir / "groundtruth.txt");
+  if (gt.empty()) throw InputError((seq_dir / "groundtruth.txt").string() + ": no poses");
+  return {gt.timestamps_s.front(), gt.timestamps_s.back()};
+}
+
+// One run of an external system: a fresh working folder, the process, its output normalised to
+// traj.txt, then eval. The run's own facts go to run.json; the outcome to the record.
+void ExecuteSystemJob(const Job& job, const fs::path& seq_dir, const fs::path& dir,
+                      const RunnerOptions& o, Record* record) {
+  Record& r = *record;
+  const SystemSpec& sys = *job.system;
+  const fs::path work = dir / "work";
+  std::error_code ec;
+  fs::remove_all(work, ec);
+  fs::create_directories(work);
+  r["out_dir"] = (JobDir(job) / "work").string();
+  r["label"] = sys.Label();
+  r["poses"] = sys.output.poses;
+  const SequenceView view = ReadSequenceView(seq_dir);
+  const PlaceholderValues values = PrepareRunInputs(sys, view, work, job.RunSeed(), job.repeat);
+  const std::vector<std::string> argv = ExpandArgv(sys, values);
+  SpawnOptions spawn;
+  spawn.cwd = work;
+  for (const auto& [k, v] : ExpandEnv(sys, values)) spawn.env.emplace_back(k, v);
+  spawn.log_path = dir / "log.txt";
+  spawn.timeout_s = sys.timeout_s;
+  const SpawnResult run = SpawnSystem(argv, spawn);
+  r["run_wall_s"] = run.wall_s;
+  r["frames"] = static_cast<int>(view.timestamps_ns.size());
+  const fs::path found = FindOutput(work, sys.output.path);
+  json run_json = {{"system", sys.name},
+                   {"system_file", sys.file.string()},
+                   {"argv", argv},
+                   {"cwd", work.string()},
+                   {"env", json::object()},
+                   {"started", run.started},
+                   {"exit_code", run.exited ? json(run.exit_code) : json(nullptr)},
+                   {"signal", run.term_signal ? json(run.term_signal) : json(nullptr)},
+                   {"timed_out", run.timed_out},
+                   {"wall_s", run.wall_s},
+                   {"peak_rss_kb", run.peak_rss_kb},
+                   {"log_bytes", run.log_bytes},
+                   {"log_dropped_bytes", run.log_dropped},
+                   {"output", found.empty() ? json(nullptr) : json(found.string())},
+                   {"binary", argv[0]},
+                   {"binary_sha256", ProgramSha256(argv[0])}};
+  for (const auto& [k, v] : spawn.env) run_json["env"][k] = v;
+  if (!run.spawn_error.empty()) run_json["spawn_error"] = run.spawn_error;
+  const bool clean_exit = run.started && run.exited && run.exit_code == 0;
+  std::string outcome, note;
+  if (run.timed_out) {
+    outcome = "timeout";
+    note = "timed out after " + std::to_string(static_cast<int>(sys.timeout_s)) +
+           " s (process group killed)";
+  } else if (!run.started) {
+    outcome = "crash";
+    note = "could not start: " + run.spawn_error;
+  } else if (found.empty()) {
+    outcome = clean_exit ? "no_output" : "crash";
+    note = "no file matches output.path '" + sys.output.path + "'" +
+           (clean_exit ? "" : "; " + run.Describe());
+  } else {
+    try {
+      const NormalizedTrajectory t =
+          ReadSystemOutput(found, sys.output, view.TimesSeconds(), GroundTruthRange(seq_dir));
+      run_json["time_unit"] = t.time_unit;
+      run_json["poses_read"] = t.timestamps_s.size();
+      WriteFileAtomic(dir / "traj.txt", NormalizedTumText(t));
+      r["time_unit"] = t.time_unit;
+    } catch (const BadOutput& e) {
+      outcome = clean_exit ? "no_output" : "crash";
+      note = e.what();
+    }
+    if (outcome.empty()) {
+      const bool evaluated = EvaluateInto(dir, seq_dir, o, o.job_timeout_s, &r);
+      const double completion = r.value("completion", 0.0);
+      if (!evaluated || completion < sys.min_completion) {
+        outcome = "too_few_poses";
+        char buf[120];
+        std::snprintf(buf, sizeof(buf), "completion %.3f < min_completion %.3f", completion,
+                      sys.min_completion);
+        note = evaluated ? std::string(buf) : r.value("note", std::string("eval found no pairs"));
+      } else {
+        outcome = clean_exit ? "ok" : "ok_nonzero_exit";
+        if (!clean_exit) note = "valid trajectory, then " + run.Describe();
+      }
+    }
+  }
+  r.erase("error");  // a system's misbehaviour is its outcome, not a harness failure
+  r["outcome"] = outcome;
+  if (!note.empty()) r["note"] = note;
+  run_json["outcome"] = outcome;
+  WriteFileAtomic(dir / "run.json", run_json.dump(2) + "\n");
+  r["run_json"] = (JobDir(job) / "run.json").string();
+}
+
+// Outcome of a built-in run from its record.
+std::string BuiltinOutcome(const Record& r) {
+  if (r.contains("error")) return "crash";
+  const double c =
+      r.contains("completion") && r["completion"].is_number() ? r["completion"].get<double>() : 0.0;
+  return c < 0.1 ? (r.value("note", "") == "no trajectory" ? "no_output" : "too_few_poses") : "ok";
+}
+
 // run + eval for one job; the sequence is ready.
 Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
   const fs::path rel = JobDir(job);
   const fs::path dir = o.report_dir / rel;
   fs::create_directories(dir);
   for (const char* f : {"log.txt", "traj.txt", "stats.csv", "stats.timing.csv", "settings.yaml",
-                        "eval.json", "traj.png"}) {
+                        "eval.json", "traj.png", "run.json"}) {
     std::error_code ec;
     fs::remove(dir / f, ec);
   }
@@ -161,10 +332,17 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
   AppendFile(o.cache_dir / (seq.key + ".log"), log);
   if (seq.state == SeqTask::State::kFailed) {
     r["error"] = seq.error;
+    r["outcome"] = "crash";
     r["wall_s"] = 0.0;
     return r;
   }
   const auto start = std::chrono::steady_clock::now();
+  if (job.system && !job.system->IsBuiltin()) {
+    ExecuteSystemJob(job, seq_dir, dir, o, &r);
+    if (fs::is_regular_file(dir / "traj.png")) r["plot"] = (rel / "traj.png").string();
+    r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
   std::vector<std::string> run_argv = {o.abslam_exe,
                                        "run",
                                        seq_dir.string(),
@@ -193,36 +371,10 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
     } else {
       r["error"] = "run wrote no readable STATS.csv";
     }
-    const bool has_traj =
-        fs::is_regular_file(dir / "traj.txt") && fs::file_size(dir / "traj.txt") > 0;
-    std::vector<std::string> eval = {o.abslam_exe,
-                                     "eval",
-                                     (seq_dir / "groundtruth.txt").string(),
-                                     (dir / "traj.txt").string(),
-                                     "--json",
-                                     (dir / "eval.json").string()};
-    if (o.plots) eval.insert(eval.end(), {"--plot", (dir / "traj.png").string()});
-    const double left = o.job_timeout_s - run.wall_s;
-    const ProcessResult ev =
-        has_traj ? RunProcess(eval, log, left > 1 ? left : 1) : ProcessResult{};
-    if (has_traj && ev.Ok() && fs::is_regular_file(dir / "eval.json")) {
-      try {
-        const json e = json::parse(ReadFileToString(dir / "eval.json"));
-        for (const auto& [k, v] : e.items()) {
-          if (!r.contains(k)) r[k] = v;
-        }
-      } catch (const std::exception& ex) {
-        r["error"] = std::string("eval JSON unreadable: ") + ex.what();
-      }
-    } else if (!has_traj || (ev.exited && ev.exit_code != 0)) {
-      // Nothing tracked (or nothing eval could pair): a failed run, not a crash.
-      r["completion"] = 0.0;
-      r["note"] = has_traj ? "eval " + ev.Describe() + " (see log)" : "no trajectory";
-    } else {
-      r["error"] = "eval " + ev.Describe();
-    }
+    EvaluateInto(dir, seq_dir, o, o.job_timeout_s - run.wall_s, &r);
     if (fs::is_regular_file(dir / "traj.png")) r["plot"] = (rel / "traj.png").string();
   }
+  r["outcome"] = BuiltinOutcome(r);
   r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -232,7 +384,8 @@ std::optional<Record> LoadPrevious(const Job& job, const RunnerOptions& o) {
   if (!fs::is_regular_file(path)) return std::nullopt;
   try {
     Record r = json::parse(ReadFileToString(path));
-    if (r.value("cache_key", "") != job.CacheKey() || r.value("mode", "") != job.mode)
+    if (r.value("cache_key", "") != job.CacheKey() || r.value("mode", "") != job.mode ||
+        r.value("repeat", 0) != job.repeat)
       return std::nullopt;
     if (r.contains("error")) return std::nullopt;  // crashes and timeouts are retried
     return r;
@@ -241,7 +394,8 @@ std::optional<Record> LoadPrevious(const Job& job, const RunnerOptions& o) {
   }
 }
 
-void LogDone(const Record& r, int done, int total) {
+// The finished job's line: "[3/8] bumpy-day__ab: completion 1.000, ATE 0.150 % (12.0 s)".
+std::string DoneLine(const Record& r, int done, int total) {
   std::string what = r.value("error", "");
   if (what.empty()) {
     char buf[160];
@@ -251,9 +405,13 @@ void LogDone(const Record& r, int done, int total) {
     std::snprintf(buf, sizeof(buf), "completion %.3f, ATE %.3f %%", num("completion"),
                   num("ate_pct"));
     what = buf;
+    const std::string outcome = r.value("outcome", "");
+    if (!outcome.empty() && outcome != "ok") what += ", " + outcome;
   }
-  spdlog::info("[{}/{}] {}: {} ({:.1f} s)", done, total, r.value("job_id", ""), what,
-               r.value("wall_s", 0.0));
+  char wall[32];
+  std::snprintf(wall, sizeof(wall), "%.1f", r.value("wall_s", 0.0));
+  return "[" + std::to_string(done) + "/" + std::to_string(total) + "] " +
+         r.value("job_id", std::string()) + ": " + what + " (" + wall + " s)";
 }
 
 }  // namespace
@@ -293,6 +451,14 @@ std::vector<Record> RunJobs(const std::vector<Job>& jobs, const RunnerOptions& o
   std::vector<bool> started(jobs.size(), false);
   const int total = static_cast<int>(todo.size());
   int done = 0;
+  ProgressOptions progress_options;
+  progress_options.style = o.progress;
+  Progress progress(total, progress_options,
+                    o.progress == ProgressStyle::kLines
+                        ? std::function<void(const std::string&)>([](const std::string& text) {
+                            spdlog::info("{}", text.substr(0, text.find_last_not_of('\n') + 1));
+                          })
+                        : nullptr);
   auto worker = [&] {
     std::unique_lock<std::mutex> lock(mu);
     for (;;) {
@@ -325,18 +491,22 @@ std::vector<Record> RunJobs(const std::vector<Job>& jobs, const RunnerOptions& o
       if (seq_pick) {
         seq_pick->state = SeqTask::State::kRunning;
         lock.unlock();
+        const std::string seq_item = "generate " + seq_pick->job->SequenceId();
+        progress.Start(seq_item);
         try {
           EnsureSequence(o, seq_pick);
         } catch (const std::exception& e) {
           seq_pick->state = SeqTask::State::kFailed;
           seq_pick->error = std::string("sequence: ") + e.what();
         }
+        progress.Finish(seq_item);
         lock.lock();
         if (seq_pick->state == SeqTask::State::kRunning) seq_pick->state = SeqTask::State::kReady;
       } else {
         started[job_pick] = true;
         const SeqTask seq = seqs.at(jobs[job_pick].CacheKey());
         lock.unlock();
+        progress.Start(jobs[job_pick].Id());
         Record r;
         try {
           r = ExecuteJob(jobs[job_pick], seq, o);
@@ -351,7 +521,8 @@ std::vector<Record> RunJobs(const std::vector<Job>& jobs, const RunnerOptions& o
           spdlog::error("{}", e.what());
         }
         lock.lock();
-        LogDone(r, ++done, total);
+        ++done;
+        progress.Done(jobs[job_pick].Id(), DoneLine(r, done, total));
         records[job_pick] = std::move(r);
       }
       cv.notify_all();

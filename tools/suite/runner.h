@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tools/suite/job.h"
+#include "tools/suite/progress.h"
 #include "tools/suite/results.h"
 
 namespace abslam::suite {
@@ -21,7 +22,8 @@ struct RunnerOptions {
   double job_timeout_s = 900;  // per step group: generate/shake, and run + eval together
   bool resume = false;         // keep results of jobs that completed before
   bool plots = true;           // ask eval for a trajectory plot
-  void Check() const;          // throws InputError
+  ProgressStyle progress = ProgressStyle::kLines;  // stderr: status line, lines, or nothing
+  void Check() const;                              // throws InputError
 };
 
 // Per-job folder, relative to the report folder.

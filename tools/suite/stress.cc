@@ -1,5 +1,7 @@
 #include "tools/suite/stress.h"
 
+#include "tools/suite/aggregate.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,7 +11,7 @@ namespace abslam::suite {
 using nlohmann::json;
 
 std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<double>& amplitudes,
-                                const std::vector<std::string>& modes, int seeds,
+                                const std::vector<SystemSpec>& systems, int seeds,
                                 std::optional<double> duration_s, double exposure_ms) {
   std::vector<Job> jobs;
   // A sequence takes seeds 0..N-1 of the vibration; a scenario with N > 1 is generated with
@@ -17,41 +19,17 @@ std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<doubl
   const int n_seeds = std::max(1, seeds);
   for (double a : amplitudes) {
     for (int s = 0; s < n_seeds; ++s) {
-      for (const auto& m : modes) {
-        Job j;
-        j.index = static_cast<int>(jobs.size());
-        j.input = input;
-        j.mode = m;
-        j.amplitude = a;
-        if (input.is_sequence || n_seeds > 1) j.seed = s;
-        j.duration_s = duration_s;
-        j.exposure_ms = exposure_ms;
-        jobs.push_back(std::move(j));
-      }
+      Job base;
+      base.input = input;
+      base.amplitude = a;
+      if (input.is_sequence || n_seeds > 1) base.seed = s;
+      base.duration_s = duration_s;
+      base.exposure_ms = exposure_ms;
+      for (const auto& sys : systems) AddSystemJobs(base, sys, &jobs);
     }
   }
   return jobs;
 }
-
-namespace {
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double Num(const json& r, const char* key, const char* sub = nullptr) {
-  if (!r.contains(key)) return std::nan("");
-  const json* v = &r[key];
-  if (sub) {
-    if (!v->is_object() || !v->contains(sub)) return std::nan("");
-    v = &(*v)[sub];
-  }
-  return v->is_number() ? v->get<double>() : std::nan("");
-}
-json NumOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-}  // namespace
 
 json SummarizeStress(const std::vector<Record>& records, const std::vector<double>& amplitudes,
                      const std::vector<std::string>& modes, const std::string& unit) {
@@ -67,32 +45,33 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
             r["amplitude"].get<double>() != a)
           continue;
         ++runs;
-        const double c = std::isfinite(Num(r, "completion")) ? Num(r, "completion") : 0.0;
+        const double c =
+            std::isfinite(RecordNumber(r, "completion")) ? RecordNumber(r, "completion") : 0.0;
         completion.push_back(c);
         // Error figures of a failed run cover its tracked part; shown, and it counts as not
         // holding.
-        const double e = Num(r, "ate_pct");
+        const double e = RecordNumber(r, "ate_pct");
         ate.push_back(e);
-        rpe.push_back(Num(r, "rpe_trans", "rmse"));
-        if (r.value("status", "") != "failed" && c >= kMinCompletion && std::isfinite(e) &&
-            e <= kBreakdownAtePct) {
-          ++ok;
-        }
+        rpe.push_back(RecordNumber(r, "rpe_trans", "rmse"));
+        if (r.value("status", "") != "failed" && IsSuccess(r)) ++ok;
       }
       double mean_c = 0;
       for (double c : completion) mean_c += c;
       mean_c = runs ? mean_c / runs : std::nan("");
-      const double ate_med = Median(ate);
-      // A mode breaks at an amplitude where the runs do not all hold (mean completion < 0.9 or
-      // median ATE beyond 3 % of the path, failed runs counting as unbounded error).
+      const double ate_med = SpreadOf(ate).median;
+      // A system breaks at an amplitude where its runs (repeats and seeds) do not hold: mean
+      // completion < 0.9, a success rate under 1/2, or median ATE beyond 3 % of the path (failed
+      // runs counting as unbounded error).
       const bool broken =
           runs > 0 && (mean_c < kMinCompletion || ok * 2 < runs || !(ate_med <= kBreakdownAtePct));
-      row["modes"][m] = {{"completion", NumOrNull(mean_c)},
-                         {"runs", runs},
-                         {"runs_ok", ok},
-                         {"ate_pct", NumOrNull(ate_med)},
-                         {"rpe", NumOrNull(Median(rpe))},
-                         {"broken", broken}};
+      row["modes"][m] = {
+          {"completion", NumberOrNull(mean_c)},
+          {"runs", runs},
+          {"runs_ok", ok},
+          {"success_rate", runs ? json(static_cast<double>(ok) / runs) : json(nullptr)},
+          {"ate_pct", NumberOrNull(ate_med)},
+          {"rpe", NumberOrNull(SpreadOf(rpe).median)},
+          {"broken", broken}};
       if (broken && summary["breakdown"][m].is_null()) summary["breakdown"][m] = a;
     }
     summary["rows"].push_back(row);

@@ -15,10 +15,10 @@ namespace abslam::suite {
 
 constexpr double kBreakdownAtePct = 3.0;
 
-// Jobs: amplitudes x seeds x modes for one input. Seeds: the vibration seed of a recorded
-// sequence's shaken copies; for a scenario, generate --seed (only when seeds > 1).
+// Jobs: amplitudes x seeds x systems x repeats for one input. Seeds: the vibration seed of a
+// recorded sequence's shaken copies; for a scenario, generate --seed (only when seeds > 1).
 std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<double>& amplitudes,
-                                const std::vector<std::string>& modes, int seeds,
+                                const std::vector<SystemSpec>& systems, int seeds,
                                 std::optional<double> duration_s, double exposure_ms);
 
 // {"unit": ..., "rows": [{"amplitude": a, "modes": {"orb": {"completion", "runs", "runs_ok",

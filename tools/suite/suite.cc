@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <map>
 #include <set>
 
 #include "slam/util/atomic_file.h"
@@ -27,12 +28,29 @@ bool AnyCrash(const std::vector<Record>& records) {
   return false;
 }
 
-int ExitCode(const std::vector<Record>& records) {
+int ExitCode(const std::vector<Record>& records, const std::vector<Aggregate>& aggregates) {
   int regressions = 0;
   for (const auto& r : records) regressions += IsRegression(r);
+  for (const auto& a : aggregates) regressions += a.Regressed();
   if (regressions) spdlog::warn("{} regression(s) against the baseline", regressions);
   if (AnyCrash(records)) spdlog::warn("some jobs crashed or timed out: see their logs");
   return regressions || AnyCrash(records) ? 1 : 0;
+}
+
+std::map<std::string, std::string> Labels(const std::vector<SystemSpec>& systems) {
+  std::map<std::string, std::string> labels;
+  for (const auto& s : systems) labels[s.name] = s.Label();
+  return labels;
+}
+
+// Aggregates of the records, compared with the baseline (the built-in modes' figures are
+// compared run by run in AssignStatus; their success rate here).
+std::vector<Aggregate> Aggregates(const std::vector<Record>& records, const Baseline* baseline) {
+  std::vector<Aggregate> out = AggregateRecords(records);
+  if (baseline) {
+    for (auto& a : out) CompareAggregate(*baseline, !BuiltinSystem(a.system).has_value(), &a);
+  }
+  return out;
 }
 
 ReportInfo BaseInfo(const std::string& kind, const std::string& title, const fs::path& source_dir,
@@ -110,9 +128,20 @@ void CheckShardJson(const fs::path& file, const json& root) {
 
 }  // namespace
 
+fs::path DefaultSystemsDir() {
+  if (fs::is_directory("systems")) return "systems";
+#ifdef ABSLAM_SOURCE_TREE
+  return fs::path(ABSLAM_SOURCE_TREE) / "systems";
+#else
+  return "systems";
+#endif
+}
+
 int RunSuite(const SuiteOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<std::string> modes = ParseModes(o.modes);
+  const std::vector<SystemSpec> systems = ResolveSystems(
+      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems");
+  const std::vector<std::string> modes = SystemNames(systems);
   std::optional<Shard> shard;
   if (!o.shard.empty()) shard = ParseShard(o.shard);
   if (o.duration_s) Require(*o.duration_s > 0, "--duration: expected a positive number of seconds");
@@ -147,13 +176,13 @@ int RunSuite(const SuiteOptions& o) {
         (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : "") +
         "; nothing was run (--keep-going runs the valid scenarios)");
   }
-  std::vector<Job> all = MakeSuiteJobs(scenarios, modes, o.duration_s);
+  std::vector<Job> all = MakeSuiteJobs(scenarios, systems, o.duration_s);
   std::vector<Job> jobs;
   for (const auto& j : all) {
     if (!shard || shard->Contains(j.index, static_cast<int>(all.size()))) jobs.push_back(j);
   }
-  spdlog::info("suite: {} scenario(s) x {} mode(s) = {} job(s){}, -j {}", scenarios.size(),
-               modes.size(), all.size(),
+  spdlog::info("suite: {} scenario(s) x {} system(s) (with repeats) = {} job(s){}, -j {}",
+               scenarios.size(), modes.size(), all.size(),
                shard ? ", shard " + o.shard + ": " + std::to_string(jobs.size()) : "",
                o.runner.parallel);
   std::vector<Record> records = RunJobs(jobs, o.runner);
@@ -167,13 +196,15 @@ int RunSuite(const SuiteOptions& o) {
   }
   ReportInfo info = BaseInfo("suite", "abslam suite", o.source_dir, o.command_line);
   info.modes = modes;
+  info.labels = Labels(systems);
+  info.aggregates = Aggregates(records, baseline && !o.update_baseline ? &*baseline : nullptr);
   info.problems = problem_text;
   info.baseline_path = baseline ? baseline_path : "";
   info.wall_s = Since(t0);
   WriteReport(o.runner.report_dir, records, info);
   spdlog::info("report: {}/index.html ({:.1f} s)", o.runner.report_dir.string(), info.wall_s);
   if (!problems.empty()) return 2;
-  return o.update_baseline ? (AnyCrash(records) ? 1 : 0) : ExitCode(records);
+  return o.update_baseline ? (AnyCrash(records) ? 1 : 0) : ExitCode(records, info.aggregates);
 }
 
 int MergeReports(const MergeOptions& o) {
@@ -181,6 +212,7 @@ int MergeReports(const MergeOptions& o) {
   std::vector<Record> records;
   std::set<std::string> seen;
   std::vector<std::string> modes;
+  std::map<std::string, std::string> labels;
   std::vector<std::string> problems;
   double wall_max = 0.0;
   std::string kind = "suite";
@@ -203,6 +235,12 @@ int MergeReports(const MergeOptions& o) {
         modes.push_back(m);
     }
     for (const auto& p : root.value("bad_inputs", json::array())) problems.push_back(p);
+    for (const auto& sys : root.value("systems", json::array())) {
+      if (sys.is_object() && sys.value("name", json()).is_string() &&
+          sys.value("label", json()).is_string()) {
+        labels[sys["name"].get<std::string>()] = sys["label"].get<std::string>();
+      }
+    }
     for (const auto& r : root["results"]) {
       const std::string id = r.value("job_id", "");
       if (!seen.insert(id).second) {
@@ -236,18 +274,22 @@ int MergeReports(const MergeOptions& o) {
       kind, "abslam suite (merged from " + std::to_string(o.shard_dirs.size()) + " shards)",
       o.source_dir, o.command_line);
   if (!modes.empty()) info.modes = modes;
+  info.labels = labels;
+  info.aggregates = Aggregates(records, baseline ? &*baseline : nullptr);
   info.problems = problems;
   info.baseline_path = o.baseline;
   info.wall_s = wall_max;
   WriteReport(o.report_dir, records, info);
   spdlog::info("merged {} result(s) from {} shard(s) into {}", records.size(), o.shard_dirs.size(),
                o.report_dir.string());
-  return ExitCode(records);
+  return ExitCode(records, info.aggregates);
 }
 
 int RunStress(const StressOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<std::string> modes = ParseModes(o.modes);
+  const std::vector<SystemSpec> systems = ResolveSystems(
+      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems");
+  const std::vector<std::string> modes = SystemNames(systems);
   const std::vector<double> amplitudes = ParseAmplitudes(o.amplitudes);
   Require(o.seeds >= 1, "--seeds: expected at least 1");
   Require(o.exposure_ms >= 0, "--exposure-ms: expected >= 0");
@@ -261,14 +303,16 @@ int RunStress(const StressOptions& o) {
   }
   const std::string unit = input.is_sequence ? "degrees (shake --amp-deg)" : "shake.scale";
   const std::vector<Job> jobs =
-      MakeStressJobs(input, amplitudes, modes, o.seeds, o.duration_s, o.exposure_ms);
-  spdlog::info("stress: {} x {} amplitude(s) x {} seed(s) x {} mode(s) = {} job(s)", input.name,
+      MakeStressJobs(input, amplitudes, systems, o.seeds, o.duration_s, o.exposure_ms);
+  spdlog::info("stress: {} x {} amplitude(s) x {} seed(s) x {} system(s) = {} job(s)", input.name,
                amplitudes.size(), o.seeds, modes.size(), jobs.size());
   std::vector<Record> records = RunJobs(jobs, o.runner);
   for (auto& r : records) AssignStatus(nullptr, &r);
   ReportInfo info =
       BaseInfo("stress", "abslam stress: " + input.name, o.source_dir, o.command_line);
   info.modes = modes;
+  info.labels = Labels(systems);
+  info.aggregates = Aggregates(records, nullptr);
   info.stress = SummarizeStress(records, amplitudes, modes, unit);
   info.stress_plot_svg = StressSvg(info.stress, modes);
   info.wall_s = Since(t0);

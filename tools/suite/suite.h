@@ -14,8 +14,9 @@
 namespace abslam::suite {
 
 struct SuiteOptions {
-  std::vector<std::string> inputs;  // scenario files or folders; empty = {"scenarios"}
-  std::string modes = "orb,ab";
+  std::vector<std::string> inputs;    // scenario files or folders; empty = {"scenarios"}
+  std::string modes = "orb,ab";       // --systems (alias --modes): names or system files
+  std::filesystem::path systems_dir;  // where NAME.yaml is looked up; empty: systems/
   RunnerOptions runner;
   std::string baseline;  // empty = scenarios/baseline.json when it exists
   bool update_baseline = false;
@@ -42,7 +43,8 @@ int MergeReports(const MergeOptions& options);
 struct StressOptions {
   std::string input;  // scenario YAML or recorded sequence folder with groundtruth.txt
   std::string amplitudes = "0,0.5,1,2,4";
-  std::string modes = "orb,ab";
+  std::string modes = "orb,ab";       // --systems (alias --modes)
+  std::filesystem::path systems_dir;  // empty: systems/
   int seeds = 1;  // recorded sequences: vibration seeds 0..seeds-1 per amplitude
   double exposure_ms = 10.0;
   std::optional<double> duration_s;
@@ -52,5 +54,8 @@ struct StressOptions {
 };
 
 int RunStress(const StressOptions& options);
+
+// The folder of shipped system files: ./systems when it exists, else the source tree's.
+std::filesystem::path DefaultSystemsDir();
 
 }  // namespace abslam::suite

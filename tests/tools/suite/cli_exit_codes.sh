@@ -22,7 +22,7 @@ printf '{"abslam_baseline": 1, "runs": [' > "$T/broken.json"
 printf 'name: typo\nroad:\n  bumps:\n    - {at_m: 40, height_m: high}\n' > "$T/typo.yaml"
 common=(--abslam "$FAKE" --cache "$T/cache" -j 2 --duration 5)
 expect 2 "3/2" -- "$ABSLAM" suite "$T/scen" --shard 3/2 "${common[@]}" --report "$T/r"
-expect 2 "unknown mode 'fast'" -- "$ABSLAM" suite "$T/scen" --modes orb,fast "${common[@]}" --report "$T/r"
+expect 2 "unknown system 'fast'" -- "$ABSLAM" suite "$T/scen" --modes orb,fast "${common[@]}" --report "$T/r"
 expect 2 "broken.json" -- "$ABSLAM" suite "$T/scen" --baseline "$T/broken.json" "${common[@]}" --report "$T/r"
 expect 2 "bad.yaml" -- "$ABSLAM" suite "$T/scen" "$T/bad.yaml" "${common[@]}" --report "$T/r"
 [[ -e "$T/r/results.json" ]] && { echo "FAIL: a bad scenario without --keep-going still ran"; fail=1; }

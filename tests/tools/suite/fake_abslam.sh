@@ -21,6 +21,10 @@ case "$cmd" in
     grep -q "fake: badgen" "$scen" && { echo "generate: $scen: road.bumps[0].height_m: expected a number" >&2; exit 2; }
     n=${dur:-20}; n=${n%.*}; [[ $n -lt 2 ]] && n=2
     write_gt "$out" "$n"
+    # A TUM-layout index and ORB-SLAM3 settings, so that the harness can open the folder for an
+    # external system (the images themselves are never read).
+    { echo "# timestamp filename"; for ((i = 0; i < n; i++)); do echo "$i.0 rgb/$i.png"; done; } > "$out/rgb.txt"
+    printf '%%YAML:1.0\n---\nFile.version: "1.0"\nCamera.type: "PinHole"\nCamera1.fx: 320.0\nCamera1.fy: 320.0\nCamera1.cx: 319.5\nCamera1.cy: 239.5\nCamera.width: 640\nCamera.height: 480\nCamera.fps: 30\n' > "$out/calib.yaml"
     grep -o 'fake: [a-z]*=*[0-9.]*' "$scen" > "$out/fake.txt" || true
     echo "${shake:-1}" > "$out/amplitude.txt"
     echo '{"generator": "fake"}' > "$out/manifest.json"

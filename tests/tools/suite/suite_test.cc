@@ -148,12 +148,13 @@ TEST_F(SuiteTest, KilledSuiteTakesItsRunningJobsWithIt) {
 }
 
 TEST(Parsing, ModesShardsAmplitudes) {
-  EXPECT_EQ(ParseModes("orb,ab"), (std::vector<std::string>{"orb", "ab"}));
-  EXPECT_THROW(ParseModes("orb,fast"), InputError);
+  EXPECT_EQ(SystemNames(ResolveSystems("orb,ab,orb", "nowhere")),
+            (std::vector<std::string>{"orb", "ab"}));
+  EXPECT_THROW(ResolveSystems("orb,fast", "nowhere"), InputError);
   try {
-    ParseModes("orb,fast");
+    ResolveSystems("orb,fast", "nowhere");
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("fast"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("unknown system 'fast'"), std::string::npos);
   }
   EXPECT_THROW(ParseShard("3/2"), InputError);
   EXPECT_THROW(ParseShard("0/2"), InputError);
