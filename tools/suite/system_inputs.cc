@@ -80,6 +80,7 @@ std::string DsoCameraText(const PinholeCamera& c) {
 PlaceholderValues PrepareRunInputs(const SystemSpec& system, const SequenceView& seq,
                                    const fs::path& out_dir_in, int seed, int repeat) {
   const fs::path out_dir = fs::absolute(out_dir_in).lexically_normal();
+  fs::create_directories(out_dir);
   PlaceholderValues v;
   v["seq_dir"] = seq.dir.string();
   v["out_dir"] = out_dir.string();

@@ -23,6 +23,28 @@ printf 'name: typo\nroad:\n  bumps:\n    - {at_m: 40, height_m: high}\n' > "$T/t
 common=(--abslam "$FAKE" --cache "$T/cache" -j 2 --duration 5)
 expect 2 "3/2" -- "$ABSLAM" suite "$T/scen" --shard 3/2 "${common[@]}" --report "$T/r"
 expect 2 "unknown system 'fast'" -- "$ABSLAM" suite "$T/scen" --modes orb,fast "${common[@]}" --report "$T/r"
+# System files: strict keys, the program, variables, placeholders; nothing runs.
+printf 'name: s1\nargv: ["/bin/true"]\noutput: {path: t.txt}\ntimeot_s: 3\n' > "$T/unknown-key.yaml"
+printf 'name: s2\noutput: {path: t.txt}\n' > "$T/no-argv.yaml"
+printf 'name: s3\nargv: ["/bin/true"]\noutput: {format: tum}\n' > "$T/no-path.yaml"
+printf 'name: s4\nargv: ["/bin/true"]\noutput: {path: t, format: g2o}\n' > "$T/bad-format.yaml"
+printf 'name: s5\nargv: ["/bin/true"]\noutput: {path: t, time_unit: minutes}\n' > "$T/bad-unit.yaml"
+printf 'name: s6\nargv: ["%s/nowhere/slam"]\noutput: {path: t}\n' "$T" > "$T/no-binary.yaml"
+printf 'name: s7\nargv: ["${ABSLAM_CLI_TEST_UNSET}/slam"]\noutput: {path: t}\n' > "$T/unset.yaml"
+printf 'name: s8\nargv: ["/bin/true", "{sequence}"]\noutput: {path: t}\n' > "$T/placeholder.yaml"
+: > "$T/not-exec"; chmod 644 "$T/not-exec"
+printf 'name: s9\nargv: ["%s/not-exec"]\noutput: {path: t}\n' "$T" > "$T/not-exec.yaml"
+unset ABSLAM_CLI_TEST_UNSET
+expect 2 "unknown-key.yaml: timeot_s: unknown key" -- "$ABSLAM" suite "$T/scen" --systems "ab,$T/unknown-key.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "no-argv.yaml: argv: required key missing" -- "$ABSLAM" suite "$T/scen" --systems "$T/no-argv.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "no-path.yaml: output.path: required key missing" -- "$ABSLAM" suite "$T/scen" --systems "$T/no-path.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "bad-format.yaml: output.format" -- "$ABSLAM" suite "$T/scen" --systems "$T/bad-format.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "bad-unit.yaml: output.time_unit" -- "$ABSLAM" suite "$T/scen" --systems "$T/bad-unit.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "no-binary.yaml: argv\[0\]: .*no such program" -- "$ABSLAM" suite "$T/scen" --systems "$T/no-binary.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "not-exec.yaml: argv\[0\]: .*not executable" -- "$ABSLAM" suite "$T/scen" --systems "$T/not-exec.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "unset.yaml: argv\[0\]: environment variable ABSLAM_CLI_TEST_UNSET is not set" -- "$ABSLAM" stress "$T/scen/good.yaml" --systems "$T/unset.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "unknown placeholder {sequence}" -- "$ABSLAM" suite "$T/scen" --modes "$T/placeholder.yaml" "${common[@]}" --report "$T/rs"
+[[ -e "$T/rs" ]] && { echo "FAIL: a bad system file still ran jobs"; fail=1; }
 expect 2 "broken.json" -- "$ABSLAM" suite "$T/scen" --baseline "$T/broken.json" "${common[@]}" --report "$T/r"
 expect 2 "bad.yaml" -- "$ABSLAM" suite "$T/scen" "$T/bad.yaml" "${common[@]}" --report "$T/r"
 [[ -e "$T/r/results.json" ]] && { echo "FAIL: a bad scenario without --keep-going still ran"; fail=1; }

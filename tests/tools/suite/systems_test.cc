@@ -213,8 +213,47 @@ TEST(SystemInputs, DsoCameraAndOrbSlam3Settings) {
   }
 }
 
-Record MadeRun(const std::string& system, const std::string& outcome, double completion, double ate_pct,
-           double ate_m, double rpe, double scale) {
+// A KITTI folder (the real clip) as an input of external systems: ORB-SLAM3's ns times file, an
+// EuRoC-shaped view of its images, settings from its calib.txt, and DSO's files.
+TEST(SystemInputs, KittiFolderGetsTimesFileEurocViewSettingsAndDsoFiles) {
+  const fs::path clip =
+      fs::path(ABSLAM_SOURCE_DIR) / ".." / "shared" / "data" / "real" / "kitti-07-first160";
+  if (!fs::is_directory(clip)) GTEST_SKIP() << "the real KITTI clip is not at " << clip;
+  const fs::path root = TempRoot("kitti");
+  const SequenceView view = ReadSequenceView(clip);
+  ASSERT_EQ(view.timestamps_ns.size(), 160u);
+  SystemSpec orb = ParseSystemFile(kGood, "sys.yaml");
+  const PlaceholderValues v = PrepareRunInputs(orb, view, root / "orb", 7, 2);
+  EXPECT_EQ(v.at("seed"), "7");
+  EXPECT_EQ(v.at("repeat"), "2");
+  std::ifstream times(v.at("times_file"));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(times, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 160u);
+  EXPECT_EQ(lines[1], "0000000000103875000");  // times.txt: 0.103875 s
+  const fs::path image = fs::path(v.at("euroc_dir")) / "mav0/cam0/data" / (lines[1] + ".png");
+  EXPECT_TRUE(fs::is_regular_file(image)) << image;  // a link to image_0/000001.png
+  EXPECT_EQ(fs::canonical(image), fs::canonical(clip / "image_0" / "000001.png"));
+  EXPECT_EQ(fs::path(v.at("images_dir")), fs::absolute(clip / "image_0").lexically_normal());
+  const std::string calib = ReadFileToString(v.at("calib"));
+  char fx[64];
+  std::snprintf(fx, sizeof(fx), "Camera1.fx: %.9f", view.camera.fx);
+  EXPECT_NE(calib.find(fx), std::string::npos);
+  EXPECT_NE(calib.find("Camera.width: " + std::to_string(view.camera.width)), std::string::npos);
+  EXPECT_NE(calib.find("ORBextractor.nFeatures: 2000"), std::string::npos);  // 1241 px wide
+  SystemSpec dso = orb;
+  dso.calibration = CalibrationFormat::kDso;
+  const PlaceholderValues d = PrepareRunInputs(dso, view, root / "dso", 0, 0);
+  EXPECT_EQ(fs::path(d.at("calib")).filename(), "camera.txt");
+  EXPECT_EQ(ReadFileToString(d.at("calib")), DsoCameraText(view.camera));
+  EXPECT_TRUE(fs::is_regular_file(fs::path(d.at("images_dir")) / "000159.png"));
+  const std::string dso_times = ReadFileToString(root / "dso" / "dso" / "times.txt");
+  EXPECT_EQ(dso_times.substr(0, 44), "000000 0.000000000\n000001 0.103875000\n000002");
+  fs::remove_all(root);
+}
+
+Record MadeRun(const std::string& system, const std::string& outcome, double completion,
+               double ate_pct, double ate_m, double rpe, double scale) {
   return {{"scenario", "s"},          {"mode", system},
           {"system", system},         {"outcome", outcome},
           {"completion", completion}, {"ate_pct", ate_pct},
