@@ -20,6 +20,7 @@
 #include "slam/util/error.h"
 #include "tools/suite/process.h"
 #include "tools/suite/progress.h"
+#include "tools/suite/record.h"
 #include "tools/suite/system_inputs.h"
 #include "tools/suite/system_output.h"
 
@@ -383,7 +384,8 @@ std::optional<Record> LoadPrevious(const Job& job, const RunnerOptions& o) {
   const fs::path path = o.report_dir / JobDir(job) / "result.json";
   if (!fs::is_regular_file(path)) return std::nullopt;
   try {
-    Record r = json::parse(ReadFileToString(path));
+    // The typed reading refuses a mistyped record (then the job runs again).
+    Record r = SuiteRecord::FromJson(json::parse(ReadFileToString(path)), path.string()).ToJson();
     if (r.value("cache_key", "") != job.CacheKey() || r.value("mode", "") != job.mode ||
         r.value("repeat", 0) != job.repeat)
       return std::nullopt;

@@ -8,6 +8,7 @@
 
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
+#include "tools/suite/record.h"
 #include "tools/suite/report.h"
 #include "tools/suite/stress.h"
 
@@ -64,68 +65,6 @@ ReportInfo BaseInfo(const std::string& kind, const std::string& title, const fs:
   return info;
 }
 
-// A shard's results.json is outside input: every field the merge and the report read must have
-// the type SPEC.md section 6 gives it, else InputError naming the file and the key path (the
-// report code reads them with json::value(), which throws type_error on a mistyped field).
-void CheckShardJson(const fs::path& file, const json& root) {
-  auto fail = [&](const std::string& key, const char* expected) {
-    throw InputError(file.string() + ": " + key + ": expected " + expected +
-                     " (SPEC.md section 6)");
-  };
-  auto check = [&](const json& obj, const std::string& path, const char* key, json::value_t type) {
-    if (!obj.contains(key)) return;
-    const json& v = obj[key];
-    const std::string full = path.empty() ? key : path + "." + key;
-    if (type == json::value_t::number_float ? !v.is_number()
-        : type == json::value_t::string     ? !v.is_string()
-        : type == json::value_t::boolean    ? !v.is_boolean()
-        : type == json::value_t::object     ? !v.is_object()
-                                            : !v.is_array()) {
-      fail(full, type == json::value_t::number_float ? "a number"
-                 : type == json::value_t::string     ? "a string"
-                 : type == json::value_t::boolean    ? "true or false"
-                 : type == json::value_t::object     ? "an object"
-                                                     : "an array");
-    }
-  };
-  auto strings = [&](const json& obj, const std::string& path, const char* key) {
-    check(obj, path, key, json::value_t::array);
-    if (!obj.contains(key)) return;
-    const json& a = obj[key];
-    for (size_t i = 0; i < a.size(); ++i) {
-      if (!a[i].is_string()) {
-        fail((path.empty() ? std::string(key) : path + "." + key) + "[" + std::to_string(i) + "]",
-             "a string");
-      }
-    }
-  };
-  check(root, "", "kind", json::value_t::string);
-  check(root, "", "wall_s", json::value_t::number_float);
-  strings(root, "", "modes");
-  strings(root, "", "bad_inputs");
-  const json& results = root["results"];
-  for (size_t i = 0; i < results.size(); ++i) {
-    const json& r = results[i];
-    const std::string p = "results[" + std::to_string(i) + "]";
-    if (!r.is_object()) fail(p, "an object");
-    for (const char* key :
-         {"job_id", "scenario", "mode", "status", "log", "plot", "error", "note"}) {
-      check(r, p, key, json::value_t::string);
-    }
-    for (const char* key : {"job_index", "completion", "ate_pct", "frames", "track_ms_median",
-                            "track_ms_p95", "fps", "wall_s", "duration_s", "amplitude"}) {
-      check(r, p, key, json::value_t::number_float);
-    }
-    if (r.contains("job_index") &&
-        !(r["job_index"].is_number_integer() && r["job_index"].get<int64_t>() >= 0 &&
-          r["job_index"].get<int64_t>() <= 1000000000)) {
-      fail(p + ".job_index", "a job number (integer >= 0)");
-    }
-    check(r, p, "regressed", json::value_t::boolean);
-    strings(r, p, "regression_reasons");
-  }
-}
-
 }  // namespace
 
 fs::path DefaultSystemsDir() {
@@ -140,7 +79,7 @@ fs::path DefaultSystemsDir() {
 int RunSuite(const SuiteOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SystemSpec> systems = ResolveSystems(
-      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems");
+      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems/--modes");
   const std::vector<std::string> modes = SystemNames(systems);
   std::optional<Shard> shard;
   if (!o.shard.empty()) shard = ParseShard(o.shard);
@@ -224,30 +163,23 @@ int MergeReports(const MergeOptions& o) {
     } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e4002
       throw InputError(file.string() + ": not valid JSON: " + e.what());
     }
-    if (!root.is_object() || !root.contains("results") || !root["results"].is_array()) {
-      throw InputError(file.string() + ": results: expected an array (SPEC.md section 6)");
+    // A shard's results.json is outside input: the typed reading names the file and key path
+    // of any mistyped field the merge and the report read.
+    const ResultsFile shard = ResultsFile::FromJson(root, file.string());
+    kind = shard.kind;
+    wall_max = std::max(wall_max, shard.wall_s.value_or(0.0));
+    for (const auto& m : shard.modes) {
+      if (std::find(modes.begin(), modes.end(), m) == modes.end()) modes.push_back(m);
     }
-    CheckShardJson(file, root);
-    kind = root.value("kind", kind);
-    wall_max = std::max(wall_max, root.value("wall_s", 0.0));
-    for (const auto& m : root.value("modes", json::array())) {
-      if (std::find(modes.begin(), modes.end(), m.get<std::string>()) == modes.end())
-        modes.push_back(m);
-    }
-    for (const auto& p : root.value("bad_inputs", json::array())) problems.push_back(p);
-    for (const auto& sys : root.value("systems", json::array())) {
-      if (sys.is_object() && sys.value("name", json()).is_string() &&
-          sys.value("label", json()).is_string()) {
-        labels[sys["name"].get<std::string>()] = sys["label"].get<std::string>();
-      }
-    }
-    for (const auto& r : root["results"]) {
-      const std::string id = r.value("job_id", "");
+    problems.insert(problems.end(), shard.bad_inputs.begin(), shard.bad_inputs.end());
+    for (const auto& [name, label] : shard.systems) labels[name] = label;
+    for (const SuiteRecord& record : shard.results) {
+      const std::string id = record.job_id.value_or("");
       if (!seen.insert(id).second) {
         spdlog::warn("merge: {} appears in more than one shard; keeping the first", id);
         continue;
       }
-      records.push_back(r);
+      records.push_back(record.ToJson());
       // Bring the job's files (plot, log) along.
       const fs::path from = dir / "jobs" / id;
       const fs::path to = o.report_dir / "jobs" / id;
@@ -288,7 +220,7 @@ int MergeReports(const MergeOptions& o) {
 int RunStress(const StressOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SystemSpec> systems = ResolveSystems(
-      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems");
+      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems/--modes");
   const std::vector<std::string> modes = SystemNames(systems);
   const std::vector<double> amplitudes = ParseAmplitudes(o.amplitudes);
   Require(o.seeds >= 1, "--seeds: expected at least 1");

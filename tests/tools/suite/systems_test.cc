@@ -18,6 +18,7 @@
 #include "slam/util/error.h"
 #include "tools/suite/aggregate.h"
 #include "tools/suite/process.h"
+#include "tools/suite/record.h"
 #include "tools/suite/suite.h"
 #include "tools/suite/system.h"
 #include "tools/suite/system_inputs.h"
@@ -211,6 +212,45 @@ TEST(SystemInputs, DsoCameraAndOrbSlam3Settings) {
                           "Viewer.ViewpointF"}) {
     EXPECT_NE(yaml.find(key), std::string::npos) << key;
   }
+}
+
+// The typed record: a round trip keeps every key (also eval's nulls and keys the suite does not
+// read), and a mistyped field names the file and the key path.
+TEST(SuiteRecord, RoundTripAndTypeErrors) {
+  const json j = json::parse(R"({"job_id": "s__ab", "job_index": 3, "scenario": "s", "mode": "ab",
+    "system": "ab", "repeat": 0, "outcome": "ok", "completion": 1.0, "frames": 75,
+    "ate": {"rmse": 0.1, "mean": 0.09, "median": 0.08, "std": 0.01, "min": 0.0, "max": 0.2},
+    "rpe_rot_deg": {"rmse": null, "mean": null, "median": null, "std": null, "min": null,
+                    "max": null},
+    "ate_pct": null, "n_pairs": 75, "align": "sim3", "regression_reasons": ["a"]})");
+  const SuiteRecord r = SuiteRecord::FromJson(j, "f.json: results[0]");
+  EXPECT_EQ(*r.job_index, 3);
+  EXPECT_DOUBLE_EQ(*r.ate->rmse, 0.1);
+  EXPECT_FALSE(r.rpe_rot_deg->rmse.has_value());
+  EXPECT_FALSE(r.ate_pct.has_value());
+  EXPECT_EQ(r.rest.at("align"), "sim3");
+  EXPECT_EQ(r.ToJson(), j);
+  EXPECT_EQ(r.ToJson().dump(), j.dump()) << "75 stays an integer";
+  auto error = [](const std::string& text) {
+    return ErrorOf([&] { SuiteRecord::FromJson(json::parse(text), "f.json: results[2]"); });
+  };
+  EXPECT_NE(error(R"({"job_id": 3})").find("f.json: results[2].job_id: expected a string"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"job_index": -1})").find("results[2].job_index: expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"ate": {"rmse": "x"}})").find("results[2].ate.rmse: expected a number"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"regression_reasons": [1]})").find("regression_reasons[0]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              ResultsFile::FromJson(json::parse(R"({"results": 5})"), "r.json");
+            }).find("r.json: results: expected an array"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              ResultsFile::FromJson(json::parse(R"({"results": [], "systems": [{"name": 1}]})"),
+                                    "r.json");
+            }).find("r.json: systems[0]"),
+            std::string::npos);
 }
 
 // A KITTI folder (the real clip) as an input of external systems: ORB-SLAM3's ns times file, an
