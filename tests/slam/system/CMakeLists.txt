@@ -4,3 +4,5 @@ abslam_test(NAME test_slam_scenarios SOURCES scenario_run_test.cc DEPS slam_syst
 abslam_test(NAME test_slam_ab_vs_orb SOURCES ab_vs_orb_test.cc DEPS slam_system slam_eval LABELS scenario)
 abslam_test(NAME test_slam_faults SOURCES fault_test.cc DEPS slam_system opencv_imgcodecs LABELS scenario)
 abslam_test(NAME test_slam_shaken_kitti SOURCES shaken_kitti_test.cc DEPS slam_system slam_eval sim_shake LABELS scenario)
+# The sha256 of TRAJ.txt / STATS.csv of a 4 s generated run and a KITTI slice, both modes.
+abslam_test(NAME test_slam_pinned_bytes SOURCES pinned_bytes_test.cc DEPS slam_system sim_writer LABELS scenario)

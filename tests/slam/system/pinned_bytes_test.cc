@@ -1,0 +1,97 @@
+// Pins the exact output of the SLAM: the sha256 of TRAJ.txt (and of STATS.csv without its
+// timing column) for a short generated run of a shaken scenario and for the first frames of the
+// real KITTI clip, in both modes, under the deterministic runner. Any change of behaviour fails
+// here, so it is made on purpose: update the pinned values in a commit of its own that says why.
+// A refactor of slam/ keeps them; tests/slam/system/same_bytes.sh checks the whole standard suite.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "generated_run.h"
+#include "sim/writer/sha256.h"
+#include "slam/io/sequence.h"
+#include "slam/io/trajectory_io.h"
+#include "slam/system/system.h"
+
+namespace abslam {
+namespace {
+
+const std::filesystem::path kClip = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
+constexpr size_t kClipFrames = 60;  // the slice of the clip: a few seconds, both modes stay fast
+
+struct Digest {
+  std::string traj, stats;
+};
+
+Digest RunDigest(Sequence seq, bool ab_mode, size_t max_frames) {
+  if (seq.frames.size() > max_frames) seq.frames.resize(max_frames);
+  SystemOptions options = MakeSystemOptions(seq, nullptr, ab_mode);
+  options.deterministic = true;
+  std::vector<StampedPose> trajectory;
+  std::vector<FrameStats> stats;
+  RunSequence(seq, options, &trajectory, &stats);
+  return {sim::Sha256Hex(TumTrajectoryText(trajectory)),
+          sim::Sha256Hex(StatsCsvText(stats, /*timings=*/false))};
+}
+
+// The pinned values (sha256 of TRAJ.txt, of STATS.csv as --deterministic writes it).
+struct Pinned {
+  bool ab_mode;
+  const char* traj;
+  const char* stats;
+};
+
+class GeneratedRunBytes : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sequence_ = new testing::GeneratedSequence("high-speed-bumps-snowy-day", 4.0);
+  }
+  static void TearDownTestSuite() {
+    delete sequence_;
+    sequence_ = nullptr;
+  }
+  static testing::GeneratedSequence* sequence_;
+};
+testing::GeneratedSequence* GeneratedRunBytes::sequence_ = nullptr;
+
+void ExpectPinned(const Sequence& seq, const Pinned& pinned, size_t max_frames) {
+  const Digest d = RunDigest(seq, pinned.ab_mode, max_frames);
+  EXPECT_EQ(d.traj, pinned.traj) << "TRAJ.txt of mode " << (pinned.ab_mode ? "ab" : "orb");
+  EXPECT_EQ(d.stats, pinned.stats) << "STATS.csv of mode " << (pinned.ab_mode ? "ab" : "orb");
+}
+
+TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
+  ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
+  ExpectPinned(OpenSequence(sequence_->dir()),
+               {false, "e5ca9d54d23452e59d43cc6ba6dd551b84c1170c23de9741a64b240c09b32d36",
+                "0b4fcf8da7df5a9583a1198e6a9fbbaeb2b63f10b279d707b46446a4b698b50f"},
+               SIZE_MAX);
+}
+
+TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
+  ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
+  ExpectPinned(OpenSequence(sequence_->dir()),
+               {true, "afaab8acec4625fc27942b8f2582e4e8646b00af838521c245fa67a809a99b67",
+                "3f647fb859c1ff93e856804b0ec3b84d2e7603e4fbf9f15471a904934644d3eb"},
+               SIZE_MAX);
+}
+
+TEST(KittiSliceBytes, Orb) {
+  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "KITTI clip not found at " << kClip;
+  ExpectPinned(OpenSequence(kClip),
+               {false, "13dc7f66d55652c97882c3f6b454c2a68b731eb0a8b6d3f17b7eed0df6bd3da3",
+                "2179a6e7a49a4bb49bbb05edbc3ce9e7d59137e9de37ea95cf0d413b1134a8ba"},
+               kClipFrames);
+}
+
+TEST(KittiSliceBytes, Ab) {
+  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "KITTI clip not found at " << kClip;
+  ExpectPinned(OpenSequence(kClip),
+               {true, "b3c29c066dc7d81af3e02162608c44a9fcd0025ad967502091296ae3dc2f7f38",
+                "698834090f161b7651c689d5406dc30b4872f406d6e790308c7f46d825fa37ab"},
+               kClipFrames);
+}
+
+}  // namespace
+}  // namespace abslam
