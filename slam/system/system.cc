@@ -109,7 +109,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   }
   FrameStats row;
   row.timestamp_ns = timestamp_ns;
-  row.state = out.state;
+  row.state = ToString(out.state);
   row.n_features = out.n_features;
   row.n_orb_matches = out.n_orb_matches;
   row.n_flow_matches = out.n_flow_matches;
@@ -188,7 +188,8 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   std::vector<double> ms;
   for (const FrameStats& r : system.stats()) {
     ++s.frames;
-    if (r.state == "ok" || r.state == "relocalized") ++s.tracked;
+    const std::optional<FrameOutcome> outcome = ParseFrameOutcome(r.state);
+    if (outcome && IsTracked(*outcome)) ++s.tracked;
     if (r.track_ms > 0) ms.push_back(r.track_ms);
   }
   s.track_ms_median = Percentile(ms, 0.5);

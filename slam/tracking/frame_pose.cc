@@ -43,4 +43,21 @@ int DropOutliers(Frame* frame) {
   return n;
 }
 
+int DiscardOutliersFromView(Frame* frame) {
+  int n_map = 0;
+  for (int i = 0; i < frame->N(); ++i) {
+    MapPoint* p = frame->map_points[i];
+    if (!p) continue;
+    if (frame->outlier[i]) {
+      frame->map_points[i] = nullptr;
+      frame->outlier[i] = false;
+      p->track_in_view = false;
+      p->last_frame_seen = frame->id;
+    } else if (p->NumObservations() > 0) {
+      ++n_map;
+    }
+  }
+  return n_map;
+}
+
 }  // namespace abslam

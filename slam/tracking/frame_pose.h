@@ -15,4 +15,10 @@ int OptimizeFramePose(Frame* frame);
 // the number of matches left.
 int DropOutliers(Frame* frame);
 
+// ORB-SLAM3's outlier discard after a tracking step: as DropOutliers, and the dropped points
+// also leave this frame's view (not in view, last seen now, so the local-map search skips
+// them). Returns the matches left to map points with observations, the count the tracking
+// steps compare with their thresholds.
+int DiscardOutliersFromView(Frame* frame);
+
 }  // namespace abslam

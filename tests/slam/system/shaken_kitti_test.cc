@@ -34,8 +34,8 @@ ShakenRun RunAb(const fs::path& dir, bool init_geometry, bool recover = true) {
   settings.n_features = 2000;  // the original's (1226 px wide), as the stress runs it
   SystemOptions options = MakeSystemOptions(seq, &settings, /*ab_mode=*/true);
   options.deterministic = true;
-  options.tracking.flow_init_geometry = init_geometry;
-  options.tracking.flow_recover = recover;
+  options.tracking.init.flow_geometry = init_geometry;
+  options.tracking.recovery.enabled = recover;
   std::vector<StampedPose> trajectory;
   std::vector<FrameStats> stats;
   RunSequence(seq, options, &trajectory, &stats);

@@ -81,7 +81,7 @@ TEST(SyntheticTracking, RecoversTrajectoryFromProjectedPoints) {
     Observe(w, CamFromWorldAt(k), &rng, &kps, &desc);
     const TrackOutput out = tracker.TrackKeypoints(kps, desc, int64_t(k) * 100000000);
     for (KeyFrame* kf : out.new_keyframes) mapper.ProcessKeyFrame(kf);
-    tracked += (out.state == "ok") ? 1 : 0;
+    tracked += (out.state == FrameOutcome::kOk) ? 1 : 0;
   }
   EXPECT_GE(tracked, n_frames - 5);
   ASSERT_EQ(atlas.maps().size(), 1u);

@@ -1,16 +1,14 @@
-// Flow.recover (AB mode): a lost frame is first searched from a predicted pose, before
-// relocalisation. The anchor is the last tracked frame; the prediction moves it on by its
-// velocity's translation per frame since, and turns it by the phase-correlation shift between
-// the anchor's image and this one (a shaken camera's rotation is what the constant-velocity
-// model cannot know). Its local map (the anchor's reference keyframe and best covisibles) is
-// projected with a wide, then narrower windows; Flow.recoverInliers inliers accept.
+#include "slam/tracking/lost_frame_recovery.h"
+
 #include <spdlog/spdlog.h>
 
 #include <unordered_set>
 
+#include "slam/map/keyframe.h"
+#include "slam/map/map_point.h"
+#include "slam/match/flow_matcher.h"
 #include "slam/match/orb_matcher.h"
 #include "slam/tracking/frame_pose.h"
-#include "slam/tracking/tracker.h"
 
 namespace abslam {
 
@@ -25,33 +23,47 @@ constexpr int kMinWideInliers = 15;
 
 }  // namespace
 
-void Tracker::KeepAnchor(const Frame& frame) {
-  if (!flow_ || !options_.flow_recover || !frame.cam_from_world) return;
-  anchor_ = Anchor{
-      frame.id, frame.timestamp_ns, *frame.cam_from_world,
-      // Right after a relocalisation there is no velocity: the step carries over.
-      velocity_ ? velocity_->translation : (anchor_ ? anchor_->step : Eigen::Vector3d::Zero()),
-      frame.reference_kf, map_};
+LostFrameRecovery::LostFrameRecovery(const RecoveryOptions& options, const PinholeCamera& camera,
+                                     FlowMatcher* flow)
+    : options_(options), camera_(camera), flow_(flow) {}
+
+void LostFrameRecovery::KeepAnchor(const Frame& frame, const std::optional<Rigid3d>& cur_from_last,
+                                   const Map* map) {
+  if (!options_.enabled || !frame.cam_from_world) return;
+  anchor_ = Anchor{frame.id,
+                   frame.timestamp_ns,
+                   *frame.cam_from_world,
+                   cur_from_last ? cur_from_last->translation
+                                 : (anchor_ ? anchor_->step : Eigen::Vector3d::Zero()),
+                   frame.reference_kf,
+                   map};
   flow_->KeepAnchor();
 }
 
-bool Tracker::RecoverFromAnchor(Frame* frame, TrackOutput* out) {
-  if (!flow_ || !options_.flow_recover || !anchor_) return false;
-  const Anchor& a = *anchor_;
-  if (a.map != map_ || !a.reference_kf || a.reference_kf->bad() || frame->id <= a.frame_id ||
-      frame->timestamp_ns - a.timestamp_ns > static_cast<int64_t>(options_.flow_recover_s * 1e9))
-    return false;
-  // The prediction: translation by the anchor's step for every frame since, then the turn that
-  // lands the anchor's optical axis on the measured image shift.
-  const double n_steps = static_cast<double>(frame->id - a.frame_id);
+Rigid3d LostFrameRecovery::Predict(const Anchor& a, const Frame& frame,
+                                   std::optional<cv::Point2d>* shift) const {
+  // Translation by the anchor's step for every frame since, then the turn that lands the
+  // anchor's optical axis on the measured image shift.
+  const double n_steps = static_cast<double>(frame.id - a.frame_id);
   Rigid3d predicted = Rigid3d(Eigen::Quaterniond::Identity(), n_steps * a.step) * a.cam_from_world;
-  const std::optional<cv::Point2d> shift = flow_->ShiftFromAnchor();
-  if (shift) {
-    const Eigen::Vector3d target(shift->x / camera_.fx, shift->y / camera_.fy, 1.0);
+  *shift = flow_->ShiftFromAnchor();
+  if (*shift) {
+    const Eigen::Vector3d target((*shift)->x / camera_.fx, (*shift)->y / camera_.fy, 1.0);
     predicted = Rigid3d(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), target),
                         Eigen::Vector3d::Zero()) *
                 predicted;
   }
+  return predicted;
+}
+
+bool LostFrameRecovery::Recover(Frame* frame, const Map* map, TrackOutput* out) const {
+  if (!options_.enabled || !anchor_) return false;
+  const Anchor& a = *anchor_;
+  if (a.map != map || !a.reference_kf || a.reference_kf->bad() || frame->id <= a.frame_id ||
+      frame->timestamp_ns - a.timestamp_ns > static_cast<int64_t>(options_.window_s * 1e9))
+    return false;
+  std::optional<cv::Point2d> shift;
+  const Rigid3d predicted = Predict(a, *frame, &shift);
 
   std::vector<KeyFrame*> keyframes = a.reference_kf->GetBestCovisibles(kAnchorCovisibles);
   keyframes.insert(keyframes.begin(), a.reference_kf);
@@ -98,10 +110,9 @@ bool Tracker::RecoverFromAnchor(Frame* frame, TrackOutput* out) {
       frame->id, a.frame_id,
       shift ? fmt::format("({:.0f}, {:.0f}) px", shift->x, shift->y) : std::string("none"), n_wide,
       n_wide_inliers, n_inliers);
-  if (n_inliers < options_.flow_recover_min_inliers) return false;
+  if (n_inliers < options_.min_inliers) return false;
   *frame = std::move(trial);
   frame->reference_kf = a.reference_kf;
-  reference_kf_ = a.reference_kf;
   out->n_orb_matches = n_wide;
   spdlog::info("recovered frame {} from frame {} ({} inliers)", frame->id, a.frame_id, n_inliers);
   return true;

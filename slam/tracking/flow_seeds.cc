@@ -1,0 +1,87 @@
+#include "slam/tracking/flow_seeds.h"
+
+#include <unordered_set>
+
+#include "slam/map/descriptor.h"
+#include "slam/map/keyframe.h"
+#include "slam/match/flow_matcher.h"
+#include "slam/match/orb_matcher.h"
+
+namespace abslam {
+
+FlowSeeds::FlowSeeds(const FlowSeedOptions& options, const PinholeCamera& camera, FlowMatcher* flow)
+    : options_(options), camera_(camera), flow_(flow) {}
+
+void FlowSeeds::Advance(const Frame& frame, const std::optional<Frame>& last, const Map* map) {
+  const bool carried = !seeds_.empty() && kf_ && flow_->HasPrevious() && last &&
+                       last->cam_from_world && frame_ == last->id && kf_->map() == map;
+  if (!carried || kf_->bad()) {
+    seeds_.clear();
+    return;
+  }
+  // Seeded with the rotation-only (infinite-depth) homography between the two poses: under
+  // shake the rotation carries most of the image motion, and the depths are unknown.
+  const Eigen::Matrix3d r_cur_from_last =
+      frame.cam_from_world->RotationMatrix() * last->cam_from_world->RotationMatrix().transpose();
+  const Eigen::Matrix3d h = camera_.K() * r_cur_from_last * camera_.K().inverse();
+  std::vector<FlowQuery> queries;
+  queries.reserve(seeds_.size());
+  for (const Seed& s : seeds_) {
+    FlowQuery q{s.uv, s.uv};
+    const Eigen::Vector2d un = camera_.Undistort({s.uv.x, s.uv.y});
+    const Eigen::Vector3d x = h * Eigen::Vector3d(un.x(), un.y(), 1.0);
+    if (x.z() > 0) {
+      const Eigen::Vector2d uv = camera_.Distort(x.head<2>() / x.z());
+      if (camera_.InImage(uv))
+        q.uv_predicted = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
+    queries.push_back(q);
+  }
+  std::vector<Seed> carried_seeds;
+  for (const FlowMatch& m : flow_->Track(queries, frame.keypoints)) {
+    const bool real = m.keypoint >= 0 && !frame.flow_only[m.keypoint];
+    carried_seeds.push_back({seeds_[m.query].kf_index, m.uv_cur, real ? m.keypoint : -1});
+  }
+  seeds_.swap(carried_seeds);
+  frame_ = frame.id;
+}
+
+void FlowSeeds::LinkAndPlant(const Frame& frame, KeyFrame* kf, bool shaken) {
+  if (!options_.enabled) return;
+  // Links: one per keypoint on either side, both still without a map point, descriptors within
+  // TH_HIGH (as the flow path's snaps).
+  if (!seeds_.empty() && frame_ == frame.id && kf_ && !kf_->bad() && kf_->map() == kf->map()) {
+    std::unordered_set<int> used;
+    for (const Seed& s : seeds_) {
+      if (s.snapped < 0 || kf->MapPointAt(s.snapped) || kf_->MapPointAt(s.kf_index)) continue;
+      if (!used.insert(s.snapped).second) continue;
+      if (HammingDistance256(kf_->descriptors.ptr<uint8_t>(s.kf_index),
+                             kf->descriptors.ptr<uint8_t>(s.snapped)) > kThHigh) {
+        continue;
+      }
+      kf->flow_links.emplace_back(s.snapped, s.kf_index);
+    }
+    if (!kf->flow_links.empty()) kf->flow_link_kf = kf_;
+  }
+  seeds_.clear();
+  kf_ = nullptr;
+  // New seeds only while the flow path runs: on calm frames the epipolar ORB search fills the
+  // map, and AB mode then stays the baseline's code path.
+  if (!shaken || options_.budget == 0) return;
+  std::vector<cv::Point2f> uv;
+  std::vector<float> score;
+  std::vector<int> index;
+  for (int i = 0; i < kf->N(); ++i) {
+    if (frame.flow_only[i] || (frame.map_points[i] && !frame.outlier[i])) continue;
+    uv.push_back(frame.keypoints[i].pt);
+    score.push_back(frame.keypoints[i].response);
+    index.push_back(i);
+  }
+  const std::vector<int> chosen =
+      SelectSpreadPoints(uv, score, cv::Size(camera_.width, camera_.height), options_.budget);
+  for (int c : chosen) seeds_.push_back({index[c], uv[c], -1});
+  kf_ = kf;
+  frame_ = frame.id;
+}
+
+}  // namespace abslam
