@@ -3,8 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <set>
+#include <sstream>
 
 #include "slam/io/sequence.h"
 #include "slam/util/error.h"
@@ -125,10 +127,12 @@ void ReadExtractor(const KeyReader& keys, const cv::FileNode& root, Settings* se
   settings->min_th_fast = keys.Int("ORBextractor.minThFAST");
 }
 
-void ReadProjectKeys(const KeyReader& keys, const cv::FileNode& root, Settings* settings) {
+// Every top-level key but the ones read above, as a typed value for the registry's owner.
+void ReadProjectKeys(const cv::FileNode& root, Settings* settings) {
   for (const cv::FileNode& node : root) {
     const std::string name = node.name();
-    if (!StartsWith(name, "Flow.") && !StartsWith(name, "Tracking.")) continue;
+    if (name == "File.version" || StartsWith(name, "Camera") || StartsWith(name, "ORBextractor."))
+      continue;
     SettingsValue value;
     if (node.isInt()) {
       value.type = SettingsValue::Type::kInt;
@@ -141,7 +145,7 @@ void ReadProjectKeys(const KeyReader& keys, const cv::FileNode& root, Settings* 
       value.type = SettingsValue::Type::kString;
       value.string_value = static_cast<std::string>(node);
     } else {
-      keys.Fail(name, "expected a number or a string");
+      value.type = SettingsValue::Type::kOther;
     }
     settings->project_keys[name] = value;
   }
@@ -176,7 +180,7 @@ Settings ReadSettings(const fs::path& path, const cv::FileNode& root) {
     settings.rgb = *rgb == 1;
   }
   ReadExtractor(keys, root, &settings);
-  ReadProjectKeys(keys, root, &settings);
+  ReadProjectKeys(root, &settings);
   OrbExtractorOptions options;
   settings.ApplyTo(&options);
   try {
@@ -187,7 +191,87 @@ Settings ReadSettings(const fs::path& path, const cv::FileNode& root) {
   return settings;
 }
 
+std::string Number(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 }  // namespace
+
+std::string SettingInfo::Range() const {
+  if (type == Type::kBool) return "0 or 1";
+  const bool lo = min > kNoMin && min != std::numeric_limits<int>::min();
+  const bool hi = max < kNoMax && max != std::numeric_limits<int>::max();
+  if (lo && hi) {
+    return (min_open ? "(" : "[") + Number(min) + ", " + Number(max) + (max_open ? ")" : "]");
+  }
+  if (lo) return (min_open ? "> " : ">= ") + Number(min);
+  if (hi) return (max_open ? "< " : "<= ") + Number(max);
+  return "any";
+}
+
+std::string SettingInfo::Format(double value) const {
+  if (type == Type::kReal) {
+    std::ostringstream s;
+    s << value;
+    return s.str();
+  }
+  return Number(value);
+}
+
+double CheckedSettingValue(const SettingInfo& info, const SettingsValue& value) {
+  const std::string& key = info.key;
+  double v = 0.0;
+  switch (info.type) {
+    case SettingInfo::Type::kBool:
+    case SettingInfo::Type::kInt:
+      Require(value.type == SettingsValue::Type::kInt, key + ": expected an integer");
+      v = value.int_value;
+      break;
+    case SettingInfo::Type::kReal:
+      Require(value.type == SettingsValue::Type::kInt || value.type == SettingsValue::Type::kReal,
+              key + ": expected a number");
+      v = value.type == SettingsValue::Type::kInt ? value.int_value : value.real_value;
+      Require(std::isfinite(v), key + ": expected a finite number");
+      break;
+  }
+  const bool below = info.min_open ? !(v > info.min) : !(v >= info.min);
+  const bool above = info.max_open ? !(v < info.max) : !(v <= info.max);
+  if (below || above) {
+    const std::string range = info.Range();
+    const std::string in = range[0] == '[' || range[0] == '(' ? "in " : "";
+    const std::string what = info.type == SettingInfo::Type::kBool  ? "0 or 1"
+                             : info.type == SettingInfo::Type::kInt ? "an integer " + in + range
+                                                                    : "a number " + in + range;
+    throw InputError(key + ": expected " + what + ", got " + info.Format(v));
+  }
+  return v;
+}
+
+const std::vector<std::string>& IgnoredOrbSlam3Namespaces() {
+  static const std::vector<std::string> kNamespaces = {"Viewer", "IMU", "Stereo", "RGBD"};
+  return kNamespaces;
+}
+
+const std::vector<std::string>& IgnoredOrbSlam3Keys() {
+  static const std::vector<std::string> kKeys = {"System.LoadAtlasFromFile",
+                                                 "System.SaveAtlasToFile", "System.thFarPoints",
+                                                 "ThDepth", "DepthMapFactor"};
+  return kKeys;
+}
+
+bool IsIgnoredOrbSlam3Key(const std::string& key) {
+  for (const std::string& k : IgnoredOrbSlam3Keys()) {
+    if (key == k) return true;
+  }
+  const std::string ns = key.substr(0, key.find('.'));
+  for (const std::string& n : IgnoredOrbSlam3Namespaces()) {
+    if (ns == n && key.size() > ns.size()) return true;
+  }
+  return false;
+}
 
 void Settings::ApplyTo(OrbExtractorOptions* options) const {
   if (n_features) options->n_features = *n_features;

@@ -1,136 +1,12 @@
-// Sequence + settings file -> SystemOptions, with strict validation of the project's own keys.
-#include <functional>
-#include <map>
-#include <string>
+// Sequence + settings file -> SystemOptions, the project's keys set through the registry
+// (settings_keys.cc).
+#include <algorithm>
 
+#include "slam/system/settings_keys.h"
 #include "slam/system/system.h"
 #include "slam/util/error.h"
 
 namespace abslam {
-
-namespace {
-
-int AsInt(const std::string& key, const SettingsValue& v) {
-  Require(v.type == SettingsValue::Type::kInt, key + ": expected an integer");
-  return v.int_value;
-}
-
-double AsReal(const std::string& key, const SettingsValue& v) {
-  Require(v.type != SettingsValue::Type::kString, key + ": expected a number");
-  return v.type == SettingsValue::Type::kInt ? v.int_value : v.real_value;
-}
-
-bool AsBool(const std::string& key, const SettingsValue& v) {
-  const int i = AsInt(key, v);
-  Require(i == 0 || i == 1, key + ": expected 0 or 1, got " + std::to_string(i));
-  return i == 1;
-}
-
-using Setter = std::function<void(const std::string&, const SettingsValue&, SystemOptions*)>;
-
-const std::map<std::string, Setter>& ProjectKeys() {
-  static const std::map<std::string, Setter> keys = {
-      {"Flow.gaussian", [](auto& k, auto& v,
-                           SystemOptions* o) { o->tracking.flow.gaussian_enabled = AsBool(k, v); }},
-      {"Flow.gaussianKernel",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.gaussian_kernel = AsInt(k, v); }},
-      {"Flow.gaussianSigma",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.gaussian_sigma = AsReal(k, v); }},
-      {"Flow.window",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.window = AsInt(k, v); }},
-      {"Flow.levels",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.pyramid_levels = AsInt(k, v); }},
-      {"Flow.maxIterations",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.max_iterations = AsInt(k, v); }},
-      {"Flow.epsilon",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.epsilon = AsReal(k, v); }},
-      {"Flow.fbThreshold",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.fb_threshold_px = AsReal(k, v); }},
-      {"Flow.snapRadius",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.snap_radius_px = AsReal(k, v); }},
-      {"Flow.globalShift",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow.global_shift = AsBool(k, v); }},
-      {"Flow.shiftTolerance",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_path.shift_tolerance_px = AsReal(k, v);
-       }},
-      {"Flow.budget",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.initial = AsInt(k, v); }},
-      {"Flow.minBudget",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_budget.min_budget = AsInt(k, v);
-       }},
-      {"Flow.maxBudget",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_budget.max_budget = AsInt(k, v);
-       }},
-      {"Flow.shortageThreshold",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_budget.shortage_threshold = AsInt(k, v);
-       }},
-      {"Flow.comfortMargin",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_budget.comfort_margin = AsInt(k, v);
-       }},
-      {"Flow.calmFrames",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_budget.calm_frames = AsInt(k, v);
-       }},
-      {"Flow.adaptive",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_budget.adaptive = AsBool(k, v); }},
-      {"Flow.flowOnly",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_path.flow_only = AsBool(k, v); }},
-      {"Flow.localPoints",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_path.local_points = AsBool(k, v);
-       }},
-      {"Flow.recover",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.recovery.enabled = AsBool(k, v); }},
-      {"Flow.recoverSeconds",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.recovery.window_s = AsReal(k, v); }},
-      {"Flow.recoverInliers",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.recovery.min_inliers = AsInt(k, v); }},
-      {"Flow.onDemand",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_path.gate.on_demand = AsBool(k, v);
-       }},
-      {"Flow.gateRatio",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_path.gate.ratio = AsReal(k, v); }},
-      {"Flow.gateMin",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_path.gate.min = AsInt(k, v); }},
-      {"Flow.calmMin", [](auto& k, auto& v,
-                          SystemOptions* o) { o->tracking.flow_path.gate.calm_min = AsInt(k, v); }},
-      {"Flow.maxChain",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.flow_path.max_chain = AsInt(k, v); }},
-      {"Flow.rotationCheck",
-       [](auto& k, auto& v, SystemOptions* o) {
-         o->tracking.flow_path.rotation_check = AsBool(k, v);
-       }},
-      {"Flow.triangulate",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.seeds.enabled = AsBool(k, v); }},
-      {"Flow.seedBudget",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.seeds.budget = AsInt(k, v); }},
-      {"Flow.assistInit",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.init.flow_assist = AsBool(k, v); }},
-      {"Flow.initGeometry",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.init.flow_geometry = AsBool(k, v); }},
-      {"Tracking.modeledMappingTime",
-       [](auto& k, auto& v, SystemOptions* o) { o->modeled_mapping_s = AsReal(k, v); }},
-      {"Tracking.seed",
-       [](auto& k, auto& v, SystemOptions* o) {
-         const int s = AsInt(k, v);
-         Require(s >= 0, k + ": expected an integer >= 0");
-         o->tracking.seed = static_cast<uint64_t>(s);
-       }},
-      {"Tracking.lostTimeout",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.lost_timeout_s = AsReal(k, v); }},
-      {"Tracking.initFeatureFactor",
-       [](auto& k, auto& v, SystemOptions* o) { o->tracking.init_feature_factor = AsInt(k, v); }},
-  };
-  return keys;
-}
-
-}  // namespace
 
 void SystemOptions::Check() const {
   tracking.Check();
@@ -154,13 +30,7 @@ SystemOptions MakeSystemOptions(const Sequence& sequence, const Settings* settin
   o.tracking.flow_budget.max_budget = std::max(o.tracking.flow_budget.initial, n);
   o.tracking.flow_budget.min_budget =
       std::min(o.tracking.flow_budget.min_budget, o.tracking.flow_budget.initial);
-  if (settings) {
-    for (const auto& [key, value] : settings->project_keys) {
-      auto it = ProjectKeys().find(key);
-      Require(it != ProjectKeys().end(), key + ": unknown key");
-      it->second(key, value, &o);
-    }
-  }
+  if (settings) ApplyProjectKeys(*settings, &o);
   o.Check();
   return o;
 }

@@ -1,5 +1,6 @@
-// abslam run: monocular SLAM over a sequence folder (SPEC.md section 1): writes TRAJ.txt (TUM,
+// abslam run: monocular SLAM over a sequence folder (docs/formats.md): writes TRAJ.txt (TUM,
 // frames of the map with the most keyframes) and optionally STATS.csv, prints a summary.
+// --print-settings prints the resolved settings (docs/settings.md) instead of running.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "slam/io/sequence.h"
 #include "slam/io/settings.h"
 #include "slam/io/trajectory_io.h"
+#include "slam/system/settings_keys.h"
 #include "slam/system/system.h"
 #include "slam/util/error.h"
 #include "tools/abslam/command.h"
@@ -28,10 +30,29 @@ struct RunArgs {
   std::string settings;
   bool deterministic = false;
   bool quiet = false;
+  bool print_settings = false;
+  bool settings_doc = false;
 };
 
 int RunMain(const RunArgs& a) {
+  if (a.settings_doc) {
+    std::fputs(SettingsMarkdown().c_str(), stdout);
+    return 0;
+  }
+  Require(!a.seq_dir.empty(), "SEQ_DIR is required");
   if (a.quiet) spdlog::set_level(spdlog::level::warn);
+  if (a.print_settings) {
+    Sequence seq = OpenSequence(a.seq_dir);
+    std::optional<Settings> settings;
+    if (!a.settings.empty()) {
+      settings = LoadSettings(a.settings);
+      settings->ApplyTo(&seq);
+    }
+    const SystemOptions options =
+        MakeSystemOptions(seq, settings ? &*settings : nullptr, a.mode == "ab");
+    std::fputs(ResolvedSettingsText(options, settings ? &*settings : nullptr).c_str(), stdout);
+    return 0;
+  }
   // Outputs are checked before the run and written together afterwards: a run never leaves one
   // of them behind when the other cannot be written.
   CheckWritable(a.traj, "-o");
@@ -89,8 +110,8 @@ Command AddRun(CLI::App& parent) {
   auto args = std::make_shared<RunArgs>();
   Command cmd;
   cmd.app = parent.add_subcommand("run", "Run the monocular SLAM over a sequence folder");
-  cmd.app->add_option("SEQ_DIR", args->seq_dir, "sequence folder (own/EuRoC, TUM or KITTI layout)")
-      ->required();
+  cmd.app->add_option("SEQ_DIR", args->seq_dir,
+                      "sequence folder (own/EuRoC, TUM or KITTI layout); required");
   cmd.app->add_option("--mode", args->mode, "ab (optical flow + ORB, default) or orb (baseline)")
       ->check(CLI::IsMember({"ab", "orb"}));
   cmd.app->add_option("-o,--output", args->traj, "trajectory file (TUM), default TRAJ.txt");
@@ -99,6 +120,10 @@ Command AddRun(CLI::App& parent) {
   cmd.app->add_flag("--deterministic", args->deterministic,
                     "mapping in the tracking thread; byte-identical output");
   cmd.app->add_flag("--quiet", args->quiet, "only warnings and the summary");
+  cmd.app->add_flag("--print-settings", args->print_settings,
+                    "print the resolved settings (file values and defaults marked) and exit");
+  // Regenerates docs/settings.md: abslam run --settings-doc > docs/settings.md
+  cmd.app->add_flag("--settings-doc", args->settings_doc, "")->group("");
   cmd.run = [args] { return RunMain(*args); };
   return cmd;
 }

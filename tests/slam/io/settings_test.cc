@@ -85,7 +85,10 @@ TEST(Settings, Version1) {
   EXPECT_EQ(s.n_levels, 6);
   EXPECT_EQ(s.ini_th_fast, 22);
   EXPECT_EQ(s.min_th_fast, 8);
-  ASSERT_EQ(s.project_keys.size(), 3u);
+  // Every key outside the camera and ORBextractor.* keys, for the registry's owner to judge.
+  ASSERT_EQ(s.project_keys.size(), 5u);
+  EXPECT_EQ(s.project_keys.at("Viewer.KeyFrameSize").type, SettingsValue::Type::kReal);
+  EXPECT_EQ(s.project_keys.at("System.thFarPoints").real_value, 20.0);
   EXPECT_EQ(s.project_keys.at("Flow.budget").type, SettingsValue::Type::kInt);
   EXPECT_EQ(s.project_keys.at("Flow.budget").int_value, 500);
   EXPECT_EQ(s.project_keys.at("Flow.mode").type, SettingsValue::Type::kString);
@@ -115,6 +118,75 @@ TEST(Settings, LegacyKeys) {
   EXPECT_EQ(s.fps, 30.0);
   EXPECT_EQ(s.n_features, 1000);
   EXPECT_TRUE(s.project_keys.empty());
+}
+
+TEST(SettingsRegistry, ChecksTypeAndRangeNamingTheKey) {
+  struct Options {
+    int n = 3;
+    double x = 0.5;
+    bool on = true;
+  };
+  SettingsRegistry<Options> keys;
+  keys.Int("A.n", &Options::n, 1, 10, "n")
+      .Real("A.x", &Options::x, 0.0, 1.0, "x", "(")
+      .Bool("A.on", &Options::on, "on");
+  EXPECT_EQ(keys.Namespaces(), std::set<std::string>{"A"});
+  Options o;
+  SettingsValue v;
+  v.type = SettingsValue::Type::kInt;
+  v.int_value = 7;
+  keys.Set(*keys.Find("A.n"), v, &o);
+  EXPECT_EQ(o.n, 7);
+  v.int_value = 11;
+  try {
+    keys.Set(*keys.Find("A.n"), v, &o);
+    FAIL() << "11 is out of [1, 10]";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "A.n: expected an integer in [1, 10], got 11");
+  }
+  v.int_value = 0;  // an integer is a valid real, but 0 is outside (0, 1]
+  EXPECT_THROW(keys.Set(*keys.Find("A.x"), v, &o), InputError);
+  v.int_value = 1;
+  keys.Set(*keys.Find("A.x"), v, &o);
+  EXPECT_EQ(o.x, 1.0);
+  v.int_value = 0;
+  keys.Set(*keys.Find("A.on"), v, &o);
+  EXPECT_FALSE(o.on);
+  v.int_value = 2;
+  EXPECT_THROW(keys.Set(*keys.Find("A.on"), v, &o), InputError);
+  v.type = SettingsValue::Type::kReal;
+  v.real_value = 2.5;
+  EXPECT_THROW(keys.Set(*keys.Find("A.n"), v, &o), InputError);  // not an integer
+  EXPECT_EQ(keys.Find("A.y"), nullptr);
+  EXPECT_EQ(keys.Find("A.x")->info.Range(), "(0, 1]");
+}
+
+TEST(SettingsRegistry, NestReachesTheMemberStruct) {
+  struct Inner {
+    int k = 1;
+  };
+  struct Outer {
+    Inner inner;
+  };
+  SettingsRegistry<Inner> inner;
+  inner.Int("B.k", &Inner::k, 0, 5, "k");
+  SettingsRegistry<Outer> outer;
+  outer.Nest(&Outer::inner, inner);
+  Outer o;
+  SettingsValue v;
+  v.int_value = 4;
+  outer.Set(*outer.Find("B.k"), v, &o);
+  EXPECT_EQ(o.inner.k, 4);
+  EXPECT_EQ(outer.Find("B.k")->get(o), 4.0);
+}
+
+TEST(Settings, OrbSlam3KeysWeDoNotUseAreIgnoredByName) {
+  EXPECT_TRUE(IsIgnoredOrbSlam3Key("Viewer.KeyFrameSize"));
+  EXPECT_TRUE(IsIgnoredOrbSlam3Key("IMU.NoiseGyro"));
+  EXPECT_TRUE(IsIgnoredOrbSlam3Key("System.SaveAtlasToFile"));
+  EXPECT_FALSE(IsIgnoredOrbSlam3Key("System.nope"));
+  EXPECT_FALSE(IsIgnoredOrbSlam3Key("Viewer"));
+  EXPECT_FALSE(IsIgnoredOrbSlam3Key("Mapping.baIterations"));
 }
 
 TEST(Settings, LegacyRequiresDistortion) {

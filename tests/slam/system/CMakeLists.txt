@@ -6,3 +6,5 @@ abslam_test(NAME test_slam_faults SOURCES fault_test.cc DEPS slam_system opencv_
 abslam_test(NAME test_slam_shaken_kitti SOURCES shaken_kitti_test.cc DEPS slam_system slam_eval sim_shake LABELS scenario)
 # The sha256 of TRAJ.txt / STATS.csv of a 4 s generated run and a KITTI slice, both modes.
 abslam_test(NAME test_slam_pinned_bytes SOURCES pinned_bytes_test.cc DEPS slam_system sim_writer LABELS scenario)
+# The settings registry: strict namespaces, ranges, docs/settings.md up to date.
+abslam_test(NAME test_slam_settings_keys SOURCES settings_keys_test.cc DEPS slam_system LABELS unit)
