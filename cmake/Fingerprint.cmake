@@ -1,10 +1,10 @@
 # cmake -DROOT=<source dir> -DOUT=<header> -P Fingerprint.cmake
 # Writes OUT with ABSLAM_GENERATOR_FINGERPRINT: a hash over the sources that decide what
-# `generate` and `shake` write (sim/, scenes/, their two subcommands). The suite folds it into
-# its sequence cache keys, so a changed renderer or scene never reuses stale cached sequences.
+# `generate` and `shake` write: sim/ and scenes/ (the two subcommands are thin shells over
+# sim/generate and sim/shake). The suite folds it into its sequence cache keys, so a changed
+# renderer or scene never reuses stale cached sequences.
 # OUT is rewritten only when the value changes (no needless rebuilds).
 file(GLOB_RECURSE files RELATIVE "${ROOT}" "${ROOT}/sim/*" "${ROOT}/scenes/*")
-list(APPEND files tools/abslam/cmd_generate.cc tools/abslam/cmd_shake.cc)
 list(SORT files)
 set(listing "")
 foreach(f IN LISTS files)

@@ -1,3 +1,3 @@
-foreach(m scenario road physics render sensors writer)
+foreach(m scenario road physics render sensors writer generate)
   add_subdirectory(${m})
 endforeach()

@@ -1,4 +1,4 @@
-// The sequence folder of SPEC.md section 3, written atomically: everything goes into a hidden
+// The sequence folder of docs/formats.md, written atomically: everything goes into a hidden
 // temporary sibling folder that is renamed onto the output only when complete. Images are PNG
 // encoded (and hashed) on a background thread fed through a bounded queue. Timestamps are int64
 // ns from the start of recording; image files are named by the 19-digit zero-padded timestamp.
@@ -16,31 +16,11 @@
 #include <thread>
 #include <vector>
 
-#include "sim/sensors/sensors.h"
+#include "sim/writer/frame_sink.h"
 #include "slam/geometry/camera.h"
 #include "slam/geometry/rigid3.h"
 
 namespace abslam::sim {
-
-struct SequenceMeta {
-  PinholeCamera camera;
-  int fps = 30;
-  bool rgb_images = false;           // false: 8-bit grey PNGs (Camera.RGB is 0 either way: BGR)
-  Rigid3d body_from_cam;             // nominal mount, T_BS of cam0
-  std::vector<CameraSample> frames;  // ground truth per written image, same order
-  std::vector<ImuSample> imu;
-  std::vector<BodyGroundTruth> body_gt;
-  int imu_rate_hz = 200;
-  ImuNoiseOptions imu_noise;
-  std::string scenario_yaml;  // resolved scenario
-  std::string scenario_name;
-  uint64_t seed = 0;
-  std::string generator = "abslam generate 0.1.0";
-  int physics_hz = 600;
-  double path_length_m = 0.0;
-  double simulated_s = 0.0;
-  bool has_depth = false;
-};
 
 struct WriterOptions {
   bool force = false;          // replace an existing output folder
@@ -53,23 +33,23 @@ struct WriterOptions {
   void Check() const;
 };
 
-class SequenceWriter {
+class SequenceWriter : public FrameSink {
  public:
   // Refuses (InputError) an existing output unless options.force, or a folder that cannot be
   // created. Nothing is left behind on failure.
   SequenceWriter(const std::filesystem::path& out_dir, const WriterOptions& options);
-  ~SequenceWriter();  // aborts (removes the temporary folder) unless Finish() succeeded
+  ~SequenceWriter() override;  // aborts (removes the temporary folder) unless Finish() succeeded
   SequenceWriter(const SequenceWriter&) = delete;
   SequenceWriter& operator=(const SequenceWriter&) = delete;
 
   // Queues an 8-bit image for mav0/cam0/data/<ns>.png; blocks while the queue is full.
-  void AddImage(int64_t timestamp_ns, const cv::Mat& image);
+  void AddImage(int64_t timestamp_ns, const cv::Mat& image) override;
   // Queues metric depth (CV_32F metres) as 16-bit PNG in millimetres under mav0/depth0/data/.
-  void AddDepth(int64_t timestamp_ns, const cv::Mat& depth_m);
+  void AddDepth(int64_t timestamp_ns, const cv::Mat& depth_m) override;
   // Writes every text file and manifest.json, then renames the folder into place.
-  void Finish(const SequenceMeta& meta);
+  void Finish(const SequenceMeta& meta) override;
   // Stops the encoder and removes the temporary folder. Safe to call more than once.
-  void Abort() noexcept;
+  void Abort() noexcept override;
 
   const std::filesystem::path& out_dir() const { return out_dir_; }
   const std::filesystem::path& temp_dir() const { return temp_dir_; }
