@@ -1,3 +1,4 @@
-foreach(m scenario road physics render sensors writer generate)
+# One library per folder, lower modules first (the layering: tools/check-includes.sh).
+foreach(m geometry scenario road physics render sensors writer generate shake)
   add_subdirectory(${m})
 endforeach()

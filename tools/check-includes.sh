@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Enforces DESIGN.md's layering on #include lines: a module includes only itself and the
+# Enforces the layering of docs/architecture.md on #include lines: a module includes only itself and the
 # modules listed as allowed for it. slam/ never includes sim/ or tools/. Exit 1 on a violation.
 set -euo pipefail
 cd "${1:-$(dirname "$0")/..}"
@@ -18,11 +18,13 @@ declare -A ALLOWED=(
   [slam/eval]="slam/io slam/geometry slam/util"
   [slam/system]="slam/tracking slam/mapping slam/match slam/optimize slam/solve slam/map slam/feature slam/io slam/geometry slam/util"
   [sim/scenario]="slam/geometry slam/util"
-  [sim/road]="sim/scenario sim/render slam/geometry slam/util"
+  [sim/geometry]=""
+  [sim/road]="sim/geometry sim/scenario slam/geometry slam/util"
   [sim/physics]="sim/road sim/scenario slam/geometry slam/util"
-  [sim/render]="slam/geometry slam/util"
+  [sim/render]="sim/geometry slam/geometry slam/util"
   [sim/sensors]="sim/physics sim/road sim/scenario slam/geometry slam/util"
-  [sim/writer]="sim/sensors sim/scenario sim/render slam/io slam/geometry slam/util"
+  [sim/writer]="sim/sensors sim/scenario slam/io slam/geometry slam/util"
+  [sim/generate]="sim/writer sim/render sim/sensors sim/physics sim/road sim/geometry sim/scenario slam/geometry slam/util"
   [sim/shake]="slam/io slam/feature slam/geometry slam/util"
 )
 

@@ -9,6 +9,11 @@
 
 namespace abslam::sim {
 
+using gl::ColorTarget;
+using gl::Program;
+using render_detail::kAeDownsample;
+using render_detail::ToFloat;
+
 Eigen::Matrix4d ProjectionFromPinhole(const PinholeCamera& camera, double near_m, double far_m) {
   const double w = camera.width, h = camera.height;
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();

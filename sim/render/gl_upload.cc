@@ -10,6 +10,9 @@
 
 namespace abslam::sim {
 
+using render_detail::Batch;
+using render_detail::kCellM;
+
 std::shared_ptr<const PreparedScene> GlRenderer::Prepare(const SceneGeometry& scene, bool grey) {
   auto prepared = std::make_shared<PreparedScene>();
   PreparedScene& d = *prepared;

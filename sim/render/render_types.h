@@ -1,5 +1,6 @@
-// Plain data exchanged between scene building (sim/render/scene_*), the road (sim/road)
-// and the OpenGL renderer (sim/render/gl_renderer). World frame: z up, metres.
+// Plain data exchanged between scene building (sim/render/scene_*) and the OpenGL renderer
+// (sim/render/gl_renderer); meshes themselves are sim/geometry/mesh.h. World frame: z up,
+// metres.
 // Colours: texture texels are sRGB-encoded bytes; every float colour here is linear RGB.
 #pragma once
 
@@ -7,6 +8,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "sim/geometry/mesh.h"
 
 namespace abslam::sim {
 
@@ -27,19 +30,6 @@ struct Material {
   bool double_sided = true;   // lit from both sides (thin walls, signs, leaves)
   bool alpha_test = false;    // texels with alpha < 0.5 are holes (leaves, fences)
   int draw_order = 0;  // lower first; large, often hidden surfaces (ground) last for early depth
-};
-
-struct Mesh {
-  std::vector<Eigen::Vector3f> positions;  // world frame
-  std::vector<Eigen::Vector3f> normals;    // unit, per vertex
-  std::vector<Eigen::Vector2f> uvs;        // texture coordinates (repeat wrap)
-  std::vector<uint32_t> indices;           // triangles, counter-clockwise seen from outside
-  int material = 0;                        // index into SceneGeometry::materials
-  // Level of detail: the meshes of one group (>= 0) are alternatives of one piece of surface;
-  // each frame draws only those of the level its distance selects (SceneGeometry::lod_distance_m).
-  int lod_group = -1;  // -1: always drawn
-  int lod_level = 0;   // first level it is drawn at
-  int lod_count = 1;   // drawn at levels lod_level .. lod_level + lod_count - 1
 };
 
 struct SceneGeometry {

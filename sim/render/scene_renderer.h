@@ -12,32 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "sim/geometry/road_geometry.h"
 #include "sim/render/gl_renderer.h"
 #include "sim/render/render_types.h"
 #include "slam/geometry/camera.h"
 #include "slam/geometry/rigid3.h"
 
 namespace abslam::sim {
-
-// A sample of the road centreline, for placing objects beside the road.
-struct CenterlineSample {
-  double s_m = 0.0;          // distance along the route
-  Eigen::Vector3d position;  // on the road surface, world
-  Eigen::Vector3d tangent;   // unit, horizontal, direction of travel
-};
-
-// Road geometry handed over by sim/road. Material slots the road mesh uses:
-//   kRoadSurface: carriageway, uv.x in [0,1] from the left edge to the right edge, uv.y = s in
-//   metres; kShoulder: kerbs and shoulders, uv in metres; kGround: surrounding terrain, uv in
-//   metres.
-enum RoadMaterial : int { kRoadSurface = 0, kShoulder = 1, kGround = 2, kNumRoadMaterials = 3 };
-
-struct RoadGeometry {
-  std::vector<Mesh> meshes;                  // Mesh::material is one of RoadMaterial
-  std::vector<CenterlineSample> centerline;  // spacing <= 1 m
-  double road_width_m = 7.0;
-  int lanes = 2;
-};
 
 struct RendererOptions {
   PinholeCamera camera;               // exactly the pinhole written to calib.yaml

@@ -2,6 +2,7 @@
 // lambda/6 where there is roughness, 0.5 m elsewhere; columns follow the roughness wavelength.
 #include "sim/road/road.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <random>

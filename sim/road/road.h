@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/render/scene_renderer.h"
+#include "sim/geometry/road_geometry.h"
 #include "sim/road/road_path.h"
 #include "sim/scenario/scenario.h"
 

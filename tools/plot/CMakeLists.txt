@@ -1,5 +1,5 @@
 # abslam_plot: small cairo plotting library (plot.h). abslam_eval_plot: the trajectory figure
-# of `abslam eval --plot`, reusable by suite reports. Added from tools/abslam/eval.cmake.
+# of `abslam eval --plot`, reusable by suite reports.
 add_library(abslam_plot STATIC plot.cc)
 target_include_directories(abslam_plot PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(abslam_plot PRIVATE ${ABSLAM_WARNINGS})

@@ -2,6 +2,7 @@
 // at the waypoints, the world frame convention, roughness statistics and determinism.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "sim/road/road.h"
