@@ -1,6 +1,6 @@
 # abslam_module(NAME <target> [SOURCES ...] [DEPS ...])
 # One static library per module folder. A module links only what it may include
-# (DESIGN.md section 1); tools/check-includes.sh checks the #include lines too.
+# (docs/architecture.md); tools/check-includes.sh checks the #include lines too.
 function(abslam_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS" ${ARGN})
   if(M_SOURCES)

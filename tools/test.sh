@@ -14,31 +14,10 @@ load_start=$(cut -d' ' -f1-3 /proc/loadavg)
 bash tools/install-deps.sh || { echo "test: installing the dependencies failed" >&2; exit 2; }
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${ABSLAM_CI_JOBS:-$(nproc)}
-# CPU seconds (user + system) used so far by the finished children of this shell: a step's CPU
-# time does not depend on what else the machine runs, its wall time does.
-# Sets CPU_NOW (`times` must run in this shell, not in a $(...) subshell).
-cpu_now() {
-  local f
-  f=$(mktemp)
-  times >"$f"
-  CPU_NOW=$(tail -1 "$f" | awk '{ s = 0; for (i = 1; i <= 2; i++) { split($i, a, "m"); sub("s", "", a[2]); s += a[1] * 60 + a[2] } printf "%d", s }')
-  rm -f "$f"
-}
-declare -a names walls cpus results
-failed=0
+source tools/ci/steps.sh
 step() {
-  local name=$1 t0=$SECONDS c0 rc=0
-  cpu_now
-  c0=$CPU_NOW
-  shift
-  echo "=== test: $name"
-  "$@" || rc=$?
-  names+=("$name")
-  walls+=($((SECONDS - t0)))
-  cpu_now
-  cpus+=($((CPU_NOW - c0)))
-  if [[ $rc -eq 0 ]]; then results+=("ok"); else results+=("FAILED ($rc)"); failed=1; fi
-  return $rc
+  echo "=== test: $1"
+  timed_step "$@"
 }
 configure_and_build() {
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${ABSLAM_CMAKE_ARGS:-} >/dev/null &&
@@ -54,8 +33,5 @@ if [[ "${ABSLAM_CHECKS:-}" != "none" ]]; then
   step checks bash tools/ci/checks.sh
 fi
 echo "=== test: summary ($(nproc) cores; load average at start $load_start, at end $(cut -d' ' -f1-3 /proc/loadavg))"
-printf '  %-8s %7s %9s  %s\n' step wall cpu result
-for i in "${!names[@]}"; do printf '  %-8s %5d s %7d s  %s\n' "${names[$i]}" "${walls[$i]}" "${cpus[$i]}" "${results[$i]}"; done
-cpu_now
-printf '  %-8s %5d s %7d s\n' total $((SECONDS - t_all)) "$CPU_NOW"
-exit $failed
+print_steps "$t_all"
+exit $steps_failed

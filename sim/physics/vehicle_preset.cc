@@ -1,5 +1,5 @@
-// Preset numbers: car after reference/sim.md 1.2 and 6 (1300 kg, 2.7 m wheelbase, 1.3 Hz heave,
-// zeta 0.3, force limit far above a 10 cm bump's load); robot: 30 kg, 10 cm wheels, stiff.
+// Preset numbers (docs/simulator.md, physics): car of 1300 kg, 2.7 m wheelbase, 1.3 Hz heave,
+// zeta 0.3, force limit far above a 10 cm bump's load; robot: 30 kg, 10 cm wheels, stiff.
 #include "sim/physics/vehicle_preset.h"
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // Vehicle presets for the Bullet raycast vehicle. Suspension stiffness and damping are Bullet's
-// per-unit-chassis-mass values (reference/sim.md 1.2): heave omega^2 = N k, zeta = N c / (2 sqrt(N
-// k)). Lengths in metres in the body frame (x forward, y left, z up, origin at the centre of mass).
+// per-unit-chassis-mass values (docs/simulator.md, physics): heave omega^2 = N k,
+// zeta = N c / (2 sqrt(N k)). Lengths in metres in the body frame (x forward, y left, z up, origin
+// at the centre of mass).
 #pragma once
 
 #include <string>

@@ -15,6 +15,8 @@ abslam_module(NAME sim_render
     render_lane.cc
     render_process.cc
     road_lod.cc
+    road_scene.cc
+    scene_description.cc
     scene_loader.cc
     scene_renderer.cc
     sensor_encode.cc

@@ -22,8 +22,8 @@ struct WeldSlot {
 };
 
 // Open addressing with linear probing over a power-of-two table of at least 2 x `entries`
-// slots (so never full): the node-based std::unordered_map spent ~50 ms of the scene set-up here
-// (60k triangles), on the critical path before the first frame.
+// slots (so never full): a node-based std::unordered_map costs a noticeable part of the scene
+// set-up here, which is on the critical path before the first frame.
 size_t TableSize(size_t entries) {
   size_t size = 16;
   while (size < 2 * entries) size *= 2;

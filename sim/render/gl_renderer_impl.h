@@ -116,7 +116,7 @@ struct GlRenderer::Impl {
 
   // Visible batches in draw order: by material rank (ground last, for early depth
   // rejection), culled ones first, then in index-buffer order so that neighbouring cells merge
-  // into one range. (Ordering near to far across materials measured no faster on llvmpipe.)
+  // into one range. (llvmpipe gains nothing from ordering near to far across materials.)
   void VisibleBatches(const Eigen::Matrix4f& clip_from_world, const Eigen::Vector3f& cam_pos,
                       std::vector<render_detail::DrawItem>* items);
 

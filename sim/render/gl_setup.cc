@@ -113,9 +113,8 @@ namespace {
 // Grey texels: sqrt of linear luminance in 8 bits, and the alpha when any texel is see-through.
 // The mipmaps are computed on those one or two channels, then every level is stored as RGBA8
 // (value, alpha or value, value, 255): llvmpipe samples 4 x 8-bit texels with fewer
-// instructions than R8 or RG8 ones (93 against 99 M instructions per 640x480 town frame; the
-// sampled values, and so the images, are the same), for 4x the texture memory (~15 MB for the
-// town, per renderer).
+// instructions than R8 or RG8 ones (the sampled values, and so the images, are the same), for
+// 4x the texture memory per renderer (figures: docs/simulator.md).
 PreparedTexture PrepareGrey(const Texture& t) {
   static const std::array<float, 256> lut = [] {
     std::array<float, 256> v{};

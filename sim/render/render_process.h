@@ -3,8 +3,8 @@
 // split over the same rasteriser threads, each frame's tiles go to both cores, and the lanes,
 // rasteriser threads, simulation and encoder (six threads) contend for two cores. A forked
 // worker has its own OSMesa and renders each frame on one thread (LP_NUM_THREADS=0) from vertex
-// work to read-back, so a frame's data stays in one core's caches. On the 2-core machine, two
-// workers generated 184-190 frames/s where two lanes gave 122-147 in the same minutes.
+// work to read-back, so a frame's data stays in one core's caches. On two cores that gives more
+// frames per second than the lanes (figures: docs/simulator.md).
 //
 // Frames go round the workers in submission order and come back from each in order; the
 // images are the same bytes as the lanes' (tests/sim/render/render_process_test.cc). Linear

@@ -1,9 +1,11 @@
+// Scene folders: the assets named by scene.yaml (scene_description.h) loaded with assimp, their
+// textures, materials merged, and the seeded placement of rows of assets and street lamps along
+// the road centreline.
 #include "sim/render/scene_loader.h"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <spdlog/spdlog.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
@@ -14,6 +16,7 @@
 #include <random>
 #include <set>
 
+#include "sim/render/scene_description.h"
 #include "slam/util/error.h"
 
 namespace abslam::sim {
@@ -25,141 +28,6 @@ struct Asset {
   SceneGeometry geometry;
   float half_length_m = 0.f;  // extent along x, for spacing
 };
-
-struct Row {
-  std::vector<std::string> assets;
-  std::string side = "both";  // left | right | both
-  double offset_m = 3.0;      // from the road edge to the asset origin
-  double offset_jitter_m = 0.0;
-  double spacing_m = 10.0;
-  double jitter_m = 0.0;
-  double probability = 1.0;
-  double yaw_jitter_deg = 0.0;
-  double start_m = 0.0;
-  bool face_road = true;  // false: back to the road (e.g. benches facing a lawn)
-};
-
-struct Lamps {
-  bool enabled = false;
-  std::string asset;
-  double spacing_m = 30.0;
-  double offset_m = 1.0;
-  double height_m = 6.0;
-  double head_out_m = 1.2;  // lamp head overhang towards the road
-  Eigen::Vector3f color{60.f, 52.f, 38.f};
-  double range_m = 28.0;
-};
-
-constexpr int kMaxLodLevels = 16;
-
-struct Description {
-  // Mesh files per asset: one, or one per level of detail (SceneGeometry::lod_distance_m);
-  // the last serves every further level.
-  std::map<std::string, std::vector<std::string>> assets;
-  std::vector<Row> rows;
-  Lamps lamps;
-};
-
-void CheckKeys(const YAML::Node& node, const std::set<std::string>& allowed,
-               const std::string& where, const fs::path& file) {
-  Require(node.IsMap(), file.string() + ": '" + where + "' must be a map");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    Require(allowed.count(key) > 0, file.string() + ": unknown key '" + where + "." + key + "'");
-  }
-}
-
-template <typename T>
-T Get(const YAML::Node& node, const char* key, T fallback, const std::string& where,
-      const fs::path& file) {
-  if (!node[key]) return fallback;
-  try {
-    return node[key].as<T>();
-  } catch (const YAML::Exception&) {
-    throw InputError(file.string() + ": wrong type for '" + where + "." + key + "'");
-  }
-}
-
-Description ParseDescription(const fs::path& file) {
-  Require(fs::is_regular_file(file), "scene description not found: '" + file.string() + "'");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw InputError(file.string() + ": " + e.what());
-  }
-  CheckKeys(root, {"name", "assets", "rows", "lamps"}, "scene", file);
-  Description d;
-  if (root["assets"]) {
-    Require(root["assets"].IsMap(), file.string() + ": 'assets' must map names to files");
-    for (const auto& kv : root["assets"]) {
-      const std::string name = kv.first.as<std::string>();
-      try {
-        d.assets[name] = kv.second.IsSequence()
-                             ? kv.second.as<std::vector<std::string>>()
-                             : std::vector<std::string>{kv.second.as<std::string>()};
-      } catch (const YAML::Exception&) {
-        throw InputError(file.string() + ": 'assets." + name +
-                         "' must be a mesh file or a list of them (levels of detail)");
-      }
-      Require(!d.assets[name].empty() && d.assets[name].size() <= 3,
-              file.string() + ": 'assets." + name + "' expected 1 to 3 mesh files");
-    }
-  }
-  if (root["rows"]) {
-    Require(root["rows"].IsSequence(), file.string() + ": 'rows' must be a list");
-    int i = 0;
-    for (const YAML::Node& n : root["rows"]) {
-      const std::string where = "rows[" + std::to_string(i++) + "]";
-      CheckKeys(n,
-                {"assets", "side", "offset_m", "offset_jitter_m", "spacing_m", "jitter_m",
-                 "probability", "yaw_jitter_deg", "start_m", "face_road"},
-                where, file);
-      Row r;
-      r.assets = Get<std::vector<std::string>>(n, "assets", {}, where, file);
-      r.side = Get<std::string>(n, "side", r.side, where, file);
-      r.offset_m = Get<double>(n, "offset_m", r.offset_m, where, file);
-      r.offset_jitter_m = Get<double>(n, "offset_jitter_m", r.offset_jitter_m, where, file);
-      r.spacing_m = Get<double>(n, "spacing_m", r.spacing_m, where, file);
-      r.jitter_m = Get<double>(n, "jitter_m", r.jitter_m, where, file);
-      r.probability = Get<double>(n, "probability", r.probability, where, file);
-      r.yaw_jitter_deg = Get<double>(n, "yaw_jitter_deg", r.yaw_jitter_deg, where, file);
-      r.start_m = Get<double>(n, "start_m", r.start_m, where, file);
-      r.face_road = Get<bool>(n, "face_road", r.face_road, where, file);
-      Require(!r.assets.empty(), file.string() + ": '" + where + ".assets' is empty");
-      for (const std::string& a : r.assets) {
-        Require(d.assets.count(a) > 0,
-                file.string() + ": '" + where + ".assets' names unknown asset '" + a + "'");
-      }
-      Require(r.side == "left" || r.side == "right" || r.side == "both",
-              file.string() + ": '" + where + ".side' expected left | right | both");
-      Require(r.spacing_m >= 0.5, file.string() + ": '" + where + ".spacing_m' expected >= 0.5");
-      d.rows.push_back(r);
-    }
-  }
-  if (root["lamps"]) {
-    const YAML::Node n = root["lamps"];
-    CheckKeys(n, {"asset", "spacing_m", "offset_m", "height_m", "head_out_m", "color", "range_m"},
-              "lamps", file);
-    Lamps& l = d.lamps;
-    l.enabled = true;
-    l.asset = Get<std::string>(n, "asset", "", "lamps", file);
-    l.spacing_m = Get<double>(n, "spacing_m", l.spacing_m, "lamps", file);
-    l.offset_m = Get<double>(n, "offset_m", l.offset_m, "lamps", file);
-    l.height_m = Get<double>(n, "height_m", l.height_m, "lamps", file);
-    l.head_out_m = Get<double>(n, "head_out_m", l.head_out_m, "lamps", file);
-    l.range_m = Get<double>(n, "range_m", l.range_m, "lamps", file);
-    const auto c = Get<std::vector<float>>(n, "color", {}, "lamps", file);
-    if (!c.empty()) {
-      Require(c.size() == 3, file.string() + ": 'lamps.color' expected [r, g, b]");
-      l.color = {c[0], c[1], c[2]};
-    }
-    Require(l.spacing_m >= 2, file.string() + ": 'lamps.spacing_m' expected >= 2");
-    Require(l.asset.empty() || d.assets.count(l.asset) > 0,
-            file.string() + ": 'lamps.asset' names unknown asset '" + l.asset + "'");
-  }
-  return d;
-}
 
 Texture LoadTexture(const fs::path& path, const fs::path& referenced_by) {
   Require(fs::is_regular_file(path),
@@ -427,7 +295,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir,
                               const std::function<const RoadGeometry&()>& get_road,
                               const Appearance& appearance, uint64_t seed) {
   Require(fs::is_directory(scene_dir), "scene folder not found: '" + scene_dir.string() + "'");
-  const Description desc = ParseDescription(scene_dir / "scene.yaml");
+  const SceneDescription desc = ParseSceneDescription(scene_dir / "scene.yaml");
   // Every mesh file (a level repeated in the next is loaded once), read by two threads: the
   // asset files alternate between them (assimp importers are per thread).
   std::vector<std::string> to_load;
@@ -488,7 +356,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir,
   std::map<const Asset*, std::vector<int>> material_base;
   const double length = road.centerline.back().s_m;
   const double half_width = road.road_width_m / 2;
-  for (const Row& row : desc.rows) {
+  for (const SceneRow& row : desc.rows) {
     for (int side_i = 0; side_i < 2; ++side_i) {
       const double side = side_i == 0 ? 1.0 : -1.0;  // +1 = left of the direction of travel
       if ((row.side == "left" && side < 0) || (row.side == "right" && side > 0)) continue;
@@ -516,7 +384,7 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir,
     }
   }
   if (desc.lamps.enabled) {
-    const Lamps& l = desc.lamps;
+    const SceneLamps& l = desc.lamps;
     int k = 0;
     for (double s = l.spacing_m / 2; s < length; s += l.spacing_m, ++k) {
       const double side = (k % 2 == 0) ? 1.0 : -1.0;

@@ -39,15 +39,15 @@ struct RendererOptions {
   double max_subframe_step_px = 1.5;
   // Exposure blur method: "render" draws every sub-frame (exact, occlusions included);
   // "reproject" draws the middle sub-frame once and traces the others back into it through
-  // its depth (exact camera motion, approximate only at depth edges; about 4x faster, within
-  // ~1 grey level of "render" on average: tests/sim/render/appearance_test.cc).
+  // its depth (exact camera motion, approximate only at depth edges; several times faster, and
+  // close to "render" on average: tests/sim/render/appearance_test.cc, docs/simulator.md).
   std::string blur = "reproject";
   // Frames will come through SubmitExposure: the second render lane is set up at once, beside
   // the first and while the scene is built, instead of on the first submitted frame.
   bool pipelined = false;
   // Pipelined grey frames are rendered by this many forked worker processes
-  // (render_process.h) instead of the render lanes: about 1.3-1.5x the frames per second on 2
-  // cores, same bytes. 0 = lanes. Falls back to the lanes when this process has made an OSMesa
+  // (render_process.h) instead of the render lanes: more frames per second on two cores, same
+  // bytes. 0 = lanes. Falls back to the lanes when this process has made an OSMesa
   // context before (a fork would not have its rasteriser) or cannot fork.
   int render_processes = 0;
   void Check() const;

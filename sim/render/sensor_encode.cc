@@ -1,7 +1,7 @@
 // CPU twin of SensorOut in gl_shaders.h (grey). Eight pixels at a time with AVX2 (chosen at run
 // time), four with SSE2 (x86-64 baseline, so no -march flags); a scalar loop elsewhere gives the
-// same values. The noise is read from the table in place. (An AVX-512 path measured no faster:
-// the four square roots per pixel bound it, and they cost the same per lane.)
+// same values. The noise is read from the table in place. (No AVX-512 path: the four square roots
+// per pixel bound it, and they cost the same per lane.)
 #include "sim/render/sensor_encode.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Scenario file (SPEC.md section 2): the schema as plain structs with the SPEC defaults, a
+// Scenario file (docs/formats.md): the schema as plain structs with the documented defaults, a
 // strict YAML parser (unknown key, wrong type, out of range -> InputError naming the key path
 // and what was expected) and the resolved form written back as YAML. Units: metres, seconds,
 // degrees where the key says _deg; route waypoints are ground-plane (x, y) in metres.

@@ -1,4 +1,4 @@
-# The sequence folder of SPEC.md section 3, written atomically, PNGs encoded on a thread.
+# The sequence folder of docs/formats.md, written atomically, PNGs encoded on a thread.
 find_package(ZLIB REQUIRED)  # adler32 and crc32 of the own PNG encoder (png_encoder.cc)
 abslam_module(NAME sim_writer
   SOURCES sha256.cc png_encoder.cc sequence_writer.cc

@@ -1,4 +1,4 @@
-// Sequence folder writer. Text formats: SPEC.md section 3 and reference/sim.md section 4.
+// Sequence folder writer. Text formats: docs/formats.md; the writer: docs/simulator.md.
 #include "sim/writer/sequence_writer.h"
 
 #include <spdlog/spdlog.h>

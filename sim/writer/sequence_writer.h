@@ -25,8 +25,8 @@ namespace abslam::sim {
 struct WriterOptions {
   bool force = false;          // replace an existing output folder
   size_t queue_capacity = 12;  // images waiting for the encoder
-  // true: the own encoder (png_encoder.h: Paeth filter, Huffman-only deflate; ~4x faster
-  // than libpng at the same size); false: OpenCV/libpng at png_compression.
+  // true: the own encoder (png_encoder.h: Paeth filter, Huffman-only deflate; much faster
+  // than libpng at about the same size); false: OpenCV/libpng at png_compression.
   bool fast_png = true;
   int png_compression = 1;  // zlib level for fast_png = false, 1 = fastest
   int encoder_threads = 1;

@@ -1,5 +1,5 @@
 // Straightforward SHA-256 compression function over 64-byte blocks; whole buffers go through
-// OpenSSL's EVP (SHA-NI accelerated, ~4x faster) when the build has it.
+// OpenSSL's EVP (SHA-NI accelerated) when the build has it.
 #include "sim/writer/sha256.h"
 
 #include <cstring>

@@ -1,5 +1,5 @@
 // abslam shake: an exactly shaken copy of a recorded sequence with ground truth, in the
-// input's layout (SPEC.md section 1; the method is in sim/shake/shake.h).
+// input's layout (the method is in sim/shake/shake.h and docs/simulator.md).
 #include <spdlog/spdlog.h>
 
 #include <memory>

@@ -1,6 +1,6 @@
 // Subcommand plumbing for the `abslam` executable. Each subcommand lives in its own
 // cmd_<name>.cc and registers itself through one Add<Name> function.
-// Exit codes (SPEC.md section 1): 0 success, 1 failed check or regression, 2 bad input.
+// Exit codes (docs/formats.md): 0 success, 1 failed check or regression, 2 bad input.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -1,4 +1,5 @@
-// abslam: one program, subcommands generate, run, eval, suite, stress, shake (SPEC.md section 1).
+// abslam: one program, subcommands generate, run, eval, suite, stress, shake
+// (docs/architecture.md).
 #include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
 

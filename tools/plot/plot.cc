@@ -1,4 +1,7 @@
-// Cairo rendering of plot::Figure: layout, axes, ticks, series, legend.
+// Cairo rendering of plot::Figure: layout, axes, ticks, series, legend. One file over 500
+// lines: every part draws through the same private layout types (Box, Range, Mapping) and text
+// and marker helpers, which a split would have to publish in an internal header for this one
+// caller; the public surface is plot.h.
 #include "tools/plot/plot.h"
 
 #include <cairo.h>

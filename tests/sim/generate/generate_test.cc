@@ -1,4 +1,4 @@
-// `abslam generate` end to end through the binary: the bad-input matrix of issue 2 (exit 2, a
+// `abslam generate` end to end through the binary: the bad-input matrix (exit 2, a
 // message naming the problem, nothing left behind), determinism of the manifest, SIGINT cleanup.
 #include <gtest/gtest.h>
 #include <signal.h>

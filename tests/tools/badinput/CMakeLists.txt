@@ -1,4 +1,4 @@
-# Issue 6: the bad-input matrix over every abslam subcommand, and the replay of the committed
+# The bad-input matrix over every abslam subcommand, and the replay of the committed
 # fuzz inputs (fuzz/corpus, fuzz/regressions) through the fuzz entry points in the normal build.
 abslam_test(NAME test_badinput
   SOURCES badinput_test.cc

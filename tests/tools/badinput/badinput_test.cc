@@ -1,4 +1,4 @@
-// The bad-input matrix of issue 6: every subcommand with missing, empty, truncated, binary-garbage,
+// The bad-input matrix: every subcommand with missing, empty, truncated, binary-garbage,
 // wrong-type and huge inputs and with unwritable outputs. Each case must exit 2 (not by a signal,
 // not 3 = internal error) with a short message on stderr that names the problem (the file, key or
 // flag), and must leave nothing behind: its working folder and the inputs folder are unchanged.

@@ -1,4 +1,4 @@
-# Issue 6: deterministic runs are byte-identical (real KITTI slice and a generated sequence), and
+# Deterministic runs are byte-identical (real KITTI slice and a generated sequence), and
 # the threaded runner stays within a tolerance of the deterministic one.
 abslam_test(NAME test_determinism
   SOURCES determinism_test.cc

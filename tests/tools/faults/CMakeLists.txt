@@ -1,4 +1,4 @@
-# Issue 6: fault injection into copies of the real KITTI clip (`run` keeps going and resumes
+# Fault injection into copies of the real KITTI clip (`run` keeps going and resumes
 # tracking), interrupted `generate` and a killed-then-resumed `suite`.
 abslam_test(NAME test_faults
   SOURCES faults_test.cc

@@ -1,4 +1,4 @@
-// Fault injection (issue 6) into copies of the real KITTI clip: dropped frames, repeated frames,
+// Fault injection into copies of the real KITTI clip: dropped frames, repeated frames,
 // swapped timestamps, an all-black frame, a sudden exposure jump, a corrupt PNG and a truncated
 // final image. `abslam run` must finish (exit 0) in both modes, record a state for every input
 // frame, and be tracking again (ok or relocalized, in the same or a new map) within 1 s of the
@@ -25,7 +25,7 @@ using namespace abslam::testing_cli;
 
 constexpr int kFrames = 45;       // KITTI frames 0..44, about 4.6 s
 constexpr int kFault = 25;        // first faulty frame, about 2.6 s in (tracking is established)
-constexpr double kResumeS = 1.0;  // issue 6: tracking again within 1 s of clean frames
+constexpr double kResumeS = 1.0;  // tracking again within 1 s of clean frames
 
 std::string Png(int i) {
   std::ostringstream s;

@@ -1,4 +1,4 @@
-// Interrupted runs (issue 6): `generate` killed mid-way by SIGINT or SIGTERM leaves no folder that
+// Interrupted runs: `generate` killed mid-way by SIGINT or SIGTERM leaves no folder that
 // looks complete (nothing at the output path, no staging folder left); after SIGKILL at least the
 // output path stays absent. A `suite` killed mid-way resumes with --resume and loses no result
 // that had finished: the finished job is reused (not run again) and the report lists every job.
