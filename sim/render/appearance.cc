@@ -6,6 +6,70 @@
 #include "slam/util/error.h"
 
 namespace abslam::sim {
+namespace {
+
+// What a weather changes of a clear day: how much sun gets through the clouds, the sky and the
+// air, the surfaces, and what falls.
+struct Weather {
+  float sun_factor;
+  Eigen::Vector3f ambient, sky_zenith, sky_horizon, fog_color;
+  float fog_density, exposure_gain, wetness, snow_cover;
+  ParticleKind particles;
+  int particle_count;
+  float particle_speed_mps, contrast;
+};
+
+// Overcast with rain: wet surfaces, falling streaks, lower contrast.
+const Weather kRain = {
+    0.25f,                  // sun_factor
+    {0.55f, 0.57f, 0.62f},  // ambient
+    {0.42f, 0.44f, 0.48f},  // sky_zenith
+    {0.58f, 0.60f, 0.63f},  // sky_horizon
+    {0.50f, 0.52f, 0.55f},  // fog_color
+    0.012f,                 // fog_density
+    0.75f,                  // exposure_gain
+    1.0f,                   // wetness
+    0.0f,                   // snow_cover
+    ParticleKind::kRain,    // particles
+    3000,                   // particle_count
+    7.0f,                   // particle_speed_mps
+    0.85f                   // contrast
+};
+// Snowfall: white cover on up-facing surfaces, slow flakes, denser fog.
+const Weather kSnow = {
+    0.35f,                  // sun_factor
+    {0.62f, 0.64f, 0.70f},  // ambient
+    {0.62f, 0.64f, 0.68f},  // sky_zenith
+    {0.80f, 0.81f, 0.84f},  // sky_horizon
+    {0.78f, 0.79f, 0.82f},  // fog_color
+    0.018f,                 // fog_density
+    0.55f,                  // exposure_gain
+    0.0f,                   // wetness
+    1.0f,                   // snow_cover
+    ParticleKind::kSnow,    // particles
+    4000,                   // particle_count
+    1.2f,                   // particle_speed_mps
+    0.95f                   // contrast
+};
+
+void ApplyWeather(const Weather& w, Appearance* a) {
+  Lighting& l = a->lighting;
+  l.sun_color *= w.sun_factor;
+  l.ambient = w.ambient;
+  l.sky_zenith = w.sky_zenith;
+  l.sky_horizon = w.sky_horizon;
+  l.fog_color = w.fog_color;
+  l.fog_density = w.fog_density;
+  l.exposure_gain = w.exposure_gain;
+  a->wetness = w.wetness;
+  a->snow_cover = w.snow_cover;
+  a->particles = w.particles;
+  a->particle_count = w.particle_count;
+  a->particle_speed_mps = w.particle_speed_mps;
+  a->contrast = w.contrast;
+}
+
+}  // namespace
 
 Appearance AppearanceFor(const std::string& time_of_day, const std::string& weather,
                          uint64_t seed) {
@@ -31,33 +95,8 @@ Appearance AppearanceFor(const std::string& time_of_day, const std::string& weat
   l.exposure_gain = 0.55f;
   a.full_well_electrons = 8000.f;
 
-  if (weather == "rain") {
-    l.sun_color *= 0.25f;  // overcast
-    l.ambient = {0.55f, 0.57f, 0.62f};
-    l.sky_zenith = {0.42f, 0.44f, 0.48f};
-    l.sky_horizon = {0.58f, 0.60f, 0.63f};
-    l.fog_color = {0.50f, 0.52f, 0.55f};
-    l.fog_density = 0.012f;
-    l.exposure_gain = 0.75f;
-    a.wetness = 1.0f;
-    a.particles = ParticleKind::kRain;
-    a.particle_count = 3000;
-    a.particle_speed_mps = 7.0f;
-    a.contrast = 0.85f;
-  } else if (weather == "snow") {
-    l.sun_color *= 0.35f;
-    l.ambient = {0.62f, 0.64f, 0.70f};
-    l.sky_zenith = {0.62f, 0.64f, 0.68f};
-    l.sky_horizon = {0.80f, 0.81f, 0.84f};
-    l.fog_color = {0.78f, 0.79f, 0.82f};
-    l.fog_density = 0.018f;
-    l.exposure_gain = 0.55f;
-    a.snow_cover = 1.0f;
-    a.particles = ParticleKind::kSnow;
-    a.particle_count = 4000;
-    a.particle_speed_mps = 1.2f;
-    a.contrast = 0.95f;
-  }
+  if (weather == "rain") ApplyWeather(kRain, &a);
+  if (weather == "snow") ApplyWeather(kSnow, &a);
 
   if (time_of_day == "night") {
     a.night = true;
