@@ -2,8 +2,8 @@
 # normalisation, aggregation), scheduler, cache, baseline, shards, merge, progress display and
 # the report writers behind `abslam suite` and `abslam stress` (docs/systems.md).
 abslam_module(NAME abslam_suite
-  SOURCES aggregate.cc job.cc process.cc progress.cc record.cc results.cc runner.cc report.cc stress.cc
-          suite.cc system.cc system_inputs.cc system_output.cc
+  SOURCES aggregate.cc job.cc process.cc progress.cc record.cc results.cc runner.cc report.cc report_meta.cc stress.cc
+          suite.cc system.cc system_inputs.cc system_output.cc system_run.cc
   DEPS sim_scenario sim_writer slam_eval slam_feature slam_io slam_util nlohmann_json::nlohmann_json
        spdlog::spdlog yaml-cpp Threads::Threads)
 target_compile_definitions(abslam_suite PRIVATE ABSLAM_VERSION="${PROJECT_VERSION}"

@@ -141,7 +141,7 @@ SuiteInput LoadScenario(const fs::path& path) {
     throw InputError(path.string() + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap())
-    throw InputError(path.string() + ": expected a YAML mapping (SPEC.md section 2)");
+    throw InputError(path.string() + ": expected a YAML mapping (docs/scenarios.md)");
   const YAML::Node name = root["name"];
   if (!name || !name.IsScalar()) throw InputError(path.string() + ": name: required key missing");
   in.name = name.as<std::string>();

@@ -1,6 +1,7 @@
-// Report writers for suite, stress and merge: REPORT/results.json (SPEC.md section 6),
-// REPORT/report.md and a self-contained REPORT/index.html (inline CSS, images embedded as
-// base64, no network). Figures: ATE/RPE in metres, ATE % of path length, times in ms and s.
+// Report writers for suite, stress and merge: REPORT/results.json (docs/systems.md,
+// docs/formats.md), REPORT/report.md and a self-contained REPORT/index.html (inline CSS, images
+// embedded as base64, no network). Figures: ATE/RPE in metres, ATE % of path length, times in ms
+// and s.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,6 +1,7 @@
-// Suite result records (SPEC.md section 6) and the committed baseline (scenarios/baseline.json):
+// Suite result records (docs/systems.md) and the committed baseline (scenarios/baseline.json):
 // reading run's STATS.csv and eval's JSON into one record per job, status rules, and the
-// regression comparison. Records are nlohmann::json objects; metric units as in SPEC.md 5.
+// regression comparison. Records are nlohmann::json objects (typed reading: record.h); metric units
+// as in docs/evaluation.md.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -14,7 +15,7 @@ namespace abslam::suite {
 
 using Record = nlohmann::json;
 
-// A run is `failed` below this completion (SPEC.md section 6).
+// A run is `failed` below this completion.
 constexpr double kMinCompletion = 0.9;
 
 struct TrackStats {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Exit codes and messages of `abslam suite`, `suite merge`, `stress` and `shake` on bad input
-# (SPEC.md section 1: 2 naming the item), and a small end-to-end run through the real binary
+# (exit 2 naming the item), and a small end-to-end run through the real binary
 # with the stand-in subcommands. Usage: cli_exit_codes.sh ABSLAM FAKE_ABSLAM
 set -u
 ABSLAM=$1; FAKE=$2

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Stand-in for the abslam binary in the suite's tests: emulates generate, shake, run and eval
-# with the files of SPEC.md sections 3-5. Behaviour is chosen by markers in the scenario text
+# with the files of docs/formats.md. Behaviour is chosen by markers in the scenario text
 # ("fake: crash" -> run segfaults, "fake: hang" -> run sleeps, "fake: lose" -> half tracked,
 # "fake: ate=X" -> ATE % X). Every call is appended to $FAKE_CALLS when set.
 set -u

@@ -214,7 +214,7 @@ TEST_F(SuiteTest, CrashHangAndLossAreFailedWithLogsAndTheOthersGoOn) {
             std::string::npos);
   EXPECT_EQ(Find(res, "lossy__ab")["status"], "failed");  // completion 0.5 < 0.9
   EXPECT_NEAR(Find(res, "lossy__ab")["completion"].get<double>(), 0.5, 1e-9);
-  // SPEC section 6 fields, STATS.csv figures (track_ms 10..19 over 10 frames).
+  // The record fields (docs/systems.md), STATS.csv figures (track_ms 10..19 over 10 frames).
   const json good = Find(res, "good__ab");
   for (const char* k :
        {"scenario", "mode", "n_gt", "completion", "ate", "ate_pct", "rpe_trans", "rpe_rot_deg",
