@@ -59,7 +59,7 @@ int Progress::done() const {
 void Progress::Start(const std::string& item) {
   std::lock_guard<std::mutex> lock(mu_);
   running_.push_back(item);
-  Redraw(false);
+  Redraw(true);  // rare (once per job), and the line should name it at once
 }
 
 void Progress::Done(const std::string& item, const std::string& line) {

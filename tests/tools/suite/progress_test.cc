@@ -38,13 +38,17 @@ TEST(Progress, TerminalLineShowsDoneTotalRunningElapsedAndTimeLeft) {
     // The finished line scrolls above the status line, which is redrawn after it.
     EXPECT_NE(h.out.find("\r\x1b[2K[1/4] bumpy-day__ab: completion 1.000\n\r\x1b[2K[1/4 jobs"),
               std::string::npos);
-    // Redraws are limited to one per min_redraw_s.
-    const size_t before = h.out.size();
+    // A started item is drawn at once; other redraws at most one per min_redraw_s.
+    size_t before = h.out.size();
     h.now = 10.1;
     p.Start("x");
+    EXPECT_GT(h.out.size(), before);
+    before = h.out.size();
+    h.now = 10.2;
+    p.Finish("x");
     EXPECT_EQ(h.out.size(), before);
     h.now = 11;
-    p.Finish("x");
+    p.Finish("y");
     EXPECT_GT(h.out.size(), before);
   }
   // The destructor clears the status line.
