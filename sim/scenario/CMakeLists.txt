@@ -1,4 +1,4 @@
 # Scenario schema, strict YAML parsing, defaults, resolved output (SPEC.md section 2).
 abslam_module(NAME sim_scenario
-  SOURCES scenario.cc
+  SOURCES scenario.cc camera_options.cc
   DEPS Eigen3::Eigen yaml-cpp slam_util)

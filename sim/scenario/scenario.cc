@@ -164,10 +164,122 @@ std::vector<BumpSpec> ParseBumps(const YAML::Node& n, const MapReader& road) {
   return bumps;
 }
 
+std::array<double, 3> ParseTriple(const MapReader& r, const std::string& key,
+                                  std::array<double, 3> value) {
+  if (!r.Has(key)) return value;
+  const YAML::Node n = r.Get(key);
+  if (!n.IsSequence() || n.size() < 1 || n.size() > 3)
+    r.Fail(r.Key(key), "a list of 1 to 3 numbers", n);
+  value = {0.0, 0.0, 0.0};
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], value[i]) ||
+        !std::isfinite(value[i]) || std::abs(value[i]) > 10.0)
+      r.Fail(r.Key(key), "a list of numbers within +-10", n);
+  }
+  return value;
+}
+
+// The camera model keys (camera_options.h); any of them switches the model on.
+void ParseCameraModel(MapReader& r, const std::string& source, CameraModelOptions* m) {
+  for (const char* key : {"distortion", "vignetting", "photometric", "response", "jpeg_quality",
+                          "gain", "auto_exposure"}) {
+    if (r.Has(key)) m->enabled = true;
+  }
+  if (r.Has("distortion")) {
+    MapReader d(r.Get("distortion"), "camera.distortion", source,
+                {"model", "coeffs", "render_scale"});
+    if (d.Has("model")) {
+      const std::string name = d.Choice("model", "", {"pinhole", "radtan", "equidistant"});
+      m->lens = ParseLensType(name, "camera.distortion.model");
+    }
+    if (d.Has("coeffs")) {
+      const YAML::Node k = d.Get("coeffs");
+      const size_t want = m->lens == LensType::kEquidistant ? 4 : 5;
+      if (!k.IsSequence() || k.size() < 1 || k.size() > want)
+        d.Fail("camera.distortion.coeffs",
+               want == 4 ? "a list of k1..k4 (equidistant)" : "a list of k1, k2, p1, p2, k3", k);
+      m->distortion = {0, 0, 0, 0, 0};
+      for (size_t i = 0; i < k.size(); ++i) {
+        if (!k[i].IsScalar() || !YAML::convert<double>::decode(k[i], m->distortion[i]) ||
+            !std::isfinite(m->distortion[i]) || std::abs(m->distortion[i]) > 10.0)
+          d.Fail("camera.distortion.coeffs", "numbers within +-10", k);
+      }
+    }
+    m->render_scale = d.Double("render_scale", m->render_scale, 0.5, 4.0);
+  }
+  PhotometricOptions& p = m->photometric;
+  p.vignetting = ParseTriple(r, "vignetting", p.vignetting);
+  if (r.Has("photometric")) {
+    MapReader q(r.Get("photometric"), "camera.photometric", source,
+                {"irradiance_scale", "psf_sigma_px", "reference_exposure_ms", "full_well_electrons",
+                 "read_noise_electrons", "prnu", "dsnu_electrons", "black_level", "camera_seed"});
+    p.irradiance_scale = q.Double("irradiance_scale", p.irradiance_scale, 0.0, 100.0, true);
+    p.psf_sigma_px = q.Double("psf_sigma_px", p.psf_sigma_px, 0.0, 5.0);
+    p.reference_exposure_ms =
+        q.Double("reference_exposure_ms", p.reference_exposure_ms, 0.0, 1000.0, true);
+    p.full_well_electrons = q.Double("full_well_electrons", p.full_well_electrons, 100.0, 1e6);
+    p.read_noise_electrons = q.Double("read_noise_electrons", p.read_noise_electrons, 0.0, 1000.0);
+    p.prnu = q.Double("prnu", p.prnu, 0.0, 0.2);
+    p.dsnu_electrons = q.Double("dsnu_electrons", p.dsnu_electrons, 0.0, 1000.0);
+    p.black_level = q.Double("black_level", p.black_level, 0.0, 64.0);
+    p.camera_seed = uint64_t(
+        q.Int("camera_seed", int64_t(p.camera_seed), 0, std::numeric_limits<int64_t>::max()));
+  }
+  if (r.Has("response")) {
+    MapReader q(r.Get("response"), "camera.response", source, {"type", "gamma", "points"});
+    p.response.type = q.Choice("type", p.response.type, {"linear", "gamma", "srgb", "points"});
+    p.response.gamma = q.Double("gamma", p.response.gamma, 0.2, 5.0);
+    if (q.Has("points")) {
+      const YAML::Node pts = q.Get("points");
+      if (!pts.IsSequence()) q.Fail("camera.response.points", "a list of [in, out] pairs", pts);
+      p.response.points.clear();
+      for (size_t i = 0; i < pts.size(); ++i) {
+        std::array<double, 2> xy{0, 0};
+        if (!pts[i].IsSequence() || pts[i].size() != 2 ||
+            !YAML::convert<double>::decode(pts[i][0], xy[0]) ||
+            !YAML::convert<double>::decode(pts[i][1], xy[1]))
+          q.Fail("camera.response.points", "a list of [in, out] pairs of numbers", pts);
+        p.response.points.push_back(xy);
+      }
+    }
+    p.response.Check();
+  }
+  p.jpeg_quality = int(r.Int("jpeg_quality", p.jpeg_quality, 0, 100));
+  m->gain = r.Double("gain", m->gain, 1.0, 64.0);
+  if (r.Has("auto_exposure")) {
+    AutoExposureOptions& a = m->auto_exposure;
+    MapReader q(r.Get("auto_exposure"), "camera.auto_exposure", source,
+                {"enabled", "target", "lag_frames", "speed", "step_ev", "min_exposure_ms",
+                 "max_exposure_ms", "max_gain"});
+    a.enabled = q.Bool("enabled", true);
+    a.target = q.Double("target", a.target, 0.02, 0.98);
+    a.lag_frames = int(q.Int("lag_frames", a.lag_frames, 0, 30));
+    a.speed = q.Double("speed", a.speed, 0.0, 1.0, true);
+    a.step_ev = q.Double("step_ev", a.step_ev, 0.0, 2.0);
+    a.min_exposure_ms = q.Double("min_exposure_ms", a.min_exposure_ms, 0.0, 1000.0, true);
+    a.max_exposure_ms = q.Double("max_exposure_ms", a.max_exposure_ms, a.min_exposure_ms, 1000.0);
+    a.max_gain = q.Double("max_gain", a.max_gain, 1.0, 64.0);
+  }
+  if (m->enabled) m->Check();
+}
+
 void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera* c) {
   MapReader r(n, "camera", source,
-              {"width", "height", "hfov_deg", "fps", "mount", "exposure_ms", "noise_sigma",
-               "rolling_shutter_ms"});
+              {"preset", "width", "height", "hfov_deg", "fps", "mount", "exposure_ms",
+               "noise_sigma", "rolling_shutter_ms", "distortion", "vignetting", "photometric",
+               "response", "jpeg_quality", "gain", "auto_exposure"});
+  if (r.Has("preset")) {
+    const std::vector<std::string> names = CameraPresetNames();
+    c->preset = r.Choice("preset", "", names);
+    const CameraPreset p = CameraPresetByName(c->preset);
+    c->width = p.width;
+    c->height = p.height;
+    c->hfov_deg = p.hfov_deg;
+    c->fps = p.fps;
+    c->exposure_ms = p.exposure_ms;
+    c->rolling_shutter_ms = p.rolling_shutter_ms;
+    c->model = p.model;
+  }
   c->width = int(r.Int("width", c->width, 16, 8192));
   c->height = int(r.Int("height", c->height, 16, 8192));
   c->hfov_deg = r.Double("hfov_deg", c->hfov_deg, 1.0, 170.0);
@@ -188,6 +300,7 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
   c->noise_sigma = r.Double("noise_sigma", c->noise_sigma, 0.0, 50.0);
   c->rolling_shutter_ms =
       r.Double("rolling_shutter_ms", c->rolling_shutter_ms, 0.0, 1000.0 / c->fps);
+  ParseCameraModel(r, source, &c->model);
 }
 
 void ParseRoad(const YAML::Node& n, const std::string& source, ScenarioRoad* road) {
@@ -267,6 +380,74 @@ void Emit(YAML::Emitter& e, const std::string& key, double v) {
   os.precision(17);
   os << v;
   e << YAML::Key << key << YAML::Value << os.str();
+}
+
+// The model keys, written only when the model is on (scenario.yaml of a sequence made without
+// it is unchanged).
+void EmitCameraModel(YAML::Emitter& e, const ScenarioCamera& c) {
+  const CameraModelOptions& m = c.model;
+  const PhotometricOptions& p = m.photometric;
+  if (!c.preset.empty()) e << YAML::Key << "preset" << YAML::Value << c.preset;
+  e << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "model" << YAML::Value << LensTypeName(m.lens);
+  e << YAML::Key << "coeffs" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (size_t i = 0; i < (m.lens == LensType::kEquidistant ? 4u : 5u); ++i) {
+    std::ostringstream os;
+    os.precision(17);
+    os << m.distortion[i];
+    e << os.str();
+  }
+  e << YAML::EndSeq;
+  Emit(e, "render_scale", m.render_scale);
+  e << YAML::EndMap;
+  e << YAML::Key << "vignetting" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double v : p.vignetting) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    e << os.str();
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "photometric" << YAML::Value << YAML::BeginMap;
+  Emit(e, "irradiance_scale", p.irradiance_scale);
+  Emit(e, "psf_sigma_px", p.psf_sigma_px);
+  Emit(e, "reference_exposure_ms", p.reference_exposure_ms);
+  Emit(e, "full_well_electrons", p.full_well_electrons);
+  Emit(e, "read_noise_electrons", p.read_noise_electrons);
+  Emit(e, "prnu", p.prnu);
+  Emit(e, "dsnu_electrons", p.dsnu_electrons);
+  Emit(e, "black_level", p.black_level);
+  e << YAML::Key << "camera_seed" << YAML::Value << p.camera_seed;
+  e << YAML::EndMap;
+  e << YAML::Key << "response" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "type" << YAML::Value << p.response.type;
+  Emit(e, "gamma", p.response.gamma);
+  if (!p.response.points.empty()) {
+    e << YAML::Key << "points" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& xy : p.response.points) {
+      std::ostringstream a, b;
+      a.precision(17);
+      b.precision(17);
+      a << xy[0];
+      b << xy[1];
+      e << YAML::Flow << YAML::BeginSeq << a.str() << b.str() << YAML::EndSeq;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "jpeg_quality" << YAML::Value << p.jpeg_quality;
+  Emit(e, "gain", m.gain);
+  const AutoExposureOptions& a = m.auto_exposure;
+  e << YAML::Key << "auto_exposure" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "enabled" << YAML::Value << YAML::TrueFalseBool << a.enabled;
+  Emit(e, "target", a.target);
+  e << YAML::Key << "lag_frames" << YAML::Value << a.lag_frames;
+  Emit(e, "speed", a.speed);
+  Emit(e, "step_ev", a.step_ev);
+  Emit(e, "min_exposure_ms", a.min_exposure_ms);
+  Emit(e, "max_exposure_ms", a.max_exposure_ms);
+  Emit(e, "max_gain", a.max_gain);
+  e << YAML::EndMap;
 }
 
 }  // namespace
@@ -360,6 +541,7 @@ std::string ScenarioToYaml(const Scenario& s) {
   Emit(e, "exposure_ms", c.exposure_ms);
   Emit(e, "noise_sigma", c.noise_sigma);
   Emit(e, "rolling_shutter_ms", c.rolling_shutter_ms);
+  if (c.model.enabled) EmitCameraModel(e, c);
   e << YAML::EndMap;
   e << YAML::Key << "road" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "route" << YAML::Value << YAML::Flow << YAML::BeginSeq;

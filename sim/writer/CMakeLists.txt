@@ -1,7 +1,7 @@
 # The sequence folder of SPEC.md section 3, written atomically, PNGs encoded on a thread.
 find_package(ZLIB REQUIRED)  # adler32 and crc32 of the own PNG encoder (png_encoder.cc)
 abslam_module(NAME sim_writer
-  SOURCES sha256.cc png_encoder.cc sequence_writer.cc
+  SOURCES sha256.cc png_encoder.cc sequence_writer.cc camera_files.cc
   DEPS opencv_core opencv_imgcodecs ZLIB::ZLIB nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
        sim_sensors slam_geometry slam_util)
 # OpenSSL's SHA-256 (libssl-dev) for the manifest hashes; the built-in one is the fallback.

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/writer/camera_files.h"
 #include "sim/writer/png_encoder.h"
 #include "sim/writer/sha256.h"
 #include "slam/util/error.h"
@@ -241,8 +242,7 @@ std::string CameraSensorYaml(const SequenceMeta& m) {
   s += "camera_model: pinhole\n";
   s += Fmt("intrinsics: [%.9f, %.9f, %.9f, %.9f] #fu, fv, cu, cv\n", m.camera.fx, m.camera.fy,
            m.camera.cx, m.camera.cy);
-  s += "distortion_model: radial-tangential\n";
-  s += "distortion_coefficients: [0.0, 0.0, 0.0, 0.0]\n";
+  s += CameraSensorDistortion(m);
   return s;
 }
 
@@ -251,9 +251,10 @@ std::string CalibYaml(const SequenceMeta& m) {
   std::string s = "%YAML:1.0\n---\n";
   s += "# ORB-SLAM3 settings (File.version 1.0) for an abslam generated sequence.\n";
   s += "File.version: \"1.0\"\n\n";
-  s += "Camera.type: \"PinHole\"\n";
-  s += Fmt("Camera1.fx: %.9f\nCamera1.fy: %.9f\nCamera1.cx: %.9f\nCamera1.cy: %.9f\n\n", c.fx, c.fy,
+  s += CalibCameraType(m);
+  s += Fmt("Camera1.fx: %.9f\nCamera1.fy: %.9f\nCamera1.cx: %.9f\nCamera1.cy: %.9f\n", c.fx, c.fy,
            c.cx, c.cy);
+  s += CalibDistortion(m) + "\n";
   s += Fmt("Camera.width: %d\nCamera.height: %d\n", c.width, c.height);
   s += Fmt("Camera.fps: %d\n", m.fps);
   s += "# Colour order of 3-channel images: 0 = BGR (images here are grey or BGR).\n";
@@ -360,6 +361,7 @@ void SequenceWriter::Finish(const SequenceMeta& m) {
   WriteText("groundtruth.txt", gt);
   WriteText("calib.yaml", CalibYaml(m));
   WriteText("scenario.yaml", m.scenario_yaml);
+  for (const auto& [path, content] : CameraModelFiles(m)) WriteText(path, content);
 
   nlohmann::json j;
   j["generator"] = m.generator;

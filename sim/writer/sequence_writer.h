@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "sim/sensors/camera_model.h"
 #include "sim/sensors/sensors.h"
 #include "slam/geometry/camera.h"
 #include "slam/geometry/rigid3.h"
@@ -40,6 +41,13 @@ struct SequenceMeta {
   double path_length_m = 0.0;
   double simulated_s = 0.0;
   bool has_depth = false;
+  // Camera model outputs (sim/sensors/camera_model.h; camera_files.h). Left at their defaults
+  // (the model off) nothing of them is written and every file is as without them.
+  LensType lens = LensType::kPinhole;  // radtan: camera.dist holds k1, k2, p1, p2, k3
+  std::array<double, 5> lens_coeffs{0, 0, 0, 0, 0};
+  std::vector<FrameExposure> exposures;  // one per frame, in order
+  std::string pcalib_txt;                // DSO photometric calibration
+  std::vector<uint8_t> vignette_png;     // DSO vignette, 16-bit PNG bytes
 };
 
 struct WriterOptions {

@@ -34,6 +34,7 @@
 #include "sim/physics/vehicle_sim.h"
 #include "sim/road/road.h"
 #include "sim/scenario/scenario.h"
+#include "sim/sensors/camera_model.h"
 #include "sim/sensors/sensors.h"
 #include "sim/writer/sequence_writer.h"
 #include "slam/util/error.h"
@@ -121,6 +122,11 @@ class ImageSource {
       o.time_of_day = s.time_of_day;
       o.weather = s.weather;
       o.noise_sigma = s.camera.noise_sigma;
+      if (s.camera.model.enabled) {  // the camera model adds its own (sim/sensors/camera_model.h)
+        o.noise_sigma = 0.0;
+        o.shot_noise = false;
+        o.vignetting = false;
+      }
       o.seed = s.seed;
       o.grey = true;
       o.fps = s.camera.fps;
@@ -218,6 +224,7 @@ class ImageSource {
 struct Costs {
   double physics_s = 0.0, render_s = 0.0, render_cpu_s = 0.0, setup_s = 0.0;
   double wait_s = 0.0;  // pipelined: this thread waiting for a frame from the render lanes
+  double camera_model_s = 0.0;  // lens remap and photometric chain (this thread)
 };
 
 double Since(Clock::time_point t0) {
@@ -284,6 +291,17 @@ void FillMeta(const sim::Scenario& scenario, const sim::SamplingPlan& plan,
   meta->has_depth = depth;
 }
 
+// The camera model's part of the metadata: the lens it wrote with, each frame's exposure, DSO's
+// photometric calibration.
+void FillCameraModelMeta(const sim::CameraModel& model, sim::SequenceMeta* meta) {
+  meta->camera = model.calib_camera();
+  meta->lens = model.lens().type;
+  meta->lens_coeffs = model.lens().coeffs;
+  meta->exposures = model.exposures();
+  meta->pcalib_txt = model.chain().PcalibText();
+  meta->vignette_png = model.chain().VignettePng();
+}
+
 int RunGenerate(const GenerateArgs& args) {
   const auto wall0 = Clock::now();
   sim::Scenario scenario = sim::LoadScenario(args.scenario);
@@ -292,6 +310,12 @@ int RunGenerate(const GenerateArgs& args) {
   const sim::Road road(scenario.road.route, sim::RoadOptionsFromScenario(scenario));
   const PinholeCamera camera = PinholeCamera::FromHfov(
       scenario.camera.width, scenario.camera.height, scenario.camera.hfov_deg);
+  // The camera model (lens remap, photometric chain, auto-exposure) when the scenario has one:
+  // the renderer then draws its (wider) view without noise.
+  std::optional<sim::CameraModel> camera_model;
+  if (scenario.camera.model.enabled)
+    camera_model.emplace(scenario.camera.model, camera, scenario.camera.exposure_ms, scenario.seed);
+  const PinholeCamera render_camera = camera_model ? camera_model->render_camera() : camera;
 
   Costs costs;
   sim::WriterOptions wopt;
@@ -311,7 +335,7 @@ int RunGenerate(const GenerateArgs& args) {
   const std::shared_future<sim::RoadGeometry> road_geometry =
       std::async(std::launch::async, [&road] { return road.BuildGeometry(); }).share();
   std::future<std::unique_ptr<ImageSource>> source_future = std::async(std::launch::async, [&] {
-    return std::make_unique<ImageSource>(scenario, camera, road_geometry, args, pipelined);
+    return std::make_unique<ImageSource>(scenario, render_camera, road_geometry, args, pipelined);
   });
   const int64_t half_exposure_steps = int64_t(std::ceil(0.5 * (exposure_s + readout_s) / h)) + 1;
   sim::VehicleSim vehicle(road, sim::Road::CollisionSoup(road_geometry.get()),
@@ -335,7 +359,10 @@ int RunGenerate(const GenerateArgs& args) {
   std::vector<cv::Mat> preview_images;
   std::vector<int64_t> preview_stamps;
   // An image is handed on (writer, preview) once it is back from the renderer.
-  auto emit = [&](const cv::Mat& image, int64_t index, int64_t timestamp_ns) {
+  auto emit = [&](const cv::Mat& rendered, int64_t index, int64_t timestamp_ns) {
+    const auto t_model = Clock::now();
+    const cv::Mat image = camera_model ? camera_model->Process(rendered, index) : rendered;
+    costs.camera_model_s += Since(t_model);
     if (!args.preview.empty() && index % preview_stride == 0) {
       cv::Mat thumb;
       cv::resize(image, thumb, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
@@ -386,10 +413,11 @@ int RunGenerate(const GenerateArgs& args) {
     } else {
       const cv::Mat image =
           readout_s > 0.0
-              ? RollingShutterExposure(source, history, camera, mid->t_s, exposure_s, readout_s, k)
+              ? RollingShutterExposure(source, history, render_camera, mid->t_s, exposure_s, readout_s, k)
               : source.Exposure(frame.exposure_poses, k);
       cv::Mat depth;
       if (args.depth) depth = source.Depth(frame.world_from_cam);
+      if (args.depth && camera_model) depth = camera_model->RemapDepth(depth);
       costs.render_s += Since(t0);
       costs.render_cpu_s += ThreadCpuSeconds() - cpu0;
       emit(image, k, frame.timestamp_ns);
@@ -416,6 +444,7 @@ int RunGenerate(const GenerateArgs& args) {
     meta.body_gt.pop_back();
 
   FillMeta(scenario, plan, camera, vehicle.body_from_cam_nominal(), args.depth, &meta);
+  if (camera_model) FillCameraModelMeta(*camera_model, &meta);
   const double path_length = meta.path_length_m;
   // A vehicle far behind its schedule was stopped: bumps scaled up by --shake can be walls (at
   // shake 6 the default scenario's 8-10 cm bumps are 48-60 cm, and the car stalls at the first).
@@ -479,6 +508,13 @@ int RunGenerate(const GenerateArgs& args) {
       1e3 * st.sensor_s / n, 1e3 * ThreadCpuSeconds() / n, 1e3 * costs.wait_s / n, render_cpu,
       1e3 * writer.encode_seconds() / n, cpu_s, 1e3 * cpu_s / n, costs.setup_s,
       source.renders() ? "" : "; placeholder images", writer.out_dir().c_str());
+  if (camera_model) {
+    std::printf("generate: camera model %.2f ms per frame (linearise + lens remap %.2f ms, "
+                "photometric chain + metering %.2f ms; render %dx%d -> %dx%d)\n",
+                1e3 * costs.camera_model_s / n, 1e3 * camera_model->remap_s() / n,
+                1e3 * camera_model->chain_s() / n, render_camera.width, render_camera.height,
+                camera.width, camera.height);
+  }
   return 0;
 }
 

@@ -19,5 +19,6 @@ Command AddEval(CLI::App& parent);
 Command AddSuite(CLI::App& parent);
 Command AddStress(CLI::App& parent);
 Command AddShake(CLI::App& parent);
+Command AddRealism(CLI::App& parent);
 
 }  // namespace abslam::cli

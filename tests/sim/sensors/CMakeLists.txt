@@ -1,1 +1,4 @@
 abslam_test(NAME test_sim_sensors SOURCES sensors_test.cc DEPS sim_sensors LABELS unit)
+abslam_test(NAME test_sim_camera_model
+  SOURCES lens_test.cc photometric_test.cc auto_exposure_test.cc camera_scenario_test.cc
+  DEPS sim_sensors LABELS unit)

@@ -1,0 +1,22 @@
+# A KITTI-like drive: the kitti-like camera (1226x370 grey, 82 deg, 10 Hz, global shutter, the
+# photometric chain fitted to the KITTI clip by `abslam realism`) on a car through the town at
+# 8 m/s with a left and a right corner, as in the first 160 frames of KITTI sequence 07. Not part
+# of the standard suite baseline (docs/camera.md).
+name: kitti-like-town
+seed: 0
+duration_s: 16
+scene: town
+vehicle: {preset: car, speed_mps: 8}
+camera:
+  preset: kitti-like
+  mount: {forward_m: 0.5, up_m: 1.65, pitch_deg: -2}
+road:
+  route: [[0, 0], [20, 0], [32, 4], [38, 14], [40, 28], [40, 70], [43, 82], [52, 88], [65, 90],
+          [110, 90]]
+  width_m: 7
+  roughness: {amplitude_m: 0.003, wavelength_m: 3.0}
+  bumps: []
+shake:
+  scale: 1.0
+  mount_vibration: {amplitude_deg: 0.2, freq_hz: 15}
+conditions: {time: day, weather: clear}

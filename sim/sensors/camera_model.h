@@ -1,0 +1,63 @@
+// The camera on top of the renderer, composed of its stages: the renderer draws a clean frame
+// (its own noise, vignetting and contrast off; 8-bit sRGB-encoded), which is linearised, remapped
+// through the lens (lens_remap.h, when the lens distorts), and run through the photometric chain
+// (photometric_chain.h) at the exposure the auto-exposure (auto_exposure.h) chose. Presets
+// (camera.preset) fill these options and the camera geometry; explicit scenario keys override.
+// Frames must be processed in order (the auto-exposure meters each one for the later ones).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/sensors/auto_exposure.h"
+#include "sim/sensors/lens_model.h"
+#include "sim/sensors/lens_remap.h"
+#include "sim/sensors/photometric_chain.h"
+#include "slam/geometry/camera.h"
+
+namespace abslam::sim {
+
+struct FrameExposure {
+  int64_t index = 0;
+  double exposure_ms = 0.0, gain = 1.0;
+};
+
+class CameraModel {
+ public:
+  // output: the written image's pinhole intrinsics (PinholeCamera::FromHfov of the scenario);
+  // seed: the scenario's (temporal noise; the fixed pattern takes camera_seed).
+  CameraModel(const CameraModelOptions& options, const PinholeCamera& output,
+              double initial_exposure_ms, uint64_t seed);
+  // The view the renderer must draw: wider than the output when the lens distorts.
+  const PinholeCamera& render_camera() const { return render_camera_; }
+  // The calibration written for the sequence: the output intrinsics and, for radtan, k1..k3.
+  PinholeCamera calib_camera() const { return lens_.ToPinholeCamera(); }
+  const LensModel& lens() const { return lens_; }
+  // Renderer frame (CV_8UC1, render_camera() size, clean) -> the camera's CV_8UC1 frame.
+  cv::Mat Process(const cv::Mat& render8, int64_t frame_index);
+  // Metric depth of the render camera (CV_32F) -> the output's pixels (nearest neighbour: no
+  // blending across depth edges); unchanged without a lens remap.
+  cv::Mat RemapDepth(const cv::Mat& depth) const;
+  const std::vector<FrameExposure>& exposures() const { return exposures_; }
+  const PhotometricChain& chain() const { return chain_; }
+  // Seconds spent in the stages so far: linearise + remap, photometric chain, metering.
+  double remap_s() const { return remap_s_; }
+  double chain_s() const { return chain_s_; }
+
+ private:
+  CameraModelOptions options_;
+  LensModel lens_;
+  PinholeCamera render_camera_;
+  std::unique_ptr<LensRemap> remap_;
+  PhotometricChain chain_;
+  AutoExposure auto_exposure_;
+  uint64_t seed_;
+  std::vector<float> linear_lut_;  // 8-bit sRGB -> linear
+  std::vector<FrameExposure> exposures_;
+  double remap_s_ = 0.0, chain_s_ = 0.0;
+};
+
+}  // namespace abslam::sim

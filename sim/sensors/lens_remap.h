@@ -1,0 +1,39 @@
+// Lens distortion rendered exactly: the renderer draws a wider pinhole view (render_camera())
+// that holds every ray the distorted image sees, and Apply looks each output pixel's ray up in
+// it (bilinear). The ground truth pose is unchanged: a point projects through LensModel::Project
+// to where the remapped image shows it.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "sim/sensors/lens_model.h"
+#include "slam/geometry/camera.h"
+
+namespace abslam::sim {
+
+struct LensRemapOptions {
+  // Focal length of the wide render over the output's (1 = the same pixel size at the image
+  // centre; a barrel lens compresses the edges, so they are oversampled anyway).
+  double render_scale = 1.0;
+  int margin_px = 2;  // around the outermost ray, so bilinear lookups stay inside
+  void Check() const;
+};
+
+class LensRemap {
+ public:
+  // InputError naming camera.distortion when the lens fails LensModel::Check.
+  LensRemap(const LensModel& lens, const LensRemapOptions& options);
+  // The pinhole view to render: centred principal point, focal render_scale * (fx, fy).
+  const PinholeCamera& render_camera() const { return render_camera_; }
+  const LensModel& lens() const { return lens_; }
+  // Wide render (render_camera() size, CV_32FC1 or CV_8UC1) -> output image (lens size).
+  // interpolation: cv::INTER_LINEAR (images) or cv::INTER_NEAREST (depth).
+  cv::Mat Apply(const cv::Mat& render, int interpolation = 1) const;
+
+ private:
+  LensModel lens_;
+  PinholeCamera render_camera_;
+  cv::Mat map_x_, map_y_;  // CV_32F, output size: source pixel of each output pixel
+};
+
+}  // namespace abslam::sim
