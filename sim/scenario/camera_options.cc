@@ -146,14 +146,15 @@ CameraPreset CameraPresetByName(const std::string& name) {
     m.photometric.read_noise_electrons = 3.0;
     m.photometric.prnu = 0.004;
     m.photometric.dsnu_electrons = 2.0;
-    m.photometric.vignetting = {-0.14, 0.0, 0.0};
+    m.photometric.psf_sigma_px = 0.35;
+    m.photometric.vignetting = {-0.2, 0.0, 0.0};
     m.photometric.response.type = "gamma";
     m.photometric.response.gamma = 1.25;
     m.photometric.reference_exposure_ms = 2.0;
     m.auto_exposure.enabled = true;
     m.auto_exposure.target = 0.36;
     m.auto_exposure.lag_frames = 1;
-    m.auto_exposure.speed = 0.6;
+    m.auto_exposure.speed = 0.3;
     m.auto_exposure.step_ev = 1.0 / 16.0;
     m.auto_exposure.max_exposure_ms = 8.0;
     return p;

@@ -1,0 +1,63 @@
+// Rendered `abslam generate` with the camera model: every stage on gives the same bytes twice,
+// writes its files, and the sequence reader hands the lens coefficients of calib.yaml to the
+// SLAM's camera.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "slam/io/sequence.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+int Abslam(const std::string& args) {
+  const std::string cmd = std::string(ABSLAM_BINARY_DIR) + "/abslam " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+class CameraGenerate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("abslam-camera-generate-" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  fs::path root_;
+};
+
+TEST_F(CameraGenerate, EveryStageOnIsDeterministicAndWritesItsFiles) {
+  const fs::path scenario = root_ / "s.yaml";
+  std::ofstream(scenario) << "name: all-stages\nduration_s: 0.4\n"
+                             "camera: {preset: dashcam, width: 320, height: 180,\n"
+                             "  photometric: {camera_seed: 3}, jpeg_quality: 80}\n";
+  ASSERT_EQ(Abslam("generate " + scenario.string() + " -o " + (root_ / "a").string() + " --quiet"),
+            0);
+  ASSERT_EQ(Abslam("generate " + scenario.string() + " -o " + (root_ / "b").string() + " --quiet"),
+            0);
+  EXPECT_EQ(Slurp(root_ / "a/manifest.json"), Slurp(root_ / "b/manifest.json"));
+  for (const char* f : {"mav0/cam0/exposure.csv", "times.txt", "pcalib.txt", "vignette.png"})
+    EXPECT_TRUE(fs::exists(root_ / "a" / f)) << f;
+  const std::string calib = Slurp(root_ / "a/calib.yaml");
+  EXPECT_NE(calib.find("Camera1.k1: -0.3"), std::string::npos);
+  EXPECT_NE(Slurp(root_ / "a/mav0/cam0/sensor.yaml").find("[-0.3, 0.09,"), std::string::npos);
+  const abslam::Sequence seq = abslam::OpenSequence(root_ / "a");
+  EXPECT_EQ(seq.layout, "euroc");
+  EXPECT_DOUBLE_EQ(seq.camera.dist[0], -0.3);
+  EXPECT_DOUBLE_EQ(seq.camera.dist[1], 0.09);
+}
+
+}  // namespace
