@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "abslam 0.1.0");
   std::vector<abslam::cli::Command> commands = {
       abslam::cli::AddGenerate(app), abslam::cli::AddRun(app),    abslam::cli::AddEval(app),
-      abslam::cli::AddSuite(app),    abslam::cli::AddStress(app), abslam::cli::AddShake(app), abslam::cli::AddRealism(app)};
+      abslam::cli::AddSuite(app),    abslam::cli::AddStress(app), abslam::cli::AddShake(app),
+      abslam::cli::AddRealism(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
