@@ -40,6 +40,19 @@ TEST(PhotometricChain, VignettingIsTheRadialPolynomial) {
   EXPECT_NEAR(img.at<uint8_t>(0, 0), 127.5 * chain.Vignetting(0, 0), 1);
 }
 
+TEST(PhotometricChain, LensBlurSpreadsAPointAndKeepsItsEnergy) {
+  PhotometricOptions o = Plain();
+  o.psf_sigma_px = 1.0;
+  const PhotometricChain chain(o, 41, 41, 20.0, 20.0);
+  cv::Mat point(41, 41, CV_32F, cv::Scalar(0.f));
+  point.at<float>(20, 20) = 0.9f;
+  const cv::Mat img = chain.Apply(point, {5.0, 1.0}, 0, 0);
+  // Gaussian of sigma 1: the centre keeps 1 / (2 pi) of the energy, a neighbour e^-0.5 of that.
+  EXPECT_NEAR(img.at<uint8_t>(20, 20), 0.9 * 255 / (2 * M_PI), 1.5);
+  EXPECT_NEAR(img.at<uint8_t>(20, 21), 0.9 * 255 / (2 * M_PI) * std::exp(-0.5), 1.5);
+  EXPECT_NEAR(cv::sum(img)[0], 0.9 * 255, 6.0);
+}
+
 TEST(PhotometricChain, ExposureTimesGainScalesTheSignal) {
   const PhotometricChain chain(Plain(), 64, 64, 31.5, 31.5);
   const cv::Mat flat(64, 64, CV_32F, cv::Scalar(0.2f));
