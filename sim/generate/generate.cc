@@ -130,6 +130,13 @@ class FrameLoop {
   const SamplingPlan plan_;
   const Road road_;
   const PinholeCamera camera_;
+  // The view the renderer draws: the output camera as the image stages need it (wider for a
+  // lens remap).
+  PinholeCamera RenderCamera() const {
+    PinholeCamera c = camera_;
+    for (const auto& stage : stages_) c = stage->RenderCamera(c);
+    return c;
+  }
   const double h_, exposure_s_, readout_s_;
   const bool pipelined_;
   const int64_t half_exposure_steps_;
@@ -159,7 +166,7 @@ void FrameLoop::SetUp() {
   so.pipelined = pipelined_;
   std::future<std::unique_ptr<ImageSource>> source_future =
       std::async(std::launch::async, [this, road_geometry, so] {
-        return std::make_unique<ImageSource>(scenario_, camera_, road_geometry, so);
+        return std::make_unique<ImageSource>(scenario_, RenderCamera(), road_geometry, so);
       });
   vehicle_ = std::make_unique<VehicleSim>(road_, Road::CollisionSoup(road_geometry.get()),
                                           VehicleSimOptionsFromScenario(scenario_, h_));
@@ -203,11 +210,12 @@ void FrameLoop::Render(const CameraSample& frame, const SubstepState& mid) {
     return;
   }
   const cv::Mat image = readout_s_ > 0.0
-                            ? RollingShutterExposure(*source_, history_, camera_, mid.t_s,
+                            ? RollingShutterExposure(*source_, history_, RenderCamera(), mid.t_s,
                                                      exposure_s_, readout_s_, frame.index)
                             : source_->Exposure(frame.exposure_poses, frame.index);
   cv::Mat depth;
   if (options_.depth) depth = source_->Depth(frame.world_from_cam);
+  for (const auto& stage : stages_) depth = options_.depth ? stage->ApplyDepth(depth) : depth;
   costs_.submit_s += Since(t0);
   Emit(image, frame.index, frame.timestamp_ns);
   if (options_.depth) sink_.AddDepth(frame.timestamp_ns, depth);
@@ -266,6 +274,7 @@ GenerateReport FrameLoop::Finish() {
   while (!meta_.body_gt.empty() && meta_.body_gt.back().timestamp_ns > last_ns)
     meta_.body_gt.pop_back();
   FillMeta(scenario_, plan_, camera_, vehicle_->body_from_cam_nominal(), options_.depth, &meta_);
+  for (const auto& stage : stages_) stage->FillMeta(&meta_);
 
   GenerateReport report;
   report.frames = int64_t(meta_.frames.size());
@@ -299,6 +308,7 @@ GenerateReport FrameLoop::Finish() {
   c.render_processes_cpu_s = source_->RenderProcessesCpuSeconds();
   c.process_cpu_s = ProcessCpuSeconds() + c.render_processes_cpu_s;
   c.thread_cpu_s = ThreadCpuSeconds();
+  for (const auto& stage : stages_) c.image_stages_s += stage->seconds();
   report.costs = c;
   return report;
 }
@@ -363,7 +373,14 @@ std::string CostSummary(const GenerateReport& r, double encode_cpu_s) {
       1e3 * c.thread_cpu_s / n, 1e3 * c.wait_s / n, render_cpu, 1e3 * encode_cpu_s / n,
       c.process_cpu_s, 1e3 * c.process_cpu_s / n, c.setup_s,
       r.rendered ? "" : "; placeholder images");
-  return line;
+  std::string summary = line;
+  // The camera model (image stages) on this thread: lens remap, photometric chain, metering.
+  if (c.image_stages_s > 0.0) {
+    std::snprintf(line, sizeof line, " (image stages %.2f ms per frame on this thread)",
+                  1e3 * c.image_stages_s / n);
+    summary += line;
+  }
+  return summary;
 }
 
 }  // namespace abslam::sim

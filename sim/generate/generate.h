@@ -50,6 +50,7 @@ struct GenerateCosts {
   int render_processes = 0;             // worker processes in use
   // Renderer stages (gl_renderer.h's RenderTimings): scene draws, blur, sensor model.
   double scene_s = 0.0, blur_s = 0.0, sensor_s = 0.0;
+  double image_stages_s = 0.0;  // post-render image stages (the camera model), this thread
   int64_t subframes = 0, triangles = 0;
 };
 

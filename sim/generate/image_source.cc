@@ -14,6 +14,11 @@ ImageSource::ImageSource(const Scenario& s, const PinholeCamera& camera,
   o.time_of_day = s.time_of_day;
   o.weather = s.weather;
   o.noise_sigma = s.camera.noise_sigma;
+  if (s.camera.model.enabled) {  // the camera model adds its own (sim/sensors/camera_model.h)
+    o.noise_sigma = 0.0;
+    o.shot_noise = false;
+    o.vignetting = false;
+  }
   o.seed = s.seed;
   o.grey = true;
   o.fps = s.camera.fps;

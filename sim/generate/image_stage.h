@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "sim/scenario/scenario.h"
+#include "sim/writer/frame_sink.h"
+#include "slam/geometry/camera.h"
 
 namespace abslam::sim {
 
@@ -25,14 +27,25 @@ struct FrameInfo {
 class ImageStage {
  public:
   virtual ~ImageStage() = default;
-  // Returns the processed image (8-bit, the size of the input). The input is not modified.
+  // Returns the processed image (8-bit, the output camera's size). The input is not modified.
   virtual cv::Mat Apply(const cv::Mat& image, const FrameInfo& frame) = 0;
+  // The camera the renderer draws for this stage (a lens remap needs a wider view); the output
+  // camera by default.
+  virtual PinholeCamera RenderCamera(const PinholeCamera& output) const { return output; }
+  // Depth rendered with RenderCamera -> depth in the output's pixels; unchanged by default.
+  virtual cv::Mat ApplyDepth(const cv::Mat& depth) const { return depth; }
+  // What the stage records in the sequence (calibration, exposures); nothing by default.
+  virtual void FillMeta(SequenceMeta* meta) const { (void)meta; }
+  // Seconds the stage has spent so far, for the cost summary.
+  virtual double seconds() const { return 0.0; }
 };
 
 using ImageStages = std::vector<std::unique_ptr<ImageStage>>;
 
 // The stages a scenario asks for, in the order they run. Empty for a scenario without any: the
-// rendered image is then written as it is.
+// rendered image is then written as it is. The camera model (sim/sensors/camera_model.h) is one
+// stage, when the scenario has one (camera.preset or a model key). Throws InputError naming the
+// key for a lens that folds over inside the image.
 ImageStages ImageStagesFromScenario(const Scenario& scenario);
 
 // Runs the stages in order on image.
