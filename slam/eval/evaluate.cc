@@ -1,4 +1,4 @@
-// evo-compatible evaluation: evo_ape/evo_rpe tum GT EST -as (reference/eval.md), plus completion.
+// evo-compatible evaluation: evo_ape/evo_rpe tum GT EST -as (docs/evaluation.md), plus completion.
 #include "slam/eval/evaluate.h"
 
 #include <spdlog/spdlog.h>
@@ -46,6 +46,40 @@ void ComputeRpe(const Trajectory& gt, const std::vector<Rigid3d>& est_aligned,
   }
 }
 
+// Completion and path length against the given frames: a frame counts as tracked when an
+// estimate pose of a matched pair lies within max_diff_s of it.
+void CountFrames(const Trajectory& gt, const Trajectory& est, const EvalOptions& options,
+                 EvalResult& r) {
+  const std::vector<double>& frames = options.frame_timestamps_s;
+  std::vector<double> tracked;  // estimate stamps of the matched pairs, on the frames' clock
+  tracked.reserve(r.pair_est_index.size());
+  for (size_t e : r.pair_est_index) tracked.push_back(est.timestamps_s[e] + options.t_offset_s);
+  std::sort(tracked.begin(), tracked.end());
+  tracked.erase(std::unique(tracked.begin(), tracked.end()), tracked.end());
+  const Association a = AssociateByTimestamp(frames, tracked, options.max_diff_s, 0.0);
+  std::vector<size_t> frame_index = a.gt_index;
+  std::sort(frame_index.begin(), frame_index.end());
+  frame_index.erase(std::unique(frame_index.begin(), frame_index.end()), frame_index.end());
+  r.counted_frames = true;
+  r.n_frames = frames.size();
+  r.n_tracked_frames = frame_index.size();
+  r.path_length_m = PathLengthBetween(gt, frames.front() - options.max_diff_s,
+                                      frames.back() + options.max_diff_s);
+}
+
+// Without the frames, the ground truth's poses stand for them: say so when its rate is well above
+// the estimate's (a 100-200 Hz motion-capture file against a 30 Hz camera).
+void WarnOnDenseGroundTruth(const Trajectory& gt, const Trajectory& est) {
+  const double gt_step = MedianTimeStep(gt.timestamps_s);
+  const double est_step = MedianTimeStep(est.timestamps_s);
+  if (gt_step <= 0.0 || est_step <= 0.0 || gt_step * 1.5 > est_step) return;
+  spdlog::warn(
+      "ground truth {} has a pose every {:.4f} s, the estimate {} one every {:.4f} s: completion "
+      "counts against the ground truth's poses and the ATE % path covers all of it; give the "
+      "frames with --sequence DIR or --frames FILE",
+      gt.name, gt_step, est.name, est_step);
+}
+
 std::string Number(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[64];
@@ -75,6 +109,12 @@ void EvalOptions::Check() const {
   }
   Require(std::isfinite(t_offset_s), "--t-offset must be a finite number of seconds");
   Require(min_pairs >= 1, "min_pairs must be at least 1");
+  for (size_t i = 0; i < frame_timestamps_s.size(); ++i) {
+    Require(std::isfinite(frame_timestamps_s[i]) &&
+                (i == 0 || frame_timestamps_s[i] > frame_timestamps_s[i - 1]),
+            "frame timestamps must be finite and strictly increasing (frame " + std::to_string(i) +
+                ")");
+  }
 }
 
 EvalResult EvaluateTrajectories(const Trajectory& gt, const Trajectory& est,
@@ -97,11 +137,18 @@ EvalResult EvaluateTrajectories(const Trajectory& gt, const Trajectory& est,
   r.n_gt = gt.size();
   r.n_est = est.size();
   r.n_pairs = assoc.size();
-  r.completion = static_cast<double>(r.n_pairs) / static_cast<double>(r.n_gt);
   r.align = options.align;
-  r.path_length_m = PathLength(gt);
   r.pair_gt_index = assoc.gt_index;
   r.pair_est_index = assoc.est_index;
+  if (options.frame_timestamps_s.empty()) {
+    r.n_frames = r.n_gt;
+    r.n_tracked_frames = r.n_pairs;
+    r.path_length_m = PathLength(gt);
+    WarnOnDenseGroundTruth(gt, est);
+  } else {
+    CountFrames(gt, est, options, r);
+  }
+  r.completion = static_cast<double>(r.n_tracked_frames) / static_cast<double>(r.n_frames);
 
   std::vector<Eigen::Vector3d> est_positions, gt_positions;
   for (size_t k = 0; k < assoc.size(); ++k) {
@@ -147,6 +194,7 @@ std::string ToJson(const EvalResult& r) {
   s += "\"n_gt\": " + std::to_string(r.n_gt);
   s += ", \"n_est\": " + std::to_string(r.n_est);
   s += ", \"n_pairs\": " + std::to_string(r.n_pairs);
+  s += ", \"n_frames\": " + std::to_string(r.n_frames);
   s += ", \"completion\": " + Number(r.completion);
   s += ", \"align\": \"" + std::string(AlignModeName(r.align)) + "\"";
   s += ", \"scale\": " + Number(r.scale);
@@ -162,11 +210,20 @@ std::string ToJson(const EvalResult& r) {
 std::string FormatTable(const EvalResult& r) {
   std::ostringstream out;
   char buf[256];
-  std::snprintf(buf, sizeof(buf),
-                "pairs %zu of %zu GT poses (completion %.1f %%), %zu estimated poses\n"
-                "align %s, scale %.6g, GT path length %.3f m\n",
-                r.n_pairs, r.n_gt, 100.0 * r.completion, r.n_est, AlignModeName(r.align), r.scale,
-                r.path_length_m);
+  if (r.counted_frames) {
+    std::snprintf(buf, sizeof(buf),
+                  "pairs %zu of %zu GT poses, %zu estimated poses; tracked %zu of %zu frames "
+                  "(completion %.1f %%)\n",
+                  r.n_pairs, r.n_gt, r.n_est, r.n_tracked_frames, r.n_frames, 100.0 * r.completion);
+  } else {
+    std::snprintf(buf, sizeof(buf),
+                  "pairs %zu of %zu GT poses (completion %.1f %%), %zu estimated poses\n",
+                  r.n_pairs, r.n_gt, 100.0 * r.completion, r.n_est);
+  }
+  out << buf;
+  std::snprintf(buf, sizeof(buf), "align %s, scale %.6g, GT path length %.3f m%s\n",
+                AlignModeName(r.align), r.scale, r.path_length_m,
+                r.counted_frames ? " (over the frames' span)" : "");
   out << buf;
   std::snprintf(buf, sizeof(buf), "%-16s %10s %10s %10s %10s %10s %10s %6s\n", "", "rmse", "mean",
                 "median", "std", "min", "max", "n");

@@ -1,5 +1,6 @@
-// Trajectory evaluation as `abslam eval` reports it (SPEC.md section 5): association, alignment,
-// ATE and RPE, completion, and the JSON/table output. Ground-truth units are metres; the
+// Trajectory evaluation as `abslam eval` reports it (docs/evaluation.md, JSON in
+// docs/formats.md#eval-json): association, alignment, ATE and RPE, completion, and the JSON/table
+// output. Ground-truth units are metres; the
 // estimate's units are arbitrary (sim3 alignment recovers its scale). Called in-process by suite.
 #pragma once
 
@@ -22,15 +23,25 @@ struct EvalOptions {
   double max_diff_s = 0.01;  // association window, |dt| <= max_diff_s
   double t_offset_s = 0.0;   // added to the estimate's timestamps before association
   size_t min_pairs = 3;      // fewer matched pairs is an input error
-  void Check() const;        // throws InputError naming the flag
+  // The frames the run was given (seconds, ascending, on the ground truth's clock; see
+  // frames.h). Completion then counts tracked frames against them and the path length covers
+  // their span. Empty: every ground-truth pose stands for a frame (this project's sequences
+  // record ground truth at the frame rate), and a warning is logged when the ground truth's rate
+  // is well above the estimate's.
+  std::vector<double> frame_timestamps_s;
+  void Check() const;  // throws InputError naming the flag
 };
 
 struct EvalResult {
   size_t n_gt = 0, n_est = 0, n_pairs = 0;
-  double completion = 0.0;  // n_pairs / n_gt
+  bool counted_frames = false;  // EvalOptions::frame_timestamps_s was given
+  size_t n_frames = 0;          // the frames given, or n_gt without them
+  size_t n_tracked_frames = 0;  // frames with a matched estimate pose (n_pairs without frames)
+  double completion = 0.0;      // n_tracked_frames / n_frames
   AlignMode align = AlignMode::kSim3;
   double scale = 1.0;                 // scale applied to the estimate (1 unless sim3)
-  double path_length_m = 0.0;         // of the whole ground truth
+  double path_length_m = 0.0;         // of the ground truth over the frames' span (all of it
+                                      // without frames)
   ErrorStats ate;                     // metres, position error after alignment
   double ate_pct = 0.0;               // 100 * ate.rmse / path_length_m (0 when the path is 0)
   ErrorStats rpe_trans;               // metres per pair, not divided by delta
@@ -56,7 +67,8 @@ struct EvalResult {
 EvalResult EvaluateTrajectories(const Trajectory& gt, const Trajectory& est,
                                 const EvalOptions& options = {});
 
-// The SPEC section 5 object, keys in SPEC order. RPE stats with count 0 are written as null.
+// The eval JSON object (docs/formats.md#eval-json), keys in that order. RPE stats with count 0 are
+// written as null.
 std::string ToJson(const EvalResult& result);
 
 // Short human-readable table (several lines, ends with a newline).

@@ -150,4 +150,28 @@ double PathLength(const Trajectory& trajectory) {
   return length;
 }
 
+double PathLengthBetween(const Trajectory& trajectory, double begin_s, double end_s) {
+  double length = 0.0;
+  const Eigen::Vector3d* previous = nullptr;
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    const double t = trajectory.timestamps_s[i];
+    if (t < begin_s || t > end_s) continue;
+    const Eigen::Vector3d& p = trajectory.world_from_cam[i].translation;
+    if (previous) length += (p - *previous).norm();
+    previous = &p;
+  }
+  return length;
+}
+
+double MedianTimeStep(const std::vector<double>& timestamps_s) {
+  if (timestamps_s.size() < 2) return 0.0;
+  std::vector<double> steps;
+  steps.reserve(timestamps_s.size() - 1);
+  for (size_t i = 1; i < timestamps_s.size(); ++i)
+    steps.push_back(timestamps_s[i] - timestamps_s[i - 1]);
+  const size_t mid = steps.size() / 2;
+  std::nth_element(steps.begin(), steps.begin() + mid, steps.end());
+  return steps[mid];
+}
+
 }  // namespace abslam::eval

@@ -39,4 +39,10 @@ Trajectory ReadTumTrajectory(const std::filesystem::path& path);
 // Sum of the distances between consecutive positions, in the trajectory's units.
 double PathLength(const Trajectory& trajectory);
 
+// The same over the poses stamped within [begin_s, end_s] only (0 when fewer than two are).
+double PathLengthBetween(const Trajectory& trajectory, double begin_s, double end_s);
+
+// Median spacing of consecutive timestamps, seconds (0 with fewer than two poses).
+double MedianTimeStep(const std::vector<double>& timestamps_s);
+
 }  // namespace abslam::eval

@@ -1,8 +1,10 @@
-// abslam eval GT.txt EST.txt: evo-compatible ATE and RPE (SPEC.md sections 1 and 5).
+// abslam eval GT.txt EST.txt: evo-compatible ATE and RPE, completion against the run's frames
+// (docs/evaluation.md; JSON in docs/formats.md#eval-json).
 #include <cstdio>
 #include <string>
 
 #include "slam/eval/evaluate.h"
+#include "slam/eval/frames.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 #include "tools/abslam/command.h"
@@ -19,6 +21,7 @@ struct EvalArgs {
   double max_diff_s = 0.01;
   double t_offset_s = 0.0;
   std::string json_path, plot_path;
+  std::string sequence_dir, frames_path;  // the frames the run was given (one or neither)
 };
 
 int RunEval(const EvalArgs& a) {
@@ -32,6 +35,9 @@ int RunEval(const EvalArgs& a) {
   options.delta = a.delta;
   options.max_diff_s = a.max_diff_s;
   options.t_offset_s = a.t_offset_s;
+  if (!a.sequence_dir.empty())
+    options.frame_timestamps_s = eval::SequenceFrameTimestamps(a.sequence_dir);
+  if (!a.frames_path.empty()) options.frame_timestamps_s = eval::ReadFrameTimestamps(a.frames_path);
   options.Check();
   const eval::Trajectory gt = eval::ReadTumTrajectory(a.gt_path);
   const eval::Trajectory est = eval::ReadTumTrajectory(a.est_path);
@@ -69,7 +75,18 @@ Command AddEval(CLI::App& parent) {
       ->add_option("--t-offset", args->t_offset_s,
                    "seconds added to the estimate's timestamps before association (evo --t_offset)")
       ->capture_default_str();
-  cmd.app->add_option("--json", args->json_path, "write the results as JSON (SPEC section 5)");
+  CLI::Option* sequence = cmd.app->add_option(
+      "--sequence", args->sequence_dir,
+      "the sequence folder the estimate was run on: completion counts tracked frames against its "
+      "frames, and the ATE % path covers their span (needed when the ground truth's rate is above "
+      "the camera's, as in TUM and EuRoC)");
+  cmd.app
+      ->add_option("--frames", args->frames_path,
+                   "as --sequence, from a frame list: one timestamp in seconds per line (first "
+                   "field; KITTI times.txt, TUM rgb.txt)")
+      ->excludes(sequence);
+  cmd.app->add_option("--json", args->json_path,
+                      "write the results as JSON (docs/formats.md#eval-json)");
   cmd.app->add_option("--plot", args->plot_path, "write a PNG: top-down view and ATE along time");
   cmd.run = [args] { return RunEval(*args); };
   return cmd;

@@ -277,9 +277,9 @@ TEST(Evaluate, JsonHasExactlyTheSpecKeysInOrder) {
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(ToJson(r));
   std::vector<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.push_back(k);
-  const std::vector<std::string> expected = {"n_gt",    "n_est",     "n_pairs",       "completion",
-                                             "align",   "scale",     "path_length_m", "ate",
-                                             "ate_pct", "rpe_trans", "rpe_rot_deg"};
+  const std::vector<std::string> expected = {"n_gt",       "n_est",   "n_pairs",   "n_frames",
+                                             "completion", "align",   "scale",     "path_length_m",
+                                             "ate",        "ate_pct", "rpe_trans", "rpe_rot_deg"};
   EXPECT_EQ(keys, expected);
   for (const char* s : {"ate", "rpe_trans", "rpe_rot_deg"}) {
     std::vector<std::string> sub;
@@ -288,6 +288,7 @@ TEST(Evaluate, JsonHasExactlyTheSpecKeysInOrder) {
   }
   EXPECT_EQ(j["align"], "sim3");
   EXPECT_EQ(j["n_gt"], 50);
+  EXPECT_EQ(j["n_frames"], 50);
   EXPECT_EQ(j["ate"]["rmse"].get<double>(), r.ate.rmse);  // shortest round-trip formatting
   EXPECT_EQ(j["scale"].get<double>(), r.scale);
   EXPECT_NE(FormatTable(r).find("ATE [m]"), std::string::npos);
