@@ -1,4 +1,4 @@
-// Timestamp association and Umeyama alignment as evo does them (reference/eval.md).
+// Timestamp association and Umeyama alignment as evo does them (docs/evaluation.md).
 // Timestamps in seconds; the alignment maps estimate positions onto ground-truth positions
 // (gt_from_est), in ground-truth units.
 #pragma once

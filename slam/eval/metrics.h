@@ -1,5 +1,5 @@
 // Error statistics, RPE pair selection and the relative pose error, as evo computes them
-// (reference/eval.md). Translations in the poses' units, rotations in radians unless named _deg.
+// (docs/evaluation.md). Translations in the poses' units, rotations in radians unless named _deg.
 #pragma once
 
 #include <cstddef>

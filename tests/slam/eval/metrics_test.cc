@@ -73,7 +73,8 @@ TEST(RpePairs, MetresAccumulateResetAndDropOvershoot) {
 }
 
 TEST(RelativePoseError, EvalMdExampleDiffersFromTumScript) {
-  // reference/eval.md: GT I at x = 0, 1, 2; estimate I at 0, Rz(90) at (1, .5, 0) and (1, 2, 0).
+  // evo and the TUM script differ under rotation error (docs/evaluation.md): GT I at x = 0, 1, 2;
+  // estimate I at 0, Rz(90) at (1, .5, 0) and (1, 2, 0).
   const std::vector<Rigid3d> gt = {At(0), At(1), At(2)};
   const std::vector<Rigid3d> est = {At(0), At(1, 0.5, 0, 90), At(1, 2, 0, 90)};
   const Rigid3d e01 = RelativePoseError(gt[0], gt[1], est[0], est[1]);
