@@ -45,7 +45,20 @@ configure_and_build() {
     cmake --build "$BUILD_DIR" -j"$JOBS"
 }
 run_tests() {
-  (cd "$BUILD_DIR" && ctest --output-on-failure -L "${ABSLAM_TEST_LABELS:-unit|scenario}" -j"$JOBS" --timeout 1200)
+  local rc=0
+  (cd "$BUILD_DIR" && ctest --output-on-failure -L "${ABSLAM_TEST_LABELS:-unit|scenario}" -j"$JOBS" --timeout 1200) || rc=$?
+  report_real_data_skips
+  return $rc
+}
+# The tests that read the real KITTI clip skip without it, each printing one line that starts
+# with "real data:" (tests/common/real_data.h). Counts them from CTest's log and prints the reason.
+report_real_data_skips() {
+  local log="$BUILD_DIR/Testing/Temporary/LastTest.log" n reason
+  [[ -f $log ]] || return 0
+  n=$(awk '/^[0-9]+\/[0-9]+ Testing: / { name = $3 } /real data: no KITTI clip/ && !(name in seen) { seen[name] = 1; n++ } END { print n + 0 }' "$log")
+  [[ $n -gt 0 ]] || return 0
+  reason=$(grep -m1 -o 'real data: no KITTI clip.*' "$log")
+  echo "=== test: $n real-data tests skipped (${reason#real data: })"
 }
 if step build configure_and_build; then
   step ctest run_tests

@@ -15,12 +15,13 @@
 #include "sim/shake/shake.h"
 #include "slam/io/trajectory_io.h"
 #include "slam/util/error.h"
+#include "tests/common/real_data.h"
 
 namespace abslam {
 namespace {
 namespace fs = std::filesystem;
 
-const fs::path kKitti = fs::path(ABSLAM_SOURCE_DIR) / "../shared/data/real/kitti-07-first160";
+const fs::path kKitti = testing_data::KittiClip();
 
 TEST(Vibration, PeakPitchIsTheAmplitudeAndYawRollFollowTheirRatios) {
   VibrationOptions o;
@@ -133,7 +134,7 @@ std::vector<double> ReadP0(const fs::path& calib) {
 }
 
 TEST(Shake, KittiCopyAgreesWithTheGroundTruthHomography) {
-  if (!fs::is_directory(kKitti)) GTEST_SKIP() << "no " << kKitti;
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const int n = 12;
   const fs::path in = KittiSubset(n);
   const fs::path out = in.string() + "-shaken";
@@ -216,7 +217,7 @@ TEST(Shake, KittiCopyAgreesWithTheGroundTruthHomography) {
 }
 
 TEST(Shake, RefusesMissingGroundTruthAndExistingFolders) {
-  if (!fs::is_directory(kKitti)) GTEST_SKIP();
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path in = KittiSubset(3);
   fs::remove(in / "groundtruth.txt");
   ShakeOptions o;

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "slam/util/error.h"
+#include "tests/common/real_data.h"
 
 namespace abslam {
 namespace {
@@ -265,8 +266,8 @@ TEST(OrbExtractor, FlatTinyAndWrongInputs) {
 // Measured 785 / 382 / 372 inliers at frames 0 / 50 / 100 (OpenCV's ORB descriptors on the
 // same keypoints: 834 / 382 / 291), so the generated pattern is as discriminative.
 TEST(OrbExtractor, RealKittiFramesMatch) {
-  const std::string dir = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160/image_0/";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no real data at " << dir;
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  const std::string dir = (testing_data::KittiClip() / "image_0").string() + "/";
   OrbExtractorOptions options;
   options.n_features = 2000;
   OrbExtractor extractor(options);

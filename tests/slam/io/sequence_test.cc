@@ -5,6 +5,7 @@
 #include "io_test_util.h"
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
+#include "tests/common/real_data.h"
 
 namespace abslam {
 namespace {
@@ -207,8 +208,8 @@ TEST(OpenSequence, KittiLayout) {
 }
 
 TEST(OpenSequence, RealKittiClip) {
-  const fs::path root = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
-  if (!fs::exists(root)) GTEST_SKIP() << "no real data at " << root;
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  const fs::path root = testing_data::KittiClip();
   const Sequence seq = OpenSequence(root);
   EXPECT_EQ(seq.layout, "kitti");
   ASSERT_EQ(seq.frames.size(), 160u);

@@ -11,12 +11,13 @@
 
 #include "slam/io/sequence.h"
 #include "slam/system/system.h"
+#include "tests/common/real_data.h"
 
 namespace abslam {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kClip = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
+const fs::path kClip = testing_data::KittiClip();
 
 std::string Name(int i) {
   char buf[16];
@@ -25,7 +26,7 @@ std::string Name(int i) {
 }
 
 TEST(Faults, BadFramesKeepTheRunGoing) {
-  if (!fs::exists(kClip)) GTEST_SKIP() << "clip not found";
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path dir =
       fs::temp_directory_path() / ("abslam-slamcore-faults-" + std::to_string(::getpid()));
   fs::remove_all(dir);

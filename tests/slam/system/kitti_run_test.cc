@@ -9,11 +9,12 @@
 #include "slam/eval/evaluate.h"
 #include "slam/io/sequence.h"
 #include "slam/system/system.h"
+#include "tests/common/real_data.h"
 
 namespace abslam {
 namespace {
 
-const std::filesystem::path kClip = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
+const std::filesystem::path kClip = testing_data::KittiClip();
 
 struct RunResult {
   RunSummary summary;
@@ -65,7 +66,7 @@ class KittiClip : public ::testing::TestWithParam<bool> {};
 
 // One test per mode: two deterministic runs (identical), the first evaluated.
 TEST_P(KittiClip, CompletesWithAteUnderOnePercentAndIsDeterministic) {
-  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const RunResult r = RunClip(GetParam());
   const eval::EvalResult e = Evaluate(r.trajectory);
   RecordProperty("completion", std::to_string(e.completion));

@@ -16,12 +16,13 @@
 #include "slam/io/sequence.h"
 #include "slam/io/settings.h"
 #include "slam/system/system.h"
+#include "tests/common/real_data.h"
 
 namespace abslam {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kClip = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
+const fs::path kClip = testing_data::KittiClip();
 
 struct ShakenRun {
   int first_tracked = -1;  // index of the first frame with state "ok"
@@ -69,7 +70,7 @@ fs::path ShakenClip(double amplitude_deg) {
 }
 
 TEST(ShakenKitti, AbInitialisesFromTrackGeometryAndCompletesAtFiveDegrees) {
-  if (!fs::is_directory(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path dir = ShakenClip(5.0);
 
   const ShakenRun with = RunAb(dir, true);
@@ -86,7 +87,7 @@ TEST(ShakenKitti, AbInitialisesFromTrackGeometryAndCompletesAtFiveDegrees) {
 }
 
 TEST(ShakenKitti, AbRecoversLostFramesFromThePredictedPoseAtSixDegrees) {
-  if (!fs::is_directory(kClip)) GTEST_SKIP() << "clip not found: " << kClip;
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path dir = ShakenClip(6.0);
   const ShakenRun with = RunAb(dir, true, true);
   const ShakenRun without = RunAb(dir, true, false);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/common/real_data.h"
 #include "tests/tools/badinput/cli_run.h"
 
 namespace {
@@ -40,11 +41,26 @@ camera: {width: 64, height: 48, fps: 10, exposure_ms: 0}
 road: {route: [[0, 0], [50, 0]], bumps: []}
 )";
 
+// The inputs made from the real KITTI clip; the cases that read one skip without it.
+const std::vector<std::string> kClipInputs = {
+    "kitti3",          "kitti30",           "gt.txt",         "trunc_gt.txt",
+    "seq_trunc_calib", "seq_garbage_times", "seq_huge_times", "seq_empty_times"};
+
+bool ReadsClipInput(const std::vector<std::string>& args) {
+  return std::any_of(args.begin(), args.end(), [](const std::string& a) {
+    return std::any_of(kClipInputs.begin(), kClipInputs.end(), [&](const std::string& name) {
+      return a == "@/" + name || a.rfind("@/" + name + "/", 0) == 0;
+    });
+  });
+}
+
 // Builds the shared inputs once per build tree (ctest runs every case in its own process):
 // written under a temporary name and renamed, so concurrent cases never see half of it.
 fs::path Inputs() {
   static const fs::path dir = [] {
-    const fs::path final_dir = fs::path(ABSLAM_BINARY_DIR) / "badinput-inputs-v3";
+    const fs::path final_dir = fs::path(ABSLAM_BINARY_DIR) / (abslam::testing_data::HaveKittiClip()
+                                                                  ? "badinput-inputs-v3"
+                                                                  : "badinput-inputs-v3-noclip");
     if (fs::exists(final_dir / "complete")) return final_dir;
     const fs::path tmp = final_dir.string() + ".tmp-" + std::to_string(::getpid());
     fs::remove_all(tmp);
@@ -58,23 +74,26 @@ fs::path Inputs() {
     fs::create_directories(tmp / "empty_folder");
     Write(tmp / "trunc_scenario.yaml", "name: trunc\nroad:\n  route: [[0, 0], [20");
     Write(tmp / "wrongtype_scenario.yaml", "name: wrongtype\nduration_s: [1, 2]\n");
-    // TUM trajectories: the first 30 KITTI poses; a truncated copy; a wrong-typed one.
-    abslam::testing_cli::CopyKittiSlice(tmp / "kitti3", 0, 3);
-    abslam::testing_cli::CopyKittiSlice(tmp / "kitti30", 0, 30);
-    const std::string gt = abslam::testing_cli::ReadAll(tmp / "kitti30" / "groundtruth.txt");
-    Write(tmp / "gt.txt", gt);
-    Write(tmp / "trunc_gt.txt", gt.substr(0, gt.size() / 2 + 7));
     Write(tmp / "wrongtype_gt.txt", "0.0 zero 0 0 0 0 0 1\n0.1 1 0 0 0 0 0 1\n");
-    // Sequences: KITTI layout with a bad part each.
-    auto kitti_with = [&](const std::string& name, const std::string& file,
-                          const std::string& text) {
-      abslam::testing_cli::CopyKittiSlice(tmp / name, 0, 3);
-      Write(tmp / name / file, text);
-    };
-    kitti_with("seq_trunc_calib", "calib.txt", "P0: 7.070912e+02 0.0 6.0");
-    kitti_with("seq_garbage_times", "times.txt", garbage);
-    kitti_with("seq_huge_times", "times.txt", huge);
-    kitti_with("seq_empty_times", "times.txt", "");
+    // Made from the real clip (kClipInputs), when it is there.
+    if (abslam::testing_data::HaveKittiClip()) {
+      // TUM trajectories: the first 30 KITTI poses; a truncated copy; a wrong-typed one.
+      abslam::testing_cli::CopyKittiSlice(tmp / "kitti3", 0, 3);
+      abslam::testing_cli::CopyKittiSlice(tmp / "kitti30", 0, 30);
+      const std::string gt = abslam::testing_cli::ReadAll(tmp / "kitti30" / "groundtruth.txt");
+      Write(tmp / "gt.txt", gt);
+      Write(tmp / "trunc_gt.txt", gt.substr(0, gt.size() / 2 + 7));
+      // Sequences: KITTI layout with a bad part each.
+      auto kitti_with = [&](const std::string& name, const std::string& file,
+                            const std::string& text) {
+        abslam::testing_cli::CopyKittiSlice(tmp / name, 0, 3);
+        Write(tmp / name / file, text);
+      };
+      kitti_with("seq_trunc_calib", "calib.txt", "P0: 7.070912e+02 0.0 6.0");
+      kitti_with("seq_garbage_times", "times.txt", garbage);
+      kitti_with("seq_huge_times", "times.txt", huge);
+      kitti_with("seq_empty_times", "times.txt", "");
+    }
     Write(tmp / "settings_wrongtype.yaml", "%YAML:1.0\nCamera.fx: \"abc\"\nCamera.fy: 700\n");
     Write(tmp / "settings_trunc.yaml", "%YAML:1.0\nCamera.fx: 700\nCamera.fy: [1, 2");
     // suite merge shard folders.
@@ -289,6 +308,7 @@ class BadInput : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BadInput, ExitsTwoNamesTheProblemLeavesNothing) {
   const Case& c = GetParam();
+  if (ReadsClipInput(c.args)) ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path inputs = Inputs();
   const fs::path dir = abslam::testing_cli::FreshDir("badinput-" + c.name);
   Write(dir / "plainfile", "a regular file where a folder is expected\n");

@@ -21,14 +21,14 @@
 #include <thread>
 #include <vector>
 
+#include "tests/common/real_data.h"
+
 namespace abslam::testing_cli {
 
 namespace fs = std::filesystem;
 
 inline fs::path AbslamExe() { return fs::path(ABSLAM_BINARY_DIR) / "abslam"; }
-inline fs::path KittiClip() {
-  return fs::path(ABSLAM_SOURCE_DIR) / ".." / "shared" / "data" / "real" / "kitti-07-first160";
-}
+inline fs::path KittiClip() { return testing_data::KittiClip(); }
 
 struct CliResult {
   bool exited = false;  // normal exit (else killed by a signal)

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/common/real_data.h"
 #include "tests/tools/badinput/cli_run.h"
 
 namespace {
@@ -152,6 +153,7 @@ void CheckSequence(const fs::path& seq, const fs::path& gt, const fs::path& dir,
 class DeterminismKitti : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DeterminismKitti, TwoDeterministicRunsAreByteIdentical) {
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path dir = FreshDir("determinism-kitti-" + GetParam());
   CopyKittiSlice(dir / "seq", 0, 40);
   CheckSequence(dir / "seq", dir / "seq" / "groundtruth.txt", dir, GetParam());

@@ -86,7 +86,8 @@ TEST_F(EvalCli, GoodInputWritesJsonAndPlot) {
   EXPECT_NEAR(j["scale"].get<double>(), 3.0, 0.05);
   EXPECT_GT(j["ate"]["rmse"].get<double>(), 0.01);
   EXPECT_LT(j["ate"]["rmse"].get<double>(), 0.3);
-  EXPECT_EQ(j.size(), 11u);
+  EXPECT_EQ(j["n_frames"], 100);  // no frames given: the GT poses stand for them
+  EXPECT_EQ(j.size(), 12u);
   // PNG: the requested size, and not blank.
   cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
   ASSERT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
@@ -101,6 +102,46 @@ TEST_F(EvalCli, GoodInputWritesJsonAndPlot) {
   EXPECT_EQ(z["scale"].get<double>(), 1.0);
   // Metre-based RPE.
   ASSERT_EQ(Run(gt_.string() + " " + est_.string() + " --delta 2 --delta-unit m"), 0) << err_;
+}
+
+TEST_F(EvalCli, FramesFileCountsCompletionAgainstTheFrames) {
+  MakePair();
+  // 50 frames at 5 Hz over 0 .. 9.8 s; the estimate lacks 4.0 .. 4.4 s, so 3 of them are lost.
+  std::ostringstream frames;
+  frames << "# timestamp\n";
+  for (int k = 0; k < 50; ++k) frames << 0.2 * k << "\n";
+  const fs::path list = Write("times.txt", frames.str()), json = dir_ / "f.json";
+  ASSERT_EQ(Run(gt_.string() + " " + est_.string() + " --frames " + list.string() + " --json " +
+                json.string()),
+            0)
+      << err_;
+  const nlohmann::json j = nlohmann::json::parse(Read(json));
+  EXPECT_EQ(j["n_frames"], 50);
+  EXPECT_DOUBLE_EQ(j["completion"].get<double>(), 47.0 / 50.0);
+  EXPECT_NE(out_.find("tracked 47 of 50 frames"), std::string::npos) << out_;
+  // Bad frame lists and both flags at once are bad input.
+  const fs::path bad = Write("bad_times.txt", "0.0\nzero\n");
+  EXPECT_EQ(Run(gt_.string() + " " + est_.string() + " --frames " + bad.string()), 2);
+  EXPECT_NE(err_.find("bad_times.txt:2"), std::string::npos) << err_;
+  EXPECT_EQ(Run(gt_.string() + " " + est_.string() + " --frames " + list.string() + " --sequence " +
+                dir_.string()),
+            2);
+}
+
+TEST_F(EvalCli, DenseGroundTruthWithoutFramesWarns) {
+  MakePair();
+  std::ostringstream sparse;
+  std::istringstream in(Read(est_));
+  int n = 0;
+  for (std::string line; std::getline(in, line); ++n) {
+    if (n % 3 == 0) sparse << line << "\n";  // an estimate at a third of the GT's rate
+  }
+  const fs::path est = Write("sparse.txt", sparse.str());
+  ASSERT_EQ(Run(gt_.string() + " " + est.string()), 0) << err_;
+  const std::string warned = out_ + err_;  // the logger's warning, on whichever stream it uses
+  EXPECT_NE(warned.find("--sequence DIR or --frames FILE"), std::string::npos) << warned;
+  ASSERT_EQ(Run(gt_.string() + " " + est_.string()), 0) << err_;
+  EXPECT_EQ((out_ + err_).find("--sequence"), std::string::npos) << out_ << err_;
 }
 
 TEST_F(EvalCli, MissingFileNamesIt) {

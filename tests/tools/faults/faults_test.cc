@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/common/real_data.h"
 #include "tests/tools/badinput/cli_run.h"
 #include "tests/tools/faults/stats_util.h"
 
@@ -125,6 +126,7 @@ std::ostream& operator<<(std::ostream& os, const Param& p) {
 class Faults : public ::testing::TestWithParam<Param> {};
 
 TEST_P(Faults, RunKeepsGoingRecordsStatesAndResumesWithinOneSecond) {
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const Param& p = GetParam();
   const fs::path dir = FreshDir("faults-" + p.fault.name + "-" + p.mode);
   const fs::path seq = dir / "seq";

@@ -14,6 +14,7 @@
 
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
+#include "tests/common/real_data.h"
 #include "tests/tools/badinput/cli_run.h"
 #include "tools/suite/process.h"
 #include "tools/suite/stress.h"
@@ -385,6 +386,7 @@ TEST_F(SuiteTest, StressOnAScenarioWithSeedsGeneratesEachSeed) {
 }
 
 TEST_F(SuiteTest, StressOnARecordedSequenceShakesEachAmplitudeAndSeed) {
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path seq = root_ / "kitti-like";
   testing_cli::CopyKittiSlice(seq, 0, 20);  // real KITTI layout, 1226 px wide
   const StressOptions o = FakeStress(seq.string(), "0,2", 2);
