@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.20)
 project(abslam VERSION 0.1.0 LANGUAGES C CXX)
 
 # ORB-SLAM3AB: monocular ORB SLAM with optical-flow inter-frame matching, plus a
-# bumpy-road simulator and an evaluation harness. Layout and layering: DESIGN.md.
+# bumpy-road simulator and an evaluation harness. Modules and layering: docs/architecture.md.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,7 +26,7 @@ if(ABSLAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# Determinism: no -ffast-math, no FMA contraction across builds (reference/sim.md 1.5).
+# Determinism: no -ffast-math, no FMA contraction across builds (docs/architecture.md#determinism).
 add_compile_options(-ffp-contract=off)
 
 find_package(PkgConfig REQUIRED)
@@ -48,6 +48,7 @@ include(cmake/AbslamModule.cmake)
 add_subdirectory(slam)
 add_subdirectory(sim)
 add_subdirectory(tools)
+include(cmake/Package.cmake)
 
 if(ABSLAM_BUILD_TESTS)
   find_package(GTest REQUIRED)

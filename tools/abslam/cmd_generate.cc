@@ -38,6 +38,7 @@
 #include "sim/writer/sequence_writer.h"
 #include "slam/util/error.h"
 #include "tools/abslam/command.h"
+#include "tools/abslam/scene_paths.h"
 #ifdef ABSLAM_HAVE_SIM_RENDER
 #include "sim/render/contact_sheet.h"
 #include "sim/render/scene_renderer.h"
@@ -284,9 +285,14 @@ void FillMeta(const sim::Scenario& scenario, const sim::SamplingPlan& plan,
   meta->has_depth = depth;
 }
 
-int RunGenerate(const GenerateArgs& args) {
+int RunGenerate(const GenerateArgs& given) {
   const auto wall0 = Clock::now();
+  GenerateArgs args = given;
   sim::Scenario scenario = sim::LoadScenario(args.scenario);
+#ifdef ABSLAM_HAVE_SIM_RENDER
+  if (args.scenes_root.empty() && !args.placeholder && scenario.scene != "none")
+    args.scenes_root = FindScenesRoot(args.scenario, scenario.scene).string();
+#endif
   sim::ApplyOverrides({args.shake, args.seed, args.duration}, &scenario);
   const sim::SamplingPlan plan = sim::MakeSamplingPlan(scenario.camera.fps, scenario.imu.rate_hz);
   const sim::Road road(scenario.road.route, sim::RoadOptionsFromScenario(scenario));
@@ -487,9 +493,6 @@ int RunGenerate(const GenerateArgs& args) {
 Command AddGenerate(CLI::App& parent) {
   Command cmd;
   auto args = std::make_shared<GenerateArgs>();
-#ifdef ABSLAM_DEFAULT_SCENES_ROOT
-  args->scenes_root = ABSLAM_DEFAULT_SCENES_ROOT;
-#endif
   cmd.app = parent.add_subcommand(
       "generate", "simulate a scenario and write a sequence folder (SPEC.md section 3)");
   cmd.app->add_option("scenario", args->scenario, "scenario YAML (SPEC.md section 2)")->required();
@@ -525,8 +528,10 @@ Command AddGenerate(CLI::App& parent) {
           "0 = two render threads in this process sharing llvmpipe's rasteriser; the "
           "images are the same)")
       ->check(CLI::Range(0, 16));
-  cmd.app->add_option("--scenes", args->scenes_root,
-                      "folder holding scenes/<name> (default: the source tree's)");
+  cmd.app->add_option(
+      "--scenes", args->scenes_root,
+      "folder holding <scene>/scene.yaml (default: scenes/ beside the scenario, then "
+      "the install prefix's share/abslam/scenes, then the source tree's scenes/)");
   cmd.app->add_flag(
       "--placeholder-images", args->placeholder,
       "write flat placeholder images instead of rendering (tests of the non-visual outputs)");
