@@ -1,5 +1,5 @@
-# abslam generate: the simulator libraries, and the renderer when it is part of the build.
-target_link_libraries(abslam PRIVATE sim_scenario sim_road sim_physics sim_sensors sim_writer)
+# abslam generate: the simulator's generation library (sim/generate) and the sequence writer.
+target_link_libraries(abslam PRIVATE sim_generate sim_scenario sim_writer)
 # Scene lookup (scene_paths.h): the install prefix's share/abslam/scenes, found from the
 # executable's folder, and the source tree's scenes/ as the last resort.
 include(GNUInstallDirs)
@@ -7,7 +7,3 @@ file(RELATIVE_PATH ABSLAM_BIN_TO_DATA ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTA
 target_sources(abslam PRIVATE ${CMAKE_CURRENT_LIST_DIR}/scene_paths.cc)
 target_compile_definitions(abslam PRIVATE ABSLAM_DEFAULT_SCENES_ROOT="${PROJECT_SOURCE_DIR}/scenes"
                                           ABSLAM_INSTALL_BIN_TO_DATA="${ABSLAM_BIN_TO_DATA}")
-if(TARGET sim_render)
-  target_link_libraries(abslam PRIVATE sim_render)
-  target_compile_definitions(abslam PRIVATE ABSLAM_HAVE_SIM_RENDER=1)
-endif()
