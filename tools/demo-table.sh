@@ -4,7 +4,7 @@
 #   demo-table.sh ABSLAM SEQ_DIR OUT_DIR
 # Row: mode, completion (0..1), ATE % of the path, RPE translation rmse (m), median tracking
 # wall time per frame (ms). Runs are --deterministic, so STATS.csv has no timings; the median
-# comes from its timing sidecar STATS.timing.csv (docs/formats.md#stats-csv).
+# comes from its timing sidecar STATS.timing.csv (docs/formats.md#statscsv).
 # Exit 1 when a run or an evaluation fails (its message is printed).
 set -euo pipefail
 ABSLAM=$1 SEQ=$2 OUT=$3
