@@ -18,6 +18,7 @@
 #include "sim/scenario/scenario.h"
 #include "sim/writer/sequence_writer.h"
 #include "tools/abslam/command.h"
+#include "tools/abslam/scene_paths.h"
 
 namespace abslam::cli {
 namespace {
@@ -49,13 +50,15 @@ void Progress(int64_t frame, int64_t total, double s_m) {
 int RunGenerate(const GenerateArgs& args) {
   sim::Scenario scenario = sim::LoadScenario(args.scenario);
   sim::ApplyOverrides({args.shake, args.seed, args.duration}, &scenario);
+  sim::GenerateOptions options = args.options;
+  if (options.scenes_root.empty() && !options.placeholder_images && scenario.scene != "none")
+    options.scenes_root = FindScenesRoot(args.scenario, scenario.scene);
   sim::WriterOptions wopt;
   wopt.force = args.force;
   sim::SequenceWriter writer(args.out, wopt);
   std::signal(SIGINT, OnGenerateSignal);
   std::signal(SIGTERM, OnGenerateSignal);
 
-  sim::GenerateOptions options = args.options;
   options.interrupt = &g_signal;
   const bool show = !args.quiet && ::isatty(2);
   if (show) options.progress = Progress;
@@ -82,9 +85,6 @@ Command AddGenerate(CLI::App& parent) {
   Command cmd;
   auto args = std::make_shared<GenerateArgs>();
   sim::GenerateOptions& o = args->options;
-#ifdef ABSLAM_DEFAULT_SCENES_ROOT
-  o.scenes_root = ABSLAM_DEFAULT_SCENES_ROOT;
-#endif
   // The render processes are forked while other threads of this process run (the vehicle's
   // set-up): glibc keeps malloc and stdio consistent across it, but GCC 12's AddressSanitizer
   // runtime has no fork handler (its allocator lock could be held by another thread), so
@@ -128,8 +128,10 @@ Command AddGenerate(CLI::App& parent) {
           "sanitizer builds; 0 = two render threads in this process sharing llvmpipe's "
           "rasteriser; the images are the same)")
       ->check(CLI::Range(0, 16));
-  cmd.app->add_option("--scenes", o.scenes_root,
-                      "folder holding scenes/<name> (default: the source tree's)");
+  cmd.app->add_option(
+      "--scenes", o.scenes_root,
+      "folder holding <scene>/scene.yaml (default: scenes/ beside the scenario, then "
+      "the install prefix's share/abslam/scenes, then the source tree's scenes/)");
   cmd.app->add_flag(
       "--placeholder-images", o.placeholder_images,
       "write flat placeholder images instead of rendering (tests of the non-visual outputs)");
