@@ -74,6 +74,13 @@ struct Sim3d {
 };
 
 // Angle of a rotation in radians, in [0, pi].
+// The cross-product matrix: Skew(v) * w = v x w.
+inline Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 inline double RotationAngle(const Eigen::Quaterniond& q) {
   const double w = std::min(1.0, std::abs(q.normalized().w()));
   return 2.0 * std::acos(w);

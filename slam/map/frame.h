@@ -19,7 +19,7 @@ class MapPoint;
 class KeyFrame;
 using EntityId = uint64_t;
 
-// Scale of every pyramid level (reference/orbslam3.md section 1): scale = factor^level,
+// Scale of every pyramid level (docs/tracking.md): scale = factor^level,
 // sigma2 = scale^2 (the information weight of an observation is 1 / sigma2).
 struct ScalePyramid {
   int n_levels = 8;

@@ -79,7 +79,7 @@ void KeyFrame::UpdateConnections() {
   int max_weight = 0;
   KeyFrame* best = nullptr;
   std::vector<std::pair<int, KeyFrame*>> pairs;
-  constexpr int kMinWeight = 15;  // reference/orbslam3.md section 5.1
+  constexpr int kMinWeight = 15;  // docs/tracking.md
   for (auto& [kf, w] : counter) {
     if (w > max_weight) {
       max_weight = w;
@@ -148,7 +148,7 @@ void KeyFrame::SetBadFlag() {
   ordered_connected_.clear();
   ordered_weights_.clear();
 
-  // Re-attach children to the best-connected candidate parent (reference/orbslam3.md).
+  // Re-attach children to the best-connected candidate parent (docs/tracking.md).
   std::set<KeyFrame*, ById> candidates;
   if (parent_) candidates.insert(parent_);
   while (!children_.empty()) {

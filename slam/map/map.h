@@ -47,7 +47,7 @@ class Map {
   KeyFrame* origin() const { return origin_; }
   EntityId max_kf_id() const { return next_kf_id_ - 1; }
 
-  // A discarded map (reset before it grew, reference/orbslam3.md section 3b) never provides the
+  // A discarded map (reset before it grew, docs/tracking.md) never provides the
   // trajectory.
   bool discarded() const { return discarded_; }
   void SetDiscarded() { discarded_ = true; }

@@ -1,4 +1,4 @@
-// Local bundle adjustment (reference/orbslam3.md section 5.5): the current keyframe and its
+// Local bundle adjustment (docs/tracking.md): the current keyframe and its
 // covisibles are optimised, the other observers of their points are fixed, and so is the map's
 // first keyframe. The problem is copied out, solved with the map mutex released, then written
 // back; observations with chi2 > 5.991 or negative depth are erased.

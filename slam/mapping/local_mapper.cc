@@ -6,18 +6,12 @@
 #include <cmath>
 
 #include "slam/match/orb_matcher.h"
-#include "slam/solve/pnp.h"
+#include "slam/solve/triangulation.h"
 #include "slam/util/error.h"
 
 namespace abslam {
 
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 // x1^T F12 x2 = 0 for undistorted pixels of kf1 and kf2.
 Eigen::Matrix3d FundamentalBetween(const KeyFrame* kf1, const KeyFrame* kf2) {

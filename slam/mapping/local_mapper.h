@@ -1,4 +1,4 @@
-// The local mapping stage of ORB-SLAM3 (reference/orbslam3.md section 5): keyframe insertion
+// The local mapping stage of ORB-SLAM3 (docs/tracking.md): keyframe insertion
 // with covisibility, recent point culling, new points triangulated with the best covisibles,
 // fusion of duplicates, local bundle adjustment (Ceres via slam/optimize) and keyframe culling.
 // Works in the keyframe's map frame; takes that map's mutex itself (policy: slam/map/map.h).
@@ -15,9 +15,9 @@ namespace abslam {
 // Local BA's divergence check: a solution that moves a local keyframe (other than the map's
 // origin) by more than kLocalBaMaxMoveSpacings times the median distance of the local keyframes
 // to their nearest local neighbour has diverged (an under-constrained keyframe sliding off with
-// its new points), and is discarded. Healthy runs move keyframes by about one spacing at most
-// (shaken KITTI: <= 0.13 at spacings near 0.1); the diverged solutions seen moved a new keyframe
-// by 114 and 139, and the map never recovered (ATE 19 %). solved_cam_from_world[i] is local[i]'s.
+// its new points), and is discarded. Healthy runs move keyframes by about one spacing at most;
+// diverged solutions move a new keyframe by a hundred spacings or more, and the map does not
+// recover (figures in docs/tracking.md). solved_cam_from_world[i] is local[i]'s.
 inline constexpr double kLocalBaMaxMoveSpacings = 10.0;
 bool LocalBaDiverged(const std::vector<KeyFrame*>& local,
                      const std::vector<Rigid3d>& solved_cam_from_world, const KeyFrame* origin,
@@ -28,9 +28,9 @@ struct MappingOptions {
   int fuse_neighbours = 30;           // first-level targets of SearchInNeighbors
   int fuse_second_neighbours = 20;    // covisibles of each target also fused
   int ba_iterations = 10;             // single optimize(10) of ORB-SLAM3
-  // Local BA stops before ba_iterations once an LM step lowers the cost by less than 0.1%: the
-  // last iterations of optimize(10) mostly move the map by a fraction of a pixel. Measured on
-  // the KITTI clip: local BA CPU -25%, ATE within run-to-run noise (docs in the commit).
+  // Local BA stops before ba_iterations once an LM step lowers the cost by less than this share:
+  // the last iterations of optimize(10) mostly move the map by a fraction of a pixel (the cost
+  // and accuracy figures are in docs/tracking.md).
   double ba_function_tolerance = 1e-3;
   double redundancy = 0.9;  // keyframe culling: >90% points seen by 3+ others
   int max_culling_checks = 100;

@@ -1,3 +1,6 @@
+// ORB-SLAM3's matcher searches (orb_matcher.h). One file over 500 lines: the searches share the
+// popcnt clone set-up, the candidate loops and the orientation helpers below, which are
+// internal to this translation unit so that the compiler can inline them into each clone.
 #include "slam/match/orb_matcher.h"
 
 #include <algorithm>
@@ -115,6 +118,26 @@ int OrbMatcher::SearchForInitialization(const Frame& f1, const Frame& f2,
   return n;
 }
 
+namespace {
+
+// The projection searches' orientation check: the matches `ids` of `cur` (angle differences
+// `diffs`) outside the histogram's main bins are unmatched; returns the matches left.
+int UnmatchRotationOutliers(const std::vector<float>& diffs, const std::vector<int>& ids,
+                            Frame* cur) {
+  int n = static_cast<int>(ids.size());
+  std::vector<int> kept = ids;
+  FilterByRotation(diffs, &kept);
+  for (size_t k = 0; k < ids.size(); ++k) {
+    if (kept[k] < 0) {
+      cur->map_points[ids[k]] = nullptr;
+      --n;
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
 ABSLAM_POPCNT_CLONES
 int OrbMatcher::SearchByProjection(Frame* cur, const Frame& last, double th) const {
   std::vector<float> diffs;
@@ -149,18 +172,8 @@ int OrbMatcher::SearchByProjection(Frame* cur, const Frame& last, double th) con
     diffs.push_back(last.keypoints_un[i].angle - cur->keypoints_un[best_idx].angle);
     ids.push_back(best_idx);
   }
-  int n = static_cast<int>(ids.size());
-  if (check_orientation_) {
-    std::vector<int> kept = ids;
-    FilterByRotation(diffs, &kept);
-    for (size_t k = 0; k < ids.size(); ++k) {
-      if (kept[k] < 0) {
-        cur->map_points[ids[k]] = nullptr;
-        --n;
-      }
-    }
-  }
-  return n;
+  return check_orientation_ ? UnmatchRotationOutliers(diffs, ids, cur)
+                            : static_cast<int>(ids.size());
 }
 
 ABSLAM_POPCNT_CLONES
@@ -240,18 +253,8 @@ int OrbMatcher::SearchByProjection(Frame* cur, const KeyFrame* kf,
     diffs.push_back(kf->keypoints_un[i].angle - cur->keypoints_un[best_idx].angle);
     ids.push_back(best_idx);
   }
-  int n = static_cast<int>(ids.size());
-  if (check_orientation_) {
-    std::vector<int> kept = ids;
-    FilterByRotation(diffs, &kept);
-    for (size_t k = 0; k < ids.size(); ++k) {
-      if (kept[k] < 0) {
-        cur->map_points[ids[k]] = nullptr;
-        --n;
-      }
-    }
-  }
-  return n;
+  return check_orientation_ ? UnmatchRotationOutliers(diffs, ids, cur)
+                            : static_cast<int>(ids.size());
 }
 
 ABSLAM_POPCNT_CLONES

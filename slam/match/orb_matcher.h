@@ -1,4 +1,4 @@
-// ORB descriptor matching of ORB-SLAM3 (reference/orbslam3.md sections 2, 3, 5) without a BoW
+// ORB descriptor matching of ORB-SLAM3 (docs/tracking.md) without a BoW
 // vocabulary: search for initialisation, projection searches (motion model, local map,
 // relocalisation), brute-force descriptor matching with the ratio test (reference keyframe,
 // relocalisation), search for triangulation with the epipolar check, and fusion.

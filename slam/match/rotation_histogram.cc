@@ -11,7 +11,7 @@ int BinOf(float rot_deg, int histo_length, bool orbslam_quirk) {
   if (rot < 0.0f) rot += 360.0f;
   if (orbslam_quirk) {
     // ORB-SLAM multiplies by 1/HISTO_LENGTH instead of HISTO_LENGTH/360: 30-degree bins,
-    // only bins 0..12 used, and 345..360 not wrapped onto 0 (reference/orbslam3.md 3c).
+    // only bins 0..12 used, and 345..360 not wrapped onto 0 (docs/tracking.md).
     int bin = static_cast<int>(std::lround(rot * (1.0f / histo_length)));
     if (bin == histo_length) bin = 0;
     return bin;

@@ -1,4 +1,4 @@
-// Rotation-consistency check of ORB-SLAM (reference/orbslam3.md section 3c): a histogram of
+// Rotation-consistency check of ORB-SLAM (docs/tracking.md): a histogram of
 // the keypoint angle differences of matched pairs, 30 bins, keeping the three fullest
 // (second and third only if they hold at least 0.1 of the fullest). Angles in degrees.
 #pragma once

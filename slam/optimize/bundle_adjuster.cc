@@ -1,5 +1,5 @@
 // Bundle adjustment with Ceres: LM, Schur complement on the points, Huber on whitened errors,
-// analytic Jacobians, one thread (reference/orbslam3.md section 5, LocalBundleAdjustment).
+// analytic Jacobians, one thread (docs/tracking.md, LocalBundleAdjustment).
 #include "slam/optimize/bundle_adjuster.h"
 
 #include <ceres/ceres.h>

@@ -1,4 +1,4 @@
-// ORB-SLAM3's PoseOptimization with Ceres (reference/orbslam3.md section 4).
+// ORB-SLAM3's PoseOptimization with Ceres (docs/tracking.md).
 #include "slam/optimize/pose_optimizer.h"
 
 #include <ceres/ceres.h>

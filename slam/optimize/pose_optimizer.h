@@ -1,4 +1,4 @@
-// Motion-only bundle adjustment (ORB-SLAM3's PoseOptimization, reference/orbslam3.md section 4),
+// Motion-only bundle adjustment (ORB-SLAM3's PoseOptimization, docs/tracking.md),
 // with Ceres: residual = (project(cam_from_world * X) - uv) * sqrt(inv_sigma2), Huber sqrt(5.991),
 // 4 rounds of 10 iterations with chi2 5.991 reclassification, robust kernel off in the last round.
 #pragma once

@@ -50,12 +50,6 @@ inline Eigen::Matrix<double, 2, 3> ProjectionJacobian(double fx, double fy,
   return J;
 }
 
-inline Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // Keeps the division finite for points on the camera plane; the chi2 test then rejects them.
 inline Eigen::Vector3d SafeDepth(Eigen::Vector3d p) {
   if (std::abs(p.z()) < 1e-9) p.z() = p.z() < 0 ? -1e-9 : 1e-9;

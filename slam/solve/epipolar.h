@@ -1,4 +1,4 @@
-// Building blocks of two-view geometry (reference/orbslam3.md section 2): point normalisation,
+// Building blocks of two-view geometry (docs/tracking.md): point normalisation,
 // homography by DLT, fundamental matrix by the 8-point method, their ORB-SLAM scores, and the
 // decompositions of E and H. Pixels are undistorted; H21 and F21 map image 1 to image 2.
 #pragma once

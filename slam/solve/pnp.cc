@@ -22,12 +22,6 @@ void PnpRansacOptions::Check() const {
 
 namespace {
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 Eigen::Quaterniond ExpSo3(const Eigen::Vector3d& w) {
   const double angle = w.norm();
   if (angle < 1e-12)
@@ -176,26 +170,6 @@ std::optional<PnpResult> SolvePnpRansac(const Eigen::Matrix3d& K,
   c = Evaluate(K, pose, p_in_world, uv, th2);
   if (static_cast<int>(c.inliers.size()) < options.min_inliers) return std::nullopt;
   return PnpResult{pose, std::move(c.inliers)};
-}
-
-std::optional<Eigen::Vector3d> TriangulateDlt(const Eigen::Matrix<double, 3, 4>& P1,
-                                              const Eigen::Matrix<double, 3, 4>& P2,
-                                              const Eigen::Vector2d& uv1,
-                                              const Eigen::Vector2d& uv2) {
-  Eigen::Matrix4d A;
-  A.row(0) = uv1.x() * P1.row(2) - P1.row(0);
-  A.row(1) = uv1.y() * P1.row(2) - P1.row(1);
-  A.row(2) = uv2.x() * P2.row(2) - P2.row(0);
-  A.row(3) = uv2.y() * P2.row(2) - P2.row(1);
-  Eigen::JacobiSVD<Eigen::Matrix4d> svd(A, Eigen::ComputeFullV);
-  const Eigen::Vector4d sv = svd.singularValues();
-  // The null space must be one-dimensional: rank 3.
-  if (!(sv(0) > 0) || !(sv(2) > 1e-12 * sv(0))) return std::nullopt;
-  const Eigen::Vector4d x = svd.matrixV().col(3);
-  if (!(std::abs(x(3)) > 1e-12 * x.head<3>().norm())) return std::nullopt;
-  const Eigen::Vector3d p = x.head<3>() / x(3);
-  if (!p.allFinite()) return std::nullopt;
-  return p;
 }
 
 }  // namespace abslam

@@ -1,4 +1,4 @@
-// ORB-SLAM3's TwoViewReconstruction (reference/orbslam3.md section 2), written from the
+// ORB-SLAM3's TwoViewReconstruction (docs/tracking.md), written from the
 // description: RANSAC over shared 8-point sets for H and F, model selection, decomposition and
 // CheckRT. Double precision throughout.
 #include "slam/solve/two_view.h"
@@ -10,7 +10,7 @@
 #include <random>
 
 #include "slam/solve/epipolar.h"
-#include "slam/solve/pnp.h"
+#include "slam/solve/triangulation.h"
 #include "slam/util/error.h"
 #include "spdlog/spdlog.h"
 

@@ -1,5 +1,5 @@
 // Monocular two-view initialisation as in ORB-SLAM3's TwoViewReconstruction
-// (reference/orbslam3.md section 2): H and F by RANSAC over the same 8-point sets with a
+// (docs/tracking.md): H and F by RANSAC over the same 8-point sets with a
 // fixed seed, model selection by RH = SH / (SH + SF) > 0.5, decomposition and CheckRT.
 // Inputs are undistorted pixels of matched keypoints; frame 1 is the reference.
 #pragma once
@@ -21,9 +21,8 @@ struct TwoViewOptions {
   int min_triangulated = 50;
   double homography_ratio = 0.5;  // RH above this selects H
   // Not in ORB-SLAM3: re-fit the selected model by least squares on its RANSAC inliers (twice,
-  // kept only when the score rises) before decomposing. Measured on synthetic 0.5 px noise:
-  // rotation error 0.1-0.5 deg -> ~0.05 deg, and fewer refusals by the 0.9 * inliers rule. false =
-  // ORB-SLAM3.
+  // kept only when the score rises) before decomposing: a smaller rotation error under pixel
+  // noise and fewer refusals by the 0.9 * inliers rule (docs/tracking.md). false = ORB-SLAM3.
   bool refine_on_inliers = true;
   // Not in ORB-SLAM3: when the selected model's reconstruction is refused, try the other one.
   // On exactly planar synthetic scenes with noise RH is ~0.40-0.48 (F fits a plane as well as H

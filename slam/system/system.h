@@ -1,4 +1,4 @@
-// Wires tracking and mapping over one camera (issue 7, SPEC.md sections 1 and 4). Two
+// Wires tracking and mapping over one camera (docs/architecture.md). Two
 // runners: sequential (deterministic: mapping runs after each keyframe in the tracking
 // thread; same input -> same bytes out) and threaded (mapping on its own thread behind a
 // bounded keyframe queue with condition variables). Poses world_from_cam in the map frame;
@@ -29,8 +29,8 @@ struct SystemOptions {
   bool deterministic = false;
   int queue_capacity = 4;  // keyframes waiting for mapping (threaded runner)
   // Deterministic runner: mapping finishes instantly there, so ORB-SLAM's "mapping idle" term
-  // would hold on every frame and nearly every frame became a keyframe (KITTI clip: 139 of 160,
-  // synthetic 30 fps: 295 of 301; local BA then dominates the run). Instead mapping counts as
+  // would hold on every frame and nearly every frame would become a keyframe, local BA then
+  // dominating the run (docs/tracking.md). Instead mapping counts as
   // busy for this long (timestamps) after each keyframe, about what one keyframe costs the
   // real-time mapper; the threaded runner uses the real state.
   double modeled_mapping_s = 0.15;

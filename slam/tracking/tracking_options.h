@@ -1,7 +1,7 @@
 // Options of the tracking stage, one struct per part (docs/tracking.md): the Tracker's own, the
 // two-view Initializer's, the FlowPath's (gate, KLT candidates, fusion), the FlowSeeds' and the
 // LostFrameRecovery's. Every field has a settings key (docs/settings.md, generated from the
-// registry in slam/system/settings_registry.cc, which also holds the ranges and the docs).
+// registry in slam/system/settings_keys.cc, which also holds the ranges and the docs).
 #pragma once
 
 #include <cstdint>

@@ -25,7 +25,7 @@ distortion_model: radial-tangential
 distortion_coefficients: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]
 )";
 
-// A folder as SPEC.md section 3 writes it (EuRoC index, TUM index and timestamps beside).
+// A folder as docs/formats.md describes it (EuRoC index, TUM index and timestamps beside).
 fs::path EurocFixture(const std::string& name) {
   const fs::path root = FreshDir(name);
   const fs::path cam0 = root / "mav0" / "cam0";
@@ -263,7 +263,7 @@ TEST(OpenSequence, EmptyMissingAndUnknownFolders) {
   EXPECT_NE(ErrorOf([&] { OpenSequence(root); }).find("no frames"), std::string::npos);
 }
 
-// An isolated out-of-order row is a recoverable fault (issue 6, "swapped timestamps"): the row is
+// An isolated out-of-order row is a recoverable fault ("swapped timestamps"): the row is
 // left out with a warning and listed in Sequence::skipped; the rest of the index is kept.
 TEST(OpenSequence, IsolatedOutOfOrderRowIsSkippedAndRecorded) {
   // KITTI: lines 3 and 4 swapped. Line 4 (image 3, stamp 0.2) is not after line 3 (0.3); the

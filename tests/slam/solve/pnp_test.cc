@@ -5,6 +5,7 @@
 #include <random>
 
 #include "slam/solve/pnp.h"
+#include "slam/solve/triangulation.h"
 
 namespace abslam {
 namespace {

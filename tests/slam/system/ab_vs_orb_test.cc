@@ -1,4 +1,4 @@
-// Issue 5 acceptance in CTest, as comparisons within one run: both modes on the same short
+// AB against ORB as comparisons within one run: both modes on the same short
 // generated sequence. On a smooth road AB may not lose accuracy against ORB (at most 1.05x its
 // ATE); on a heavy bumpy road AB completes with ATE <= 1.5 % of the path, and either ORB fails to
 // complete or AB's ATE is at most 2/3 of ORB's.

@@ -1,4 +1,4 @@
-// Faults that must not stop a run (issue 7): an all-black and an all-white frame, a corrupt
+// Faults that must not stop a run: an all-black and an all-white frame, a corrupt
 // image file, a repeated frame and a dropped (missing) frame, on a 40-frame KITTI-layout copy of
 // the real clip. The run goes on, every input frame has a STATS row, and tracking resumes.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Scenario tests on generated sequences (issue 7 acceptance, short versions): `abslam generate`
+// Scenario tests on generated sequences (short versions of the standard suite): `abslam generate`
 // writes a 10 s sequence into a temporary folder, the SLAM runs on it in the deterministic
 // runner, and completion and ATE (sim3, % of the ground-truth path) are asserted.
 #include <gtest/gtest.h>
