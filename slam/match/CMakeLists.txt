@@ -1,6 +1,6 @@
 # slam_match: descriptor matching, projection search, rotation histogram, optical flow.
 # Flow, budget and rotation histogram sources are the lead's; the rest are slamcore's.
-set(SLAM_MATCH_FLOW_SOURCES flow_matcher.cc flow_budget.cc rotation_histogram.cc)
+set(SLAM_MATCH_FLOW_SOURCES flow_matcher.cc flow_budget.cc keypoint_grid.cc rotation_histogram.cc)
 set(SLAM_MATCH_CORE_SOURCES orb_matcher.cc)
 abslam_module(NAME slam_match
   SOURCES ${SLAM_MATCH_FLOW_SOURCES} ${SLAM_MATCH_CORE_SOURCES}

@@ -7,6 +7,7 @@
 #include <opencv2/video/tracking.hpp>
 #include <string>
 
+#include "slam/match/keypoint_grid.h"
 #include "slam/util/error.h"
 
 namespace abslam {
@@ -37,32 +38,57 @@ FlowMatcher::FlowMatcher(const FlowOptions& options) : options_(options) { optio
 
 void FlowMatcher::PushFrame(const cv::Mat& grey) {
   CV_Assert(grey.type() == CV_8UC1);
-  cv::Mat filtered;
-  if (options_.gaussian_enabled && options_.gaussian_kernel > 1) {
-    cv::GaussianBlur(grey, filtered, cv::Size(options_.gaussian_kernel, options_.gaussian_kernel),
-                     options_.gaussian_sigma, options_.gaussian_sigma, cv::BORDER_REFLECT_101);
-  } else {
-    filtered = grey;
-  }
-  std::swap(prev_pyramid_, cur_pyramid_);
   has_previous_ = has_current_ && image_size_ == grey.size();
-  cur_pyramid_.clear();
-  cv::buildOpticalFlowPyramid(filtered, cur_pyramid_, cv::Size(options_.window, options_.window),
-                              options_.pyramid_levels, true);
+  cur_ = 1 - cur_;
+  FrameImages& f = Cur();
+  grey.copyTo(f.grey);
+  f.Forget();
   image_size_ = grey.size();
   has_current_ = true;
-  if (options_.global_shift) {
-    std::swap(prev_small_, cur_small_);
-    std::swap(prev_spectrum_, cur_spectrum_);
-    cur_spectrum_.release();
-    constexpr double kSmallWidth = 320.0;
-    small_scale_ = std::min(1.0, kSmallWidth / grey.cols);
-    cv::Mat small;
-    cv::resize(filtered, small, cv::Size(), small_scale_, small_scale_, cv::INTER_AREA);
-    if (hanning_.size() != small.size()) cv::createHanningWindow(hanning_, small.size(), CV_32F);
-    small.convertTo(cur_small_, CV_32F);
-    cur_small_ = cur_small_.mul(hanning_);
+}
+
+const cv::Mat& FlowMatcher::Filtered(FrameImages* f) const {
+  if (!f->has_filtered) {
+    if (options_.gaussian_enabled && options_.gaussian_kernel > 1) {
+      const cv::Size k(options_.gaussian_kernel, options_.gaussian_kernel);
+      cv::GaussianBlur(f->grey, f->filtered, k, options_.gaussian_sigma, options_.gaussian_sigma,
+                       cv::BORDER_REFLECT_101);
+    } else {
+      f->filtered = f->grey;
+    }
+    f->has_filtered = true;
   }
+  return f->filtered;
+}
+
+const std::vector<cv::Mat>& FlowMatcher::Pyramid(FrameImages* f) const {
+  if (!f->has_pyramid) {
+    cv::buildOpticalFlowPyramid(Filtered(f), f->pyramid, cv::Size(options_.window, options_.window),
+                                options_.pyramid_levels, true);
+    f->has_pyramid = true;
+  }
+  return f->pyramid;
+}
+
+namespace {
+
+// Width of the phase correlation's images: about 320 px, downsampled with INTER_AREA.
+double SmallScale(int cols) { return std::min(1.0, 320.0 / cols); }
+
+}  // namespace
+
+const cv::Mat& FlowMatcher::Small(FrameImages* f) const {
+  if (!f->has_small && options_.global_shift && !f->grey.empty()) {
+    const double scale = SmallScale(f->grey.cols);
+    cv::resize(Filtered(f), resized_, cv::Size(), scale, scale, cv::INTER_AREA);
+    if (hanning_.size() != resized_.size())
+      cv::createHanningWindow(hanning_, resized_.size(), CV_32F);
+    resized_.convertTo(f->small, CV_32F);
+    cv::multiply(f->small, hanning_, f->small);
+    f->spectrum.release();
+    f->has_small = true;
+  }
+  return f->small;
 }
 
 namespace {
@@ -122,77 +148,34 @@ std::optional<cv::Point2d> PhaseShift(const cv::Mat& small_a, cv::Mat* spectrum_
 
 }  // namespace
 
-std::optional<cv::Point2d> FlowMatcher::ShiftFrom(const cv::Mat& from_small,
-                                                  cv::Mat* from_spectrum) const {
-  if (!options_.global_shift || from_small.empty() || from_small.size() != cur_small_.size()) {
-    return std::nullopt;
-  }
+std::optional<cv::Point2d> FlowMatcher::ShiftFrom(FrameImages* from) const {
+  if (!options_.global_shift) return std::nullopt;
+  const cv::Mat& from_small = Small(from);
+  const cv::Mat& cur_small = Small(&Cur());
+  if (from_small.empty() || from_small.size() != cur_small.size()) return std::nullopt;
   const std::optional<cv::Point2d> shift = PhaseShift(
-      from_small, from_spectrum, cur_small_, &cur_spectrum_, options_.global_shift_min_response);
+      from_small, &from->spectrum, cur_small, &Cur().spectrum, options_.global_shift_min_response);
   if (!shift) return std::nullopt;
-  return *shift / small_scale_;
+  return *shift / SmallScale(image_size_.width);
 }
 
 std::optional<cv::Point2d> FlowMatcher::GlobalShift() const {
   if (!has_previous_) return std::nullopt;
-  return ShiftFrom(prev_small_, &prev_spectrum_);
+  return ShiftFrom(&Prev());
 }
 
 void FlowMatcher::KeepAnchor() {
-  anchor_small_ = cur_small_.clone();
-  anchor_spectrum_.release();
+  if (!has_current_) return;
+  // The grey image only: the anchor's small image is made again if ever needed (a recovery).
+  Cur().grey.copyTo(anchor_.grey);
+  anchor_.Forget();
+  has_anchor_ = true;
 }
 
 std::optional<cv::Point2d> FlowMatcher::ShiftFromAnchor() const {
-  return ShiftFrom(anchor_small_, &anchor_spectrum_);
+  if (!has_anchor_) return std::nullopt;
+  return ShiftFrom(&anchor_);
 }
-
-namespace {
-
-// Nearest-keypoint lookup on a uniform grid, for snapping flow endpoints.
-class KeypointGrid {
- public:
-  KeypointGrid(const std::vector<cv::KeyPoint>& kps, cv::Size size, float cell)
-      : kps_(kps), cell_(std::max(cell, 1.0f)) {
-    cols_ = std::max(1, static_cast<int>(std::ceil(size.width / cell_)));
-    rows_ = std::max(1, static_cast<int>(std::ceil(size.height / cell_)));
-    cells_.assign(static_cast<size_t>(cols_) * static_cast<size_t>(rows_), {});
-    for (size_t i = 0; i < kps.size(); ++i) {
-      const int cx = std::clamp(static_cast<int>(kps[i].pt.x / cell_), 0, cols_ - 1);
-      const int cy = std::clamp(static_cast<int>(kps[i].pt.y / cell_), 0, rows_ - 1);
-      cells_[cy * cols_ + cx].push_back(static_cast<int>(i));
-    }
-  }
-  int Nearest(const cv::Point2f& p, float radius) const {
-    const int x0 = std::max(0, static_cast<int>((p.x - radius) / cell_));
-    const int x1 = std::min(cols_ - 1, static_cast<int>((p.x + radius) / cell_));
-    const int y0 = std::max(0, static_cast<int>((p.y - radius) / cell_));
-    const int y1 = std::min(rows_ - 1, static_cast<int>((p.y + radius) / cell_));
-    int best = -1;
-    float best_d2 = radius * radius;
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
-        for (int i : cells_[y * cols_ + x]) {
-          const float dx = kps_[i].pt.x - p.x, dy = kps_[i].pt.y - p.y;
-          const float d2 = dx * dx + dy * dy;
-          if (d2 <= best_d2 && (best < 0 || d2 < best_d2 || i < best)) {
-            best_d2 = d2;
-            best = i;
-          }
-        }
-      }
-    }
-    return best;
-  }
-
- private:
-  const std::vector<cv::KeyPoint>& kps_;
-  float cell_;
-  int cols_ = 1, rows_ = 1;
-  std::vector<std::vector<int>> cells_;
-};
-
-}  // namespace
 
 std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
                                           const std::vector<cv::KeyPoint>& cur_keypoints) const {
@@ -209,7 +192,9 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   }
   std::vector<uchar> status;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, prev, cur, status, err, win,
+  const std::vector<cv::Mat>& prev_pyramid = Pyramid(&Prev());
+  const std::vector<cv::Mat>& cur_pyramid = Pyramid(&Cur());
+  cv::calcOpticalFlowPyrLK(prev_pyramid, cur_pyramid, prev, cur, status, err, win,
                            options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   // Where the prediction was given and the track failed, retry from zero motion: under a bump
   // the constant-velocity guess can be further off than no guess at all.
@@ -223,7 +208,7 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
     for (size_t k = 0; k < retry.size(); ++k) p2[k] = c2[k] = prev[retry[k]];
     std::vector<uchar> s2;
     std::vector<float> e2;
-    cv::calcOpticalFlowPyrLK(prev_pyramid_, cur_pyramid_, p2, c2, s2, e2, win,
+    cv::calcOpticalFlowPyrLK(prev_pyramid, cur_pyramid, p2, c2, s2, e2, win,
                              options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
     for (size_t k = 0; k < retry.size(); ++k) {
       if (s2[k]) {
@@ -251,7 +236,7 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   const cv::TermCriteria back_criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                                        std::min(options_.max_iterations, 10), options_.epsilon);
   back = fwd;
-  cv::calcOpticalFlowPyrLK(cur_pyramid_, prev_pyramid_, fwd, back, back_status, err, win,
+  cv::calcOpticalFlowPyrLK(cur_pyramid, prev_pyramid, fwd, back, back_status, err, win,
                            options_.pyramid_levels, back_criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
   const float snap = static_cast<float>(options_.snap_radius_px);
   KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));

@@ -46,8 +46,11 @@ class FlowMatcher {
  public:
   explicit FlowMatcher(const FlowOptions& options);
 
-  // Makes `grey` the current frame: filters it and builds its pyramid; the old current
-  // frame becomes the previous one. Call once per input frame, in order.
+  // Makes `grey` the current frame (copied into a kept buffer); the old current frame becomes
+  // the previous one. Call once per input frame, in order. The Gaussian filter, the KLT
+  // pyramid and the phase correlation's small image are made on first use and kept, so a frame
+  // the flow path never looks at (a calm road) costs the copy only. Buffers are reused from
+  // frame to frame.
   void PushFrame(const cv::Mat& grey);
   bool HasPrevious() const { return has_previous_; }
   // Forgets the previous frame (after a reset or a skipped/corrupt frame).
@@ -71,19 +74,28 @@ class FlowMatcher {
   const FlowOptions& options() const { return options_; }
 
  private:
-  // Phase-correlation shift from `from_small` (spectrum cached in *from_spectrum) to the
-  // current frame; GlobalShift and ShiftFromAnchor differ only in where they start.
-  std::optional<cv::Point2d> ShiftFrom(const cv::Mat& from_small, cv::Mat* from_spectrum) const;
+  // One frame's images, each made when first needed. `grey` is the frame's own copy.
+  struct FrameImages {
+    cv::Mat grey, filtered, small, spectrum;  // small: CV_32F, spectrum: CV_32FC2
+    std::vector<cv::Mat> pyramid;             // with derivatives, as calcOpticalFlowPyrLK uses
+    bool has_filtered = false, has_pyramid = false, has_small = false;
+    void Forget() { has_filtered = has_pyramid = has_small = false, spectrum.release(); }
+  };
+  const cv::Mat& Filtered(FrameImages* f) const;
+  const std::vector<cv::Mat>& Pyramid(FrameImages* f) const;
+  const cv::Mat& Small(FrameImages* f) const;  // empty with Flow.globalShift off
+  // Phase-correlation shift from `from` to the current frame; GlobalShift and ShiftFromAnchor
+  // differ only in where they start.
+  std::optional<cv::Point2d> ShiftFrom(FrameImages* from) const;
+  FrameImages& Cur() const { return frames_[cur_]; }
+  FrameImages& Prev() const { return frames_[1 - cur_]; }
 
   FlowOptions options_;
-  std::vector<cv::Mat> prev_pyramid_, cur_pyramid_;
-  // GlobalShift: the frames downsampled and Hann-windowed (CV_32F), and their spectra
-  // (CV_32FC2, computed on first use and kept, so each frame is transformed once).
-  cv::Mat prev_small_, cur_small_, hanning_;
-  mutable cv::Mat prev_spectrum_, cur_spectrum_;
-  cv::Mat anchor_small_;
-  mutable cv::Mat anchor_spectrum_;
-  double small_scale_ = 1.0;
+  // The previous and the current frame (they swap roles at each PushFrame) and the anchor.
+  mutable FrameImages frames_[2], anchor_;
+  int cur_ = 0;
+  bool has_anchor_ = false;
+  mutable cv::Mat hanning_, resized_;  // the phase correlation's window and scratch
   cv::Size image_size_;
   bool has_previous_ = false;
   bool has_current_ = false;

@@ -6,6 +6,7 @@
 
 #include "slam/match/flow_budget.h"
 #include "slam/match/flow_matcher.h"
+#include "slam/match/keypoint_grid.h"
 #include "slam/match/rotation_histogram.h"
 #include "slam/util/error.h"
 
@@ -150,6 +151,52 @@ TEST(FlowMatcher, SnapsToNearestKeypointWithinRadius) {
   ASSERT_EQ(matches.size(), 2u);
   EXPECT_EQ(matches[0].keypoint, 0);
   EXPECT_EQ(matches[1].keypoint, -1);
+}
+
+TEST(FlowMatcher, FramesPreparedLateTrackAsFramesPreparedAtOnce) {
+  // The filter, pyramid and small image are made on first use: a matcher that tracks and
+  // correlates only every third frame gives, on those frames, exactly what one that uses
+  // every frame gives; and an anchor kept three frames back measures the summed shift.
+  const cv::Mat a = Texture(320, 240, 12);
+  const cv::Point2f step(2.5f, -1.5f);
+  const auto queries = GridQueries(320, 240, 30);
+  FlowMatcher every(FlowOptions{}), sparse(FlowOptions{});
+  every.PushFrame(a);
+  sparse.PushFrame(a);
+  sparse.KeepAnchor();
+  for (int i = 1; i <= 6; ++i) {
+    const cv::Mat img = Shift(a, step.x * i, step.y * i);
+    every.PushFrame(img);
+    sparse.PushFrame(img);
+    const auto m_every = every.Track(queries, {});
+    const std::optional<cv::Point2d> s_every = every.GlobalShift();
+    if (i % 3 != 0) continue;
+    const auto m_sparse = sparse.Track(queries, {});
+    ASSERT_EQ(m_sparse.size(), m_every.size());
+    for (size_t k = 0; k < m_every.size(); ++k) {
+      EXPECT_EQ(m_sparse[k].query, m_every[k].query);
+      EXPECT_EQ(m_sparse[k].uv_cur, m_every[k].uv_cur);
+    }
+    ASSERT_TRUE(s_every.has_value());
+    EXPECT_EQ(*sparse.GlobalShift(), *s_every);
+    const std::optional<cv::Point2d> from_anchor = sparse.ShiftFromAnchor();
+    ASSERT_TRUE(from_anchor.has_value());
+    EXPECT_NEAR(from_anchor->x, 3 * step.x, 0.5);
+    EXPECT_NEAR(from_anchor->y, 3 * step.y, 0.5);
+    sparse.KeepAnchor();
+  }
+}
+
+TEST(KeypointGrid, NearestWithinRadiusAndTiesToTheLowerIndex) {
+  std::vector<cv::KeyPoint> kps = {
+      cv::KeyPoint(cv::Point2f(10.f, 10.f), 31.f), cv::KeyPoint(cv::Point2f(13.f, 10.f), 31.f),
+      cv::KeyPoint(cv::Point2f(7.f, 10.f), 31.f), cv::KeyPoint(cv::Point2f(100.f, 50.f), 31.f)};
+  const KeypointGrid grid(kps, cv::Size(128, 64), 6.f);
+  EXPECT_EQ(grid.Nearest(cv::Point2f(12.f, 10.f), 3.f), 1);     // 1 px from #1, 2 from #0
+  EXPECT_EQ(grid.Nearest(cv::Point2f(8.5f, 10.f), 3.f), 0);     // 1.5 px from #0 and #2
+  EXPECT_EQ(grid.Nearest(cv::Point2f(100.f, 53.f), 3.f), 3);    // exactly on the radius
+  EXPECT_EQ(grid.Nearest(cv::Point2f(100.f, 53.5f), 3.f), -1);  // just outside
+  EXPECT_EQ(grid.Nearest(cv::Point2f(60.f, 30.f), 3.f), -1);
 }
 
 TEST(FlowMatcher, OptionsAreChecked) {
