@@ -43,6 +43,7 @@ void FlowMatcher::PushFrame(const cv::Mat& grey) {
   FrameImages& f = Cur();
   grey.copyTo(f.grey);
   f.Forget();
+  global_shift_.reset();
   image_size_ = grey.size();
   has_current_ = true;
 }
@@ -161,7 +162,15 @@ std::optional<cv::Point2d> FlowMatcher::ShiftFrom(FrameImages* from) const {
 
 std::optional<cv::Point2d> FlowMatcher::GlobalShift() const {
   if (!has_previous_) return std::nullopt;
-  return ShiftFrom(&Prev());
+  if (!global_shift_) global_shift_ = ShiftFrom(&Prev());
+  return *global_shift_;
+}
+
+void FlowMatcher::Prepare() {
+  if (!has_previous_) return;
+  Pyramid(&Prev());
+  Pyramid(&Cur());
+  GlobalShift();
 }
 
 void FlowMatcher::KeepAnchor() {

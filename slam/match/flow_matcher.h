@@ -53,6 +53,11 @@ class FlowMatcher {
   // frame to frame.
   void PushFrame(const cv::Mat& grey);
   bool HasPrevious() const { return has_previous_; }
+  // Makes now what Track and GlobalShift would make on first use for the current frame pair:
+  // both pyramids and the phase correlation (its result is kept for GlobalShift). Lets a
+  // caller run this on another thread while it extracts ORB features from the same frame; the
+  // results are the same bytes as when made on demand.
+  void Prepare();
   // Forgets the previous frame (after a reset or a skipped/corrupt frame).
   void ResetPrevious() { has_previous_ = false; }
 
@@ -95,6 +100,8 @@ class FlowMatcher {
   mutable FrameImages frames_[2], anchor_;
   int cur_ = 0;
   bool has_anchor_ = false;
+  // GlobalShift of the current frame pair, once computed (reset by PushFrame).
+  mutable std::optional<std::optional<cv::Point2d>> global_shift_;
   mutable cv::Mat hanning_, resized_;  // the phase correlation's window and scratch
   cv::Size image_size_;
   bool has_previous_ = false;

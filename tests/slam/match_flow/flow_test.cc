@@ -3,6 +3,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <thread>
 
 #include "slam/match/flow_budget.h"
 #include "slam/match/flow_matcher.h"
@@ -184,6 +185,27 @@ TEST(FlowMatcher, FramesPreparedLateTrackAsFramesPreparedAtOnce) {
     EXPECT_NEAR(from_anchor->x, 3 * step.x, 0.5);
     EXPECT_NEAR(from_anchor->y, 3 * step.y, 0.5);
     sparse.KeepAnchor();
+  }
+}
+
+TEST(FlowMatcher, PreparedOnAnotherThreadGivesTheSameTracksAndShift) {
+  const cv::Mat a = Texture(320, 240, 13);
+  const auto queries = GridQueries(320, 240, 30);
+  FlowMatcher lazy(FlowOptions{}), prepared(FlowOptions{});
+  for (int i = 0; i < 3; ++i) {
+    const cv::Mat img = Shift(a, 4.f * i, -2.f * i);
+    lazy.PushFrame(img);
+    prepared.PushFrame(img);
+    std::thread worker([&] { prepared.Prepare(); });
+    worker.join();
+    const auto m_lazy = lazy.Track(queries, {}), m_prepared = prepared.Track(queries, {});
+    ASSERT_EQ(m_prepared.size(), m_lazy.size());
+    for (size_t k = 0; k < m_lazy.size(); ++k) EXPECT_EQ(m_prepared[k].uv_cur, m_lazy[k].uv_cur);
+    EXPECT_EQ(prepared.GlobalShift().has_value(), i > 0);
+    if (i > 0) {
+      EXPECT_EQ(*prepared.GlobalShift(), *lazy.GlobalShift());
+      EXPECT_NEAR(prepared.GlobalShift()->x, 4.0, 0.5);
+    }
   }
 }
 
