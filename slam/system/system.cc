@@ -40,6 +40,7 @@ bool KeyFrameQueue::Empty() const {
 SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera)
     : options_(options), camera_(camera), mapper_(options.mapping), queue_(options.queue_capacity) {
   options_.Check();
+  options_.tracking.flow_prepare_in_parallel = !options_.deterministic;
   tracker_ = std::make_unique<Tracker>(
       options_.tracking, camera_, &atlas_, [this] { return MappingIdle(); },
       [this] { abort_ba_ = true; });

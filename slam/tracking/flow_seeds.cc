@@ -1,5 +1,6 @@
 #include "slam/tracking/flow_seeds.h"
 
+#include <algorithm>
 #include <unordered_set>
 
 #include "slam/map/descriptor.h"
@@ -24,6 +25,11 @@ void FlowSeeds::Advance(const Frame& frame, const std::optional<Frame>& last, co
   const Eigen::Matrix3d r_cur_from_last =
       frame.cam_from_world->RotationMatrix() * last->cam_from_world->RotationMatrix().transpose();
   const Eigen::Matrix3d h = camera_.K() * r_cur_from_last * camera_.K().inverse();
+  // A seed whose keyframe keypoint has a map point by now (local mapping triangulated it) can
+  // never become a link (LinkAndPlant skips it): it is dropped before it costs a KLT track.
+  seeds_.erase(std::remove_if(seeds_.begin(), seeds_.end(),
+                              [&](const Seed& s) { return kf_->MapPointAt(s.kf_index); }),
+               seeds_.end());
   std::vector<FlowQuery> queries;
   queries.reserve(seeds_.size());
   for (const Seed& s : seeds_) {

@@ -28,6 +28,7 @@ class FlowSeeds {
   // start from its keypoints without map points when `shaken` (the flow path is on).
   void LinkAndPlant(const Frame& frame, KeyFrame* kf, bool shaken);
   void Clear() { seeds_.clear(); }
+  bool Empty() const { return seeds_.empty(); }
 
  private:
   // A keypoint of kf_ and its tracked position (measured pixels) in the frame frame_; snapped =

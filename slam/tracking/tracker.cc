@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 
 #include "slam/feature/preprocess.h"
 #include "slam/match/orb_matcher.h"
@@ -95,11 +96,19 @@ TrackOutput Tracker::SkipFrame(int64_t timestamp_ns) {
 TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb) {
   StartNewMapIfLost();
   const cv::Mat grey = ToGrey(image, rgb);
+  if (flow_) flow_->PushFrame(grey);
+  // The flow path's image work (pyramids, phase correlation) needs no keypoints: where this frame
+  // likely needs it (the flow path or the seeds ran on the last one), it runs beside extraction.
+  std::future<void> flow_images;
+  if (flow_ && options_.flow_prepare_in_parallel && flow_->HasPrevious() &&
+      (flow_path_->Shaken() || (seeds_ && !seeds_->Empty()))) {
+    flow_images = std::async(std::launch::async, [this] { flow_->Prepare(); });
+  }
   const auto t0 = std::chrono::steady_clock::now();
   Frame frame = MakeFrame(grey, timestamp_ns);
   const double extract_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (flow_) flow_->PushFrame(grey);
+  if (flow_images.valid()) flow_images.get();
   TrackOutput out = TrackPrepared(&frame);
   out.extract_ms = extract_ms;
   return out;

@@ -83,6 +83,10 @@ struct TrackingOptions {
   InitializerOptions init;
   FlowSeedOptions seeds;
   RecoveryOptions recovery;
+  // Set by the threaded runner (not a settings key): while the flow path or the seeds run, a
+  // frame's flow images and phase correlation are made on a second thread during its ORB
+  // extraction (FlowMatcher::Prepare). Off under --deterministic, which stays on one thread.
+  bool flow_prepare_in_parallel = false;
   void Check() const;  // throws InputError naming the key
 };
 
