@@ -16,9 +16,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kRoughnessWaves = 24;
 constexpr double kChunkLength = 25.0;
 
-std::vector<Eigen::Vector2d> ToWorld(const std::vector<Eigen::Vector2d>& route) {
+std::vector<Eigen::Vector2d> ToWorld(const std::vector<Eigen::Vector2d>& route, bool closed) {
   Require(route.size() >= 2, "road.route: expected at least 2 waypoints [x, y]");
-  const RoadPath raw(route);
+  const RoadPath raw(route, closed);
   const Eigen::Vector2d t = raw.Tangent(0.0);
   Eigen::Matrix2d world_from_route;
   world_from_route << t.x(), t.y(), -t.y(), t.x();  // rotates t onto +x
@@ -52,11 +52,15 @@ RoadOptions RoadOptionsFromScenario(const Scenario& s) {
   o.seed = s.seed;
   o.before_start_m = std::max(30.0, 3.0 * s.speed_mps + 15.0);
   o.after_end_m = std::max(60.0, 4.0 * s.speed_mps + 40.0);
+  if (s.road.closed) {
+    o.closed = true;
+    o.before_start_m = o.after_end_m = 0.0;
+  }
   return o;
 }
 
 Road::Road(const std::vector<Eigen::Vector2d>& route, const RoadOptions& options)
-    : options_(options), path_(ToWorld(route)) {
+    : options_(options), path_(ToWorld(route, options.closed), options.closed) {
   options_.Check();
   for (size_t i = 0; i < options_.bumps.size(); ++i) {
     const BumpSpec& b = options_.bumps[i];
@@ -77,7 +81,11 @@ Road::Road(const std::vector<Eigen::Vector2d>& route, const RoadOptions& options
       const double angle = 2.0 * kPi * uni(rng);
       const double phase = 2.0 * kPi * uni(rng);
       const double kk = 2.0 * kPi / lambda;
-      waves_.push_back({kk * std::cos(angle), kk * std::sin(angle), phase, a});
+      double ks = kk * std::cos(angle);
+      // Closed: a whole number of periods per lap, so the surface meets itself at the join.
+      if (options_.closed)
+        ks = std::round(ks * path_.length() / (2.0 * kPi)) * 2.0 * kPi / path_.length();
+      waves_.push_back({ks, kk * std::sin(angle), phase, a});
     }
   }
   double max_dip = 0.0;
@@ -86,6 +94,7 @@ Road::Road(const std::vector<Eigen::Vector2d>& route, const RoadOptions& options
 }
 
 double Road::BumpHeight(double s) const {
+  s = path_.Wrap(s);
   double h = 0.0;
   for (const auto& b : options_.bumps) {
     const double x = s - b.at_m;
@@ -96,6 +105,7 @@ double Road::BumpHeight(double s) const {
 }
 
 double Road::RoughnessHeight(double s, double d) const {
+  s = path_.Wrap(s);
   double h = 0.0;
   for (const auto& w : waves_) h += w.amplitude * std::cos(w.ks * s + w.kd * d + w.phase);
   return h;

@@ -22,6 +22,8 @@ struct RoadOptions {
   uint64_t seed = 0;
   double before_start_m = 40.0;  // straight road built behind the route start
   double after_end_m = 80.0;     // straight road built past the route end (seen ahead)
+  // Closed route (RoadPath): no ends are built, s wraps, the roughness is periodic over a lap.
+  bool closed = false;
   double kerb_height_m = 0.12;
   double sidewalk_width_m = 2.0;
   void Check() const;

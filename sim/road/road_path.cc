@@ -2,6 +2,7 @@
 // every 2 cm; s -> u by interpolation in that table.
 #include "sim/road/road_path.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
@@ -9,8 +10,13 @@
 
 namespace abslam::sim {
 
-RoadPath::RoadPath(const std::vector<Eigen::Vector2d>& waypoints) : waypoints_(waypoints) {
-  Require(waypoints.size() >= 2, "road.route: expected at least 2 waypoints");
+RoadPath::RoadPath(const std::vector<Eigen::Vector2d>& waypoints_in, bool closed)
+    : waypoints_(waypoints_in), closed_(closed) {
+  Require(waypoints_in.size() >= (closed ? 3u : 2u),
+          closed ? "road.route: expected at least 3 waypoints for a closed route"
+                 : "road.route: expected at least 2 waypoints");
+  if (closed) waypoints_.push_back(waypoints_in.front());
+  const std::vector<Eigen::Vector2d>& waypoints = waypoints_;
   const size_t n = waypoints.size();
   knots_.assign(n, 0.0);
   for (size_t i = 1; i < n; ++i) {
@@ -21,7 +27,26 @@ RoadPath::RoadPath(const std::vector<Eigen::Vector2d>& waypoints) : waypoints_(w
   }
   // Natural spline: M_0 = M_{n-1} = 0, tridiagonal system for the interior second derivatives.
   second_.assign(n, Eigen::Vector2d::Zero());
-  if (n > 2) {
+  if (closed) {
+    // Periodic spline: M_0 = M_{n-1}; one cyclic equation per distinct waypoint (m of them).
+    const size_t m = n - 1;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m, m);
+    Eigen::MatrixXd r(m, 2);
+    for (size_t i = 0; i < m; ++i) {
+      const size_t prev = (i + m - 1) % m, next = (i + 1) % m;
+      const double h0 = i == 0 ? knots_[n - 1] - knots_[n - 2] : knots_[i] - knots_[i - 1];
+      const double h1 = knots_[i + 1] - knots_[i];
+      a(i, prev) += h0;
+      a(i, i) += 2.0 * (h0 + h1);
+      a(i, next) += h1;
+      const Eigen::Vector2d rhs =
+          6.0 * ((waypoints[i + 1] - waypoints[i]) / h1 - (waypoints[i] - waypoints[prev]) / h0);
+      r.row(i) = rhs.transpose();
+    }
+    const Eigen::MatrixXd x = a.partialPivLu().solve(r);
+    for (size_t i = 0; i < m; ++i) second_[i] = x.row(i).transpose();
+    second_[m] = second_[0];
+  } else if (n > 2) {
     const size_t m = n - 2;
     std::vector<double> a(m), b(m), c(m);
     std::vector<Eigen::Vector2d> r(m);
@@ -83,13 +108,23 @@ double RoadPath::UFromS(double s) const {
   return u_table_[k - 1] + f * (u_table_[k] - u_table_[k - 1]);
 }
 
+double RoadPath::Wrap(double s) const {
+  if (!closed_) return s;
+  const double l = length();
+  const double w = s - l * std::floor(s / l);
+  return w >= l ? 0.0 : w;
+}
+
 Eigen::Vector2d RoadPath::Position(double s) const {
+  s = Wrap(s);
   if (s < 0.0) return waypoints_.front() + s * Tangent(0.0);
   if (s > length()) return EvalSpline(knots_.back()).p + (s - length()) * Tangent(length());
   return EvalSpline(UFromS(s)).p;
 }
 
-Eigen::Vector2d RoadPath::Tangent(double s) const { return EvalSpline(UFromS(s)).d1.normalized(); }
+Eigen::Vector2d RoadPath::Tangent(double s) const {
+  return EvalSpline(UFromS(Wrap(s))).d1.normalized();
+}
 
 Eigen::Vector2d RoadPath::LeftNormal(double s) const {
   const Eigen::Vector2d t = Tangent(s);
@@ -97,6 +132,7 @@ Eigen::Vector2d RoadPath::LeftNormal(double s) const {
 }
 
 double RoadPath::Curvature(double s) const {
+  s = Wrap(s);
   if (s < 0.0 || s > length()) return 0.0;
   const Eval e = EvalSpline(UFromS(s));
   const double speed = e.d1.norm();

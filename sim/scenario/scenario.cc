@@ -191,8 +191,12 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
 }
 
 void ParseRoad(const YAML::Node& n, const std::string& source, ScenarioRoad* road) {
-  MapReader r(n, "road", source, {"route", "width_m", "roughness", "bumps"});
+  MapReader r(n, "road", source, {"route", "closed", "width_m", "roughness", "bumps"});
   if (r.Has("route")) road->route = ParseRoute(r.Get("route"), r);
+  road->closed = r.Bool("closed", road->closed);
+  if (road->closed && road->route.size() < 3) {
+    r.Fail("road.route", "at least 3 waypoints for a closed route");
+  }
   road->width_m = r.Double("width_m", road->width_m, 1.0, 50.0);
   if (r.Has("roughness")) {
     MapReader g(r.Get("roughness"), "road.roughness", source, {"amplitude_m", "wavelength_m"});
@@ -201,7 +205,7 @@ void ParseRoad(const YAML::Node& n, const std::string& source, ScenarioRoad* roa
         g.Double("wavelength_m", road->roughness_wavelength_m, 0.2, 100.0);
   }
   if (r.Has("bumps")) road->bumps = ParseBumps(r.Get("bumps"), r);
-  const double length = PolylineLength(road->route);
+  const double length = PolylineLength(road->route, road->closed);
   for (size_t i = 0; i < road->bumps.size(); ++i) {
     const BumpSpec& b = road->bumps[i];
     if (b.at_m - b.length_m / 2 < 0.0 || b.at_m + b.length_m / 2 > length) {
@@ -271,9 +275,10 @@ void Emit(YAML::Emitter& e, const std::string& key, double v) {
 
 }  // namespace
 
-double PolylineLength(const std::vector<Eigen::Vector2d>& route) {
+double PolylineLength(const std::vector<Eigen::Vector2d>& route, bool closed) {
   double length = 0.0;
   for (size_t i = 1; i < route.size(); ++i) length += (route[i] - route[i - 1]).norm();
+  if (closed && route.size() > 2) length += (route.front() - route.back()).norm();
   return length;
 }
 
@@ -286,6 +291,7 @@ void Scenario::Check() const {
   if (!(shake.scale >= 0.0 && shake.scale <= 100.0)) fail("shake.scale", "a number in [0, 100]");
   if (!(speed_mps > 0.0 && speed_mps <= 40.0)) fail("vehicle.speed_mps", "a number in (0, 40]");
   if (road.route.size() < 2) fail("road.route", "at least 2 waypoints");
+  if (road.closed && road.route.size() < 3) fail("road.route", "at least 3 waypoints when closed");
   if (camera.fps < 1 || camera.fps > 240) fail("camera.fps", "an integer in [1, 240]");
   if (camera.exposure_ms < 0.0 || camera.exposure_ms >= 1000.0 / camera.fps) {
     fail("camera.exposure_ms", "a shutter time in [0, frame period)");
@@ -372,6 +378,7 @@ std::string ScenarioToYaml(const Scenario& s) {
     e << YAML::Flow << YAML::BeginSeq << x.str() << y.str() << YAML::EndSeq;
   }
   e << YAML::EndSeq;
+  if (s.road.closed) e << YAML::Key << "closed" << YAML::Value << true;  // open routes as before
   Emit(e, "width_m", s.road.width_m);
   e << YAML::Key << "roughness" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Emit(e, "amplitude_m", s.road.roughness_amplitude_m);

@@ -38,6 +38,9 @@ struct ScenarioCamera {
 
 struct ScenarioRoad {
   std::vector<Eigen::Vector2d> route{{0.0, 0.0}, {200.0, 0.0}};
+  // A closed route joins C2-smoothly back to its first waypoint; the vehicle drives round it
+  // for the whole duration, and bumps[].at_m counts along one lap.
+  bool closed = false;
   double width_m = 7.0;
   double roughness_amplitude_m = 0.0;  // amplitude of the equivalent sinusoid (RMS * sqrt 2)
   double roughness_wavelength_m = 2.0;
@@ -95,6 +98,6 @@ void ApplyOverrides(const ScenarioOverrides& overrides, Scenario* scenario);
 std::string ScenarioToYaml(const Scenario& scenario);
 
 // Length of the waypoint polyline in metres (a lower bound of the smoothed path length).
-double PolylineLength(const std::vector<Eigen::Vector2d>& route);
+double PolylineLength(const std::vector<Eigen::Vector2d>& route, bool closed = false);
 
 }  // namespace abslam::sim

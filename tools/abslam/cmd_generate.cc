@@ -366,7 +366,7 @@ int RunGenerate(const GenerateArgs& args) {
     costs.physics_s += Since(t0);
     const sim::SubstepState* mid = history.AtStep(mid_step);
     Require(mid != nullptr, "generate: internal error, no state at the frame time");
-    if (mid->s_m > road.length()) break;  // end of the route
+    if (!road.path().closed() && mid->s_m > road.length()) break;  // end of an open route
     sim::CameraSample frame;
     frame.index = k;
     frame.timestamp_ns = plan.TimestampNs(mid_step);

@@ -154,5 +154,39 @@ TEST(Road, GeometryUsesMaterialSlotsAndCentreline) {
   }
 }
 
+// A closed route: the periodic spline meets its start with position, heading and curvature
+// continuous, s wraps over laps, bumps repeat every lap and the surface meets itself.
+TEST(Road, ClosedPathJoinsC2AndWraps) {
+  const std::vector<Eigen::Vector2d> route{{0, 0},     {120, 0}, {140, 20}, {140, 90},
+                                           {120, 110}, {0, 110}, {-20, 90}, {-20, 20}};
+  const RoadPath path(route, true);
+  const double l = path.length();
+  EXPECT_GT(l, 493.0);  // the polygon's perimeter
+  EXPECT_LT(l, 530.0);
+  EXPECT_LT((path.Position(l) - path.Position(0.0)).norm(), 1e-9);
+  EXPECT_LT((path.Position(l - 1e-4) - path.Position(0.0)).norm(), 2e-4);
+  EXPECT_LT((path.Tangent(l - 1e-4) - path.Tangent(1e-4)).norm(), 1e-4);
+  double max_jump = 0.0, prev = path.Curvature(-5.0);
+  for (double s = -4.95; s < l + 5.0; s += 0.05) {
+    const double k = path.Curvature(s);
+    max_jump = std::max(max_jump, std::abs(k - prev));
+    prev = k;
+  }
+  EXPECT_LT(max_jump, 2e-3);
+  EXPECT_LT((path.Position(37.5 + 2 * l) - path.Position(37.5)).norm(), 1e-9);
+  const Eigen::Vector2d p = path.Position(l + 3.0) + 0.5 * path.LeftNormal(3.0);
+  EXPECT_NEAR(path.Project(p, l + 1.0), l + 3.0, 1e-4);
+
+  RoadOptions o;
+  o.closed = true;
+  o.before_start_m = o.after_end_m = 0.0;
+  o.roughness_amplitude_m = 0.01;
+  o.bumps = {BumpSpec{50.0, 0.1, 0.5}};
+  const Road road(route, o);
+  EXPECT_NEAR(road.BumpHeight(50.0 + road.length()), 0.1, 1e-9);
+  EXPECT_NEAR(road.SurfaceHeight(road.length() - 1e-6, 1.0), road.SurfaceHeight(0.0, 1.0), 1e-6);
+  EXPECT_THROW(RoadPath({{0, 0}, {10, 0}}, true), InputError);
+}
+
 }  // namespace
 }  // namespace abslam::sim

@@ -161,6 +161,33 @@ TEST(Scenario, ShippedScenariosParse) {
     // Long enough for the duration at the cruise speed.
     EXPECT_GT(PolylineLength(s.road.route), s.duration_s * s.speed_mps) << n;
   }
+  // Closed routes: 1.2-1.4 laps over the duration; bumps lie on one lap.
+  for (const char* n : {"town-loop", "campus-loop"}) {
+    const Scenario s = LoadScenario(std::string(ABSLAM_SOURCE_DIR) + "/scenarios/" + n + ".yaml");
+    EXPECT_TRUE(s.road.closed) << n;
+    const double laps = s.duration_s * s.speed_mps / PolylineLength(s.road.route, true);
+    EXPECT_GT(laps, 1.2) << n;
+    EXPECT_LT(laps, 1.45) << n;
+  }
+}
+
+TEST(Scenario, ClosedRoute) {
+  const Scenario s = ParseScenario(
+      "name: c\nroad: {route: [[0, 0], [40, 0], [40, 30]], closed: true, "
+      "bumps: [{at_m: 110, height_m: 0.05, length_m: 0.5}]}\n");
+  EXPECT_TRUE(s.road.closed);
+  EXPECT_DOUBLE_EQ(PolylineLength(s.road.route, true), 120.0);
+  EXPECT_EQ(ParseScenario(ScenarioToYaml(s), "resolved").road.closed, true);
+  // The closing edge counts for bumps; an open route of the same points is too short for this one.
+  EXPECT_NE(ErrorOf("name: c\nroad: {route: [[0, 0], [40, 0], [40, 30]], "
+                    "bumps: [{at_m: 110, height_m: 0.05, length_m: 0.5}]}\n")
+                .find("road.bumps[0].at_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: c\nroad: {closed: 1.5}\n").find("road.closed"), std::string::npos);
+  EXPECT_NE(ErrorOf("name: c\nroad: {route: [[0, 0], [40, 0]], closed: true}\n").find("road.route"),
+            std::string::npos);
+  // Open routes write no closed key (resolved scenarios of existing sequences are unchanged).
+  EXPECT_EQ(ScenarioToYaml(ParseScenario("name: o\n")).find("closed"), std::string::npos);
 }
 
 }  // namespace
