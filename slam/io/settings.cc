@@ -128,7 +128,10 @@ void ReadExtractor(const KeyReader& keys, const cv::FileNode& root, Settings* se
 void ReadProjectKeys(const KeyReader& keys, const cv::FileNode& root, Settings* settings) {
   for (const cv::FileNode& node : root) {
     const std::string name = node.name();
-    if (!StartsWith(name, "Flow.") && !StartsWith(name, "Tracking.")) continue;
+    if (!StartsWith(name, "Flow.") && !StartsWith(name, "Tracking.") &&
+        !StartsWith(name, "Loop.")) {
+      continue;
+    }
     SettingsValue value;
     if (node.isInt()) {
       value.type = SettingsValue::Type::kInt;

@@ -18,6 +18,25 @@ inline int HammingDistance256(const uint8_t* a, const uint8_t* b) {
   return d;
 }
 
+// The two smallest distances offered and the index of the smallest (nearest-neighbour ratio
+// tests).
+struct BestTwoDistances {
+  int best = 257, second = 257, index = -1;
+  void Offer(int distance, int i) {
+    if (distance < best) {
+      second = best;
+      best = distance;
+      index = i;
+    } else if (distance < second) {
+      second = distance;
+    }
+  }
+  // A match within max_distance that beats the second best by the ratio.
+  bool Passes(int max_distance, double ratio) const {
+    return index >= 0 && best <= max_distance && best < ratio * second;
+  }
+};
+
 inline int HammingDistance256(const cv::Mat& a, const cv::Mat& b) {
   return HammingDistance256(a.ptr<uint8_t>(), b.ptr<uint8_t>());
 }

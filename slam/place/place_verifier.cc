@@ -32,18 +32,12 @@ PlaceVerification VerifyPlace(const std::vector<cv::KeyPoint>& query_keypoints,
   for (int i = 0; i < query_descriptors.rows; ++i) {
     if (query_mask && !(*query_mask)[i]) continue;
     const uint8_t* q = query_descriptors.ptr<uint8_t>(i);
-    int best = 257, second = 257, best_j = -1;
+    BestTwoDistances nn;
     for (int j = 0; j < place_descriptors.rows; ++j) {
-      const int d = HammingDistance256(q, place_descriptors.ptr<uint8_t>(j));
-      if (d < best) {
-        second = best;
-        best = d;
-        best_j = j;
-      } else if (d < second) {
-        second = d;
-      }
+      nn.Offer(HammingDistance256(q, place_descriptors.ptr<uint8_t>(j)), j);
     }
-    if (best_j < 0 || best > options.max_distance || best >= options.ratio * second) continue;
+    if (!nn.Passes(options.max_distance, options.ratio)) continue;
+    const int best_j = nn.index;
     a.push_back(query_keypoints[i].pt);
     b.push_back(place_keypoints[best_j].pt);
   }

@@ -1,4 +1,4 @@
 # slam_system: wires tracking and mapping; sequential and threaded runners. Owner: slamcore.
 abslam_module(NAME slam_system
   SOURCES system.cc system_options.cc
-  DEPS slam_tracking slam_mapping slam_io slam_map slam_util Threads::Threads spdlog::spdlog)
+  DEPS slam_loop slam_tracking slam_mapping slam_io slam_map slam_util Threads::Threads spdlog::spdlog)

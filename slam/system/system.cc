@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 
 namespace abslam {
@@ -38,7 +39,11 @@ bool KeyFrameQueue::Empty() const {
 }
 
 SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera)
-    : options_(options), camera_(camera), mapper_(options.mapping), queue_(options.queue_capacity) {
+    : options_(options),
+      camera_(camera),
+      mapper_(options.mapping),
+      closer_(options.loop),
+      queue_(options.queue_capacity) {
   options_.Check();
   tracker_ = std::make_unique<Tracker>(
       options_.tracking, camera_, &atlas_, [this] { return MappingIdle(); },
@@ -62,6 +67,7 @@ void SlamSystem::MappingLoop() {
     mapping_busy_ = true;
     abort_ba_ = false;
     mapper_.ProcessKeyFrame(kf, &abort_ba_);
+    closer_.ProcessKeyFrame(kf, nullptr);
     mapping_busy_ = false;
   }
 }
@@ -102,6 +108,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   for (KeyFrame* kf : out.new_keyframes) {
     if (options_.deterministic) {
       mapper_.ProcessKeyFrame(kf, nullptr);
+      closer_.ProcessKeyFrame(kf, nullptr);
     } else {
       abort_ba_ = true;
       queue_.Push(kf);
@@ -174,6 +181,35 @@ double Percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
+std::string RunSummaryJson(const RunSummary& s) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "{\n  \"frames\": %d,\n  \"tracked\": %d,\n  \"keyframes\": %d,\n"
+                "  \"map_points\": %d,\n  \"maps\": %d,\n  \"loops\": [",
+                s.frames, s.tracked, s.keyframes, s.map_points, s.maps);
+  out += buf;
+  for (size_t i = 0; i < s.loops.size(); ++i) {
+    const loop::LoopEvent& l = s.loops[i];
+    std::snprintf(buf, sizeof buf,
+                  "%s\n    {\"timestamp\": %.9f, \"keyframe\": %llu, \"matched_keyframe\": %llu}",
+                  i ? "," : "", l.timestamp_ns * 1e-9, static_cast<unsigned long long>(l.keyframe),
+                  static_cast<unsigned long long>(l.matched_keyframe));
+    out += buf;
+  }
+  out += s.loops.empty() ? "],\n  \"merges\": [" : "\n  ],\n  \"merges\": [";
+  for (size_t i = 0; i < s.merges.size(); ++i) {
+    const MergeEvent& m = s.merges[i];
+    std::snprintf(buf, sizeof buf, "%s\n    {\"timestamp\": %.9f, \"map\": %d, \"into_map\": %d}",
+                  i ? "," : "", m.timestamp_ns * 1e-9, m.map, m.into_map);
+    out += buf;
+  }
+  out += s.merges.empty() ? "]," : "\n  ],";
+  std::snprintf(buf, sizeof buf, "\n  \"relocalisations\": %d\n}\n", s.relocalisations);
+  out += buf;
+  return out;
+}
+
 RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
                        std::vector<StampedPose>* trajectory, std::vector<FrameStats>* stats) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -186,9 +222,12 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   RunSummary s;
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<double> ms;
+  std::string previous_state;
   for (const FrameStats& r : system.stats()) {
     ++s.frames;
     if (r.state == "ok" || r.state == "relocalized") ++s.tracked;
+    if (r.state == "relocalized" && previous_state != "relocalized") ++s.relocalisations;
+    previous_state = r.state;
     if (r.track_ms > 0) ms.push_back(r.track_ms);
   }
   s.track_ms_median = Percentile(ms, 0.5);
@@ -200,6 +239,12 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   s.keyframes = system.NumKeyFrames();
   s.map_points = system.NumMapPoints();
   s.maps = system.NumMaps();
+  s.loops = system.loops();
+  const loop::LoopTimings& lt = system.loop_timings();
+  s.place_query_ms = Percentile(lt.query_ms, 0.5);
+  s.place_insert_ms = Percentile(lt.insert_ms, 0.5);
+  s.essential_ms = Percentile(lt.essential_ms, 0.5);
+  s.global_ba_ms = Percentile(lt.global_ba_ms, 0.5);
   if (trajectory) *trajectory = system.Trajectory();
   if (stats) *stats = system.stats();
   return s;

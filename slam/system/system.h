@@ -18,6 +18,7 @@
 #include "slam/io/sequence.h"
 #include "slam/io/settings.h"
 #include "slam/io/trajectory_io.h"
+#include "slam/loop/loop_closer.h"
 #include "slam/mapping/local_mapper.h"
 #include "slam/tracking/tracker.h"
 
@@ -26,6 +27,7 @@ namespace abslam {
 struct SystemOptions {
   TrackingOptions tracking;
   MappingOptions mapping;
+  loop::LoopCloserOptions loop;  // Loop.*: closing after local mapping (docs/loop-closing.md)
   bool deterministic = false;
   int queue_capacity = 4;  // keyframes waiting for mapping (threaded runner)
   // Deterministic runner: mapping finishes instantly there, so ORB-SLAM's "mapping idle" term
@@ -83,6 +85,9 @@ class SlamSystem {
   int NumKeyFrames() const;  // of the trajectory's map
   int NumMapPoints() const;
   int NumMaps() const { return static_cast<int>(atlas_.maps().size()); }
+  // Loops closed so far (read after Finish in the threaded runner).
+  const std::vector<loop::LoopEvent>& loops() const { return closer_.loops(); }
+  const loop::LoopTimings& loop_timings() const { return closer_.timings(); }
 
  private:
   void MappingLoop();
@@ -92,6 +97,7 @@ class SlamSystem {
   PinholeCamera camera_;
   Atlas atlas_;
   LocalMapper mapper_;
+  loop::LoopCloser closer_;
   std::unique_ptr<Tracker> tracker_;
   std::vector<FrameStats> stats_;
   std::vector<double> extract_ms_, track_cpu_ms_;
@@ -105,13 +111,29 @@ class SlamSystem {
   std::optional<int64_t> last_kf_timestamp_ns_;
 };
 
+// A map merge: map `map` welded into `into_map`.
+struct MergeEvent {
+  int64_t timestamp_ns = 0;
+  int map = 0, into_map = 0;
+};
+
 struct RunSummary {
   int frames = 0, tracked = 0, keyframes = 0, map_points = 0, maps = 0;
+  std::vector<loop::LoopEvent> loops;
+  std::vector<MergeEvent> merges;
+  int relocalisations = 0;  // frames found again by relocalisation after a loss
+  // Loop-stage timings, medians in ms (0 when the stage did not run).
+  double place_query_ms = 0, place_insert_ms = 0, essential_ms = 0, global_ba_ms = 0;
   double track_ms_median = 0, track_ms_p95 = 0, fps = 0, wall_s = 0;
   // Diagnostics beside track_ms: ORB extraction alone, and the tracking thread's CPU time (a
   // one-core figure that holds on a loaded machine).
   double extract_ms_median = 0, track_cpu_ms_median = 0, track_cpu_ms_p95 = 0;
 };
+
+// The run's counts as one JSON object (abslam run --summary): frames, tracked, keyframes,
+// map_points, maps, loops [{timestamp, keyframe, matched_keyframe}], merges [{timestamp, map,
+// into_map}], relocalisations. No timings, so --deterministic runs give the same bytes.
+std::string RunSummaryJson(const RunSummary& summary);
 
 // Runs the whole sequence (images read lazily, one at a time) and returns the summary.
 // Fills `trajectory` and `stats` when given.

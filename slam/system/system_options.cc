@@ -120,6 +120,19 @@ const std::map<std::string, Setter>& ProjectKeys() {
        }},
       {"Tracking.lostTimeout",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.lost_timeout_s = AsReal(k, v); }},
+      {"Loop.enable", [](auto& k, auto& v, SystemOptions* o) { o->loop.enable = AsBool(k, v); }},
+      {"Loop.globalBA",
+       [](auto& k, auto& v, SystemOptions* o) { o->loop.global_ba = AsBool(k, v); }},
+      {"Loop.minAge",
+       [](auto& k, auto& v, SystemOptions* o) { o->loop.min_keyframe_age = AsInt(k, v); }},
+      {"Loop.minVotes",
+       [](auto& k, auto& v, SystemOptions* o) { o->loop.min_votes = AsInt(k, v); }},
+      {"Loop.minInliers",
+       [](auto& k, auto& v, SystemOptions* o) { o->loop.min_sim3_inliers = AsInt(k, v); }},
+      {"Loop.minProjectionMatches",
+       [](auto& k, auto& v, SystemOptions* o) { o->loop.min_projection_matches = AsInt(k, v); }},
+      {"Loop.detections",
+       [](auto& k, auto& v, SystemOptions* o) { o->loop.required_detections = AsInt(k, v); }},
       {"Tracking.initFeatureFactor",
        [](auto& k, auto& v, SystemOptions* o) { o->tracking.init_feature_factor = AsInt(k, v); }},
   };
@@ -131,6 +144,7 @@ const std::map<std::string, Setter>& ProjectKeys() {
 void SystemOptions::Check() const {
   tracking.Check();
   mapping.Check();
+  loop.Check();
   Require(queue_capacity >= 1, "System.queueCapacity: expected >= 1");
   Require(modeled_mapping_s >= 0, "Tracking.modeledMappingTime: expected a number of seconds >= 0");
 }

@@ -26,6 +26,7 @@ struct RunArgs {
   std::string traj = "TRAJ.txt";
   std::string stats;
   std::string settings;
+  std::string summary;
   bool deterministic = false;
   bool quiet = false;
 };
@@ -41,6 +42,14 @@ int RunMain(const RunArgs& a) {
             "--stats " + a.stats + ": the same file as -o");
     CheckWritable(a.stats, "--stats");
     if (a.deterministic) CheckWritable(TimingSidecarPath(a.stats), "--stats (timing sidecar)");
+  }
+  if (!a.summary.empty()) {
+    for (const std::string& other : {a.traj, a.stats}) {
+      Require(other.empty() || std::filesystem::absolute(a.summary).lexically_normal() !=
+                                   std::filesystem::absolute(other).lexically_normal(),
+              "--summary " + a.summary + ": the same file as another output");
+    }
+    CheckWritable(a.summary, "--summary");
   }
   Sequence seq = OpenSequence(a.seq_dir);
   std::optional<Settings> settings;
@@ -60,6 +69,7 @@ int RunMain(const RunArgs& a) {
     outputs.emplace_back(a.stats, StatsCsvText(stats, !a.deterministic));
     if (a.deterministic) outputs.emplace_back(TimingSidecarPath(a.stats), TimingCsvText(stats));
   }
+  if (!a.summary.empty()) outputs.emplace_back(a.summary, RunSummaryJson(s));
   WriteFilesAtomic(outputs);
   std::printf("frames        %d\n", s.frames);
   if (!seq.skipped.empty()) {
@@ -75,6 +85,14 @@ int RunMain(const RunArgs& a) {
               s.maps);
   std::printf("keyframes     %d\n", s.keyframes);
   std::printf("map points    %d\n", s.map_points);
+  std::printf("loops         %zu  merges %zu  relocalisations %d\n", s.loops.size(),
+              s.merges.size(), s.relocalisations);
+  if (options.loop.enable) {
+    std::printf(
+        "loop stage    median ms: place query %.2f  insert %.2f  essential graph %.1f  "
+        "global BA %.1f\n",
+        s.place_query_ms, s.place_insert_ms, s.essential_ms, s.global_ba_ms);
+  }
   std::printf("track_ms      median %.2f  p95 %.2f\n", s.track_ms_median, s.track_ms_p95);
   std::printf("              (cpu median %.2f  p95 %.2f; ORB extraction median %.2f)\n",
               s.track_cpu_ms_median, s.track_cpu_ms_p95, s.extract_ms_median);
@@ -96,6 +114,9 @@ Command AddRun(CLI::App& parent) {
   cmd.app->add_option("-o,--output", args->traj, "trajectory file (TUM), default TRAJ.txt");
   cmd.app->add_option("--stats", args->stats, "per-frame statistics CSV");
   cmd.app->add_option("--settings", args->settings, "ORB-SLAM3 settings YAML (v1.0 or legacy)");
+  cmd.app->add_option("--summary", args->summary,
+                      "run summary JSON (frames, tracked, keyframes, map_points, maps, loops, "
+                      "merges, relocalisations)");
   cmd.app->add_flag("--deterministic", args->deterministic,
                     "mapping in the tracking thread; byte-identical output");
   cmd.app->add_flag("--quiet", args->quiet, "only warnings and the summary");

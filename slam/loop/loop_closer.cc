@@ -1,0 +1,359 @@
+// Loop detection, verification and correction (loop_closer.h). One file: detection and
+// correction share the map walk and the Sim(3) bookkeeping of the keyframes.
+#include "slam/loop/loop_closer.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include "slam/loop/essential_graph.h"
+#include "slam/map/descriptor.h"
+#include "slam/optimize/bundle_adjuster.h"
+#include "slam/util/error.h"
+
+namespace abslam::loop {
+
+void LoopCloserOptions::Check() const {
+  Require(min_map_keyframes >= 2, "Loop.minMapKeyFrames: expected an integer >= 2");
+  Require(min_keyframe_age >= 1, "Loop.minAge: expected an integer >= 1");
+  Require(candidates >= 1 && candidates <= 20, "Loop.candidates: expected an integer in [1, 20]");
+  Require(min_votes >= 1, "Loop.minVotes: expected an integer >= 1");
+  Require(min_matches >= 10, "Loop.minMatches: expected an integer >= 10");
+  Require(min_sim3_inliers >= 10, "Loop.minInliers: expected an integer >= 10");
+  Require(min_projection_matches >= 10, "Loop.minProjectionMatches: expected an integer >= 10");
+  Require(projection_radius_px > 0, "Loop.projectionRadius: expected a number > 0");
+  Require(required_detections >= 1 && required_detections <= 10,
+          "Loop.detections: expected an integer in [1, 10]");
+  Require(consistency_gap >= 1, "Loop.consistencyGap: expected an integer >= 1");
+  Require(essential_min_weight >= 15, "Loop.essentialMinWeight: expected an integer >= 15");
+  Require(essential_iterations >= 1 && global_ba_iterations >= 1,
+          "Loop iterations: expected integers >= 1");
+  index.Check();
+}
+
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Sim3d ToSim3(const Rigid3d& r) { return Sim3d(1.0, r.rotation, r.translation); }
+Rigid3d ToRigid(const Sim3d& s) { return Rigid3d(s.rotation, s.translation / s.scale); }
+
+}  // namespace
+
+LoopCloser::LoopCloser(const LoopCloserOptions& options)
+    : options_(options),
+      index_(options.index),
+      consistency_(place::TemporalConsistencyOptions{options.required_detections,
+                                                     uint64_t(options.consistency_gap), 1}) {
+  options_.Check();
+}
+
+bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const {
+  // Window: the candidate and its 10 best covisibles; none may be connected to kf.
+  std::vector<KeyFrame*> window{candidate};
+  for (KeyFrame* k : candidate->GetBestCovisibles(10)) window.push_back(k);
+  for (KeyFrame* k : window) {
+    if (k == kf || kf->Weight(k) > 0) return false;
+  }
+  // Descriptor matches between the map points of kf and of the candidate (ratio 0.9, 50 bits).
+  std::vector<Sim3Match> matches;
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<int> best_for_j(candidate->N(), 257);
+  std::vector<int> owner_of_j(candidate->N(), -1);
+  for (int i = 0; i < kf->N(); ++i) {
+    MapPoint* p1 = kf->MapPointAt(i);
+    if (!p1 || p1->bad()) continue;
+    const uint8_t* d1 = kf->descriptors.ptr<uint8_t>(i);
+    BestTwoDistances nn;
+    for (int j = 0; j < candidate->N(); ++j) {
+      MapPoint* p2 = candidate->MapPointAt(j);
+      if (!p2 || p2->bad()) continue;
+      nn.Offer(HammingDistance256(d1, candidate->descriptors.ptr<uint8_t>(j)), j);
+    }
+    if (!nn.Passes(50, 0.9)) continue;
+    const int best = nn.best, best_j = nn.index;
+    if (best >= best_for_j[best_j]) continue;
+    best_for_j[best_j] = best;
+    owner_of_j[best_j] = i;
+  }
+  for (int j = 0; j < candidate->N(); ++j) {
+    const int i = owner_of_j[j];
+    if (i < 0) continue;
+    MapPoint* p1 = kf->MapPointAt(i);
+    MapPoint* p2 = candidate->MapPointAt(j);
+    if (p1 == p2) continue;
+    Sim3Match m;
+    m.p_in_cam1 = kf->cam_from_world() * p1->position();
+    m.p_in_cam2 = candidate->cam_from_world() * p2->position();
+    const cv::KeyPoint& k1 = kf->keypoints_un[i];
+    const cv::KeyPoint& k2 = candidate->keypoints_un[j];
+    m.uv1 = {k1.pt.x, k1.pt.y};
+    m.uv2 = {k2.pt.x, k2.pt.y};
+    m.sigma2_1 = kf->pyramid->sigma2[k1.octave];
+    m.sigma2_2 = candidate->pyramid->sigma2[k2.octave];
+    if (m.p_in_cam1.z() <= 0 || m.p_in_cam2.z() <= 0) continue;
+    matches.push_back(m);
+    pairs.push_back({i, j});
+  }
+  if (static_cast<int>(matches.size()) < options_.min_matches) return false;
+  Sim3RansacOptions ro;
+  ro.seed = kf->id() * 1000003ull + candidate->id();
+  Sim3Estimate e = SolveSim3Ransac(kf->camera, candidate->camera, matches, ro);
+  if (!e.ok) return false;
+  Sim3d s = e.cam1_from_cam2;
+  std::vector<bool> inliers = e.inliers;
+  const int n = RefineSim3(kf->camera, candidate->camera, matches, &s, &inliers);
+  if (n < options_.min_sim3_inliers) return false;
+  // Projection check: the window's points, moved into kf by the loop Sim(3), are found again.
+  const Sim3d cur_from_world_matched = s * ToSim3(candidate->cam_from_world());
+  std::set<MapPoint*, ById> seen;
+  std::vector<bool> taken(kf->N(), false);
+  std::vector<std::pair<int, MapPoint*>> found;
+  for (KeyFrame* w : window) {
+    for (MapPoint* p : w->map_points()) {
+      if (!p || p->bad() || !seen.insert(p).second) continue;
+      const Eigen::Vector3d pc = cur_from_world_matched * p->position();
+      if (pc.z() <= 0) continue;
+      const Eigen::Vector2d uv = kf->camera.ProjectUnchecked(pc);
+      if (!kf->IsInImage(uv.x(), uv.y())) continue;
+      int best = 51, best_i = -1;
+      for (int i : kf->GetFeaturesInArea(uv.x(), uv.y(), options_.projection_radius_px)) {
+        if (taken[i]) continue;
+        const int d = HammingDistance256(p->descriptor(), kf->descriptors.row(i));
+        if (d < best) {
+          best = d;
+          best_i = i;
+        }
+      }
+      if (best_i < 0) continue;
+      taken[best_i] = true;
+      found.push_back({best_i, p});
+    }
+  }
+  if (static_cast<int>(found.size()) < options_.min_projection_matches) return false;
+  out->matched = candidate;
+  out->cur_from_matched = s;
+  out->inliers = n;
+  out->fused = std::move(found);
+  return true;
+}
+
+bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
+  if (!options_.enable || !kf) return false;
+  Map* map = kf->map();
+  std::unique_lock<std::mutex> lock(map->mutex());
+  if (kf->bad() || map->discarded()) return false;
+  const place::PlaceId id{map->id(), kf->id()};
+  bool closed = false;
+  if (map->NumKeyFrames() >= options_.min_map_keyframes) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto accept = [&](const place::PlaceId& p) {
+      if (p.map != map->id() || p.keyframe + uint64_t(options_.min_keyframe_age) > kf->id()) {
+        return false;
+      }
+      KeyFrame* c = keyframes_.at(p);
+      return !c->bad() && kf->Weight(c) == 0;
+    };
+    const std::vector<place::PlaceCandidate> candidates =
+        index_.Query(kf->descriptors, options_.candidates, options_.min_votes, accept);
+    timings_.query_ms.push_back(MsSince(t0));
+    Detection best;
+    for (const place::PlaceCandidate& c : candidates) {
+      Detection d;
+      if (Verify(kf, keyframes_.at(c.id), &d) && d.inliers > best.inliers) best = std::move(d);
+    }
+    std::optional<place::PlaceId> match;
+    if (best.matched) match = place::PlaceId{map->id(), best.matched->id()};
+    if (consistency_.Add(match)) {
+      spdlog::info("loop: keyframe {} closes on keyframe {} ({} inliers, {} points, scale {:.3f})",
+                   kf->id(), best.matched->id(), best.inliers, best.fused.size(),
+                   best.cur_from_matched.scale);
+      loops_.push_back({kf->timestamp_ns(), map->id(), kf->id(), best.matched->id(), best.inliers,
+                        int(best.fused.size()), best.cur_from_matched.scale});
+      CorrectLoop(kf, best, abort);
+      closed = true;
+    }
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  index_.Add(id, kf->descriptors);
+  keyframes_[id] = kf;
+  timings_.insert_ms.push_back(MsSince(t1));
+  return closed;
+}
+
+// Called with the map mutex held.
+void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
+  Map* map = kf->map();
+  const std::vector<KeyFrame*> all = map->KeyFrames();  // by id
+  std::map<KeyFrame*, Sim3d, ById> before;              // uncorrected cam_from_world
+  for (KeyFrame* k : all) before[k] = ToSim3(k->cam_from_world());
+  // The neighbourhood of kf moves with the loop Sim(3).
+  const Sim3d cur_new = d.cur_from_matched * ToSim3(d.matched->cam_from_world());
+  std::vector<KeyFrame*> neighbourhood{kf};
+  for (KeyFrame* k : kf->GetCovisibles()) neighbourhood.push_back(k);
+  std::map<KeyFrame*, Sim3d, ById> corrected;
+  for (KeyFrame* k : neighbourhood) {
+    const Rigid3d k_from_cur = k->cam_from_world() * kf->world_from_cam();
+    corrected[k] = ToSim3(k_from_cur) * cur_new;
+  }
+  std::set<MapPoint*, ById> moved;
+  for (auto& [k, s_new] : corrected) {
+    const Sim3d world_new_from_old = s_new.Inverse() * before[k];
+    for (MapPoint* p : k->map_points()) {
+      if (!p || p->bad() || !moved.insert(p).second) continue;
+      p->SetPosition(world_new_from_old * p->position());
+    }
+  }
+  for (auto& [k, s_new] : corrected) k->SetPose(ToRigid(s_new));
+  for (MapPoint* p : moved) p->UpdateNormalAndDepth();
+  // Loop fusion: kf's keypoints take the loop points; duplicates merge into the older point.
+  for (const auto& [index, loop_point_in] : d.fused) {
+    MapPoint* loop_point = loop_point_in->Resolve();
+    if (!loop_point) continue;
+    MapPoint* own = kf->MapPointAt(index);
+    if (own == loop_point) continue;
+    if (own && !own->bad()) {
+      own->Replace(loop_point);
+    } else if (!loop_point->IsInKeyFrame(kf)) {
+      kf->SetMapPoint(index, loop_point);
+      loop_point->AddObservation(kf, index);
+      loop_point->ComputeDistinctiveDescriptor();
+    }
+  }
+  // New links across the loop.
+  std::map<KeyFrame*, std::set<KeyFrame*, ById>, ById> previous;
+  for (KeyFrame* k : neighbourhood) {
+    const auto cov = k->GetCovisibles();
+    previous[k] = {cov.begin(), cov.end()};
+  }
+  for (KeyFrame* k : neighbourhood) {
+    if (!k->bad()) k->UpdateConnections();
+  }
+  loop_edges_.push_back({kf, d.matched});
+
+  // Essential graph over Sim(3) vertices.
+  const auto t0 = std::chrono::steady_clock::now();
+  EssentialGraph g;
+  std::map<KeyFrame*, int, ById> vertex;
+  for (KeyFrame* k : all) {
+    if (k->bad()) continue;
+    vertex[k] = static_cast<int>(g.vertices.size());
+    const auto it = corrected.find(k);
+    g.vertices.push_back({it != corrected.end() ? it->second : before[k], k == map->origin()});
+  }
+  if (!map->origin() || map->origin()->bad()) g.vertices.front().fixed = true;
+  std::set<std::pair<int, int>> edges;
+  auto add_edge = [&](KeyFrame* a, KeyFrame* b, const Sim3d& a_from_b) {
+    if (!vertex.count(a) || !vertex.count(b) || a == b) return;
+    const int i = vertex[a], j = vertex[b];
+    if (!edges.insert({std::min(i, j), std::max(i, j)}).second) return;
+    g.edges.push_back({i, j, a_from_b, 1.0});
+  };
+  // Loop edges first: the new links of the neighbourhood, from the corrected poses.
+  for (KeyFrame* k : neighbourhood) {
+    if (k->bad()) continue;
+    for (KeyFrame* c : k->GetCovisibles()) {
+      if (previous[k].count(c) || corrected.count(c)) continue;
+      add_edge(
+          k, c,
+          g.vertices[vertex[k]].cam_from_world * g.vertices[vertex[c]].cam_from_world.Inverse());
+    }
+  }
+  for (const auto& [a, b] : loop_edges_) {
+    if (a->bad() || b->bad() || !vertex.count(a) || !vertex.count(b)) continue;
+    add_edge(a, b,
+             g.vertices[vertex[a]].cam_from_world * g.vertices[vertex[b]].cam_from_world.Inverse());
+  }
+  // Spanning tree and strong covisibility, from the poses before the correction.
+  for (KeyFrame* k : all) {
+    if (k->bad()) continue;
+    if (KeyFrame* p = k->parent()) add_edge(k, p, before[k] * before[p].Inverse());
+    for (KeyFrame* c : k->GetCovisiblesByWeight(options_.essential_min_weight)) {
+      if (c->id() < k->id() && !c->bad() && before.count(c))
+        add_edge(k, c, before[k] * before[c].Inverse());
+    }
+  }
+  EssentialGraphOptions eo;
+  eo.max_iterations = options_.essential_iterations;
+  const std::vector<EssentialGraph::Vertex> start = g.vertices;
+  OptimizeEssentialGraph(&g, eo);
+  for (const auto& [k, v] : vertex) k->SetPose(ToRigid(g.vertices[v].cam_from_world));
+  // Points follow their reference keyframe (or the first keyframe observing them).
+  for (MapPoint* p : map->MapPoints()) {
+    if (p->bad()) continue;
+    KeyFrame* ref = p->reference_kf();
+    if (!ref || ref->bad() || !vertex.count(ref)) {
+      ref = nullptr;
+      for (const auto& [okf, idx] : p->observations()) {
+        if (!okf->bad() && vertex.count(okf)) {
+          ref = okf;
+          break;
+        }
+      }
+    }
+    if (!ref) continue;
+    const int v = vertex[ref];
+    p->SetPosition(g.vertices[v].cam_from_world.Inverse() *
+                   (start[v].cam_from_world * p->position()));
+    p->UpdateNormalAndDepth();
+  }
+  timings_.essential_ms.push_back(MsSince(t0));
+  if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
+}
+
+// Called with the map mutex held; the solve runs on a copy, written back only when it finished.
+void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
+                                        const std::atomic<bool>* abort) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BaProblem problem;
+  std::map<KeyFrame*, int, ById> pose_index;
+  std::vector<KeyFrame*> kfs;
+  for (KeyFrame* k : map->KeyFrames()) {
+    if (k->bad()) continue;
+    pose_index[k] = static_cast<int>(problem.poses.size());
+    problem.poses.push_back({k->cam_from_world(), k == map->origin()});
+    kfs.push_back(k);
+  }
+  if (kfs.empty()) return;
+  if (!map->origin() || map->origin()->bad()) problem.poses.front().fixed = true;
+  std::vector<MapPoint*> points;
+  for (MapPoint* p : map->MapPoints()) {
+    if (p->bad() || p->NumObservations() < 2) continue;
+    const int pi = static_cast<int>(points.size());
+    int n = 0;
+    for (const auto& [okf, idx] : p->observations()) {
+      auto it = pose_index.find(okf);
+      if (it == pose_index.end()) continue;
+      const cv::KeyPoint& kp = okf->keypoints_un[idx];
+      problem.observations.push_back(
+          {it->second, pi, {kp.pt.x, kp.pt.y}, okf->pyramid->inv_sigma2[kp.octave]});
+      ++n;
+    }
+    if (n == 0) continue;
+    problem.points.push_back({p->position(), false});
+    points.push_back(p);
+  }
+  BaOptions options;
+  options.max_iterations = options_.global_ba_iterations;
+  options.abort = abort;
+  const BaSummary summary = SolveBundleAdjustment(camera, &problem, options);
+  if (summary.aborted) {
+    spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
+    return;
+  }
+  for (KeyFrame* k : kfs) {
+    if (k != map->origin()) k->SetPose(problem.poses[pose_index[k]].cam_from_world);
+  }
+  for (size_t i = 0; i < points.size(); ++i) {
+    points[i]->SetPosition(problem.points[i].p_in_world);
+    points[i]->UpdateNormalAndDepth();
+  }
+  timings_.global_ba_ms.push_back(MsSince(t0));
+}
+
+}  // namespace abslam::loop
