@@ -34,7 +34,7 @@ struct LoopCloserOptions {
   int essential_min_weight = 100;  // covisibility edges of the essential graph
   int essential_iterations = 20;
   bool global_ba = true;  // Loop.globalBA
-  int global_ba_iterations = 10;
+  int global_ba_iterations = 20;
   place::PlaceIndexOptions index;
   void Check() const;
 };

@@ -43,7 +43,7 @@ struct PlaceIndexOptions {
   int bits_per_key = 16;          // sampled descriptor bits per table key, 8..20
   bool probe_neighbours = false;  // also probe the keys one bit away (multi-probe LSH)
   int max_distance = 40;          // Hamming bits for a descriptor to vote (ORB-SLAM3's TH_LOW)
-  int max_bucket = 400;           // a bucket larger than this is skipped (texture seen everywhere)
+  int max_bucket = 128;           // a bucket larger than this is skipped (texture seen everywhere)
   uint32_t seed = 1;              // draws the sampled bits
   void Check() const;             // throws InputError naming the field when out of range
 };

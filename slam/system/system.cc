@@ -116,7 +116,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   }
   FrameStats row;
   row.timestamp_ns = timestamp_ns;
-  row.state = out.state;
+  row.state = ToString(out.state);
   row.n_features = out.n_features;
   row.n_orb_matches = out.n_orb_matches;
   row.n_flow_matches = out.n_flow_matches;
@@ -225,8 +225,9 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   std::string previous_state;
   for (const FrameStats& r : system.stats()) {
     ++s.frames;
-    if (r.state == "ok" || r.state == "relocalized") ++s.tracked;
-    if (r.state == "relocalized" && previous_state != "relocalized") ++s.relocalisations;
+    const std::optional<FrameOutcome> outcome = ParseFrameOutcome(r.state);
+    if (outcome && IsTracked(*outcome)) ++s.tracked;
+    if (outcome == FrameOutcome::kRelocalized && previous_state != r.state) ++s.relocalisations;
     previous_state = r.state;
     if (r.track_ms > 0) ms.push_back(r.track_ms);
   }
