@@ -225,6 +225,47 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
       loop_point->ComputeDistinctiveDescriptor();
     }
   }
+  // Loop fusion over the neighbourhood (ORB-SLAM3's SearchAndFuse): the points of the matched
+  // window, projected with the corrected poses, replace the duplicates they land on.
+  std::vector<MapPoint*> loop_points;
+  {
+    std::set<MapPoint*, ById> seen;
+    std::vector<KeyFrame*> window{d.matched};
+    for (KeyFrame* k : d.matched->GetBestCovisibles(10)) window.push_back(k);
+    for (KeyFrame* w : window) {
+      for (MapPoint* p : w->map_points()) {
+        if (p && !p->bad() && seen.insert(p).second) loop_points.push_back(p);
+      }
+    }
+  }
+  for (KeyFrame* k : neighbourhood) {
+    if (k->bad() || k == kf) continue;
+    for (MapPoint* p_in : loop_points) {
+      MapPoint* p = p_in->Resolve();
+      if (!p || p->IsInKeyFrame(k)) continue;
+      const Eigen::Vector3d pc = k->cam_from_world() * p->position();
+      if (pc.z() <= 0) continue;
+      const Eigen::Vector2d uv = k->camera.ProjectUnchecked(pc);
+      if (!k->IsInImage(uv.x(), uv.y())) continue;
+      int best = 51, best_i = -1;
+      for (int i : k->GetFeaturesInArea(uv.x(), uv.y(), options_.fuse_radius_px)) {
+        const int dist = HammingDistance256(p->descriptor(), k->descriptors.row(i));
+        if (dist < best) {
+          best = dist;
+          best_i = i;
+        }
+      }
+      if (best_i < 0) continue;
+      MapPoint* own = k->MapPointAt(best_i);
+      if (own == p) continue;
+      if (own && !own->bad()) {
+        own->Replace(p);
+      } else {
+        k->SetMapPoint(best_i, p);
+        p->AddObservation(k, best_i);
+      }
+    }
+  }
   // New links across the loop.
   std::map<KeyFrame*, std::set<KeyFrame*, ById>, ById> previous;
   for (KeyFrame* k : neighbourhood) {
