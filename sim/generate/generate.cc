@@ -247,7 +247,7 @@ GenerateReport FrameLoop::Run() {
     StepPhysicsTo(mid_step + half_exposure_steps_);
     const SubstepState* mid = history_.AtStep(mid_step);
     Require(mid != nullptr, "generate: internal error, no state at the frame time");
-    if (mid->s_m > road_.length()) break;  // end of the route
+    if (!road_.path().closed() && mid->s_m > road_.length()) break;  // end of an open route
     CameraSample frame = Sample(k, *mid);
     Render(frame, *mid);
     meta_.frames.push_back(std::move(frame));

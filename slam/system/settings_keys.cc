@@ -154,11 +154,31 @@ SettingsRegistry<MappingOptions> MappingKeys() {
             "widening of the distances at which the parallax check can pass");
 }
 
+SettingsRegistry<loop::LoopCloserOptions> LoopKeys() {
+  using O = loop::LoopCloserOptions;
+  return SettingsRegistry<O>()
+      .Bool("Loop.enable", &O::enable, "loop closing after local mapping (0: off)")
+      .Bool("Loop.globalBA", &O::global_ba, "global bundle adjustment after a loop correction")
+      .Int("Loop.globalBAIterations", &O::global_ba_iterations, 1, 100,
+           "iterations of that global bundle adjustment")
+      .Int("Loop.minAge", &O::min_keyframe_age, 1, kNoIntMax,
+           "loop candidates are at least this many keyframe ids older")
+      .Int("Loop.minVotes", &O::min_votes, 1, kNoIntMax,
+           "place-recognition votes a candidate needs before verification")
+      .Int("Loop.minInliers", &O::min_sim3_inliers, 10, kNoIntMax,
+           "Sim(3) inliers after refinement")
+      .Int("Loop.minProjectionMatches", &O::min_projection_matches, 10, kNoIntMax,
+           "candidate-window points found again in the keyframe through the Sim(3)")
+      .Int("Loop.detections", &O::required_detections, 1, 10,
+           "consistent detections before a loop is accepted");
+}
+
 SettingsRegistry<SystemOptions> MakeSystemKeys() {
   using O = SystemOptions;
   return SettingsRegistry<O>()
       .Nest(&O::tracking, TrackingKeys())
       .Nest(&O::mapping, MappingKeys())
+      .Nest(&O::loop, LoopKeys())
       .Real("Tracking.modeledMappingTime", &O::modeled_mapping_s, 0.0, kNoMax,
             "deterministic runner: mapping counts as busy this long after a keyframe, seconds")
       .Int("System.queueCapacity", &O::queue_capacity, 1, 1000,

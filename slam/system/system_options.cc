@@ -11,6 +11,7 @@ namespace abslam {
 void SystemOptions::Check() const {
   tracking.Check();
   mapping.Check();
+  loop.Check();
   Require(queue_capacity >= 1, "System.queueCapacity: expected >= 1");
   Require(modeled_mapping_s >= 0, "Tracking.modeledMappingTime: expected a number of seconds >= 0");
 }
