@@ -212,12 +212,16 @@ std::string RunSummaryJson(const RunSummary& s) {
 }
 
 RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
-                       std::vector<StampedPose>* trajectory, std::vector<FrameStats>* stats) {
+                       std::vector<StampedPose>* trajectory, std::vector<FrameStats>* stats,
+                       const FrameProgress& on_frame) {
   const auto t0 = std::chrono::steady_clock::now();
   SlamSystem system(options, sequence.camera);
+  const int total = static_cast<int>(sequence.frames.size());
+  int done = 0;
   for (const SequenceFrame& f : sequence.frames) {
     const std::optional<cv::Mat> image = LoadImage(f);
     system.ProcessFrame(image, f.timestamp_ns, sequence.rgb);
+    if (on_frame) on_frame(++done, total);
   }
   system.Finish();
   RunSummary s;

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -135,9 +136,13 @@ struct RunSummary {
 // into_map}], relocalisations. No timings, so --deterministic runs give the same bytes.
 std::string RunSummaryJson(const RunSummary& summary);
 
+// Called after each frame with the frames done and the sequence's frame count.
+using FrameProgress = std::function<void(int done, int total)>;
+
 // Runs the whole sequence (images read lazily, one at a time) and returns the summary.
-// Fills `trajectory` and `stats` when given.
+// Fills `trajectory` and `stats` when given; calls `on_frame`, when given, after every frame.
 RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
-                       std::vector<StampedPose>* trajectory, std::vector<FrameStats>* stats);
+                       std::vector<StampedPose>* trajectory, std::vector<FrameStats>* stats,
+                       const FrameProgress& on_frame = nullptr);
 
 }  // namespace abslam

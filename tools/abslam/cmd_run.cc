@@ -17,6 +17,7 @@
 #include "slam/system/system.h"
 #include "slam/util/error.h"
 #include "tools/abslam/command.h"
+#include "tools/suite/progress.h"
 
 namespace abslam::cli {
 
@@ -82,7 +83,21 @@ int RunMain(const RunArgs& a) {
   options.deterministic = a.deterministic;
   std::vector<StampedPose> trajectory;
   std::vector<FrameStats> stats;
-  const RunSummary s = RunSequence(seq, options, &trajectory, &stats);
+  RunSummary s;
+  {
+    // On a terminal a status line counts the frames; in a log it stays silent until the summary.
+    const ProgressStyle style = DetectProgressStyle(stderr, a.quiet);
+    std::optional<Progress> progress;
+    if (style == ProgressStyle::kTerminal) {
+      ProgressOptions popt;
+      popt.style = style;
+      popt.unit = "frames";
+      progress.emplace(static_cast<int>(seq.frames.size()), popt);
+    }
+    s = RunSequence(seq, options, &trajectory, &stats, [&progress](int done, int /*total*/) {
+      if (progress) progress->SetDone(done);
+    });
+  }
   std::vector<std::pair<std::filesystem::path, std::string>> outputs = {
       {a.traj, TumTrajectoryText(trajectory)}};
   // --deterministic promises byte-identical outputs, so the wall-clock column moves to a sidecar.

@@ -13,11 +13,11 @@
 #include "slam/io/sequence.h"
 #include "slam/io/trajectory_io.h"
 #include "slam/system/system.h"
+#include "tests/common/real_data.h"
 
 namespace abslam {
 namespace {
 
-const std::filesystem::path kClip = ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160";
 constexpr size_t kClipFrames = 60;  // the slice of the clip: a few seconds, both modes stay fast
 
 struct Digest {
@@ -30,7 +30,15 @@ Digest RunDigest(Sequence seq, bool ab_mode, size_t max_frames) {
   options.deterministic = true;
   std::vector<StampedPose> trajectory;
   std::vector<FrameStats> stats;
-  RunSequence(seq, options, &trajectory, &stats);
+  // The frame callback sees every frame once, in order, and leaves the outputs as they are.
+  int calls = 0;
+  const int total = static_cast<int>(seq.frames.size());
+  RunSequence(seq, options, &trajectory, &stats, [&calls, total](int done, int n) {
+    ++calls;
+    EXPECT_EQ(done, calls);
+    EXPECT_EQ(n, total);
+  });
+  EXPECT_EQ(calls, total);
   return {sim::Sha256Hex(TumTrajectoryText(trajectory)),
           sim::Sha256Hex(StatsCsvText(stats, /*timings=*/false))};
 }
@@ -78,16 +86,16 @@ TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
 }
 
 TEST(KittiSliceBytes, Orb) {
-  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "KITTI clip not found at " << kClip;
-  ExpectPinned(OpenSequence(kClip),
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  ExpectPinned(OpenSequence(testing_data::KittiClip()),
                {false, "13dc7f66d55652c97882c3f6b454c2a68b731eb0a8b6d3f17b7eed0df6bd3da3",
                 "2179a6e7a49a4bb49bbb05edbc3ce9e7d59137e9de37ea95cf0d413b1134a8ba"},
                kClipFrames);
 }
 
 TEST(KittiSliceBytes, Ab) {
-  if (!std::filesystem::exists(kClip)) GTEST_SKIP() << "KITTI clip not found at " << kClip;
-  ExpectPinned(OpenSequence(kClip),
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  ExpectPinned(OpenSequence(testing_data::KittiClip()),
                {true, "b3c29c066dc7d81af3e02162608c44a9fcd0025ad967502091296ae3dc2f7f38",
                 "698834090f161b7651c689d5406dc30b4872f406d6e790308c7f46d825fa37ab"},
                kClipFrames);

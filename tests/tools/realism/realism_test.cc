@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "tests/common/real_data.h"
 #include "tools/realism/realism.h"
 
 namespace abslam::realism {
@@ -81,7 +82,8 @@ TEST(Realism, FalloffFromTrackedPointsFindsTheVignetting) {
 }
 
 TEST(Realism, ReadsTheKittiClip) {
-  const ImageList list = ListImages(ABSLAM_SOURCE_DIR "/../shared/data/real/kitti-07-first160");
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  const ImageList list = ListImages(testing_data::KittiClip());
   EXPECT_EQ(list.layout, "kitti");
   EXPECT_EQ(list.files.size(), 160u);
   ASSERT_EQ(list.times_s.size(), 160u);

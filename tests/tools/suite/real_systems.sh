@@ -31,7 +31,7 @@ for a in res["aggregates"]:
     print(f"{a['system']:16s} success {a['successes']}/{a['runs']} outcomes {a['outcomes']}")
     assert a["outcomes"].get("ok", 0) + a["outcomes"].get("ok_nonzero_exit", 0) > 0, a
 PY
-KITTI="$SRC/../shared/data/real/kitti-07-first160"
+KITTI="${ABSLAM_REAL_DATA:-$SRC/../shared/data/real}/kitti-07-first160"
 if [[ -d "$KITTI" ]]; then
   "$ABSLAM" stress "$KITTI" --amplitudes 0 --systems "$list" -j 1 \
     --report "$OUT/real-systems-kitti" --cache "$OUT/suite-cache" || exit 1

@@ -16,6 +16,7 @@
 
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
+#include "tests/common/real_data.h"
 #include "tools/suite/aggregate.h"
 #include "tools/suite/process.h"
 #include "tools/suite/record.h"
@@ -256,9 +257,8 @@ TEST(SuiteRecord, RoundTripAndTypeErrors) {
 // A KITTI folder (the real clip) as an input of external systems: ORB-SLAM3's ns times file, an
 // EuRoC-shaped view of its images, settings from its calib.txt, and DSO's files.
 TEST(SystemInputs, KittiFolderGetsTimesFileEurocViewSettingsAndDsoFiles) {
-  const fs::path clip =
-      fs::path(ABSLAM_SOURCE_DIR) / ".." / "shared" / "data" / "real" / "kitti-07-first160";
-  if (!fs::is_directory(clip)) GTEST_SKIP() << "the real KITTI clip is not at " << clip;
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  const fs::path clip = testing_data::KittiClip();
   const fs::path root = TempRoot("kitti");
   const SequenceView view = ReadSequenceView(clip);
   ASSERT_EQ(view.timestamps_ns.size(), 160u);
