@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 6), added by the top level only with -DABSLAM_FUZZ=ON and clang.
+# libFuzzer targets of the input parsers, added by the top level only with -DABSLAM_FUZZ=ON and clang.
 # Configure with: CC=clang CXX=clang++ cmake -DABSLAM_FUZZ=ON -DABSLAM_SANITIZE=ON ...
 # (tools/ci/fuzz.sh does it). Seeds: fuzz/corpus/<target>/; crashes found: fuzz/regressions/<target>/,
 # both replayed by the test test_fuzz_replay (tests/tools/badinput) in every build.

@@ -1,4 +1,4 @@
-# Order follows the dependency direction of DESIGN.md section 1.
+# Order follows the dependency direction of docs/architecture.md (lower modules first).
 foreach(m util geometry feature solve map match optimize tracking mapping io eval system)
   add_subdirectory(${m})
 endforeach()

@@ -57,8 +57,9 @@ struct ScenarioShake {
   double vibration_freq_hz = 12.0;
 };
 
-// Extension of SPEC section 2: the IMU written to mav0/imu0. Noise-free unless `noise` is set;
-// the densities are continuous-time (Kalibr convention), defaults = EuRoC's ADIS16448.
+// Extension of the scenario schema (docs/formats.md#scenario-file): the IMU written to mav0/imu0.
+// Noise-free unless `noise` is set; the densities are continuous-time (Kalibr convention), defaults
+// = EuRoC's ADIS16448.
 struct ScenarioImu {
   int rate_hz = 200;
   bool noise = false;

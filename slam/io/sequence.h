@@ -1,5 +1,5 @@
-// Reading monocular sequences: this project's folders (SPEC.md section 3, EuRoC layout
-// mav0/cam0 + sensor.yaml), TUM (rgb.txt + calib.yaml or camera.txt) and KITTI odometry
+// Reading monocular sequences: this project's folders (docs/formats.md#sequence-folder, EuRoC
+// layout mav0/cam0 + sensor.yaml), TUM (rgb.txt + calib.yaml or camera.txt) and KITTI odometry
 // (image_0/, times.txt, calib.txt with P0). Images are loaded lazily, one at a time.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Trajectory and per-frame statistics files (SPEC.md section 4).
+// Trajectory and per-frame statistics files (docs/formats.md#trajtxt and #statscsv).
 // TUM lines: "timestamp_s tx ty tz qx qy qz qw" with the pose world_from_camera.
 #pragma once
 
@@ -25,7 +25,7 @@ std::string TumTrajectoryText(const std::vector<StampedPose>& poses);  // the fi
 // Throws InputError naming the file and line on a malformed line.
 std::vector<StampedPose> ReadTumTrajectory(const std::filesystem::path& path);
 
-// One row per input frame. Column order is SPEC.md section 4, then map_id and any extras.
+// One row per input frame. Column order is docs/formats.md#statscsv, then map_id and any extras.
 struct FrameStats {
   int64_t timestamp_ns = 0;
   std::string state;  // init | ok | lost | relocalized
@@ -36,10 +36,10 @@ struct FrameStats {
   double track_cpu_ms = 0.0;  // the tracking thread's CPU time for the frame (timing sidecar only)
 };
 
-// Header: SPEC.md section 4 columns then map_id; timestamp in seconds (9 decimals), track_ms with
-// 3 decimals. Written atomically. With `timings` false the track_ms cells are left empty, so that
-// the file depends on the input alone (`run --deterministic`); the timings then go to the sidecar
-// below.
+// Header: docs/formats.md#statscsv columns then map_id; timestamp in seconds (9 decimals), track_ms
+// with 3 decimals. Written atomically. With `timings` false the track_ms cells are left empty, so
+// that the file depends on the input alone (`run --deterministic`); the timings then go to the
+// sidecar below.
 void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameStats>& rows,
                    bool timings = true);
 std::string StatsCsvText(const std::vector<FrameStats>& rows, bool timings = true);

@@ -1,5 +1,6 @@
 # slam_match: descriptor matching, projection search, rotation histogram, optical flow.
-# Flow, budget and rotation histogram sources are the lead's; the rest are slamcore's.
+# Two source groups: the optical-flow path (KLT matcher, budget, grid, rotation histogram) and
+# ORB-SLAM3's descriptor matcher.
 set(SLAM_MATCH_FLOW_SOURCES flow_matcher.cc flow_budget.cc keypoint_grid.cc rotation_histogram.cc)
 set(SLAM_MATCH_CORE_SOURCES orb_matcher.cc)
 abslam_module(NAME slam_match

@@ -1,4 +1,4 @@
-// Optical-flow inter-frame matching, the ORB-SLAM3AB addition (paper section II; issue 5):
+// Optical-flow inter-frame matching, the ORB-SLAM3AB addition (paper section II):
 // pyramidal KLT on Gaussian-filtered grey images, a forward-backward check, and snapping of
 // each tracked point to the nearest ORB keypoint of the current frame so that it inherits a
 // descriptor, an octave and an angle. Pixels are measured (distorted) image coordinates.

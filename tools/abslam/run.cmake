@@ -1,2 +1,2 @@
-# abslam run links the SLAM system (slamcore).
+# abslam run links the SLAM system (slam_system).
 target_link_libraries(abslam PRIVATE slam_system)

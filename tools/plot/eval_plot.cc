@@ -53,8 +53,8 @@ TopDownAxes ChooseTopDownAxes(const eval::Trajectory& gt) {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     if (eig.info() == Eigen::Success && eig.eigenvalues()[2] > 0.0) {
       // The normal of the plane is the least-spread direction. Its sign decides whether we look
-      // from above or below: +z is up in z-up worlds (SPEC section 3), -y in camera-style
-      // worlds (y down, as KITTI and ORB-SLAM maps). Otherwise keep the solver's sign.
+      // from above or below: +z is up in z-up worlds (docs/formats.md#sequence-folder), -y in
+      // camera-style worlds (y down, as KITTI and ORB-SLAM maps). Otherwise keep the solver's sign.
       Eigen::Vector3d up = eig.eigenvectors().col(0);
       if (std::abs(up.z()) >= std::abs(up.y()) && std::abs(up.z()) > 0.7) {
         up *= up.z() < 0 ? -1.0 : 1.0;

@@ -28,7 +28,7 @@ std::string Name(int i) {
 TEST(Faults, BadFramesKeepTheRunGoing) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const fs::path dir =
-      fs::temp_directory_path() / ("abslam-slamcore-faults-" + std::to_string(::getpid()));
+      fs::temp_directory_path() / ("abslam-system-faults-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "image_0");
   fs::copy_file(kClip / "calib.txt", dir / "calib.txt");
