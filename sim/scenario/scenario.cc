@@ -1,5 +1,8 @@
 // Strict scenario parsing: every mapping is checked against its list of keys, every scalar
 // against its type and range, and each message names the key path and what was expected.
+// One file over 500 lines: the parser, the range checks and the YAML writer (ScenarioToYaml,
+// which must round-trip through the parser) follow the same schema key by key, so a key is
+// added, checked and written in one place.
 #include "sim/scenario/scenario.h"
 
 #include <yaml-cpp/yaml.h>

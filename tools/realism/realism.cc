@@ -1,5 +1,7 @@
 // Realism statistics: one pass over the frames for the per-frame statistics, pairs for the
 // temporal ones; then the comparison and the report (JSON, PNG plots through tools/plot, HTML).
+// One file over 500 lines: the statistics, the comparison and the report all walk the same
+// ImageStats fields in the same order, and a new statistic is added to all three here.
 #include "tools/realism/realism.h"
 
 #include <algorithm>
