@@ -1,5 +1,6 @@
 // FlowPath's gate (TrackOnDemand, the one place that decides between ORB's step and the flow
-// path) and the image-shift turn of the motion model. The flow path's steps: flow_path_track.cc.
+// path, by FlowGate's figures) and the image-shift turn of the motion model. The flow path's steps:
+// flow_path_track.cc.
 #include "slam/tracking/flow_path.h"
 
 #include <spdlog/spdlog.h>
@@ -24,31 +25,15 @@ constexpr int kOrbMinGood = 10;
 FlowPath::FlowPath(const FlowPathOptions& options, const FlowBudgetOptions& budget, uint64_t seed,
                    const PinholeCamera& camera, FlowMatcher* flow)
     : options_(options),
-      calm_frames_(budget.calm_frames),
       seed_(seed),
       camera_(camera),
       flow_(flow),
-      budget_(budget) {}
+      budget_(budget),
+      gate_(options.gate, budget.calm_frames) {}
 
 void FlowPath::Reset() {
   budget_.Reset();
-  active_ = false;
-  calm_ = 0;
-  last_orb_matches_ = 0;
-}
-
-bool FlowPath::OrbHealthy(int n_orb_matches, int n_features) const {
-  if (n_orb_matches < options_.gate.min) return false;
-  // A sudden drop against the previous frame is the signature of a bump or of blur; a change of
-  // extractor (5x features during initialisation) is not.
-  const bool comparable = last_n_features_ > 0 && n_features <= 2 * last_n_features_ &&
-                          last_n_features_ <= 2 * n_features;
-  return !comparable ||
-         n_orb_matches >= options_.gate.ratio * static_cast<double>(last_orb_matches_);
-}
-
-bool FlowPath::OrbCalm(int n_orb_matches, int n_features) const {
-  return OrbHealthy(n_orb_matches, n_features) && n_orb_matches >= options_.gate.calm_min;
+  gate_.Reset();
 }
 
 bool FlowPath::TurnByImageShift(const Frame& frame, MotionModel* motion, int n_plain, Frame* turned,
@@ -112,7 +97,7 @@ bool FlowPath::TryOrb(Frame* frame, TrackOutput* out, const Context& context, bo
   out->n_orb_matches = motion->Search(&trial, MotionModel::kSearchTh);
   // The image-shift check (a phase correlation) runs only where ORB is not calm: a calm frame
   // pays nothing for it, a shaken one may track with the turn.
-  if (!OrbCalm(out->n_orb_matches, trial.N())) {
+  if (!gate_.Calm(out->n_orb_matches, trial.N())) {
     *shift_checked = true;
     Frame turned;
     int n_turned = 0;
@@ -121,7 +106,7 @@ bool FlowPath::TryOrb(Frame* frame, TrackOutput* out, const Context& context, bo
       out->n_orb_matches = n_turned;
     }
   }
-  if (!OrbHealthy(out->n_orb_matches, trial.N())) return false;
+  if (!gate_.Healthy(out->n_orb_matches, trial.N())) return false;
   OptimizeFramePose(&trial);
   int n_good = 0;
   for (int i = 0; i < trial.N(); ++i) {
@@ -143,16 +128,14 @@ bool FlowPath::TrackOnDemand(Frame* frame, TrackOutput* out, const Context& cont
     return Track(frame, out, context);
   }
   bool shift_checked = false;
-  if (!active_) {
+  if (!gate_.active()) {
     if (TryOrb(frame, out, context, &shift_checked)) {
-      last_orb_matches_ = out->n_orb_matches;
-      last_n_features_ = frame->N();
+      gate_.OrbTracked(out->n_orb_matches, frame->N());
       return true;
     }
     spdlog::debug("frame {}: ORB tracking short ({} matches after {}), flow path on", frame->id,
-                  out->n_orb_matches, last_orb_matches_);
-    active_ = true;
-    calm_ = 0;
+                  out->n_orb_matches, gate_.last_orb_matches());
+    gate_.SwitchOn();
   } else {
     shift_checked = true;
     TurnByImageShift(*frame, context.motion);
@@ -161,17 +144,14 @@ bool FlowPath::TrackOnDemand(Frame* frame, TrackOutput* out, const Context& cont
   const bool ok = Track(frame, out, context);
   // Off again only when ORB alone is calm, not merely healthy: the hysteresis band keeps a
   // struggling ORB from switching the flow off and on.
-  calm_ = OrbCalm(out->n_orb_matches, frame->N()) ? calm_ + 1 : 0;
-  if (calm_ >= calm_frames_) active_ = false;
-  last_orb_matches_ = out->n_orb_matches;
-  last_n_features_ = frame->N();
+  gate_.FlowTracked(out->n_orb_matches, frame->N());
   return ok;
 }
 
 bool FlowPath::TrackFromRest(Frame* frame, TrackOutput* out, const Context& context) {
   context.motion->SetCurFromLast(Rigid3d());
   const bool ok = Track(frame, out, context);
-  if (ok) active_ = true;
+  if (ok) gate_.StayOn();
   return ok;
 }
 

@@ -15,6 +15,7 @@
 #include "slam/map/frame.h"
 #include "slam/match/flow_budget.h"
 #include "slam/match/flow_matcher.h"
+#include "slam/tracking/flow_gate.h"
 #include "slam/tracking/motion_model.h"
 #include "slam/tracking/track_output.h"
 #include "slam/tracking/tracking_options.h"
@@ -49,7 +50,7 @@ class FlowPath {
   int gate_min() const { return options_.gate.min; }
   // True while flow seeds should be planted at new keyframes: the flow path is on (always, when
   // the gate is off).
-  bool Shaken() const { return !options_.gate.on_demand || active_; }
+  bool Shaken() const { return !options_.gate.on_demand || gate_.active(); }
   int budget() const { return budget_.budget(); }
   // A new map: the gate off, the budget back to its start.
   void Reset();
@@ -72,10 +73,8 @@ class FlowPath {
     Eigen::Vector2d uv_un;  // undistorted position used for geometry
   };
 
-  // flow_path.cc: the gate.
-  bool OrbHealthy(int n_orb_matches, int n_features) const;
-  bool OrbCalm(int n_orb_matches, int n_features) const;
-  // The gate's ORB trial on a copy of the frame; true (frame tracked) when it is good enough.
+  // flow_path.cc: the gate's ORB trial on a copy of the frame; true (frame tracked) when it is good
+  // enough.
   bool TryOrb(Frame* frame, TrackOutput* out, const Context& context, bool* shift_checked);
   // Turns the motion model's rotation to the measured global image shift (Flow.shiftTolerance)
   // when ORB's projection search agrees. n_plain: that search's matches with the current motion
@@ -103,15 +102,11 @@ class FlowPath {
            const Rigid3d& ref_pose);
 
   FlowPathOptions options_;
-  int calm_frames_;
   uint64_t seed_;
   PinholeCamera camera_;
   FlowMatcher* flow_;
   FlowBudget budget_;
-  bool active_ = false;       // currently running the flow path
-  int calm_ = 0;              // calm frames in a row while active
-  int last_orb_matches_ = 0;  // ORB projection matches of the previous frame (either path)
-  int last_n_features_ = 0;   // keypoints of the previous frame (the init extractor has 5x)
+  FlowGate gate_;
   // Per keypoint of the frame `chain_frame_`: frames in a row it has been a flow-only
   // observation (0 = an ORB keypoint).
   std::vector<int> chain_;

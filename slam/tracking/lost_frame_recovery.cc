@@ -40,15 +40,16 @@ void LostFrameRecovery::KeepAnchor(const Frame& frame, const std::optional<Rigid
   flow_->KeepAnchor();
 }
 
-Rigid3d LostFrameRecovery::Predict(const Anchor& a, const Frame& frame,
-                                   std::optional<cv::Point2d>* shift) const {
+Rigid3d LostFrameRecovery::PredictFromAnchor(const Rigid3d& anchor_cam_from_world,
+                                             const Eigen::Vector3d& step, double n_frames,
+                                             const std::optional<cv::Point2d>& shift,
+                                             const PinholeCamera& camera) {
   // Translation by the anchor's step for every frame since, then the turn that lands the
   // anchor's optical axis on the measured image shift.
-  const double n_steps = static_cast<double>(frame.id - a.frame_id);
-  Rigid3d predicted = Rigid3d(Eigen::Quaterniond::Identity(), n_steps * a.step) * a.cam_from_world;
-  *shift = flow_->ShiftFromAnchor();
-  if (*shift) {
-    const Eigen::Vector3d target((*shift)->x / camera_.fx, (*shift)->y / camera_.fy, 1.0);
+  Rigid3d predicted =
+      Rigid3d(Eigen::Quaterniond::Identity(), n_frames * step) * anchor_cam_from_world;
+  if (shift) {
+    const Eigen::Vector3d target(shift->x / camera.fx, shift->y / camera.fy, 1.0);
     predicted = Rigid3d(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), target),
                         Eigen::Vector3d::Zero()) *
                 predicted;
@@ -56,14 +57,24 @@ Rigid3d LostFrameRecovery::Predict(const Anchor& a, const Frame& frame,
   return predicted;
 }
 
-bool LostFrameRecovery::Recover(Frame* frame, const Map* map, TrackOutput* out) const {
-  if (!options_.enabled || !anchor_) return false;
+std::optional<Rigid3d> LostFrameRecovery::Predict(const Frame& frame, const Map* map,
+                                                  std::optional<cv::Point2d>* shift) const {
+  if (!options_.enabled || !anchor_) return std::nullopt;
   const Anchor& a = *anchor_;
-  if (a.map != map || !a.reference_kf || a.reference_kf->bad() || frame->id <= a.frame_id ||
-      frame->timestamp_ns - a.timestamp_ns > static_cast<int64_t>(options_.window_s * 1e9))
-    return false;
+  if (a.map != map || !a.reference_kf || a.reference_kf->bad() || frame.id <= a.frame_id ||
+      frame.timestamp_ns - a.timestamp_ns > static_cast<int64_t>(options_.window_s * 1e9))
+    return std::nullopt;
+  *shift = flow_->ShiftFromAnchor();
+  return PredictFromAnchor(a.cam_from_world, a.step, static_cast<double>(frame.id - a.frame_id),
+                           *shift, camera_);
+}
+
+bool LostFrameRecovery::Recover(Frame* frame, const Map* map, TrackOutput* out) const {
   std::optional<cv::Point2d> shift;
-  const Rigid3d predicted = Predict(a, *frame, &shift);
+  const std::optional<Rigid3d> prediction = Predict(*frame, map, &shift);
+  if (!prediction) return false;
+  const Anchor& a = *anchor_;
+  const Rigid3d predicted = *prediction;
 
   std::vector<KeyFrame*> keyframes = a.reference_kf->GetBestCovisibles(kAnchorCovisibles);
   keyframes.insert(keyframes.begin(), a.reference_kf);

@@ -35,6 +35,20 @@ class LostFrameRecovery {
   bool Recover(Frame* frame, const Map* map, TrackOutput* out) const;
   void Reset() { anchor_.reset(); }
 
+  // The anchor's prediction for `frame`, or none when the anchor cannot serve it: none kept, of
+  // another map, its reference keyframe gone, not earlier than the frame, or more than
+  // Flow.recoverSeconds before it. *shift: the image shift measured from the anchor, if any.
+  std::optional<Rigid3d> Predict(const Frame& frame, const Map* map,
+                                 std::optional<cv::Point2d>* shift) const;
+  // The prediction itself: the anchor's pose moved on by `n_frames` steps of `step` (the
+  // motion's translation per frame, cam_cur_from_cam_last), then turned so that the anchor's
+  // optical axis lands `shift` pixels from the principal point (the rotation a shaken camera's
+  // constant-velocity model cannot know).
+  static Rigid3d PredictFromAnchor(const Rigid3d& anchor_cam_from_world,
+                                   const Eigen::Vector3d& step, double n_frames,
+                                   const std::optional<cv::Point2d>& shift,
+                                   const PinholeCamera& camera);
+
  private:
   struct Anchor {
     EntityId frame_id;
@@ -44,7 +58,6 @@ class LostFrameRecovery {
     KeyFrame* reference_kf;
     const Map* map;
   };
-  Rigid3d Predict(const Anchor& a, const Frame& frame, std::optional<cv::Point2d>* shift) const;
 
   RecoveryOptions options_;
   PinholeCamera camera_;

@@ -17,18 +17,6 @@ namespace {
 
 using namespace testing_world;
 
-constexpr int64_t kFrameNs = 100000000;  // 10 fps
-
-Frame MakeFrame(const World& w, int k, EntityId id, uint32_t seed) {
-  static const auto pyramid = ScalePyramid::Make(8, 1.2);
-  std::mt19937 rng(seed);
-  std::vector<cv::KeyPoint> kps;
-  cv::Mat desc;
-  Observe(w, CamFromWorldAt(k), &rng, &kps, &desc);
-  return Frame(id, int64_t(k) * kFrameNs, std::move(kps), std::move(desc), w.camera, pyramid,
-               ImageBounds::Of(w.camera));
-}
-
 TEST(FrameOutcome, NamesRoundTripAndTrackedMeansAPose) {
   for (FrameOutcome o :
        {FrameOutcome::kInit, FrameOutcome::kOk, FrameOutcome::kLost, FrameOutcome::kRelocalized}) {

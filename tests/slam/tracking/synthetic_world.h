@@ -11,6 +11,7 @@
 
 #include "slam/geometry/camera.h"
 #include "slam/geometry/rigid3.h"
+#include "slam/map/frame.h"
 
 namespace abslam::testing_world {
 
@@ -61,6 +62,19 @@ inline void Observe(const World& w, const Rigid3d& cam_from_world, std::mt19937*
     kps->emplace_back(cv::Point2f(uv.x(), uv.y()), 31.f, 0.f, 1.f, octave);
     desc->push_back(w.descriptors[i]);
   }
+}
+
+constexpr int64_t kFrameNs = 100000000;  // 10 fps
+
+// The frame of view k (id `id`, timestamp k frames of kFrameNs), keypoint noise from `seed`.
+inline Frame MakeFrame(const World& w, int k, EntityId id, uint32_t seed) {
+  static const auto pyramid = ScalePyramid::Make(8, 1.2);
+  std::mt19937 rng(seed);
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat desc;
+  Observe(w, CamFromWorldAt(k), &rng, &kps, &desc);
+  return Frame(id, int64_t(k) * kFrameNs, std::move(kps), std::move(desc), w.camera, pyramid,
+               ImageBounds::Of(w.camera));
 }
 
 }  // namespace abslam::testing_world
