@@ -166,32 +166,31 @@ void FeatureGrid::CellsNearSegment(double x0, double y0, double x1, double y1, d
 
 void FeatureGrid::WalkBand(double a, double b, double c, double band, double lo, double hi,
                            std::vector<int>* cells) const {
-  const double cell_w = 1.0 / inv_cell_w_, cell_h = 1.0 / inv_cell_h_;
+  // Walks the cells along the axis the line runs closer to (the major one) and, for each, the
+  // cells of the other axis that the band around the line covers there. p, q: the line's
+  // coefficients of the major and the minor coordinate (p major + q minor + c = 0).
+  auto walk = [&](double p, double q, double major_min, double inv_major, int n_major,
+                  double minor_min, double inv_minor, int n_minor, auto cell) {
+    const double major_w = 1.0 / inv_major;
+    const double pad = band / std::abs(q);
+    const int begin = FirstCell(lo, major_min, inv_major, n_major);
+    const int end = LastCell(hi, major_min, inv_major, n_major);
+    for (int i = begin; i <= end; ++i) {
+      const double m0 = major_min + (i - 0.5) * major_w, m1 = m0 + major_w;
+      const double na = -(p * m0 + c) / q, nb = -(p * m1 + c) / q;
+      const double nlo = std::min(na, nb) - pad, nhi = std::max(na, nb) + pad;
+      const int j0 = FirstCell(nlo, minor_min, inv_minor, n_minor);
+      const int j1 = LastCell(nhi, minor_min, inv_minor, n_minor);
+      for (int j = j0; j <= j1; ++j) cells->push_back(cell(i, j));
+    }
+  };
   // Cell (cx, cy) covers [min + (cx - 0.5) w, min + (cx + 0.5) w) because Add() rounds.
   if (std::abs(b) >= std::abs(a)) {
-    const double pad = band / std::abs(b);
-    const int cx_begin = FirstCell(lo, bounds_.min_x, inv_cell_w_, kGridCols);
-    const int cx_end = LastCell(hi, bounds_.min_x, inv_cell_w_, kGridCols);
-    for (int cx = cx_begin; cx <= cx_end; ++cx) {
-      const double x0 = bounds_.min_x + (cx - 0.5) * cell_w, x1 = x0 + cell_w;
-      const double ya = -(a * x0 + c) / b, yb = -(a * x1 + c) / b;
-      const double ylo = std::min(ya, yb) - pad, yhi = std::max(ya, yb) + pad;
-      const int cy0 = FirstCell(ylo, bounds_.min_y, inv_cell_h_, kGridRows);
-      const int cy1 = LastCell(yhi, bounds_.min_y, inv_cell_h_, kGridRows);
-      for (int cy = cy0; cy <= cy1; ++cy) cells->push_back(cy * kGridCols + cx);
-    }
+    walk(a, b, bounds_.min_x, inv_cell_w_, kGridCols, bounds_.min_y, inv_cell_h_, kGridRows,
+         [](int cx, int cy) { return cy * kGridCols + cx; });
   } else {
-    const double pad = band / std::abs(a);
-    const int cy_begin = FirstCell(lo, bounds_.min_y, inv_cell_h_, kGridRows);
-    const int cy_end = LastCell(hi, bounds_.min_y, inv_cell_h_, kGridRows);
-    for (int cy = cy_begin; cy <= cy_end; ++cy) {
-      const double y0 = bounds_.min_y + (cy - 0.5) * cell_h, y1 = y0 + cell_h;
-      const double xa = -(b * y0 + c) / a, xb = -(b * y1 + c) / a;
-      const double xlo = std::min(xa, xb) - pad, xhi = std::max(xa, xb) + pad;
-      const int cx0 = FirstCell(xlo, bounds_.min_x, inv_cell_w_, kGridCols);
-      const int cx1 = LastCell(xhi, bounds_.min_x, inv_cell_w_, kGridCols);
-      for (int cx = cx0; cx <= cx1; ++cx) cells->push_back(cy * kGridCols + cx);
-    }
+    walk(b, a, bounds_.min_y, inv_cell_h_, kGridRows, bounds_.min_x, inv_cell_w_, kGridCols,
+         [](int cy, int cx) { return cy * kGridCols + cx; });
   }
 }
 

@@ -94,6 +94,18 @@ Eigen::Matrix3d ComputeFundamental8Point(const std::vector<Eigen::Vector2d>& p1,
   return svd2.matrixU() * w.asDiagonal() * svd2.matrixV().transpose();
 }
 
+namespace {
+
+// ORB-SLAM3's scoring of one transfer error: chi2 within `th` adds th_score - chi2 to the score
+// and leaves the match an inlier; beyond it the match is an outlier.
+bool ScoreTransfer(double chi2, double th, double th_score, double* score) {
+  if (!(chi2 <= th)) return false;
+  *score += th_score - chi2;
+  return true;
+}
+
+}  // namespace
+
 double ScoreHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& H12,
                        const std::vector<Eigen::Vector2d>& uv1,
                        const std::vector<Eigen::Vector2d>& uv2, double sigma,
@@ -104,23 +116,14 @@ double ScoreHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& H12,
   inliers->assign(n, false);
   double score = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    bool in = true;
     // x2 transferred into image 1 by H12.
     const Eigen::Vector3d x2in1 = H12 * uv2[i].homogeneous();
     const double chi1 = (uv1[i] - x2in1.hnormalized()).squaredNorm() * inv_sigma2;
-    if (!(chi1 <= th)) {
-      in = false;
-    } else {
-      score += th - chi1;
-    }
+    const bool in1 = ScoreTransfer(chi1, th, th, &score);
     const Eigen::Vector3d x1in2 = H21 * uv1[i].homogeneous();
     const double chi2 = (uv2[i] - x1in2.hnormalized()).squaredNorm() * inv_sigma2;
-    if (!(chi2 <= th)) {
-      in = false;
-    } else {
-      score += th - chi2;
-    }
-    (*inliers)[i] = in;
+    const bool in2 = ScoreTransfer(chi2, th, th, &score);
+    (*inliers)[i] = in1 && in2;
   }
   return score;
 }
@@ -135,26 +138,17 @@ double ScoreFundamental(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vec
   inliers->assign(n, false);
   double score = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    bool in = true;
     const Eigen::Vector3d x1 = uv1[i].homogeneous(), x2 = uv2[i].homogeneous();
     // Epipolar line of x1 in image 2, distance of x2 to it.
     const Eigen::Vector3d l2 = F21 * x1;
     const double num2 = l2.dot(x2);
     const double chi1 = num2 * num2 / l2.head<2>().squaredNorm() * inv_sigma2;
-    if (!(chi1 <= th)) {
-      in = false;
-    } else {
-      score += th_score - chi1;
-    }
+    const bool in1 = ScoreTransfer(chi1, th, th_score, &score);
     const Eigen::Vector3d l1 = F21.transpose() * x2;
     const double num1 = l1.dot(x1);
     const double chi2 = num1 * num1 / l1.head<2>().squaredNorm() * inv_sigma2;
-    if (!(chi2 <= th)) {
-      in = false;
-    } else {
-      score += th_score - chi2;
-    }
-    (*inliers)[i] = in;
+    const bool in2 = ScoreTransfer(chi2, th, th_score, &score);
+    (*inliers)[i] = in1 && in2;
   }
   return score;
 }

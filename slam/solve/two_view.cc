@@ -55,25 +55,25 @@ struct ModelFit {
   std::vector<bool> inliers;
 };
 
-ModelFit FindHomography(const std::vector<Eigen::Vector2d>& uv1,
-                        const std::vector<Eigen::Vector2d>& uv2, const NormalizedPoints& n1,
-                        const NormalizedPoints& n2, const Sets& sets, double sigma) {
+// ORB-SLAM3's RANSAC over the 8-point sets: `fit` makes a model from a set's normalised points
+// and scores it on all matches (false: the model is unusable); the best score wins.
+template <typename Fit>
+ModelFit BestOfSets(size_t n, const NormalizedPoints& n1, const NormalizedPoints& n2,
+                    const Sets& sets, Fit fit) {
   ModelFit best;
-  best.inliers.assign(uv1.size(), false);
-  const Eigen::Matrix3d T2_inv = n2.T.inverse();
+  best.inliers.assign(n, false);
   std::vector<Eigen::Vector2d> s1(8), s2(8);
   std::vector<bool> inliers;
+  Eigen::Matrix3d M;
+  double score = 0.0;
   for (const auto& set : sets) {
     for (int j = 0; j < 8; ++j) {
       s1[j] = n1.points[set[j]];
       s2[j] = n2.points[set[j]];
     }
-    const Eigen::Matrix3d H21 = T2_inv * ComputeHomographyDlt(s1, s2) * n1.T;
-    const Eigen::Matrix3d H12 = H21.inverse();
-    if (!H12.allFinite()) continue;
-    const double score = ScoreHomography(H21, H12, uv1, uv2, sigma, &inliers);
+    if (!fit(s1, s2, &M, &score, &inliers)) continue;
     if (score > best.score) {
-      best.M = H21;
+      best.M = M;
       best.score = score;
       best.inliers = inliers;
     }
@@ -81,27 +81,33 @@ ModelFit FindHomography(const std::vector<Eigen::Vector2d>& uv1,
   return best;
 }
 
+ModelFit FindHomography(const std::vector<Eigen::Vector2d>& uv1,
+                        const std::vector<Eigen::Vector2d>& uv2, const NormalizedPoints& n1,
+                        const NormalizedPoints& n2, const Sets& sets, double sigma) {
+  const Eigen::Matrix3d T2_inv = n2.T.inverse();
+  return BestOfSets(
+      uv1.size(), n1, n2, sets,
+      [&](const std::vector<Eigen::Vector2d>& s1, const std::vector<Eigen::Vector2d>& s2,
+          Eigen::Matrix3d* H21, double* score, std::vector<bool>* inliers) {
+        *H21 = T2_inv * ComputeHomographyDlt(s1, s2) * n1.T;
+        const Eigen::Matrix3d H12 = H21->inverse();
+        if (!H12.allFinite()) return false;
+        *score = ScoreHomography(*H21, H12, uv1, uv2, sigma, inliers);
+        return true;
+      });
+}
+
 ModelFit FindFundamental(const std::vector<Eigen::Vector2d>& uv1,
                          const std::vector<Eigen::Vector2d>& uv2, const NormalizedPoints& n1,
                          const NormalizedPoints& n2, const Sets& sets, double sigma) {
-  ModelFit best;
-  best.inliers.assign(uv1.size(), false);
-  std::vector<Eigen::Vector2d> s1(8), s2(8);
-  std::vector<bool> inliers;
-  for (const auto& set : sets) {
-    for (int j = 0; j < 8; ++j) {
-      s1[j] = n1.points[set[j]];
-      s2[j] = n2.points[set[j]];
-    }
-    const Eigen::Matrix3d F21 = n2.T.transpose() * ComputeFundamental8Point(s1, s2) * n1.T;
-    const double score = ScoreFundamental(F21, uv1, uv2, sigma, &inliers);
-    if (score > best.score) {
-      best.M = F21;
-      best.score = score;
-      best.inliers = inliers;
-    }
-  }
-  return best;
+  return BestOfSets(
+      uv1.size(), n1, n2, sets,
+      [&](const std::vector<Eigen::Vector2d>& s1, const std::vector<Eigen::Vector2d>& s2,
+          Eigen::Matrix3d* F21, double* score, std::vector<bool>* inliers) {
+        *F21 = n2.T.transpose() * ComputeFundamental8Point(s1, s2) * n1.T;
+        *score = ScoreFundamental(*F21, uv1, uv2, sigma, inliers);
+        return true;
+      });
 }
 
 // Least-squares re-fit on the inliers (normalised coordinates), kept while the score rises.
