@@ -85,7 +85,7 @@ TEST(SettingsKeys, FileValuesReachTheirMembers) {
 
 TEST(SettingsKeys, EveryNamespaceIsStrictAndEveryDefaultIsInItsRange) {
   const auto& keys = SystemKeys();
-  const std::set<std::string> expected = {"Flow", "Mapping", "System", "Tracking"};
+  const std::set<std::string> expected = {"Flow", "Loop", "Mapping", "System", "Tracking"};
   EXPECT_EQ(keys.Namespaces(), expected);
   const SystemOptions o = MakeSystemOptions(SmallSequence(), nullptr, true);
   std::set<std::string> seen;
