@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 BUILD_DIR=${BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD_DIR" -j"$(nproc)"
+# The demo needs only the program; tools/test.sh builds the tests and benchmarks.
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target abslam
 OUT=${ABSLAM_DEMO_OUT:-out/demo}
 mkdir -p "$OUT"
 SEQ="$OUT/default"
