@@ -20,16 +20,16 @@
 namespace abslam::loop {
 
 struct LoopCloserOptions {
-  bool enable = true;               // Loop.enable
-  int min_map_keyframes = 12;       // the map needs this many keyframes before detection
-  int min_keyframe_age = 12;        // Loop.minAge: candidates at least this many keyframe ids older
-  int candidates = 3;               // best places verified per keyframe
-  int min_votes = 30;               // Loop.minVotes: a place's votes before it is verified
-  int min_matches = 20;             // descriptor matches between the keyframes (ORB-SLAM3: 20)
-  int min_sim3_inliers = 25;        // Loop.minInliers: after the Sim(3) refinement
+  bool enable = true;          // Loop.enable
+  int min_map_keyframes = 12;  // the map needs this many keyframes before detection
+  int min_keyframe_age = 12;   // Loop.minAge: candidates at least this many keyframe ids older
+  int candidates = 3;          // best places verified per keyframe
+  int min_votes = 30;          // Loop.minVotes: a place's votes before it is verified
+  int min_matches = 20;        // descriptor matches between the keyframes (ORB-SLAM3: 20)
+  int min_sim3_inliers = 25;   // Loop.minInliers: after the Sim(3) refinement
   int min_projection_matches = 100;  // Loop.minProjectionMatches: window points found again
   double projection_radius_px = 8.0;
-  double fuse_radius_px = 4.0;  // loop fusion into the corrected neighbourhood
+  double fuse_radius_px = 4.0;     // loop fusion into the corrected neighbourhood
   int required_detections = 3;     // Loop.detections: consistent detections before a loop
   int consistency_gap = 10;        // matched keyframe ids within this of the previous match
   int essential_min_weight = 100;  // covisibility edges of the essential graph
