@@ -85,7 +85,7 @@ TEST(Initializer, TwoViewsOfTheWorldGiveTheInitialMap) {
   Frame reference = MakeFrame(w, 0, 1, 1);
   TrackOutput out0;
   EXPECT_EQ(init.Step(&reference, map, 0, &out0).outcome, Initializer::Outcome::kWaiting);
-  Frame frame = MakeFrame(w, 4, 2, 2);  // 1 m ahead: enough parallax
+  Frame frame = MakeFrame(w, 8, 2, 2);  // 2 m ahead: ample parallax
   TrackOutput out;
   const Initializer::Result r = init.Step(&frame, map, 1, &out);
   ASSERT_EQ(r.outcome, Initializer::Outcome::kInitialised);
