@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <Eigen/SVD>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace abslam {
 
@@ -104,6 +106,23 @@ bool ScoreTransfer(double chi2, double th, double th_score, double* score) {
   return true;
 }
 
+// The score of a two-view model over n matches: `chi2s(i)` gives match i's two squared transfer
+// errors (one per image, in units of sigma^2), each scored by ScoreTransfer; a match is an inlier
+// when both are within `th`.
+template <typename TransferErrors>
+double ScoreMatches(size_t n, double th, double th_score, const TransferErrors& chi2s,
+                    std::vector<bool>* inliers) {
+  inliers->assign(n, false);
+  double score = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const auto [chi1, chi2] = chi2s(i);
+    const bool in1 = ScoreTransfer(chi1, th, th_score, &score);
+    const bool in2 = ScoreTransfer(chi2, th, th_score, &score);
+    (*inliers)[i] = in1 && in2;
+  }
+  return score;
+}
+
 }  // namespace
 
 double ScoreHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& H12,
@@ -112,20 +131,16 @@ double ScoreHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& H12,
                        std::vector<bool>* inliers) {
   const double th = 5.991;
   const double inv_sigma2 = 1.0 / (sigma * sigma);
-  const size_t n = uv1.size();
-  inliers->assign(n, false);
-  double score = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    // x2 transferred into image 1 by H12.
-    const Eigen::Vector3d x2in1 = H12 * uv2[i].homogeneous();
-    const double chi1 = (uv1[i] - x2in1.hnormalized()).squaredNorm() * inv_sigma2;
-    const bool in1 = ScoreTransfer(chi1, th, th, &score);
-    const Eigen::Vector3d x1in2 = H21 * uv1[i].homogeneous();
-    const double chi2 = (uv2[i] - x1in2.hnormalized()).squaredNorm() * inv_sigma2;
-    const bool in2 = ScoreTransfer(chi2, th, th, &score);
-    (*inliers)[i] = in1 && in2;
-  }
-  return score;
+  return ScoreMatches(
+      uv1.size(), th, th,
+      [&](size_t i) {
+        // x2 transferred into image 1 by H12, x1 into image 2 by H21.
+        const Eigen::Vector3d x2in1 = H12 * uv2[i].homogeneous();
+        const Eigen::Vector3d x1in2 = H21 * uv1[i].homogeneous();
+        return std::pair((uv1[i] - x2in1.hnormalized()).squaredNorm() * inv_sigma2,
+                         (uv2[i] - x1in2.hnormalized()).squaredNorm() * inv_sigma2);
+      },
+      inliers);
 }
 
 double ScoreFundamental(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vector2d>& uv1,
@@ -134,23 +149,19 @@ double ScoreFundamental(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vec
   const double th = 3.841;
   const double th_score = 5.991;
   const double inv_sigma2 = 1.0 / (sigma * sigma);
-  const size_t n = uv1.size();
-  inliers->assign(n, false);
-  double score = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d x1 = uv1[i].homogeneous(), x2 = uv2[i].homogeneous();
-    // Epipolar line of x1 in image 2, distance of x2 to it.
-    const Eigen::Vector3d l2 = F21 * x1;
-    const double num2 = l2.dot(x2);
-    const double chi1 = num2 * num2 / l2.head<2>().squaredNorm() * inv_sigma2;
-    const bool in1 = ScoreTransfer(chi1, th, th_score, &score);
-    const Eigen::Vector3d l1 = F21.transpose() * x2;
-    const double num1 = l1.dot(x1);
-    const double chi2 = num1 * num1 / l1.head<2>().squaredNorm() * inv_sigma2;
-    const bool in2 = ScoreTransfer(chi2, th, th_score, &score);
-    (*inliers)[i] = in1 && in2;
-  }
-  return score;
+  return ScoreMatches(
+      uv1.size(), th, th_score,
+      [&](size_t i) {
+        const Eigen::Vector3d x1 = uv1[i].homogeneous(), x2 = uv2[i].homogeneous();
+        // Distance of x2 to the epipolar line of x1 in image 2, and of x1 to x2's in image 1.
+        const Eigen::Vector3d l2 = F21 * x1;
+        const Eigen::Vector3d l1 = F21.transpose() * x2;
+        const double num2 = l2.dot(x2);
+        const double num1 = l1.dot(x1);
+        return std::pair(num2 * num2 / l2.head<2>().squaredNorm() * inv_sigma2,
+                         num1 * num1 / l1.head<2>().squaredNorm() * inv_sigma2);
+      },
+      inliers);
 }
 
 void DecomposeEssential(const Eigen::Matrix3d& E, Eigen::Matrix3d* R1, Eigen::Matrix3d* R2,
