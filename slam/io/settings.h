@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "slam/feature/orb_extractor.h"
@@ -89,13 +90,16 @@ class SettingsRegistry {
         [member](const Options& o) { return o.*member ? 1.0 : 0.0; },
         [member](Options* o, double v) { o->*member = v != 0.0; });
   }
-  SettingsRegistry& Int(const std::string& key, int Options::*member, int min, int max,
+  // Any integer member (int, an unsigned seed); [min, max] is checked before the cast.
+  template <class Integer>
+  SettingsRegistry& Int(const std::string& key, Integer Options::*member, int min, int max,
                         const std::string& doc, const std::string& default_note = "") {
+    static_assert(std::is_integral_v<Integer> && !std::is_same_v<Integer, bool>);
     SettingInfo info = Info(SettingInfo::Type::kInt, key, min, max, doc);
     info.default_note = default_note;
     return Add(
-        info, [member](const Options& o) { return double(o.*member); },
-        [member](Options* o, double v) { o->*member = static_cast<int>(v); });
+        info, [member](const Options& o) { return static_cast<double>(o.*member); },
+        [member](Options* o, double v) { o->*member = static_cast<Integer>(v); });
   }
   // open: "(" excludes min, ")" excludes max, "()" both.
   SettingsRegistry& Real(const std::string& key, double Options::*member, double min, double max,
@@ -107,7 +111,7 @@ class SettingsRegistry {
         info, [member](const Options& o) { return o.*member; },
         [member](Options* o, double v) { o->*member = v; });
   }
-  // A key whose member is not a plain int/double/bool (e.g. an unsigned seed).
+  // A key whose member is not a plain integer, double or bool.
   SettingsRegistry& Add(SettingInfo info, std::function<double(const Options&)> get,
                         std::function<void(Options*, double)> set) {
     entries_.push_back({std::move(info), std::move(get), std::move(set)});

@@ -14,6 +14,13 @@ namespace {
 
 constexpr int kNoIntMax = INT_MAX;
 
+// The registry tables: one row per key, one line per row, so that a key's type, member, range
+// and doc read (and merge) as one line. A row is
+//   .Bool("Ns.key", &O::member, "doc")
+//   .Int("Ns.key", &O::member, min, max, "doc"[, "default note"])
+//   .Real("Ns.key", &O::member, min, max, "doc"[, "(" | ")" | "()": open ends])
+// (slam/io/settings.h); the docs' order is by key, so a row's place in its table is free.
+// clang-format off
 SettingsRegistry<FlowOptions> FlowMatcherKeys() {
   using O = FlowOptions;
   return SettingsRegistry<O>()
@@ -24,86 +31,63 @@ SettingsRegistry<FlowOptions> FlowMatcherKeys() {
       .Int("Flow.levels", &O::pyramid_levels, 0, 6, "KLT pyramid levels above the base")
       .Int("Flow.maxIterations", &O::max_iterations, 1, 100, "KLT iterations per level")
       .Real("Flow.epsilon", &O::epsilon, 0.0, kNoMax, "KLT convergence threshold", "(")
-      .Real("Flow.fbThreshold", &O::fb_threshold_px, 0.0, 10.0,
-            "forward-backward round-trip error limit, pixels", "(")
-      .Real("Flow.snapRadius", &O::snap_radius_px, 0.0, 20.0,
-            "a track attaches to an ORB keypoint within this distance, pixels")
-      .Bool("Flow.globalShift", &O::global_shift,
-            "phase correlation of whole frames gives the dominant image shift")
-      .Real("Flow.globalShiftMinResponse", &O::global_shift_min_response, 0.0, 1.0,
-            "phase correlation peaks below this response give no shift");
+      .Real("Flow.fbThreshold", &O::fb_threshold_px, 0.0, 10.0, "forward-backward round-trip error limit, pixels", "(")
+      .Real("Flow.snapRadius", &O::snap_radius_px, 0.0, 20.0, "a track attaches to an ORB keypoint within this distance, pixels")
+      .Bool("Flow.globalShift", &O::global_shift, "phase correlation of whole frames gives the dominant image shift")
+      .Real("Flow.globalShiftMinResponse", &O::global_shift_min_response, 0.0, 1.0, "phase correlation peaks below this response give no shift");
 }
 
 SettingsRegistry<FlowBudgetOptions> FlowBudgetKeys() {
   using O = FlowBudgetOptions;
   return SettingsRegistry<O>()
-      .Int("Flow.budget", &O::initial, 1, kNoIntMax, "flow points tracked per frame at the start",
-           "nFeatures / 2")
-      .Int("Flow.minBudget", &O::min_budget, 1, kNoIntMax, "the budget never goes below this",
-           "min(100, Flow.budget)")
-      .Int("Flow.maxBudget", &O::max_budget, 1, kNoIntMax, "the budget never goes above this",
-           "max(Flow.budget, nFeatures)")
-      .Int("Flow.shortageThreshold", &O::shortage_threshold, 0, kNoIntMax,
-           "good matches below this double the budget for the next frame")
-      .Int("Flow.comfortMargin", &O::comfort_margin, 0, kNoIntMax,
-           "matches above shortageThreshold + this count as comfortable")
-      .Int("Flow.calmFrames", &O::calm_frames, 1, kNoIntMax,
-           "comfortable (budget) or calm (gate) frames in a row before stepping down")
+      .Int("Flow.budget", &O::initial, 1, kNoIntMax, "flow points tracked per frame at the start", "nFeatures / 2")
+      .Int("Flow.minBudget", &O::min_budget, 1, kNoIntMax, "the budget never goes below this", "min(100, Flow.budget)")
+      .Int("Flow.maxBudget", &O::max_budget, 1, kNoIntMax, "the budget never goes above this", "max(Flow.budget, nFeatures)")
+      .Int("Flow.shortageThreshold", &O::shortage_threshold, 0, kNoIntMax, "good matches below this double the budget for the next frame")
+      .Int("Flow.comfortMargin", &O::comfort_margin, 0, kNoIntMax, "matches above shortageThreshold + this count as comfortable")
+      .Int("Flow.calmFrames", &O::calm_frames, 1, kNoIntMax, "comfortable (budget) or calm (gate) frames in a row before stepping down")
       .Bool("Flow.adaptive", &O::adaptive, "0: a fixed budget of Flow.budget");
 }
 
 SettingsRegistry<FlowGateOptions> FlowGateKeys() {
   using O = FlowGateOptions;
   return SettingsRegistry<O>()
-      .Bool("Flow.onDemand", &O::on_demand,
-            "the flow path only while ORB is in trouble (0: always)")
-      .Real("Flow.gateRatio", &O::ratio, 0.0, 1.0,
-            "ORB matches below this share of the previous frame's open the gate")
+      .Bool("Flow.onDemand", &O::on_demand, "the flow path only while ORB is in trouble (0: always)")
+      .Real("Flow.gateRatio", &O::ratio, 0.0, 1.0, "ORB matches below this share of the previous frame's open the gate")
       .Int("Flow.gateMin", &O::min, 0, kNoIntMax, "ORB matches below this open the gate")
-      .Int("Flow.calmMin", &O::calm_min, 0, kNoIntMax,
-           "ORB matches that count as calm while the flow path is on");
+      .Int("Flow.calmMin", &O::calm_min, 0, kNoIntMax, "ORB matches that count as calm while the flow path is on");
 }
 
 SettingsRegistry<FlowPathOptions> FlowPathKeys() {
   using O = FlowPathOptions;
   return SettingsRegistry<O>()
       .Nest(&O::gate, FlowGateKeys())
-      .Bool("Flow.rotationCheck", &O::rotation_check,
-            "orientation histogram check of snapped tracks (also at initialisation)")
-      .Bool("Flow.flowOnly", &O::flow_only,
-            "tracks without an ORB keypoint observe at the tracked position")
-      .Int("Flow.maxChain", &O::max_chain, 0, 1000,
-           "frames in a row a flow-only observation is tracked on by flow")
-      .Bool("Flow.localPoints", &O::local_points,
-            "also track local-map points projected into the last frame")
-      .Real("Flow.shiftTolerance", &O::shift_tolerance_px, 0.0, kNoMax,
-            "image shift against the motion model's beyond which the rotation is turned, pixels");
+      .Bool("Flow.rotationCheck", &O::rotation_check, "orientation histogram check of snapped tracks (also at initialisation)")
+      .Bool("Flow.flowOnly", &O::flow_only, "tracks without an ORB keypoint observe at the tracked position")
+      .Int("Flow.maxChain", &O::max_chain, 0, 1000, "frames in a row a flow-only observation is tracked on by flow")
+      .Bool("Flow.localPoints", &O::local_points, "also track local-map points projected into the last frame")
+      .Real("Flow.shiftTolerance", &O::shift_tolerance_px, 0.0, kNoMax, "image shift against the motion model's beyond which the rotation is turned, pixels");
 }
 
 SettingsRegistry<FlowSeedOptions> FlowSeedKeys() {
   using O = FlowSeedOptions;
   return SettingsRegistry<O>()
-      .Bool("Flow.triangulate", &O::enabled,
-            "KLT tracks from keyframe to keyframe become triangulation correspondences")
+      .Bool("Flow.triangulate", &O::enabled, "KLT tracks from keyframe to keyframe become triangulation correspondences")
       .Int("Flow.seedBudget", &O::budget, 0, 10000, "tracks started per keyframe");
 }
 
 SettingsRegistry<InitializerOptions> InitializerKeys() {
   using O = InitializerOptions;
   return SettingsRegistry<O>()
-      .Bool("Flow.assistInit", &O::flow_assist,
-            "KLT tracks give two-view matches at initialisation")
-      .Bool("Flow.initGeometry", &O::flow_geometry,
-            "the two-view geometry is solved on the live KLT tracks when the matches fail");
+      .Bool("Flow.assistInit", &O::flow_assist, "KLT tracks give two-view matches at initialisation")
+      .Bool("Flow.initGeometry", &O::flow_geometry, "the two-view geometry is solved on the live KLT tracks when the matches fail");
 }
 
 SettingsRegistry<RecoveryOptions> RecoveryKeys() {
   using O = RecoveryOptions;
   return SettingsRegistry<O>()
-      .Bool("Flow.recover", &O::enabled,
-            "a lost frame is searched from the last tracked frame's prediction first")
-      .Real("Flow.recoverSeconds", &O::window_s, 0.0, 60.0,
-            "how long after the last tracked frame, seconds", "(")
+      .Bool("Flow.recover", &O::enabled, "a lost frame is searched from the last tracked frame's prediction first")
+      .Real("Flow.recoverSeconds", &O::window_s, 0.0, 60.0, "how long after the last tracked frame, seconds", "(")
       .Int("Flow.recoverInliers", &O::min_inliers, 10, 1000, "inliers that accept a recovery");
 }
 
@@ -116,42 +100,25 @@ SettingsRegistry<TrackingOptions> TrackingKeys() {
       .Nest(&O::seeds, FlowSeedKeys())
       .Nest(&O::init, InitializerKeys())
       .Nest(&O::recovery, RecoveryKeys())
-      .Add(
-          SettingsRegistry<O>::Info(SettingInfo::Type::kInt, "Tracking.seed", 0, kNoIntMax,
-                                    "seed of the RANSAC steps (two-view, PnP)"),
-          [](const O& o) { return static_cast<double>(o.seed); },
-          [](O* o, double v) { o->seed = static_cast<uint64_t>(v); })
-      .Real("Tracking.lostTimeout", &O::lost_timeout_s, 0.0, kNoMax,
-            "RECENTLY_LOST becomes LOST after this long, seconds", "(")
-      .Int("Tracking.initFeatureFactor", &O::init_feature_factor, 1, 10,
-           "features x this during initialisation");
+      .Int("Tracking.seed", &O::seed, 0, kNoIntMax, "seed of the RANSAC steps (two-view, PnP)")
+      .Real("Tracking.lostTimeout", &O::lost_timeout_s, 0.0, kNoMax, "RECENTLY_LOST becomes LOST after this long, seconds", "(")
+      .Int("Tracking.initFeatureFactor", &O::init_feature_factor, 1, 10, "features x this during initialisation");
 }
 
 SettingsRegistry<MappingOptions> MappingKeys() {
   using O = MappingOptions;
   return SettingsRegistry<O>()
-      .Int("Mapping.triangulationNeighbours", &O::triangulation_neighbours, 1, kNoIntMax,
-           "best covisible keyframes searched for new points")
-      .Int("Mapping.fuseNeighbours", &O::fuse_neighbours, 1, kNoIntMax,
-           "first-level keyframes whose points are fused")
-      .Int("Mapping.fuseSecondNeighbours", &O::fuse_second_neighbours, 0, kNoIntMax,
-           "covisibles of each first-level keyframe also fused")
-      .Int("Mapping.baIterations", &O::ba_iterations, 1, kNoIntMax,
-           "local bundle adjustment iterations")
-      .Real("Mapping.baFunctionTolerance", &O::ba_function_tolerance, 0.0, 1.0,
-            "local BA stops once a step lowers the cost by less than this share", ")")
-      .Real("Mapping.redundancy", &O::redundancy, 0.0, 1.0,
-            "keyframe culling: share of points seen by 3 other keyframes", "(")
-      .Int("Mapping.maxCullingChecks", &O::max_culling_checks, 0, kNoIntMax,
-           "covisible keyframes checked by keyframe culling")
-      .Bool("Mapping.restrictEpipolarSearch", &O::restrict_epipolar_search,
-            "the triangulation search walks only the plausible epipolar segment")
-      .Real("Mapping.sceneNearFactor", &O::scene_near_factor, 0.0, 1.0,
-            "the segment's near end: the keyframe's nearest scene depth x this")
-      .Real("Mapping.sceneFarFactor", &O::scene_far_factor, 1.0, kNoMax,
-            "the segment's far end: the keyframe's farthest scene depth x this")
-      .Real("Mapping.parallaxDistanceMargin", &O::parallax_distance_margin, 1.0, kNoMax,
-            "widening of the distances at which the parallax check can pass");
+      .Int("Mapping.triangulationNeighbours", &O::triangulation_neighbours, 1, kNoIntMax, "best covisible keyframes searched for new points")
+      .Int("Mapping.fuseNeighbours", &O::fuse_neighbours, 1, kNoIntMax, "first-level keyframes whose points are fused")
+      .Int("Mapping.fuseSecondNeighbours", &O::fuse_second_neighbours, 0, kNoIntMax, "covisibles of each first-level keyframe also fused")
+      .Int("Mapping.baIterations", &O::ba_iterations, 1, kNoIntMax, "local bundle adjustment iterations")
+      .Real("Mapping.baFunctionTolerance", &O::ba_function_tolerance, 0.0, 1.0, "local BA stops once a step lowers the cost by less than this share", ")")
+      .Real("Mapping.redundancy", &O::redundancy, 0.0, 1.0, "keyframe culling: share of points seen by 3 other keyframes", "(")
+      .Int("Mapping.maxCullingChecks", &O::max_culling_checks, 0, kNoIntMax, "covisible keyframes checked by keyframe culling")
+      .Bool("Mapping.restrictEpipolarSearch", &O::restrict_epipolar_search, "the triangulation search walks only the plausible epipolar segment")
+      .Real("Mapping.sceneNearFactor", &O::scene_near_factor, 0.0, 1.0, "the segment's near end: the keyframe's nearest scene depth x this")
+      .Real("Mapping.sceneFarFactor", &O::scene_far_factor, 1.0, kNoMax, "the segment's far end: the keyframe's farthest scene depth x this")
+      .Real("Mapping.parallaxDistanceMargin", &O::parallax_distance_margin, 1.0, kNoMax, "widening of the distances at which the parallax check can pass");
 }
 
 SettingsRegistry<loop::LoopCloserOptions> LoopKeys() {
@@ -159,18 +126,12 @@ SettingsRegistry<loop::LoopCloserOptions> LoopKeys() {
   return SettingsRegistry<O>()
       .Bool("Loop.enable", &O::enable, "loop closing after local mapping (0: off)")
       .Bool("Loop.globalBA", &O::global_ba, "global bundle adjustment after a loop correction")
-      .Int("Loop.globalBAIterations", &O::global_ba_iterations, 1, 100,
-           "iterations of that global bundle adjustment")
-      .Int("Loop.minAge", &O::min_keyframe_age, 1, kNoIntMax,
-           "loop candidates are at least this many keyframe ids older")
-      .Int("Loop.minVotes", &O::min_votes, 1, kNoIntMax,
-           "place-recognition votes a candidate needs before verification")
-      .Int("Loop.minInliers", &O::min_sim3_inliers, 10, kNoIntMax,
-           "Sim(3) inliers after refinement")
-      .Int("Loop.minProjectionMatches", &O::min_projection_matches, 10, kNoIntMax,
-           "candidate-window points found again in the keyframe through the Sim(3)")
-      .Int("Loop.detections", &O::required_detections, 1, 10,
-           "consistent detections before a loop is accepted");
+      .Int("Loop.globalBAIterations", &O::global_ba_iterations, 1, 100, "iterations of that global bundle adjustment")
+      .Int("Loop.minAge", &O::min_keyframe_age, 1, kNoIntMax, "loop candidates are at least this many keyframe ids older")
+      .Int("Loop.minVotes", &O::min_votes, 1, kNoIntMax, "place-recognition votes a candidate needs before verification")
+      .Int("Loop.minInliers", &O::min_sim3_inliers, 10, kNoIntMax, "Sim(3) inliers after refinement")
+      .Int("Loop.minProjectionMatches", &O::min_projection_matches, 10, kNoIntMax, "candidate-window points found again in the keyframe through the Sim(3)")
+      .Int("Loop.detections", &O::required_detections, 1, 10, "consistent detections before a loop is accepted");
 }
 
 SettingsRegistry<SystemOptions> MakeSystemKeys() {
@@ -179,11 +140,11 @@ SettingsRegistry<SystemOptions> MakeSystemKeys() {
       .Nest(&O::tracking, TrackingKeys())
       .Nest(&O::mapping, MappingKeys())
       .Nest(&O::loop, LoopKeys())
-      .Real("Tracking.modeledMappingTime", &O::modeled_mapping_s, 0.0, kNoMax,
-            "deterministic runner: mapping counts as busy this long after a keyframe, seconds")
-      .Int("System.queueCapacity", &O::queue_capacity, 1, 1000,
-           "keyframes waiting for mapping (threaded runner)");
+      .Real("Tracking.modeledMappingTime", &O::modeled_mapping_s, 0.0, kNoMax, "deterministic runner: mapping counts as busy this long after a keyframe, seconds")
+      .Int("System.queueCapacity", &O::queue_capacity, 1, 1000, "keyframes waiting for mapping (threaded runner)");
 }
+
+// clang-format on
 
 // Entries of the registry sorted by key (docs and listings).
 std::map<std::string, const SettingsRegistry<SystemOptions>::Entry*> ByKey() {
