@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
+#include <initializer_list>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,6 +27,17 @@ void WritePng(const fs::path& path, const cv::Mat& img) {
   Require(cv::imencode(".png", img, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9}),
           "cannot encode " + path.string());
   WriteFileAtomic(path, std::string(bytes.begin(), bytes.end()));
+}
+
+// A texture file of a scene: its name and the generator and seed that paint it.
+struct TextureFile {
+  const char* name;
+  cv::Mat (*paint)(uint32_t seed);
+  uint32_t seed;
+};
+
+void WriteTextures(const fs::path& dir, std::initializer_list<TextureFile> files) {
+  for (const TextureFile& f : files) WritePng(dir / f.name, f.paint(f.seed));
 }
 
 // Front quad at y over [x0, x1] x [z0, z1], texture sub-rectangle [u0, u1] x [v0, v1]. Seen
@@ -188,21 +200,21 @@ void Bollard(const fs::path& dir, bool far) {
 }
 
 void SharedTextures(const fs::path& dir) {
-  WritePng(dir / "metal.png", Metal(11));
-  WritePng(dir / "bark.png", Bark(12));
-  WritePng(dir / "leaves.png", Leaves(13));
-  WritePng(dir / "side_wall.png", SideWall(14));
-  WritePng(dir / "roof.png", Roof(15));
-  WritePng(dir / "glass.png", Glass(16));
+  WriteTextures(dir, {{"metal.png", Metal, 11},
+                      {"bark.png", Bark, 12},
+                      {"leaves.png", Leaves, 13},
+                      {"side_wall.png", SideWall, 14},
+                      {"roof.png", Roof, 15},
+                      {"glass.png", Glass, 16}});
 }
 
 void Town(const fs::path& dir) {
   fs::create_directories(dir);
   SharedTextures(dir);
-  WritePng(dir / "signs.png", Signs(21));
-  WritePng(dir / "car_body.png", CarBody(22));
-  WritePng(dir / "tyre.png", Tyre(23));
-  WritePng(dir / "traffic_signs.png", TrafficSigns(24));
+  WriteTextures(dir, {{"signs.png", Signs, 21},
+                      {"car_body.png", CarBody, 22},
+                      {"tyre.png", Tyre, 23},
+                      {"traffic_signs.png", TrafficSigns, 24}});
   for (int k = 0; k < 4; ++k) Building(dir, k);
   for (int k = 0; k < 4; ++k) {
     for (int level = 0; level < 3; ++level) Car(dir, k, level);
@@ -257,10 +269,10 @@ lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.
 void Campus(const fs::path& dir) {
   fs::create_directories(dir);
   SharedTextures(dir);
-  WritePng(dir / "brick.png", Brick(31));
-  WritePng(dir / "hedge.png", Hedge(32));
-  WritePng(dir / "wood.png", Wood(33));
-  WritePng(dir / "lawn.png", Lawn(34));
+  WriteTextures(dir, {{"brick.png", Brick, 31},
+                      {"hedge.png", Hedge, 32},
+                      {"wood.png", Wood, 33},
+                      {"lawn.png", Lawn, 34}});
   for (int k = 0; k < 2; ++k)
     WritePng(dir / ("office_" + std::to_string(k) + ".png"), OfficeFacade(40 + k));
   {
