@@ -1,6 +1,7 @@
 #include "tools/suite/record.h"
 
 #include <type_traits>
+#include <utility>
 
 #include "slam/util/error.h"
 
@@ -42,15 +43,12 @@ void VisitFields(R& r, F&& f) {
   f("regression_reasons", r.regression_reasons);
 }
 
-template <typename R, typename F>
-void VisitStats(R& s, F&& f) {
-  f("rmse", s.rmse);
-  f("mean", s.mean);
-  f("median", s.median);
-  f("std", s.std);
-  f("min", s.min);
-  f("max", s.max);
-}
+// The keys of an error-statistics object, in the order they are read and written.
+using StatsMember = std::optional<double> ErrorStatsField::*;
+constexpr std::pair<const char*, StatsMember> kStatsKeys[] = {
+    {"rmse", &ErrorStatsField::rmse},     {"mean", &ErrorStatsField::mean},
+    {"median", &ErrorStatsField::median}, {"std", &ErrorStatsField::std},
+    {"min", &ErrorStatsField::min},       {"max", &ErrorStatsField::max}};
 
 // `where` is "FILE: results[3]" (a key inside it follows a dot) or "FILE:" (a top-level key).
 [[noreturn]] void Fail(const std::string& where, const std::string& key, const char* expected) {
@@ -92,9 +90,9 @@ void Read(const json& v, const std::string& where, const std::string& key, std::
     static_assert(std::is_same_v<T, ErrorStatsField>);
     if (!v.is_object()) Fail(where, key, "an object of error statistics");
     ErrorStatsField s;
-    VisitStats(s, [&](const char* k, std::optional<double>& m) {
-      if (v.contains(k)) Read(v[k], where + "." + key, k, &m);
-    });
+    for (const auto& [k, member] : kStatsKeys) {
+      if (v.contains(k)) Read(v[k], where + "." + key, k, &(s.*member));
+    }
     *out = s;
   }
 }
@@ -103,9 +101,10 @@ template <typename T>
 json Write(const T& value) {
   if constexpr (std::is_same_v<T, ErrorStatsField>) {
     json o = json::object();
-    VisitStats(value, [&](const char* k, const std::optional<double>& m) {
+    for (const auto& [k, member] : kStatsKeys) {
+      const std::optional<double>& m = value.*member;
       o[k] = m ? json(*m) : json(nullptr);
-    });
+    }
     return o;
   } else {
     return json(value);
