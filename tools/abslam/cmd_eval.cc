@@ -55,10 +55,11 @@ int RunEval(const EvalArgs& a) {
 }  // namespace
 
 Command AddEval(CLI::App& parent) {
-  auto args = std::make_shared<EvalArgs>();
-  Command cmd;
-  cmd.app = parent.add_subcommand(
-      "eval", "ATE and RPE of an estimated trajectory against ground truth (evo-compatible)");
+  std::shared_ptr<EvalArgs> args;
+  Command cmd =
+      AddArgsCommand(parent, "eval",
+                     "ATE and RPE of an estimated trajectory against ground truth (evo-compatible)",
+                     RunEval, &args);
   cmd.app->add_option("gt", args->gt_path, "ground-truth trajectory, TUM format (metres)")
       ->required();
   cmd.app->add_option("est", args->est_path, "estimated trajectory, TUM format")->required();
@@ -88,7 +89,6 @@ Command AddEval(CLI::App& parent) {
   cmd.app->add_option("--json", args->json_path,
                       "write the results as JSON (docs/formats.md#eval-json)");
   cmd.app->add_option("--plot", args->plot_path, "write a PNG: top-down view and ATE along time");
-  cmd.run = [args] { return RunEval(*args); };
   return cmd;
 }
 

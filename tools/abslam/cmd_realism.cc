@@ -52,10 +52,11 @@ int RunRealism(const RealismArgs& a) {
 }  // namespace
 
 Command AddRealism(CLI::App& parent) {
-  auto args = std::make_shared<RealismArgs>();
-  Command cmd;
-  cmd.app = parent.add_subcommand(
-      "realism", "image statistics of a rendered sequence against real footage (docs/camera.md)");
+  std::shared_ptr<RealismArgs> args;
+  Command cmd = AddArgsCommand(
+      parent, "realism",
+      "image statistics of a rendered sequence against real footage (docs/camera.md)", RunRealism,
+      &args);
   cmd.app->add_option("sequence", args->sequence, "rendered sequence folder")->required();
   cmd.app
       ->add_option("--reference", args->reference,
@@ -72,7 +73,6 @@ Command AddRealism(CLI::App& parent) {
                    "rendered frames between the pairs of temporal statistics (default: the "
                    "reference's frame interval)")
       ->check(CLI::Range(0, 100));
-  cmd.run = [args] { return RunRealism(*args); };
   return cmd;
 }
 

@@ -140,9 +140,9 @@ int RunMain(const RunArgs& a) {
 }  // namespace
 
 Command AddRun(CLI::App& parent) {
-  auto args = std::make_shared<RunArgs>();
-  Command cmd;
-  cmd.app = parent.add_subcommand("run", "Run the monocular SLAM over a sequence folder");
+  std::shared_ptr<RunArgs> args;
+  Command cmd = AddArgsCommand(parent, "run", "Run the monocular SLAM over a sequence folder",
+                               RunMain, &args);
   cmd.app->add_option("SEQ_DIR", args->seq_dir,
                       "sequence folder (own/EuRoC, TUM or KITTI layout); required");
   cmd.app->add_option("--mode", args->mode, "ab (optical flow + ORB, default) or orb (baseline)")
@@ -160,7 +160,6 @@ Command AddRun(CLI::App& parent) {
                     "print the resolved settings (file values and defaults marked) and exit");
   // Regenerates docs/settings.md: abslam run --settings-doc > docs/settings.md
   cmd.app->add_flag("--settings-doc", args->settings_doc, "")->group("");
-  cmd.run = [args] { return RunMain(*args); };
   return cmd;
 }
 

@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
+#include <string>
 
 namespace abslam::cli {
 
@@ -12,6 +14,18 @@ struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;  // called after parsing when this subcommand was selected
 };
+
+// A subcommand whose options fill one Args struct: sets `*args` to the struct the caller binds
+// the options to (on the returned Command's app), and runs `run(**args)` once parsed.
+template <typename Args>
+Command AddArgsCommand(CLI::App& parent, const std::string& name, const std::string& description,
+                       int (*run)(const Args&), std::shared_ptr<Args>* args) {
+  *args = std::make_shared<Args>();
+  Command cmd;
+  cmd.app = parent.add_subcommand(name, description);
+  cmd.run = [a = *args, run] { return run(*a); };
+  return cmd;
+}
 
 Command AddGenerate(CLI::App& parent);
 Command AddRun(CLI::App& parent);
