@@ -21,6 +21,8 @@ function(abslam_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_compile_options(${T_NAME} PRIVATE ${ABSLAM_WARNINGS})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  # Tests include their shared helpers by path from the root (tests/common/...).
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${T_NAME} PRIVATE
     ABSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ABSLAM_BINARY_DIR="${PROJECT_BINARY_DIR}")

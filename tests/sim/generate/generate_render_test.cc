@@ -11,22 +11,15 @@
 #include <sstream>
 
 #include "slam/io/sequence.h"
+#include "tests/common/abslam_shell.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-int Generate(const std::string& args) {
-  const std::string cmd =
-      std::string(ABSLAM_BINARY_DIR) + "/abslam generate " + args + " --quiet > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using abslam::testing_shell::Slurp;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+int Generate(const std::string& args) {
+  return abslam::testing_shell::RunAbslam("generate " + args + " --quiet").code;
 }
 
 TEST(GenerateRendered, DeterministicAndReadable) {

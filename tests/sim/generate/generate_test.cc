@@ -14,33 +14,18 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/common/abslam_shell.h"
+
 namespace {
 namespace fs = std::filesystem;
 
-const std::string kAbslam = std::string(ABSLAM_BINARY_DIR) + "/abslam";
+using abslam::testing_shell::Slurp;
+using Result = abslam::testing_shell::ShellResult;
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
+const std::string kAbslam = abslam::testing_shell::AbslamPath();
 
 Result GenerateCmd(const std::string& args) {
-  const std::string cmd = kAbslam + " generate " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  Result r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+  return abslam::testing_shell::RunAbslam("generate " + args);
 }
 
 class Generate : public ::testing::Test {

@@ -11,22 +11,14 @@
 #include <sstream>
 
 #include "slam/io/sequence.h"
+#include "tests/common/abslam_shell.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-int Abslam(const std::string& args) {
-  const std::string cmd = std::string(ABSLAM_BINARY_DIR) + "/abslam " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using abslam::testing_shell::Slurp;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+int Abslam(const std::string& args) { return abslam::testing_shell::RunAbslam(args).code; }
 
 class CameraGenerate : public ::testing::Test {
  protected:

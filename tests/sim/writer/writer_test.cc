@@ -13,17 +13,13 @@
 #include "sim/writer/sha256.h"
 #include "slam/io/sequence.h"
 #include "slam/util/error.h"
+#include "tests/common/abslam_shell.h"
 
 namespace abslam::sim {
 namespace {
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using testing_shell::Slurp;
 
 fs::path TempRoot() {
   const fs::path root =
