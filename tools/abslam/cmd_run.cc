@@ -94,6 +94,8 @@ int RunMain(const RunArgs& a) {
       popt.unit = "frames";
       progress.emplace(static_cast<int>(seq.frames.size()), popt);
     }
+    // The SLAM's log lines scroll above the status line instead of running into it.
+    const ProgressLogging logging(progress ? &*progress : nullptr);
     s = RunSequence(seq, options, &trajectory, &stats, [&progress](int done, int /*total*/) {
       if (progress) progress->SetDone(done);
     });

@@ -1,9 +1,12 @@
 #include "tools/suite/progress.h"
 
+#include <spdlog/sinks/sink.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace abslam {
 
@@ -90,6 +93,18 @@ void Progress::SetDone(int done) {
   Redraw(false);
 }
 
+void Progress::WriteAbove(const std::function<void()>& write) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (options_.style != ProgressStyle::kTerminal) {
+    write();
+    return;
+  }
+  if (drawn_) sink_("\r\x1b[2K");
+  drawn_ = false;
+  write();
+  Redraw(true);
+}
+
 std::string Progress::StatusLine() const {
   std::lock_guard<std::mutex> lock(mu_);
   return StatusLineLocked();
@@ -122,6 +137,52 @@ void Progress::Redraw(bool force) {
   last_draw_s_ = now;
   sink_("\r\x1b[2K" + StatusLineLocked());
   drawn_ = true;
+}
+
+namespace {
+
+// Hands each message to the logger's own sinks (their formats and colours unchanged), with the
+// status line out of the way.
+class WriteAboveSink : public spdlog::sinks::sink {
+ public:
+  WriteAboveSink(Progress* progress, std::vector<spdlog::sink_ptr> sinks)
+      : progress_(progress), sinks_(std::move(sinks)) {}
+  void log(const spdlog::details::log_msg& msg) override {
+    progress_->WriteAbove([&] {
+      for (const auto& s : sinks_) {
+        if (s->should_log(msg.level)) {
+          s->log(msg);
+          s->flush();
+        }
+      }
+    });
+  }
+  void flush() override {
+    for (const auto& s : sinks_) s->flush();
+  }
+  void set_pattern(const std::string& pattern) override {
+    for (const auto& s : sinks_) s->set_pattern(pattern);
+  }
+  void set_formatter(std::unique_ptr<spdlog::formatter> formatter) override {
+    for (const auto& s : sinks_) s->set_formatter(formatter->clone());
+  }
+
+ private:
+  Progress* progress_;
+  std::vector<spdlog::sink_ptr> sinks_;
+};
+
+}  // namespace
+
+ProgressLogging::ProgressLogging(Progress* progress, std::shared_ptr<spdlog::logger> logger) {
+  if (progress == nullptr || progress->style() != ProgressStyle::kTerminal) return;
+  logger_ = logger ? std::move(logger) : spdlog::default_logger();
+  saved_ = logger_->sinks();
+  logger_->sinks() = {std::make_shared<WriteAboveSink>(progress, saved_)};
+}
+
+ProgressLogging::~ProgressLogging() {
+  if (logger_) logger_->sinks() = saved_;
 }
 
 }  // namespace abslam

@@ -341,6 +341,8 @@ std::vector<Record> RunJobs(const std::vector<Job>& jobs, const RunnerOptions& o
                             spdlog::info("{}", text.substr(0, text.find_last_not_of('\n') + 1));
                           })
                         : nullptr);
+  // Log lines of the workers scroll above the terminal status line instead of running into it.
+  const ProgressLogging logging(&progress);
   auto worker = [&] {
     std::unique_lock<std::mutex> lock(mu);
     for (;;) {

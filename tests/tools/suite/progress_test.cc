@@ -3,8 +3,12 @@
 #include "tools/suite/progress.h"
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <memory>
+#include <mutex>
 #include <string>
 
 namespace abslam {
@@ -88,6 +92,55 @@ TEST(Progress, FramesAndDurations) {
   std::FILE* file = std::tmpfile();
   EXPECT_EQ(DetectProgressStyle(file, false), ProgressStyle::kLines);
   std::fclose(file);
+}
+
+// A log sink that appends its formatted lines to the same text as the progress display.
+class AppendSink : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  explicit AppendSink(std::string* out) : out_(out) {}
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override {
+    spdlog::memory_buf_t line;
+    formatter_->format(msg, line);
+    out_->append(line.data(), line.size());
+  }
+  void flush_() override {}
+
+ private:
+  std::string* out_;
+};
+
+TEST(ProgressLogging, LogLinesScrollAboveTheTerminalStatusLine) {
+  Harness h;
+  auto logger =
+      std::make_shared<spdlog::logger>("progress-test", std::make_shared<AppendSink>(&h.out));
+  logger->set_pattern("[%l] %v");
+  {
+    Progress p = h.Make(10, ProgressStyle::kTerminal, "frames");
+    h.now = 2;
+    p.SetDone(4);
+    {
+      const ProgressLogging logging(&p, logger);
+      logger->info("relocalised at frame {}", 4);
+    }
+    // The status line is cleared, the log line has a line of its own, the status line is back.
+    EXPECT_NE(h.out.find("left\r\x1b[2K[info] relocalised at frame 4\n\r\x1b[2K[4/10 frames"),
+              std::string::npos)
+        << h.out;
+    // Once the logging is gone, the logger writes on its own again.
+    const size_t before = h.out.size();
+    logger->info("after");
+    EXPECT_EQ(h.out.substr(before), "[info] after\n");
+  }
+  // Other styles: the logger's sinks are left alone.
+  Harness lines;
+  Progress p = lines.Make(10, ProgressStyle::kLines);
+  const auto sinks = logger->sinks();
+  {
+    const ProgressLogging logging(&p, logger);
+    EXPECT_EQ(logger->sinks(), sinks);
+  }
 }
 
 }  // namespace
