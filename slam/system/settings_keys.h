@@ -2,7 +2,9 @@
 // registry of SystemOptions that MakeSystemOptions sets a settings file through, and from which
 // docs/settings.md (SettingsMarkdown) and `abslam run --print-settings` come.
 //
-// Adding a namespace (e.g. Loop.*): give the options struct a registry function here, e.g.
+// Adding a namespace (e.g. Loop.*): give the options struct a registry function in
+// settings_keys.cc, among the tables (one row per key, one line per row; the comment above them
+// gives the row forms), e.g.
 //   SettingsRegistry<LoopOptions> LoopKeys() { return SettingsRegistry<LoopOptions>()
 //       .Bool("Loop.enable", &LoopOptions::enable, "one line of doc"); }
 // and Nest it into SystemKeys() (`.Nest(&SystemOptions::loop, LoopKeys())`). The namespace is
