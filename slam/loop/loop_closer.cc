@@ -27,6 +27,8 @@ void LoopCloserOptions::Check() const {
   Require(projection_radius_px > 0, "Loop.projectionRadius: expected a number > 0");
   Require(required_detections >= 1 && required_detections <= 10,
           "Loop.detections: expected an integer in [1, 10]");
+  Require(max_correction > 0 && max_correction <= 1,
+          "Loop.maxCorrection: expected a number in (0, 1]");
   Require(consistency_gap >= 1, "Loop.consistencyGap: expected an integer >= 1");
   Require(essential_min_weight >= 15, "Loop.essentialMinWeight: expected an integer >= 15");
   Require(essential_iterations >= 1 && global_ba_iterations >= 1,
@@ -42,6 +44,18 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 
 Sim3d ToSim3(const Rigid3d& r) { return Sim3d(1.0, r.rotation, r.translation); }
 Rigid3d ToRigid(const Sim3d& s) { return Rigid3d(s.rotation, s.translation / s.scale); }
+
+// Length of the keyframe path from `from` to `to` (ids in between, map order), map units.
+double KeyFramePathLength(const Map& map, const KeyFrame* from, const KeyFrame* to) {
+  double length = 0;
+  const KeyFrame* last = nullptr;
+  for (const KeyFrame* k : map.KeyFrames()) {
+    if (k->bad() || k->id() < from->id() || k->id() > to->id()) continue;
+    if (last) length += (k->CameraCenter() - last->CameraCenter()).norm();
+    last = k;
+  }
+  return length;
+}
 
 }  // namespace
 
@@ -109,8 +123,18 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   std::vector<bool> inliers = e.inliers;
   const int n = RefineSim3(kf->camera, candidate->camera, matches, &s, &inliers);
   if (n < options_.min_sim3_inliers) return false;
+  // Plausible drift: the correction moves kf by a fraction of the path since the candidate.
+  const Sim3d cur_from_world_new = s * ToSim3(candidate->cam_from_world());
+  const Eigen::Vector3d centre_new = cur_from_world_new.Inverse() * Eigen::Vector3d::Zero();
+  const double jump = (centre_new - kf->CameraCenter()).norm();
+  const double path = KeyFramePathLength(*kf->map(), candidate, kf);
+  if (jump > options_.max_correction * path) {
+    spdlog::debug("loop: keyframe {} on {} rejected: correction {:.3f} over a path of {:.3f}",
+                  kf->id(), candidate->id(), jump, path);
+    return false;
+  }
   // Projection check: the window's points, moved into kf by the loop Sim(3), are found again.
-  const Sim3d cur_from_world_matched = s * ToSim3(candidate->cam_from_world());
+  const Sim3d& cur_from_world_matched = cur_from_world_new;
   std::set<MapPoint*, ById> seen;
   std::vector<bool> taken(kf->N(), false);
   std::vector<std::pair<int, MapPoint*>> found;
@@ -139,6 +163,7 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   out->matched = candidate;
   out->cur_from_matched = s;
   out->inliers = n;
+  out->correction = path > 0 ? jump / path : 0.0;
   out->fused = std::move(found);
   return true;
 }
@@ -170,9 +195,11 @@ bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
     std::optional<place::PlaceId> match;
     if (best.matched) match = place::PlaceId{map->id(), best.matched->id()};
     if (consistency_.Add(match)) {
-      spdlog::info("loop: keyframe {} closes on keyframe {} ({} inliers, {} points, scale {:.3f})",
-                   kf->id(), best.matched->id(), best.inliers, best.fused.size(),
-                   best.cur_from_matched.scale);
+      spdlog::info(
+          "loop: keyframe {} closes on keyframe {} ({} inliers, {} points, scale {:.3f}, "
+          "correction {:.3f} of the path)",
+          kf->id(), best.matched->id(), best.inliers, best.fused.size(),
+          best.cur_from_matched.scale, best.correction);
       loops_.push_back({kf->timestamp_ns(), map->id(), kf->id(), best.matched->id(), best.inliers,
                         int(best.fused.size()), best.cur_from_matched.scale});
       CorrectLoop(kf, best, abort);

@@ -29,8 +29,13 @@ struct LoopCloserOptions {
   int min_sim3_inliers = 25;   // Loop.minInliers: after the Sim(3) refinement
   int min_projection_matches = 100;  // Loop.minProjectionMatches: window points found again
   double projection_radius_px = 8.0;
-  double fuse_radius_px = 4.0;     // loop fusion into the corrected neighbourhood
-  int required_detections = 3;     // Loop.detections: consistent detections before a loop
+  double fuse_radius_px = 4.0;  // loop fusion into the corrected neighbourhood
+  int required_detections = 3;  // Loop.detections: consistent detections before a loop
+  // Loop.maxCorrection: the loop Sim(3) may move the current keyframe by at most this fraction
+  // of the keyframe path between it and the matched keyframe. Drift grows with the distance
+  // travelled; a look-alike place far along the route (repeated facades, tiled road) asks for
+  // a jump the size of the path itself.
+  double max_correction = 0.3;
   int consistency_gap = 10;        // matched keyframe ids within this of the previous match
   int essential_min_weight = 100;  // covisibility edges of the essential graph
   int essential_iterations = 20;
@@ -69,6 +74,7 @@ class LoopCloser {
     KeyFrame* matched = nullptr;
     Sim3d cur_from_matched;
     int inliers = 0;
+    double correction = 0;  // the jump of the current keyframe / the path since `matched`
     std::vector<std::pair<int, MapPoint*>> fused;  // keypoint of the current kf -> loop point
   };
   bool Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const;

@@ -131,7 +131,8 @@ SettingsRegistry<loop::LoopCloserOptions> LoopKeys() {
       .Int("Loop.minVotes", &O::min_votes, 1, kNoIntMax, "place-recognition votes a candidate needs before verification")
       .Int("Loop.minInliers", &O::min_sim3_inliers, 10, kNoIntMax, "Sim(3) inliers after refinement")
       .Int("Loop.minProjectionMatches", &O::min_projection_matches, 10, kNoIntMax, "candidate-window points found again in the keyframe through the Sim(3)")
-      .Int("Loop.detections", &O::required_detections, 1, 10, "consistent detections before a loop is accepted");
+      .Int("Loop.detections", &O::required_detections, 1, 10, "consistent detections before a loop is accepted")
+      .Real("Loop.maxCorrection", &O::max_correction, 0.0, 1.0, "largest move of the keyframe by a loop, as a fraction of the path since the match", "(");
 }
 
 SettingsRegistry<SystemOptions> MakeSystemKeys() {
