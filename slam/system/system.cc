@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <ctime>
 
+#include "slam/util/thread_cpu.h"
+
 namespace abslam {
 
 void KeyFrameQueue::Push(KeyFrame* kf) {
@@ -92,16 +94,15 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   }
   current_timestamp_ns_ = timestamp_ns;
   if (usable) {
-    timespec c0{}, c1{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+    const double c0 = ThreadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     out = tracker_->Track(*image, timestamp_ns, rgb);
     track_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
-    track_cpu_ms = (c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6;
+    track_cpu_ms = ThreadCpuMs() - c0;
     track_cpu_ms_.push_back(track_cpu_ms);
     extract_ms_.push_back(out.extract_ms);
+    extract_cpu_ms_.push_back(out.extract_cpu_ms);
   } else {
     out = tracker_->SkipFrame(timestamp_ns);
   }
@@ -239,6 +240,7 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   s.track_ms_median = Percentile(ms, 0.5);
   s.track_ms_p95 = Percentile(ms, 0.95);
   s.extract_ms_median = Percentile(system.extract_ms(), 0.5);
+  s.extract_cpu_ms_median = Percentile(system.extract_cpu_ms(), 0.5);
   s.track_cpu_ms_median = Percentile(system.track_cpu_ms(), 0.5);
   s.track_cpu_ms_p95 = Percentile(system.track_cpu_ms(), 0.95);
   s.fps = s.wall_s > 0 ? s.frames / s.wall_s : 0.0;

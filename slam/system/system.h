@@ -82,6 +82,7 @@ class SlamSystem {
   const std::vector<FrameStats>& stats() const { return stats_; }
   // Per tracked frame: ORB extraction time and the tracking thread's CPU time, in ms.
   const std::vector<double>& extract_ms() const { return extract_ms_; }
+  const std::vector<double>& extract_cpu_ms() const { return extract_cpu_ms_; }
   const std::vector<double>& track_cpu_ms() const { return track_cpu_ms_; }
   int NumKeyFrames() const;  // of the trajectory's map
   int NumMapPoints() const;
@@ -101,7 +102,7 @@ class SlamSystem {
   loop::LoopCloser closer_;
   std::unique_ptr<Tracker> tracker_;
   std::vector<FrameStats> stats_;
-  std::vector<double> extract_ms_, track_cpu_ms_;
+  std::vector<double> extract_ms_, extract_cpu_ms_, track_cpu_ms_;
   // Threaded runner.
   KeyFrameQueue queue_;
   std::thread mapping_thread_;
@@ -129,6 +130,7 @@ struct RunSummary {
   // Diagnostics beside track_ms: ORB extraction alone, and the tracking thread's CPU time (a
   // one-core figure that holds on a loaded machine).
   double extract_ms_median = 0, track_cpu_ms_median = 0, track_cpu_ms_p95 = 0;
+  double extract_cpu_ms_median = 0;  // ORB extraction in the tracking thread's CPU time
 };
 
 // The run's counts as one JSON object (abslam run --summary): frames, tracked, keyframes,

@@ -34,6 +34,7 @@ struct TrackOutput {
   FrameOutcome state = FrameOutcome::kInit;
   int n_features = 0, n_orb_matches = 0, n_flow_matches = 0, n_inliers = 0, flow_budget = 0;
   double extract_ms = 0.0;               // ORB extraction's share of the frame's tracking time
+  double extract_cpu_ms = 0.0;           // the same in the tracking thread's CPU time
   Map* map = nullptr;                    // the map the frame was tracked in (active map)
   std::vector<KeyFrame*> new_keyframes;  // to be processed by mapping, in order
 };

@@ -9,6 +9,7 @@
 #include "slam/feature/preprocess.h"
 #include "slam/match/orb_matcher.h"
 #include "slam/tracking/frame_pose.h"
+#include "slam/util/thread_cpu.h"
 
 namespace abslam {
 
@@ -105,12 +106,15 @@ TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb)
     flow_images = std::async(std::launch::async, [this] { flow_->Prepare(); });
   }
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = ThreadCpuMs();
   Frame frame = MakeFrame(grey, timestamp_ns);
+  const double extract_cpu_ms = ThreadCpuMs() - c0;
   const double extract_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (flow_images.valid()) flow_images.get();
   TrackOutput out = TrackPrepared(&frame);
   out.extract_ms = extract_ms;
+  out.extract_cpu_ms = extract_cpu_ms;
   return out;
 }
 

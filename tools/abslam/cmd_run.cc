@@ -130,8 +130,16 @@ int RunMain(const RunArgs& a) {
         s.place_query_ms, s.place_insert_ms, s.essential_ms, s.global_ba_ms);
   }
   std::printf("track_ms      median %.2f  p95 %.2f\n", s.track_ms_median, s.track_ms_p95);
-  std::printf("              (cpu median %.2f  p95 %.2f; ORB extraction median %.2f)\n",
-              s.track_cpu_ms_median, s.track_cpu_ms_p95, s.extract_ms_median);
+  std::printf("              (cpu median %.2f  p95 %.2f; ORB extraction median %.2f, cpu %.2f)\n",
+              s.track_cpu_ms_median, s.track_cpu_ms_p95, s.extract_ms_median,
+              s.extract_cpu_ms_median);
+  // The same figures as multiples of ORB extraction: the per-frame cost beyond the features.
+  const auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  std::printf("  x extract   median %.2f  p95 %.2f  (cpu median %.2f  p95 %.2f)\n",
+              ratio(s.track_ms_median, s.extract_ms_median),
+              ratio(s.track_ms_p95, s.extract_ms_median),
+              ratio(s.track_cpu_ms_median, s.extract_cpu_ms_median),
+              ratio(s.track_cpu_ms_p95, s.extract_cpu_ms_median));
   std::printf("fps           %.1f (wall %.1f s, mode %s%s)\n", s.fps, s.wall_s, a.mode.c_str(),
               a.deterministic ? ", deterministic" : "");
   return 0;
