@@ -73,14 +73,21 @@ const std::vector<cv::Mat>& FlowMatcher::Pyramid(FrameImages* f) const {
 
 namespace {
 
-// Width of the phase correlation's images: about 320 px, downsampled with INTER_AREA.
-double SmallScale(int cols) { return std::min(1.0, 320.0 / cols); }
+// Scale of the phase correlation's images: an area of about 160 x 120 pixels, downsampled
+// with INTER_AREA. The shift it measures is a bump's whole-image motion, tens of pixels at full
+// size; a quarter-size 640 x 480 frame measures it to about a pixel, at a quarter of the DFT
+// cost of a half-size one. By area rather than width, so that a wide, short image (KITTI) keeps
+// enough rows.
+double SmallScale(cv::Size size) {
+  constexpr double kArea = 160.0 * 120.0;
+  return std::min(1.0, std::sqrt(kArea / std::max(1, size.area())));
+}
 
 }  // namespace
 
 const cv::Mat& FlowMatcher::Small(FrameImages* f) const {
   if (!f->has_small && options_.global_shift && !f->grey.empty()) {
-    const double scale = SmallScale(f->grey.cols);
+    const double scale = SmallScale(f->grey.size());
     cv::resize(Filtered(f), resized_, cv::Size(), scale, scale, cv::INTER_AREA);
     if (hanning_.size() != resized_.size())
       cv::createHanningWindow(hanning_, resized_.size(), CV_32F);
@@ -157,7 +164,7 @@ std::optional<cv::Point2d> FlowMatcher::ShiftFrom(FrameImages* from) const {
   const std::optional<cv::Point2d> shift = PhaseShift(
       from_small, &from->spectrum, cur_small, &Cur().spectrum, options_.global_shift_min_response);
   if (!shift) return std::nullopt;
-  return *shift / SmallScale(image_size_.width);
+  return *shift / SmallScale(image_size_);
 }
 
 std::optional<cv::Point2d> FlowMatcher::GlobalShift() const {

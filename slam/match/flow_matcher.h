@@ -20,7 +20,7 @@ struct FlowOptions {
   double epsilon = 0.01;
   double fb_threshold_px = 1.0;  // forward-backward round-trip error limit
   double snap_radius_px = 3.0;   // attach to an ORB keypoint within this distance
-  // Flow.globalShift: phase correlation of the two frames, downsampled to ~320 px wide, gives
+  // Flow.globalShift: phase correlation of the two frames, downsampled to an area of ~160 x 120, gives
   // the dominant image shift (mostly the inter-frame rotation) for seeding KLT where the motion
   // model is wrong: a vibration sampled at the frame rate is aliased, so the constant-velocity
   // guess can point the other way, farther off than the pyramid reaches.
