@@ -10,10 +10,16 @@
 
 namespace abslam {
 
-FlowSeeds::FlowSeeds(const FlowSeedOptions& options, const PinholeCamera& camera, FlowMatcher* flow)
-    : options_(options), camera_(camera), flow_(flow) {}
+FlowSeeds::FlowSeeds(const FlowSeedOptions& options, const PinholeCamera& camera, FlowMatcher* flow,
+                     bool in_parallel)
+    : options_(options), camera_(camera), flow_(flow), in_parallel_(in_parallel) {}
+
+void FlowSeeds::Wait() const {
+  if (pending_.valid()) pending_.get();
+}
 
 void FlowSeeds::Advance(const Frame& frame, const std::optional<Frame>& last, const Map* map) {
+  Wait();
   const bool carried = !seeds_.empty() && kf_ && flow_->HasPrevious() && last &&
                        last->cam_from_world && frame_ == last->id && kf_->map() == map;
   if (!carried || kf_->bad()) {
@@ -43,16 +49,27 @@ void FlowSeeds::Advance(const Frame& frame, const std::optional<Frame>& last, co
     }
     queries.push_back(q);
   }
-  std::vector<Seed> carried_seeds;
-  for (const FlowMatch& m : flow_->Track(queries, frame.keypoints)) {
-    const bool real = m.keypoint >= 0 && !frame.flow_only[m.keypoint];
-    carried_seeds.push_back({seeds_[m.query].kf_index, m.uv_cur, real ? m.keypoint : -1});
-  }
-  seeds_.swap(carried_seeds);
   frame_ = frame.id;
+  // The KLT needs only the matcher's two images and copies of the frame's keypoints; the map
+  // (kf_'s map points, read above under the tracker's lock) is not touched.
+  auto track = [this, queries = std::move(queries), keypoints = frame.keypoints,
+                flow_only = frame.flow_only] {
+    std::vector<Seed> carried_seeds;
+    for (const FlowMatch& m : flow_->Track(queries, keypoints)) {
+      const bool real = m.keypoint >= 0 && !flow_only[m.keypoint];
+      carried_seeds.push_back({seeds_[m.query].kf_index, m.uv_cur, real ? m.keypoint : -1});
+    }
+    seeds_.swap(carried_seeds);
+  };
+  if (in_parallel_) {
+    pending_ = std::async(std::launch::async, std::move(track));
+  } else {
+    track();
+  }
 }
 
 void FlowSeeds::LinkAndPlant(const Frame& frame, KeyFrame* kf, bool shaken) {
+  Wait();
   if (!options_.enabled) return;
   // Links: one per keypoint on either side, both still without a map point, descriptors within
   // TH_HIGH (as the flow path's snaps).

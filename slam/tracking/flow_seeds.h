@@ -5,6 +5,7 @@
 // apart under shake).
 #pragma once
 
+#include <future>
 #include <vector>
 
 #include "slam/map/frame.h"
@@ -18,17 +19,31 @@ class Map;
 
 class FlowSeeds {
  public:
-  // flow: the KLT matcher (never nullptr here).
-  FlowSeeds(const FlowSeedOptions& options, const PinholeCamera& camera, FlowMatcher* flow);
+  // flow: the KLT matcher (never nullptr here). With `in_parallel`, Advance's KLT runs on a
+  // second thread until the next call that needs its result (or Wait); the result is the same.
+  FlowSeeds(const FlowSeedOptions& options, const PinholeCamera& camera, FlowMatcher* flow,
+            bool in_parallel = false);
+  ~FlowSeeds() { Wait(); }
+  FlowSeeds(const FlowSeeds&) = delete;
+  FlowSeeds& operator=(const FlowSeeds&) = delete;
 
   // Carries the seeds from `last` (the previous tracked frame) into `frame` (tracked, pose set).
-  // Seeds of another map, or not carried to `last`, are dropped.
+  // Seeds of another map, or not carried to `last`, are dropped. The KLT reads the matcher's
+  // current and previous images: the caller calls Wait before it pushes the next frame.
   void Advance(const Frame& frame, const std::optional<Frame>& last, const Map* map);
   // At a new keyframe: the seeds that end on its keypoints become kf->flow_links, then new seeds
   // start from its keypoints without map points when `shaken` (the flow path is on).
   void LinkAndPlant(const Frame& frame, KeyFrame* kf, bool shaken);
-  void Clear() { seeds_.clear(); }
-  bool Empty() const { return seeds_.empty(); }
+  // Blocks until Advance's KLT, if it runs on the second thread, is done.
+  void Wait() const;
+  void Clear() {
+    Wait();
+    seeds_.clear();
+  }
+  bool Empty() const {
+    Wait();
+    return seeds_.empty();
+  }
 
  private:
   // A keypoint of kf_ and its tracked position (measured pixels) in the frame frame_; snapped =
@@ -42,6 +57,8 @@ class FlowSeeds {
   FlowSeedOptions options_;
   PinholeCamera camera_;
   FlowMatcher* flow_;
+  bool in_parallel_;
+  mutable std::future<void> pending_;  // Advance's KLT on the second thread
   KeyFrame* kf_ = nullptr;
   std::vector<Seed> seeds_;
   EntityId frame_ = 0;

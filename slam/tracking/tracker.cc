@@ -38,7 +38,8 @@ Tracker::Tracker(const TrackingOptions& options, const PinholeCamera& camera, At
     flow_ = std::make_unique<FlowMatcher>(options_.flow);
     flow_path_ = std::make_unique<FlowPath>(options_.flow_path, options_.flow_budget, options_.seed,
                                             camera_, flow_.get());
-    seeds_ = std::make_unique<FlowSeeds>(options_.seeds, camera_, flow_.get());
+    seeds_ = std::make_unique<FlowSeeds>(options_.seeds, camera_, flow_.get(),
+                                         options_.flow_prepare_in_parallel);
     recovery_ = std::make_unique<LostFrameRecovery>(options_.recovery, camera_, flow_.get());
   }
   const Initializer::Shared shared{options_.flow_path.rotation_check, options_.flow_path.flow_only,
@@ -88,6 +89,7 @@ TrackOutput Tracker::SkipFrame(int64_t timestamp_ns) {
   out.state = state_ == TrackState::kNotInitialized ? FrameOutcome::kInit : FrameOutcome::kLost;
   records_.push_back({timestamp_ns, map_, nullptr, Rigid3d()});
   // The flow chain and the constant-velocity model span one frame interval: both break here.
+  if (seeds_) seeds_->Wait();
   if (flow_) flow_->ResetPrevious();
   motion_.ResetMotion();
   if (flow_path_) out.flow_budget = flow_path_->budget();
@@ -97,6 +99,7 @@ TrackOutput Tracker::SkipFrame(int64_t timestamp_ns) {
 TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb) {
   StartNewMapIfLost();
   const cv::Mat grey = ToGrey(image, rgb);
+  if (seeds_) seeds_->Wait();  // the seeds' KLT of the last frame reads the matcher's images
   if (flow_) flow_->PushFrame(grey);
   // The flow path's image work (pyramids, phase correlation) needs no keypoints: where this frame
   // likely needs it (the flow path or the seeds ran on the last one), it runs beside extraction.
@@ -121,6 +124,7 @@ TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb)
 TrackOutput Tracker::TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors,
                                     int64_t timestamp_ns) {
   StartNewMapIfLost();
+  if (seeds_) seeds_->Wait();
   if (flow_) flow_->ResetPrevious();
   Frame frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors), camera_,
               pyramid_, bounds_);
