@@ -249,6 +249,26 @@ TEST_F(FlowSeedsOnAShiftedTexture, SeedsTrackedToTheNextKeyFrameBecomeItsFlowLin
   for (const auto& [cur, prev] : kf2.flow_links) EXPECT_EQ(order_[cur], prev);
 }
 
+TEST_F(FlowSeedsOnAShiftedTexture, SeedsTrackedOnASecondThreadGiveTheSameLinks) {
+  FlowSeedOptions options;
+  options.budget = 150;
+  std::vector<std::vector<std::pair<int, int>>> links;
+  for (const bool in_parallel : {false, true}) {
+    FlowMatcher flow{FlowOptions{}};
+    FlowSeeds seeds(options, camera_, &flow, in_parallel);
+    KeyFrame kf1(1, frame1_, map_), kf2(2, frame2_, map_);
+    flow.PushFrame(img1_);
+    seeds.LinkAndPlant(frame1_, &kf1, /*shaken=*/true);
+    flow.PushFrame(img2_);
+    seeds.Advance(frame2_, frame1_, map_);
+    seeds.LinkAndPlant(frame2_, &kf2, /*shaken=*/false);
+    EXPECT_EQ(kf2.flow_link_kf, &kf1);
+    links.push_back(kf2.flow_links);
+  }
+  EXPECT_GE(links[0].size(), 140u);
+  EXPECT_EQ(links[0], links[1]);
+}
+
 TEST_F(FlowSeedsOnAShiftedTexture, SeedsAreDroppedWhenNotCarriedFrameToFrame) {
   FlowSeeds seeds(FlowSeedOptions{}, camera_, &flow_);
   KeyFrame kf1(1, frame1_, map_), kf2(2, frame2_, map_);
