@@ -20,10 +20,11 @@ struct FlowOptions {
   double epsilon = 0.01;
   double fb_threshold_px = 1.0;  // forward-backward round-trip error limit
   double snap_radius_px = 3.0;   // attach to an ORB keypoint within this distance
-  // Flow.globalShift: phase correlation of the two frames, downsampled to an area of ~160 x 120, gives
-  // the dominant image shift (mostly the inter-frame rotation) for seeding KLT where the motion
-  // model is wrong: a vibration sampled at the frame rate is aliased, so the constant-velocity
-  // guess can point the other way, farther off than the pyramid reaches.
+  // Flow.globalShift: phase correlation of the two frames, downsampled to an area of about
+  // 160 x 120 pixels, gives the dominant image shift (mostly the inter-frame rotation) for
+  // seeding KLT where the motion model is wrong: a vibration sampled at the frame rate is
+  // aliased, so the constant-velocity guess can point the other way, farther off than the
+  // pyramid reaches.
   bool global_shift = true;
   double global_shift_min_response = 0.2;  // phaseCorrelate's peak response below: no estimate
   void Check() const;                      // throws InputError naming "Flow.<key>"
