@@ -12,23 +12,34 @@ namespace abslam::sim {
 
 enum class ParticleKind { kNone, kRain, kSnow };
 
-struct Appearance {
-  Lighting lighting;
-  bool night = false;
+// What a weather does to the surfaces and the air besides the light: wetness, snow cover,
+// falling particles, contrast.
+struct WeatherEffects {
   float wetness = 0.0f;     // 0 dry .. 1 soaked: darker albedo, specular sheen
   float snow_cover = 0.0f;  // 0 none .. 1 full white cover on up-facing surfaces
   ParticleKind particles = ParticleKind::kNone;
   int particle_count = 0;        // in a box around the camera
   float particle_speed_mps = 0;  // fall speed
   float contrast = 1.0f;         // < 1 pulls the image towards its mean (rain)
-  bool auto_exposure = false;    // night: gain chosen from the frame, up to max_gain
-  float target_mean = 0.18f;     // linear mean the auto exposure aims at
+};
+
+// The renderer's own sensor: exposure control, shot noise and falloff.
+struct ExposureControl {
+  bool auto_exposure = false;  // night: gain chosen from the frame, up to max_gain
+  float target_mean = 0.18f;   // linear mean the auto exposure aims at
   float max_gain = 1.0f;
   float full_well_electrons = 6000.f;  // electrons at linear 1.0 before gain: shot noise scale
   float vignetting = 0.2f;             // relative darkening at the image corner
   // A camera's auto exposure opens the shutter longer at night: the generator multiplies
   // camera.exposure_ms by this (SceneRenderer::exposure_factor()), so night frames blur more.
   float exposure_factor = 1.0f;
+};
+
+struct Appearance {
+  Lighting lighting;
+  bool night = false;
+  WeatherEffects weather;
+  ExposureControl exposure;
   bool headlights = false;
   bool street_lamps = false;
 };

@@ -75,11 +75,12 @@ GlRenderer::Impl::~Impl() {
 
 void GlRenderer::Impl::UploadParticles() {
   particle_vertices = 0;
-  if (appearance.particles == ParticleKind::kNone || appearance.particle_count <= 0) return;
+  if (appearance.weather.particles == ParticleKind::kNone || appearance.weather.particle_count <= 0)
+    return;
   std::mt19937 rng(12345u);
   std::vector<float> data;
-  const bool lines = appearance.particles == ParticleKind::kRain;
-  for (int i = 0; i < appearance.particle_count; ++i) {
+  const bool lines = appearance.weather.particles == ParticleKind::kRain;
+  for (int i = 0; i < appearance.weather.particle_count; ++i) {
     const float x = rng() / 4294967296.f, y = rng() / 4294967296.f, z = rng() / 4294967296.f;
     for (int e = 0; e < (lines ? 2 : 1); ++e) data.insert(data.end(), {x, y, z, float(e)});
   }
@@ -134,11 +135,11 @@ void GlRenderer::Impl::SetLights(Uniforms& u, const Rigid3d& world_from_cam) {
   const Lighting& l = appearance.lighting;
   SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
   SetColor(u["u_sun_color"], l.sun_color);
-  SetColor(u["u_ambient"], l.ambient);
-  SetColor(u["u_fog_color"], l.fog_color);
-  glUniform1f(u["u_fog_density"], l.fog_density);
-  glUniform1f(u["u_wetness"], appearance.wetness);
-  glUniform1f(u["u_snow"], appearance.snow_cover);
+  SetColor(u["u_ambient"], l.sky.ambient);
+  SetColor(u["u_fog_color"], l.sky.fog_color);
+  glUniform1f(u["u_fog_density"], l.sky.fog_density);
+  glUniform1f(u["u_wetness"], appearance.weather.wetness);
+  glUniform1f(u["u_snow"], appearance.weather.snow_cover);
   const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
   SetVec3(u["u_cam_pos"], cam_pos);
   if (!programs.night) return;
@@ -272,10 +273,10 @@ void GlRenderer::Impl::DrawSky(const Rigid3d& world_from_cam, bool fused) {
   SetFullscreen(u, world_from_cam);
   SetVec3(u["u_sun_dir"], l.sun_direction.normalized());
   SetColor(u["u_sun_color"], l.sun_color);
-  SetColor(u["u_zenith"], l.sky_zenith);
-  SetColor(u["u_horizon"], l.sky_horizon);
-  SetColor(u["u_fog_color"], l.fog_color);
-  glUniform1f(u["u_haze"], std::clamp(l.fog_density * 35.f, 0.f, 0.9f));
+  SetColor(u["u_zenith"], l.sky.zenith);
+  SetColor(u["u_horizon"], l.sky.horizon);
+  SetColor(u["u_fog_color"], l.sky.fog_color);
+  glUniform1f(u["u_haze"], std::clamp(l.sky.fog_density * 35.f, 0.f, 0.9f));
   if (fused) SetSensor(u);
   // Sky can only show above the plane through the camera that dips kSkyDipDeg below the
   // horizon straight ahead (and less to the sides, 2.1 deg at the image edge of a 90 deg
@@ -303,7 +304,7 @@ void GlRenderer::Impl::DrawParticles(const Rigid3d& world_from_cam,
                                      const Eigen::Matrix4f& clip_from_world, double time_s,
                                      bool fused) {
   if (particle_vertices == 0) return;
-  const bool rain = appearance.particles == ParticleKind::kRain;
+  const bool rain = appearance.weather.particles == ParticleKind::kRain;
   const Lighting& l = appearance.lighting;
   Program& p = programs.particle[fused];
   p.Use();
@@ -311,7 +312,7 @@ void GlRenderer::Impl::DrawParticles(const Rigid3d& world_from_cam,
   glUniformMatrix4fv(u["u_clip_from_world"], 1, GL_FALSE, clip_from_world.data());
   SetVec3(u["u_cam_pos"], world_from_cam.translation.cast<float>());
   SetVec3(u["u_box"], rain ? Eigen::Vector3f(16.f, 16.f, 8.f) : Eigen::Vector3f(24.f, 24.f, 10.f));
-  const float v = appearance.particle_speed_mps;
+  const float v = appearance.weather.particle_speed_mps;
   SetVec3(u["u_velocity"],
           rain ? Eigen::Vector3f(0.4f, 0.2f, -v) : Eigen::Vector3f(0.5f, 0.3f, -v));
   // Wrapped time keeps float precision over long runs.
@@ -320,7 +321,7 @@ void GlRenderer::Impl::DrawParticles(const Rigid3d& world_from_cam,
   glUniform1f(u["u_point_px"], 0.025f);
   glUniform1f(u["u_fx"], static_cast<float>(camera.fx));
   SetColor(u["u_base"],
-           (rain ? 0.9f : 1.0f) * (l.ambient + 0.5f * l.sun_color) + 0.05f * l.fog_color);
+           (rain ? 0.9f : 1.0f) * (l.sky.ambient + 0.5f * l.sun_color) + 0.05f * l.sky.fog_color);
   glUniform1f(u["u_alpha"], rain ? 0.35f : 0.9f);
   SetSpots(u, world_from_cam, false);
   if (fused) SetSensor(u);

@@ -35,7 +35,7 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
   Impl& d = *impl_;
   d.context.MakeCurrent();
   d.appearance = appearance;
-  const bool wet = appearance.wetness > 0.f, snow = appearance.snow_cover > 0.f;
+  const bool wet = appearance.weather.wetness > 0.f, snow = appearance.weather.snow_cover > 0.f;
   if (appearance.night != d.programs.night || wet != d.programs.wet || snow != d.programs.snow) {
     d.programs.SetConditions(appearance.night, wet, snow);
   }

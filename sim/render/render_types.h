@@ -55,17 +55,23 @@ struct PointLight {
   float range_m = 20.f;
 };
 
+// The light of the sky and the air (what a time of day and a weather set as one), and the
+// exposure gain that brightness calls for.
+struct Sky {
+  Eigen::Vector3f ambient{0.35f, 0.38f, 0.45f};
+  Eigen::Vector3f zenith{0.25f, 0.45f, 0.85f};
+  Eigen::Vector3f horizon{0.75f, 0.82f, 0.92f};
+  Eigen::Vector3f fog_color{0.8f, 0.82f, 0.85f};
+  float fog_density = 0.0f;    // per metre, exponential; snow and rain raise it
+  float exposure_gain = 1.0f;  // multiplies linear radiance before encoding
+};
+
 struct Lighting {
   Eigen::Vector3f sun_direction{0.3f, 0.2f, 0.93f};  // towards the sun, world frame, unit
   Eigen::Vector3f sun_color{2.5f, 2.4f, 2.2f};
-  Eigen::Vector3f ambient{0.35f, 0.38f, 0.45f};
-  Eigen::Vector3f sky_zenith{0.25f, 0.45f, 0.85f};
-  Eigen::Vector3f sky_horizon{0.75f, 0.82f, 0.92f};
-  Eigen::Vector3f fog_color{0.8f, 0.82f, 0.85f};
-  float fog_density = 0.0f;  // per metre, exponential; snow and rain raise it
+  Sky sky;
   std::vector<SpotLight> spot_lights;
   std::vector<PointLight> point_lights;  // the renderer uses the nearest few
-  float exposure_gain = 1.0f;            // multiplies linear radiance before encoding
 };
 
 }  // namespace abslam::sim

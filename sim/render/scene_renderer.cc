@@ -264,7 +264,7 @@ cv::Mat SceneRenderer::RenderRollingShutter(
 std::vector<std::vector<Rigid3d>> SceneRenderer::PrepareBands(
     const std::vector<std::vector<Rigid3d>>& bands, double time_s) {
   Impl& d = *impl_;
-  if (d.appearance.auto_exposure && d.ae_gain <= 0.f) {
+  if (d.appearance.exposure.auto_exposure && d.ae_gain <= 0.f) {
     // Like a real camera, the gain comes from the frames before; the first frame is metered.
     const std::vector<Rigid3d>& mid = bands[bands.size() / 2];
     const Rigid3d& pose = mid[mid.size() / 2];
@@ -275,8 +275,8 @@ std::vector<std::vector<Rigid3d>> SceneRenderer::PrepareBands(
                                            return gl.MeanLuminance();
                                          },
                                          options_);
-    d.ae_gain =
-        std::clamp(d.appearance.target_mean / std::max(mean, 1e-6f), 0.5f, d.appearance.max_gain);
+    d.ae_gain = std::clamp(d.appearance.exposure.target_mean / std::max(mean, 1e-6f), 0.5f,
+                           d.appearance.exposure.max_gain);
   }
   std::vector<std::vector<Rigid3d>> thinned;
   last_subframes_ = 0;
@@ -291,12 +291,12 @@ SensorSettings SceneRenderer::SensorFor(int64_t frame_index) {
   const Impl& d = *impl_;
   const Appearance& a = d.appearance;
   SensorSettings s;
-  s.gain = a.auto_exposure ? d.ae_gain : a.lighting.exposure_gain;
+  s.gain = a.exposure.auto_exposure ? d.ae_gain : a.lighting.sky.exposure_gain;
   last_gain_ = s.gain;
-  s.contrast = a.contrast;
-  s.contrast_mean = 0.5f * a.target_mean;
-  s.vignetting = options_.vignetting ? a.vignetting : 0.f;
-  s.full_well_electrons = options_.shot_noise ? a.full_well_electrons : 0.f;
+  s.contrast = a.weather.contrast;
+  s.contrast_mean = 0.5f * a.exposure.target_mean;
+  s.vignetting = options_.vignetting ? a.exposure.vignetting : 0.f;
+  s.full_well_electrons = options_.shot_noise ? a.exposure.full_well_electrons : 0.f;
   s.read_sigma = static_cast<float>(options_.noise_sigma);
   s.seed = FrameSeed(options_.seed, frame_index);
   return s;
@@ -305,10 +305,11 @@ SensorSettings SceneRenderer::SensorFor(int64_t frame_index) {
 void SceneRenderer::UpdateAutoExposure(const cv::Mat& img, const SensorSettings& s) {
   Impl& d = *impl_;
   const Appearance& a = d.appearance;
-  if (!a.auto_exposure) return;
+  if (!a.exposure.auto_exposure) return;
   const double mean = MeanLinear(img) / s.gain;
   const float proposed =
-      std::clamp(a.target_mean / std::max(static_cast<float>(mean), 1e-6f), 0.5f, a.max_gain);
+      std::clamp(a.exposure.target_mean / std::max(static_cast<float>(mean), 1e-6f), 0.5f,
+                 a.exposure.max_gain);
   d.ae_gain = std::sqrt(d.ae_gain * proposed);  // half a step in log gain per frame
 }
 
@@ -401,7 +402,7 @@ double SceneRenderer::render_processes_cpu_seconds() const {
   return impl_->processes ? impl_->processes->cpu_seconds() : 0.0;
 }
 
-double SceneRenderer::exposure_factor() const { return impl_->appearance.exposure_factor; }
+double SceneRenderer::exposure_factor() const { return impl_->appearance.exposure.exposure_factor; }
 
 cv::Mat SceneRenderer::RenderDepth(const Rigid3d& world_from_cam) {
   Require(impl_->queued.empty() || !options_.grey, "RenderDepth: pipelined exposures in flight");

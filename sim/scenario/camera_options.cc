@@ -128,65 +128,47 @@ void CameraModelOptions::Check() const {
 
 std::vector<std::string> CameraPresetNames() { return {"kitti-like", "dashcam"}; }
 
-CameraPreset CameraPresetByName(const std::string& name) {
-  CameraPreset p;
-  p.name = name;
-  CameraModelOptions& m = p.model;
-  m.enabled = true;
-  if (name == "kitti-like") {
-    // KITTI's left grey camera (Point Grey Flea2, rectified): 1226x370, fx 707 px, 10 Hz,
-    // global shutter; the noise, response and falloff figures are fitted to the KITTI clip
-    // by `abslam realism` (docs/camera.md).
-    p.width = 1226;
-    p.height = 370;
-    p.hfov_deg = 81.85;  // 2 atan(613 / 707.09)
-    p.fps = 10;
-    p.exposure_ms = 2.0;
-    m.photometric.full_well_electrons = 14000.0;
-    m.photometric.read_noise_electrons = 3.0;
-    m.photometric.prnu = 0.004;
-    m.photometric.dsnu_electrons = 2.0;
-    m.photometric.psf_sigma_px = 0.35;
-    m.photometric.vignetting = {-0.2, 0.0, 0.0};
-    m.photometric.response.type = "gamma";
-    m.photometric.response.gamma = 1.25;
-    m.photometric.reference_exposure_ms = 2.0;
-    m.auto_exposure.enabled = true;
-    m.auto_exposure.target = 0.36;
-    m.auto_exposure.lag_frames = 1;
-    m.auto_exposure.speed = 0.3;
-    m.auto_exposure.step_ev = 1.0 / 16.0;
-    m.auto_exposure.max_exposure_ms = 8.0;
-    return p;
-  }
-  if (name == "dashcam") {
-    // A consumer dash camera: 1280x720, wide angle with barrel distortion, rolling shutter,
-    // strong gamma, JPEG. Written grey (the renderer's grey path; docs/camera.md).
-    p.width = 1280;
-    p.height = 720;
-    p.hfov_deg = 110.0;
-    p.fps = 30;
-    p.exposure_ms = 4.0;
-    p.rolling_shutter_ms = 25.0;
-    p.colour = true;
-    m.lens = LensType::kRadialTangential;
-    m.distortion = {-0.30, 0.09, 0.0005, -0.0003, 0.0};
-    m.photometric.full_well_electrons = 4000.0;
-    m.photometric.read_noise_electrons = 6.0;
-    m.photometric.prnu = 0.01;
-    m.photometric.dsnu_electrons = 3.0;
-    m.photometric.vignetting = {-0.45, 0.1, 0.0};
-    m.photometric.response.type = "srgb";
-    m.photometric.jpeg_quality = 85;
-    m.photometric.reference_exposure_ms = 4.0;
-    m.auto_exposure.enabled = true;
-    m.auto_exposure.target = 0.42;
-    m.auto_exposure.lag_frames = 3;
-    m.auto_exposure.speed = 0.35;
-    m.auto_exposure.step_ev = 1.0 / 8.0;
-    m.auto_exposure.max_exposure_ms = 16.0;
-    return p;
-  }
+const std::string& CameraPresetYaml(const std::string& name) {
+  // Each preset is a `camera:` mapping in the scenario's own keys: the scenario reader parses
+  // it with the same range checks before the scenario's explicit keys override it.
+  //
+  // kitti-like: KITTI's left grey camera (Point Grey Flea2, rectified): 1226x370, fx 707 px,
+  // 10 Hz, global shutter; the noise, response and falloff figures are fitted to the KITTI clip
+  // by `abslam realism` (docs/camera.md). hfov_deg is 2 atan(613 / 707.09).
+  //
+  // dashcam: a consumer dash camera: 1280x720, wide angle with barrel distortion, rolling
+  // shutter, strong gamma, JPEG. Written grey (the renderer's grey path; docs/camera.md).
+  static const std::vector<std::pair<std::string, std::string>> kPresets = {
+      {"kitti-like",
+       "width: 1226\n"
+       "height: 370\n"
+       "hfov_deg: 81.85\n"
+       "fps: 10\n"
+       "exposure_ms: 2.0\n"
+       "vignetting: [-0.2, 0.0, 0.0]\n"
+       "photometric: {full_well_electrons: 14000.0, read_noise_electrons: 3.0, prnu: 0.004,\n"
+       "              dsnu_electrons: 2.0, psf_sigma_px: 0.35, reference_exposure_ms: 2.0}\n"
+       "response: {type: gamma, gamma: 1.25}\n"
+       "auto_exposure: {target: 0.36, lag_frames: 1, speed: 0.3, step_ev: 0.0625,\n"
+       "                max_exposure_ms: 8.0}\n"},
+      {"dashcam",
+       "width: 1280\n"
+       "height: 720\n"
+       "hfov_deg: 110.0\n"
+       "fps: 30\n"
+       "exposure_ms: 4.0\n"
+       "rolling_shutter_ms: 25.0\n"
+       "distortion: {model: radtan, coeffs: [-0.30, 0.09, 0.0005, -0.0003, 0.0]}\n"
+       "vignetting: [-0.45, 0.1, 0.0]\n"
+       "photometric: {full_well_electrons: 4000.0, read_noise_electrons: 6.0, prnu: 0.01,\n"
+       "              dsnu_electrons: 3.0, reference_exposure_ms: 4.0}\n"
+       "response: {type: srgb}\n"
+       "jpeg_quality: 85\n"
+       "auto_exposure: {target: 0.42, lag_frames: 3, speed: 0.35, step_ev: 0.125,\n"
+       "                max_exposure_ms: 16.0}\n"},
+  };
+  for (const auto& [preset, yaml] : kPresets)
+    if (preset == name) return yaml;
   std::string names;
   for (const auto& n : CameraPresetNames()) names += (names.empty() ? "" : ", ") + n;
   throw InputError("camera.preset: expected one of " + names + " (got \"" + name + "\")");

@@ -72,20 +72,10 @@ struct CameraModelOptions {
   void Check() const;
 };
 
-// A preset: camera geometry and timing plus the model. Values a scenario leaves out come from
-// here; explicit keys override.
-struct CameraPreset {
-  std::string name;
-  int width = 640, height = 480;
-  double hfov_deg = 90.0;
-  int fps = 30;
-  double exposure_ms = 5.0;
-  double rolling_shutter_ms = 0.0;
-  bool colour = false;
-  CameraModelOptions model;
-};
-// "kitti-like" | "dashcam"; InputError naming camera.preset otherwise.
-CameraPreset CameraPresetByName(const std::string& name);
+// A preset: camera geometry, timing and model as the YAML text of a scenario's `camera:` keys
+// (without preset and mount). Values a scenario leaves out come from here; explicit keys
+// override. "kitti-like" | "dashcam"; InputError naming camera.preset otherwise.
+const std::string& CameraPresetYaml(const std::string& name);
 std::vector<std::string> CameraPresetNames();
 
 }  // namespace abslam::sim

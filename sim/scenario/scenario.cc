@@ -272,16 +272,8 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
                "noise_sigma", "rolling_shutter_ms", "distortion", "vignetting", "photometric",
                "response", "jpeg_quality", "gain", "auto_exposure"});
   if (r.Has("preset")) {
-    const std::vector<std::string> names = CameraPresetNames();
-    c->preset = r.Choice("preset", "", names);
-    const CameraPreset p = CameraPresetByName(c->preset);
-    c->width = p.width;
-    c->height = p.height;
-    c->hfov_deg = p.hfov_deg;
-    c->fps = p.fps;
-    c->exposure_ms = p.exposure_ms;
-    c->rolling_shutter_ms = p.rolling_shutter_ms;
-    c->model = p.model;
+    c->preset = r.Choice("preset", "", CameraPresetNames());
+    ParseCamera(YAML::Load(CameraPresetYaml(c->preset)), "camera preset " + c->preset, c);
   }
   c->width = int(r.Int("width", c->width, 16, 8192));
   c->height = int(r.Int("height", c->height, 16, 8192));

@@ -48,12 +48,8 @@ LensModel LensModel::FromPinhole(const PinholeCamera& p, LensType type,
                                  const std::array<double, 5>& coeffs) {
   LensModel m;
   m.type = type;
-  m.width = p.width;
-  m.height = p.height;
-  m.fx = p.fx;
-  m.fy = p.fy;
-  m.cx = p.cx;
-  m.cy = p.cy;
+  m.intrinsics = p;
+  m.intrinsics.dist = {0, 0, 0, 0, 0};
   m.coeffs = type == LensType::kPinhole ? std::array<double, 5>{0, 0, 0, 0, 0} : coeffs;
   if (type == LensType::kEquidistant) m.coeffs[4] = 0.0;
   return m;
@@ -86,11 +82,12 @@ std::optional<Eigen::Vector2d> LensModel::Project(const Eigen::Vector3d& p) cons
     return std::nullopt;
   }
   const Eigen::Vector2d d = DistortNormalized(p);
-  return Eigen::Vector2d(fx * d.x() + cx, fy * d.y() + cy);
+  return intrinsics.ProjectUnchecked(Eigen::Vector3d(d.x(), d.y(), 1.0));
 }
 
 std::optional<Eigen::Vector3d> LensModel::Unproject(const Eigen::Vector2d& uv) const {
-  const double xd = (uv.x() - cx) / fx, yd = (uv.y() - cy) / fy;
+  const Eigen::Vector3d n = intrinsics.Unproject(uv);
+  const double xd = n.x(), yd = n.y();
   if (type == LensType::kPinhole) return Eigen::Vector3d(xd, yd, 1.0).normalized();
   if (type == LensType::kEquidistant) {
     const double td = std::hypot(xd, yd);
@@ -122,9 +119,11 @@ void LensModel::Check(const std::string& key) const {
   if (type == LensType::kPinhole) return;
   // Farthest image corner in distorted normalised coordinates.
   double corner = 0.0;
-  for (double u : {-0.5, width - 0.5})
-    for (double v : {-0.5, height - 0.5})
-      corner = std::max(corner, std::hypot((u - cx) / fx, (v - cy) / fy));
+  for (double u : {-0.5, intrinsics.width - 0.5})
+    for (double v : {-0.5, intrinsics.height - 0.5}) {
+      const Eigen::Vector3d n = intrinsics.Unproject(Eigen::Vector2d(u, v));
+      corner = std::max(corner, std::hypot(n.x(), n.y()));
+    }
   // Walk the undistorted radius (equidistant: the ray angle) out until the distorted radius
   // passes the corner; it must grow all the way.
   const double limit = type == LensType::kEquidistant ? kMaxRayAngleRad : std::tan(kMaxRayAngleRad);
@@ -156,12 +155,12 @@ void LensModel::Check(const std::string& key) const {
   // Border pixels must unproject (tangential terms can fold the image too) and stay monotonic
   // along the border.
   for (int side = 0; side < 4; ++side) {
-    const int n = side < 2 ? width : height;
+    const int n = side < 2 ? intrinsics.width : intrinsics.height;
     for (int i = 0; i < n; i += 4) {
       const Eigen::Vector2d uv = side == 0   ? Eigen::Vector2d(i, 0)
-                                 : side == 1 ? Eigen::Vector2d(i, height - 1)
+                                 : side == 1 ? Eigen::Vector2d(i, intrinsics.height - 1)
                                  : side == 2 ? Eigen::Vector2d(0, i)
-                                             : Eigen::Vector2d(width - 1, i);
+                                             : Eigen::Vector2d(intrinsics.width - 1, i);
       const std::optional<Eigen::Vector3d> ray = Unproject(uv);
       if (!ray || std::acos(std::clamp(ray->z(), -1.0, 1.0)) >= kMaxRayAngleRad) {
         throw InputError(key +
@@ -183,13 +182,7 @@ void LensModel::Check(const std::string& key) const {
 }
 
 PinholeCamera LensModel::ToPinholeCamera() const {
-  PinholeCamera p;
-  p.width = width;
-  p.height = height;
-  p.fx = fx;
-  p.fy = fy;
-  p.cx = cx;
-  p.cy = cy;
+  PinholeCamera p = intrinsics;
   if (type == LensType::kRadialTangential) p.dist = coeffs;
   return p;
 }

@@ -16,8 +16,7 @@ namespace abslam::sim {
 
 struct LensModel {
   LensType type = LensType::kPinhole;
-  int width = 0, height = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
+  PinholeCamera intrinsics;  // size, focal lengths, principal point; its dist stays zero
   // radtan: k1, k2, p1, p2, k3; equidistant: k1, k2, k3, k4 (the fifth is unused).
   std::array<double, 5> coeffs{0, 0, 0, 0, 0};
 

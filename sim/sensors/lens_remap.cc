@@ -18,7 +18,7 @@ void LensRemapOptions::Check() const {
 LensRemap::LensRemap(const LensModel& lens, const LensRemapOptions& options) : lens_(lens) {
   options.Check();
   lens.Check("camera.distortion");
-  const int w = lens.width, h = lens.height;
+  const int w = lens.intrinsics.width, h = lens.intrinsics.height;
   // Undistorted normalised coordinates of every output pixel's ray.
   cv::Mat nx(h, w, CV_64F), ny(h, w, CV_64F);
   double max_x = 0.0, max_y = 0.0;
@@ -35,8 +35,8 @@ LensRemap::LensRemap(const LensModel& lens, const LensRemapOptions& options) : l
     }
   }
   PinholeCamera& rc = render_camera_;
-  rc.fx = options.render_scale * lens.fx;
-  rc.fy = options.render_scale * lens.fy;
+  rc.fx = options.render_scale * lens.intrinsics.fx;
+  rc.fy = options.render_scale * lens.intrinsics.fy;
   // Centred principal point; the size keeps the output's parity, so that at render_scale 1 an
   // undistorted output pixel falls exactly on a render pixel.
   auto extent = [&](int size, double half_extent) {

@@ -32,8 +32,9 @@ TEST(CameraScenario, PresetFillsAndKeysOverride) {
   EXPECT_EQ(s.camera.height, 370);
   EXPECT_EQ(s.camera.fps, 20);
   EXPECT_EQ(s.camera.model.photometric.read_noise_electrons, 3.0);
-  EXPECT_EQ(s.camera.model.photometric.full_well_electrons,
-            CameraPresetByName("kitti-like").model.photometric.full_well_electrons);
+  EXPECT_EQ(s.camera.model.photometric.full_well_electrons, 14000.0);  // from the preset
+  EXPECT_EQ(s.camera.model.photometric.response.type, "gamma");
+  EXPECT_EQ(s.camera.model.auto_exposure.step_ev, 1.0 / 16.0);
   const Scenario d = ParseScenario("name: t\ncamera: {preset: dashcam}\n");
   EXPECT_EQ(d.camera.model.lens, LensType::kRadialTangential);
   EXPECT_GT(d.camera.rolling_shutter_ms, 0.0);

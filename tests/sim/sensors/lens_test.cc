@@ -25,8 +25,8 @@ LensModel FisheyeLens() {
 TEST(LensModel, ProjectUnprojectRoundTrip) {
   for (const LensModel& lens : {RadTanLens(), FisheyeLens()}) {
     double worst = 0.0;
-    for (int v = 0; v < lens.height; v += 37) {
-      for (int u = 0; u < lens.width; u += 41) {
+    for (int v = 0; v < lens.intrinsics.height; v += 37) {
+      for (int u = 0; u < lens.intrinsics.width; u += 41) {
         const auto ray = lens.Unproject(Eigen::Vector2d(u, v));
         ASSERT_TRUE(ray.has_value()) << LensTypeName(lens.type) << " " << u << " " << v;
         const auto uv = lens.Project(3.0 * *ray);
@@ -68,7 +68,7 @@ TEST(LensRemap, KnownPointsLandWhereTheModelProjectsThem) {
   for (const LensModel& lens : {RadTanLens(), FisheyeLens()}) {
     const LensRemap remap(lens, LensRemapOptions{});
     const PinholeCamera& rc = remap.render_camera();
-    EXPECT_GT(rc.width, lens.width);
+    EXPECT_GT(rc.width, lens.intrinsics.width);
     std::vector<Eigen::Vector3d> points;
     for (double x : {-2.6, -1.1, 0.0, 0.9, 2.4})
       for (double y : {-1.5, -0.4, 0.3, 1.4}) points.emplace_back(x, y, 2.5 + 0.2 * x);
@@ -83,12 +83,13 @@ TEST(LensRemap, KnownPointsLandWhereTheModelProjectsThem) {
                 -((u - c.x()) * (u - c.x()) + (v - c.y()) * (v - c.y())) / (2 * sigma * sigma)));
     }
     const cv::Mat out = remap.Apply(render);
-    ASSERT_EQ(out.cols, lens.width);
+    ASSERT_EQ(out.cols, lens.intrinsics.width);
     int found = 0;
     double worst = 0.0;
     for (const auto& p : points) {
       const Eigen::Vector2d uv = *lens.Project(p);
-      if (!(uv.x() > 6 && uv.y() > 6 && uv.x() < lens.width - 7 && uv.y() < lens.height - 7))
+      if (!(uv.x() > 6 && uv.y() > 6 && uv.x() < lens.intrinsics.width - 7 &&
+            uv.y() < lens.intrinsics.height - 7))
         continue;
       // Intensity-weighted centroid over a window around the brightest pixel near uv.
       double sw = 0, su = 0, sv = 0;
