@@ -113,6 +113,8 @@ void AutoExposureOptions::Check() const {
   Require(lag_frames >= 0 && lag_frames <= 30, "camera.auto_exposure.lag_frames: expected 0..30");
   Require(speed > 0.0 && speed <= 1.0, "camera.auto_exposure.speed: expected (0, 1]");
   Require(step_ev >= 0.0 && step_ev <= 2.0, "camera.auto_exposure.step_ev: expected [0, 2]");
+  Require(dead_band_ev >= 0.0 && dead_band_ev <= 2.0,
+          "camera.auto_exposure.dead_band_ev: expected [0, 2]");
   Require(min_exposure_ms > 0.0 && max_exposure_ms >= min_exposure_ms,
           "camera.auto_exposure.max_exposure_ms: expected >= min_exposure_ms > 0");
   Require(max_gain >= 1.0 && max_gain <= 64.0, "camera.auto_exposure.max_gain: expected [1, 64]");
@@ -150,7 +152,7 @@ const std::string& CameraPresetYaml(const std::string& name) {
        "              dsnu_electrons: 2.0, psf_sigma_px: 0.35, reference_exposure_ms: 2.0}\n"
        "response: {type: gamma, gamma: 1.25}\n"
        "auto_exposure: {target: 0.36, lag_frames: 1, speed: 0.3, step_ev: 0.0625,\n"
-       "                max_exposure_ms: 8.0}\n"},
+       "                dead_band_ev: 0.1, max_exposure_ms: 8.0}\n"},
       {"dashcam",
        "width: 1280\n"
        "height: 720\n"

@@ -55,6 +55,9 @@ struct AutoExposureOptions {
   int lag_frames = 2;           // frames between a metering and the first frame it changes
   double speed = 0.5;           // fraction of the log2 error corrected per frame, (0, 1]
   double step_ev = 1.0 / 12.0;  // exposure x gain moves in steps of this many EV
+  // No change while the frame needs less than this many EV from the current setting: a real
+  // controller holds still near its target instead of stepping back and forth.
+  double dead_band_ev = 0.0;
   double min_exposure_ms = 0.05;
   double max_exposure_ms = 20.0;
   double max_gain = 8.0;

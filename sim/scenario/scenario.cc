@@ -252,13 +252,14 @@ void ParseCameraModel(MapReader& r, const std::string& source, CameraModelOption
   if (r.Has("auto_exposure")) {
     AutoExposureOptions& a = m->auto_exposure;
     MapReader q(r.Get("auto_exposure"), "camera.auto_exposure", source,
-                {"enabled", "target", "lag_frames", "speed", "step_ev", "min_exposure_ms",
-                 "max_exposure_ms", "max_gain"});
+                {"enabled", "target", "lag_frames", "speed", "step_ev", "dead_band_ev",
+                 "min_exposure_ms", "max_exposure_ms", "max_gain"});
     a.enabled = q.Bool("enabled", true);
     a.target = q.Double("target", a.target, 0.02, 0.98);
     a.lag_frames = int(q.Int("lag_frames", a.lag_frames, 0, 30));
     a.speed = q.Double("speed", a.speed, 0.0, 1.0, true);
     a.step_ev = q.Double("step_ev", a.step_ev, 0.0, 2.0);
+    a.dead_band_ev = q.Double("dead_band_ev", a.dead_band_ev, 0.0, 2.0);
     a.min_exposure_ms = q.Double("min_exposure_ms", a.min_exposure_ms, 0.0, 1000.0, true);
     a.max_exposure_ms = q.Double("max_exposure_ms", a.max_exposure_ms, a.min_exposure_ms, 1000.0);
     a.max_gain = q.Double("max_gain", a.max_gain, 1.0, 64.0);
@@ -443,6 +444,7 @@ void EmitCameraModel(YAML::Emitter& e, const ScenarioCamera& c) {
   e << YAML::Key << "lag_frames" << YAML::Value << a.lag_frames;
   Emit(e, "speed", a.speed);
   Emit(e, "step_ev", a.step_ev);
+  if (a.dead_band_ev > 0.0) Emit(e, "dead_band_ev", a.dead_band_ev);
   Emit(e, "min_exposure_ms", a.min_exposure_ms);
   Emit(e, "max_exposure_ms", a.max_exposure_ms);
   Emit(e, "max_gain", a.max_gain);

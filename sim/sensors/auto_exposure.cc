@@ -46,7 +46,8 @@ void AutoExposure::Observe(const cv::Mat& frame8) {
   // pipeline do not count twice); the controller moves part of the way there.
   const double needed =
       std::log2(current_.exposure_ms * current_.gain) + std::log2(wanted / measured);
-  const double error = needed - log2_total_;
+  double error = needed - log2_total_;
+  if (std::abs(error) <= options_.dead_band_ev) error = 0.0;
   double proposal = log2_total_ + options_.speed * error;
   const double lo = std::log2(options_.min_exposure_ms),
                hi = std::log2(options_.max_exposure_ms * options_.max_gain);

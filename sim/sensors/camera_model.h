@@ -33,8 +33,9 @@ class CameraModel {
               double initial_exposure_ms, uint64_t seed);
   // The view the renderer must draw: wider than the output when the lens distorts.
   const PinholeCamera& render_camera() const { return render_camera_; }
-  // The calibration written for the sequence: the output intrinsics and, for radtan, k1..k3.
-  PinholeCamera calib_camera() const { return lens_.ToPinholeCamera(); }
+  // The calibration written for the sequence: the output intrinsics and the distortion (radtan
+  // k1, k2, p1, p2, k3 or equidistant k1..k4).
+  PinholeCamera calib_camera() const { return lens_.ToSlamCamera(); }
   const LensModel& lens() const { return lens_; }
   // Renderer frame (CV_8UC1, render_camera() size, clean) -> the camera's CV_8UC1 frame.
   cv::Mat Process(const cv::Mat& render8, int64_t frame_index);

@@ -12,17 +12,14 @@ namespace {
 
 constexpr double kMaxRayAngleRad = 80.0 * M_PI / 180.0;
 
-// Radial factor of radtan at r^2, and theta_d of equidistant at theta.
+// Radial factor of radtan at r^2; theta_d of equidistant is the SLAM camera's
+// (slam/geometry/camera.h).
 double RadialFactor(const std::array<double, 5>& k, double r2) {
   return 1.0 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
 }
-double ThetaD(const std::array<double, 5>& k, double th) {
-  const double t2 = th * th;
-  return th * (1.0 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
-}
+double ThetaD(const std::array<double, 5>& k, double th) { return EquidistantThetaD(k, th); }
 double ThetaDPrime(const std::array<double, 5>& k, double th) {
-  const double t2 = th * th;
-  return 1.0 + t2 * (3 * k[0] + t2 * (5 * k[1] + t2 * (7 * k[2] + t2 * 9 * k[3])));
+  return EquidistantThetaDPrime(k, th);
 }
 
 Eigen::Vector2d RadTan(const std::array<double, 5>& k, double x, double y) {
@@ -181,9 +178,13 @@ void LensModel::Check(const std::string& key) const {
   }
 }
 
-PinholeCamera LensModel::ToPinholeCamera() const {
+PinholeCamera LensModel::ToSlamCamera() const {
   PinholeCamera p = intrinsics;
   if (type == LensType::kRadialTangential) p.dist = coeffs;
+  if (type == LensType::kEquidistant) {
+    p.model = DistortionModel::kEquidistant;
+    p.dist = coeffs;
+  }
   return p;
 }
 

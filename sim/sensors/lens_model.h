@@ -38,9 +38,9 @@ struct LensModel {
   // image corner, and every border pixel must unproject (to less than 80 deg off the axis:
   // the remap renders a pinhole view). `key` is the scenario key of the coefficients.
   void Check(const std::string& key) const;
-  // The pinhole model of the same intrinsics without distortion (what the SLAM reads when the
-  // model is pinhole or radtan: PinholeCamera carries k1, k2, p1, p2, k3).
-  PinholeCamera ToPinholeCamera() const;
+  // The SLAM's camera of the same lens (slam/geometry/camera.h carries both distortion
+  // models): what the SLAM reads from the sequence's calib.yaml.
+  PinholeCamera ToSlamCamera() const;
 };
 
 }  // namespace abslam::sim

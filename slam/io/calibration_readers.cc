@@ -85,9 +85,13 @@ SensorYaml ReadEurocSensorYaml(const fs::path& path) {
     if (model == "radial-tangential" || model == "radtan" || model == "plumb_bob") {
       const std::vector<double> d = NumberList(root, "distortion_coefficients", 4, 5, path);
       for (size_t i = 0; i < d.size(); ++i) sensor.camera.dist[i] = d[i];
+    } else if (model == "equidistant" || model == "fisheye") {
+      const std::vector<double> d = NumberList(root, "distortion_coefficients", 4, 4, path);
+      sensor.camera.model = DistortionModel::kEquidistant;
+      for (size_t i = 0; i < d.size(); ++i) sensor.camera.dist[i] = d[i];
     } else if (model != "none") {
       throw InputError(path.string() + ": distortion_model: '" + model +
-                       "' is not supported (expected radial-tangential)");
+                       "' is not supported (expected radial-tangential or equidistant)");
     }
   } catch (const YAML::Exception& e) {
     throw InputError(path.string() + ": unexpected value (" + e.what() + ")");

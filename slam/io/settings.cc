@@ -77,8 +77,9 @@ class KeyReader {
 };
 
 // Camera{1}.fx/fy/cx/cy, distortion and size. `prefix` is "Camera1." (v1.0) or "Camera." (legacy).
+// KannalaBrandt8 (`fisheye`): k1..k4 of the equidistant model, all four required.
 std::optional<PinholeCamera> ReadCamera(const KeyReader& keys, const std::string& prefix,
-                                        bool legacy) {
+                                        bool legacy, bool fisheye) {
   const char* intrinsics[] = {"fx", "fy", "cx", "cy"};
   bool any = false;
   for (const char* k : intrinsics) any = any || keys.Has(prefix + k);
@@ -91,7 +92,11 @@ std::optional<PinholeCamera> ReadCamera(const KeyReader& keys, const std::string
   if (camera.fx <= 0) keys.Fail(prefix + "fx", "must be > 0");
   if (camera.fy <= 0) keys.Fail(prefix + "fy", "must be > 0");
   // Legacy files always carry k1 k2 p1 p2; v1.0 files carry them when the lens is distorted.
-  if (legacy || keys.Has(prefix + "k1")) {
+  if (fisheye) {
+    camera.model = DistortionModel::kEquidistant;
+    for (int i = 0; i < 4; ++i)
+      camera.dist[i] = keys.RequiredReal(prefix + "k" + std::to_string(i + 1));
+  } else if (legacy || keys.Has(prefix + "k1")) {
     camera.dist[0] = keys.RequiredReal(prefix + "k1");
     camera.dist[1] = keys.RequiredReal(prefix + "k2");
     camera.dist[2] = keys.RequiredReal(prefix + "p1");
@@ -158,15 +163,16 @@ Settings ReadSettings(const fs::path& path, const cv::FileNode& root) {
       keys.Has("File.version") ? keys.String("File.version") : std::nullopt;
   if (version && *version != "1.0") keys.Fail("File.version", "expected \"1.0\"");
   const bool legacy = !version;
-  if (const auto type = keys.String("Camera.type")) {
-    if (*type != "PinHole" && *type != "Rectified") {
-      keys.Fail("Camera.type", "\"" + *type + "\" is not supported (expected \"PinHole\")");
-    }
+  const std::optional<std::string> type = keys.String("Camera.type");
+  if (type && *type != "PinHole" && *type != "Rectified" && *type != "KannalaBrandt8") {
+    keys.Fail("Camera.type",
+              "\"" + *type + "\" is not supported (expected \"PinHole\" or \"KannalaBrandt8\")");
   }
   for (const char* k : {"Camera.newWidth", "Camera.newHeight"}) {
     if (keys.Has(k)) keys.Fail(k, "image resizing is not supported; remove the key");
   }
-  settings.camera = ReadCamera(keys, legacy ? "Camera." : "Camera1.", legacy);
+  settings.camera =
+      ReadCamera(keys, legacy ? "Camera." : "Camera1.", legacy, type && *type == "KannalaBrandt8");
   // Camera.fps: an integer in ORB-SLAM3 v1.0; ORB-SLAM2-era files write 30.0, so both pass.
   if (keys.Has("Camera.fps")) {
     const cv::FileNode node = root["Camera.fps"];

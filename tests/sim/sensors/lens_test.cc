@@ -38,12 +38,16 @@ TEST(LensModel, ProjectUnprojectRoundTrip) {
   }
 }
 
-TEST(LensModel, RadTanMatchesTheSlamCamera) {
-  const LensModel lens = RadTanLens();
-  const PinholeCamera cam = lens.ToPinholeCamera();
-  const Eigen::Vector3d p(1.3, -0.7, 2.0);
-  const Eigen::Vector2d ideal = *cam.Project(p);
-  EXPECT_LT((cam.Distort(ideal) - *lens.Project(p)).norm(), 1e-9);
+TEST(LensModel, BothModelsMatchTheSlamCamera) {
+  for (const LensModel& lens : {RadTanLens(), FisheyeLens()}) {
+    const PinholeCamera cam = lens.ToSlamCamera();
+    for (const Eigen::Vector3d& p :
+         {Eigen::Vector3d(1.3, -0.7, 2.0), Eigen::Vector3d(-0.9, 0.6, 1.0)}) {
+      const Eigen::Vector2d ideal = *cam.Project(p);
+      EXPECT_LT((cam.Distort(ideal) - *lens.Project(p)).norm(), 1e-9);
+      EXPECT_LT((cam.Undistort(*lens.Project(p)) - ideal).norm(), 1e-6);
+    }
+  }
 }
 
 TEST(LensModel, RejectsFoldingCoefficients) {

@@ -38,5 +38,21 @@ TEST(PinholeCamera, ProjectUnprojectAndDistortionRoundTrip) {
   EXPECT_LT((cam.Undistort(d) - uv).norm(), 1e-6);
 }
 
+TEST(PinholeCamera, EquidistantDistortsByTheRayAngle) {
+  PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90.0);
+  cam.model = DistortionModel::kEquidistant;
+  EXPECT_TRUE(cam.HasDistortion());
+  // A ray 45 deg off the axis: ideal radius f tan 45 = f, equidistant radius f pi / 4.
+  const Eigen::Vector2d ideal(cam.cx + cam.fx, cam.cy);
+  EXPECT_NEAR(cam.Distort(ideal).x() - cam.cx, cam.fx * M_PI / 4, 1e-9);
+  cam.dist = {0.05, -0.01, 0.002, -0.0005, 0.0};
+  for (const Eigen::Vector2d uv : {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 470),
+                                   Eigen::Vector2d(320, 240), Eigen::Vector2d(1500, -900)}) {
+    EXPECT_LT((cam.Undistort(cam.Distort(uv)) - uv).norm(), 1e-6) << uv.transpose();
+  }
+  // Barrel: the distorted radius is shorter than the ideal one.
+  EXPECT_LT(cam.Distort({1500, 240}).x(), 1500.0);
+}
+
 }  // namespace
 }  // namespace abslam

@@ -241,9 +241,28 @@ TEST(Settings, RangesUnknownExtractorKeysAndVersion) {
             path.string() + ": File.version: expected \"1.0\"");
 
   text = kV1;
-  text.replace(text.find("\"PinHole\""), 9, "\"KannalaBrandt8\"");
+  text.replace(text.find("\"PinHole\""), 9, "\"Fisheye\"");
   path = Write("v1.yaml", text);
   EXPECT_NE(ErrorOf([&] { LoadSettings(path); }).find("Camera.type"), std::string::npos);
+
+  // KannalaBrandt8 needs k1..k4; the radtan file has no k3, k4.
+  text = kV1;
+  text.replace(text.find("\"PinHole\""), 9, "\"KannalaBrandt8\"");
+  path = Write("v1.yaml", text);
+  EXPECT_NE(ErrorOf([&] { LoadSettings(path); }).find("Camera1.k3"), std::string::npos);
+}
+
+TEST(Settings, KannalaBrandt8ReadsTheEquidistantModel) {
+  std::string text = kV1;
+  text.replace(text.find("\"PinHole\""), 9, "\"KannalaBrandt8\"");
+  text.replace(text.find("Camera1.p1: 0.00019359\nCamera1.p2: 1.76187114e-05"), 49,
+               "Camera1.k3: 0.01\nCamera1.k4: -0.002");
+  const Settings s = LoadSettings(Write("kb8.yaml", text));
+  ASSERT_TRUE(s.camera);
+  EXPECT_EQ(s.camera->model, DistortionModel::kEquidistant);
+  EXPECT_DOUBLE_EQ(s.camera->dist[0], -0.28340811);
+  EXPECT_DOUBLE_EQ(s.camera->dist[2], 0.01);
+  EXPECT_DOUBLE_EQ(s.camera->dist[3], -0.002);
 }
 
 TEST(Settings, MalformedOrMissingFileNamesIt) {
