@@ -44,6 +44,30 @@ TEST(AutoExposure, ConvergesWithLagAndSteps) {
   EXPECT_GT(ae.Next().gain, 1.0);
 }
 
+TEST(AutoExposure, DeadBandHoldsNearTheTarget) {
+  AutoExposureOptions ao;
+  ao.enabled = true;
+  ao.lag_frames = 0;
+  ao.speed = 1.0;
+  ao.step_ev = 1.0 / 12.0;
+  ao.target = 0.4;
+  // 10 % brighter than the target (linear response): 0.135 EV too much.
+  const cv::Mat frame(16, 16, CV_8U, cv::Scalar(112));
+  ResponseCurve linear;
+  linear.type = "linear";
+  for (double band : {0.0, 0.1, 0.2}) {
+    ao.dead_band_ev = band;
+    AutoExposure ae(ao, {5.0, 1.0}, linear);
+    ae.Observe(frame);
+    const double change_ev = std::log2(ae.Next().exposure_ms / 5.0);
+    if (band < 0.137) {
+      EXPECT_NEAR(change_ev, -2.0 / 12.0, 1e-9) << band;  // two steps, rounded from 0.137 EV
+    } else {
+      EXPECT_NEAR(change_ev, 0.0, 1e-12) << band;
+    }
+  }
+}
+
 TEST(AutoExposure, DisabledKeepsTheInitialSetting) {
   AutoExposureOptions ao;
   AutoExposure ae(ao, {3.0, 2.0}, ResponseCurve{});
