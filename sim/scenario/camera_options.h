@@ -55,6 +55,9 @@ struct AutoExposureOptions {
   int lag_frames = 2;           // frames between a metering and the first frame it changes
   double speed = 0.5;           // fraction of the log2 error corrected per frame, (0, 1]
   double step_ev = 1.0 / 12.0;  // exposure x gain moves in steps of this many EV
+  // No change while the frame needs less than this many EV from the current setting: a real
+  // controller holds still near its target instead of stepping back and forth.
+  double dead_band_ev = 0.0;
   double min_exposure_ms = 0.05;
   double max_exposure_ms = 20.0;
   double max_gain = 8.0;
@@ -72,20 +75,10 @@ struct CameraModelOptions {
   void Check() const;
 };
 
-// A preset: camera geometry and timing plus the model. Values a scenario leaves out come from
-// here; explicit keys override.
-struct CameraPreset {
-  std::string name;
-  int width = 640, height = 480;
-  double hfov_deg = 90.0;
-  int fps = 30;
-  double exposure_ms = 5.0;
-  double rolling_shutter_ms = 0.0;
-  bool colour = false;
-  CameraModelOptions model;
-};
-// "kitti-like" | "dashcam"; InputError naming camera.preset otherwise.
-CameraPreset CameraPresetByName(const std::string& name);
+// A preset: camera geometry, timing and model as the YAML text of a scenario's `camera:` keys
+// (without preset and mount). Values a scenario leaves out come from here; explicit keys
+// override. "kitti-like" | "dashcam"; InputError naming camera.preset otherwise.
+const std::string& CameraPresetYaml(const std::string& name);
 std::vector<std::string> CameraPresetNames();
 
 }  // namespace abslam::sim

@@ -12,17 +12,14 @@ namespace {
 
 constexpr double kMaxRayAngleRad = 80.0 * M_PI / 180.0;
 
-// Radial factor of radtan at r^2, and theta_d of equidistant at theta.
+// Radial factor of radtan at r^2; theta_d of equidistant is the SLAM camera's
+// (slam/geometry/camera.h).
 double RadialFactor(const std::array<double, 5>& k, double r2) {
   return 1.0 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
 }
-double ThetaD(const std::array<double, 5>& k, double th) {
-  const double t2 = th * th;
-  return th * (1.0 + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
-}
+double ThetaD(const std::array<double, 5>& k, double th) { return EquidistantThetaD(k, th); }
 double ThetaDPrime(const std::array<double, 5>& k, double th) {
-  const double t2 = th * th;
-  return 1.0 + t2 * (3 * k[0] + t2 * (5 * k[1] + t2 * (7 * k[2] + t2 * 9 * k[3])));
+  return EquidistantThetaDPrime(k, th);
 }
 
 Eigen::Vector2d RadTan(const std::array<double, 5>& k, double x, double y) {
@@ -48,12 +45,8 @@ LensModel LensModel::FromPinhole(const PinholeCamera& p, LensType type,
                                  const std::array<double, 5>& coeffs) {
   LensModel m;
   m.type = type;
-  m.width = p.width;
-  m.height = p.height;
-  m.fx = p.fx;
-  m.fy = p.fy;
-  m.cx = p.cx;
-  m.cy = p.cy;
+  m.intrinsics = p;
+  m.intrinsics.dist = {0, 0, 0, 0, 0};
   m.coeffs = type == LensType::kPinhole ? std::array<double, 5>{0, 0, 0, 0, 0} : coeffs;
   if (type == LensType::kEquidistant) m.coeffs[4] = 0.0;
   return m;
@@ -86,11 +79,12 @@ std::optional<Eigen::Vector2d> LensModel::Project(const Eigen::Vector3d& p) cons
     return std::nullopt;
   }
   const Eigen::Vector2d d = DistortNormalized(p);
-  return Eigen::Vector2d(fx * d.x() + cx, fy * d.y() + cy);
+  return intrinsics.ProjectUnchecked(Eigen::Vector3d(d.x(), d.y(), 1.0));
 }
 
 std::optional<Eigen::Vector3d> LensModel::Unproject(const Eigen::Vector2d& uv) const {
-  const double xd = (uv.x() - cx) / fx, yd = (uv.y() - cy) / fy;
+  const Eigen::Vector3d n = intrinsics.Unproject(uv);
+  const double xd = n.x(), yd = n.y();
   if (type == LensType::kPinhole) return Eigen::Vector3d(xd, yd, 1.0).normalized();
   if (type == LensType::kEquidistant) {
     const double td = std::hypot(xd, yd);
@@ -122,9 +116,11 @@ void LensModel::Check(const std::string& key) const {
   if (type == LensType::kPinhole) return;
   // Farthest image corner in distorted normalised coordinates.
   double corner = 0.0;
-  for (double u : {-0.5, width - 0.5})
-    for (double v : {-0.5, height - 0.5})
-      corner = std::max(corner, std::hypot((u - cx) / fx, (v - cy) / fy));
+  for (double u : {-0.5, intrinsics.width - 0.5})
+    for (double v : {-0.5, intrinsics.height - 0.5}) {
+      const Eigen::Vector3d n = intrinsics.Unproject(Eigen::Vector2d(u, v));
+      corner = std::max(corner, std::hypot(n.x(), n.y()));
+    }
   // Walk the undistorted radius (equidistant: the ray angle) out until the distorted radius
   // passes the corner; it must grow all the way.
   const double limit = type == LensType::kEquidistant ? kMaxRayAngleRad : std::tan(kMaxRayAngleRad);
@@ -156,12 +152,12 @@ void LensModel::Check(const std::string& key) const {
   // Border pixels must unproject (tangential terms can fold the image too) and stay monotonic
   // along the border.
   for (int side = 0; side < 4; ++side) {
-    const int n = side < 2 ? width : height;
+    const int n = side < 2 ? intrinsics.width : intrinsics.height;
     for (int i = 0; i < n; i += 4) {
       const Eigen::Vector2d uv = side == 0   ? Eigen::Vector2d(i, 0)
-                                 : side == 1 ? Eigen::Vector2d(i, height - 1)
+                                 : side == 1 ? Eigen::Vector2d(i, intrinsics.height - 1)
                                  : side == 2 ? Eigen::Vector2d(0, i)
-                                             : Eigen::Vector2d(width - 1, i);
+                                             : Eigen::Vector2d(intrinsics.width - 1, i);
       const std::optional<Eigen::Vector3d> ray = Unproject(uv);
       if (!ray || std::acos(std::clamp(ray->z(), -1.0, 1.0)) >= kMaxRayAngleRad) {
         throw InputError(key +
@@ -182,15 +178,13 @@ void LensModel::Check(const std::string& key) const {
   }
 }
 
-PinholeCamera LensModel::ToPinholeCamera() const {
-  PinholeCamera p;
-  p.width = width;
-  p.height = height;
-  p.fx = fx;
-  p.fy = fy;
-  p.cx = cx;
-  p.cy = cy;
+PinholeCamera LensModel::ToSlamCamera() const {
+  PinholeCamera p = intrinsics;
   if (type == LensType::kRadialTangential) p.dist = coeffs;
+  if (type == LensType::kEquidistant) {
+    p.model = DistortionModel::kEquidistant;
+    p.dist = coeffs;
+  }
   return p;
 }
 
