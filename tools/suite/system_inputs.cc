@@ -47,12 +47,19 @@ SequenceView ReadSequenceView(const fs::path& dir) {
 std::string OrbSlam3SettingsText(const PinholeCamera& c, double fps) {
   std::string s =
       "%YAML:1.0\n---\n# ORB-SLAM3 settings (File.version 1.0) written by abslam suite\n";
-  s += "File.version: \"1.0\"\n\nCamera.type: \"PinHole\"\n";
+  const bool fisheye = c.model == DistortionModel::kEquidistant;
+  s += "File.version: \"1.0\"\n\n";
+  s += fisheye ? "Camera.type: \"KannalaBrandt8\"\n" : "Camera.type: \"PinHole\"\n";
   s += fmt::sprintf("Camera1.fx: %.9f\nCamera1.fy: %.9f\nCamera1.cx: %.9f\nCamera1.cy: %.9f\n",
                     c.fx, c.fy, c.cx, c.cy);
-  s += fmt::sprintf("Camera1.k1: %.9f\nCamera1.k2: %.9f\nCamera1.p1: %.9f\nCamera1.p2: %.9f\n",
-                    c.dist[0], c.dist[1], c.dist[2], c.dist[3]);
-  if (c.dist[4] != 0) s += fmt::sprintf("Camera1.k3: %.9f\n", c.dist[4]);
+  if (fisheye) {
+    s += fmt::sprintf("Camera1.k1: %.9f\nCamera1.k2: %.9f\nCamera1.k3: %.9f\nCamera1.k4: %.9f\n",
+                      c.dist[0], c.dist[1], c.dist[2], c.dist[3]);
+  } else {
+    s += fmt::sprintf("Camera1.k1: %.9f\nCamera1.k2: %.9f\nCamera1.p1: %.9f\nCamera1.p2: %.9f\n",
+                      c.dist[0], c.dist[1], c.dist[2], c.dist[3]);
+    if (c.dist[4] != 0) s += fmt::sprintf("Camera1.k3: %.9f\n", c.dist[4]);
+  }
   s += fmt::sprintf("\nCamera.width: %d\nCamera.height: %d\nCamera.fps: %d\nCamera.RGB: 0\n\n",
                     c.width, c.height, static_cast<int>(fps + 0.5));
   s += fmt::sprintf("ORBextractor.nFeatures: %d\n", c.width >= 1200 ? 2000 : 1000);
@@ -67,7 +74,10 @@ std::string OrbSlam3SettingsText(const PinholeCamera& c, double fps) {
 
 std::string DsoCameraText(const PinholeCamera& c) {
   std::string s;
-  if (c.HasDistortion()) {
+  if (c.HasDistortion() && c.model == DistortionModel::kEquidistant) {
+    s = fmt::sprintf("EquiDistant %.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", c.fx, c.fy, c.cx,
+                     c.cy, c.dist[0], c.dist[1], c.dist[2], c.dist[3]);
+  } else if (c.HasDistortion()) {
     s = fmt::sprintf("RadTan %.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", c.fx, c.fy, c.cx, c.cy,
                      c.dist[0], c.dist[1], c.dist[2], c.dist[3]);
   } else {

@@ -213,6 +213,21 @@ TEST(SystemInputs, DsoCameraAndOrbSlam3Settings) {
                           "Viewer.ViewpointF"}) {
     EXPECT_NE(yaml.find(key), std::string::npos) << key;
   }
+  EXPECT_NE(yaml.find("Camera.type: \"PinHole\""), std::string::npos);
+  // A fisheye (equidistant) camera: ORB-SLAM3's KannalaBrandt8 keys and DSO's EquiDistant line.
+  c.model = DistortionModel::kEquidistant;
+  c.dist = {0.02, -0.01, 0.003, -0.001, 0};
+  const std::string fisheye = OrbSlam3SettingsText(c, 10.0);
+  for (const char* key :
+       {"Camera.type: \"KannalaBrandt8\"", "Camera1.k1: 0.020000000", "Camera1.k4: -0.001000000"}) {
+    EXPECT_NE(fisheye.find(key), std::string::npos) << key;
+  }
+  EXPECT_EQ(fisheye.find("Camera1.p1"), std::string::npos);
+  EXPECT_EQ(
+      DsoCameraText(c).rfind("EquiDistant 320.000000000 321.000000000 319.500000000 "
+                             "239.500000000 0.020000000 -0.010000000 0.003000000 -0.001000000",
+                             0),
+      0u);
 }
 
 // The typed record: a round trip keeps every key (also eval's nulls and keys the suite does not
