@@ -46,8 +46,8 @@ TEST(PinholeCamera, EquidistantDistortsByTheRayAngle) {
   const Eigen::Vector2d ideal(cam.cx + cam.fx, cam.cy);
   EXPECT_NEAR(cam.Distort(ideal).x() - cam.cx, cam.fx * M_PI / 4, 1e-9);
   cam.dist = {0.05, -0.01, 0.002, -0.0005, 0.0};
-  for (const Eigen::Vector2d uv : {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 470),
-                                   Eigen::Vector2d(320, 240), Eigen::Vector2d(1500, -900)}) {
+  for (const Eigen::Vector2d& uv : {Eigen::Vector2d(10, 20), Eigen::Vector2d(600, 470),
+                                    Eigen::Vector2d(320, 240), Eigen::Vector2d(1500, -900)}) {
     EXPECT_LT((cam.Undistort(cam.Distort(uv)) - uv).norm(), 1e-6) << uv.transpose();
   }
   // Barrel: the distorted radius is shorter than the ideal one.
