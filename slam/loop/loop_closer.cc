@@ -31,6 +31,8 @@ void LoopCloserOptions::Check() const {
   Require(essential_min_weight >= 15, "Loop.essentialMinWeight: expected an integer >= 15");
   Require(essential_iterations >= 1 && global_ba_iterations >= 1,
           "Loop iterations: expected integers >= 1");
+  Require(merge_ba_iterations >= 1 && merge_ba_iterations <= 100,
+          "Loop.mergeBAIterations: expected an integer in [1, 100]");
   index.Check();
 }
 
@@ -49,16 +51,18 @@ LoopCloser::LoopCloser(const LoopCloserOptions& options)
     : options_(options),
       index_(options.index),
       consistency_(place::TemporalConsistencyOptions{options.required_detections,
-                                                     uint64_t(options.consistency_gap), 1}) {
+                                                     uint64_t(options.consistency_gap), 1}),
+      merge_consistency_(place::TemporalConsistencyOptions{options.required_detections,
+                                                           uint64_t(options.consistency_gap), 1}) {
   options_.Check();
 }
 
 bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const {
-  // Window: the candidate and its 10 best covisibles; none may be connected to kf.
-  std::vector<KeyFrame*> window{candidate};
-  for (KeyFrame* k : candidate->GetBestCovisibles(10)) window.push_back(k);
+  // Window: the candidate and its 10 best covisibles; none may be connected to kf (a window of
+  // another map never is; ids are unique within a map only).
+  const std::vector<KeyFrame*> window = Window(candidate);
   for (KeyFrame* k : window) {
-    if (k == kf || kf->Weight(k) > 0) return false;
+    if (k == kf || (k->map() == kf->map() && kf->Weight(k) > 0)) return false;
   }
   // Descriptor matches between the map points of kf and of the candidate (ratio 0.9, 50 bits).
   std::vector<Sim3Match> matches;
@@ -143,6 +147,43 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   return true;
 }
 
+std::vector<KeyFrame*> LoopCloser::PlaceCandidates(const cv::Mat& descriptors, const Map& map,
+                                                   int max_results) {
+  std::vector<KeyFrame*> out;
+  if (!options_.enable) return out;
+  std::lock_guard<std::mutex> lock(index_mutex_);
+  auto accept = [&](const place::PlaceId& p) {
+    const PlaceEntry& e = places_.at(p);
+    return e.map == map.id() && !e.kf->bad();
+  };
+  for (const place::PlaceCandidate& c :
+       index_.Query(descriptors, max_results, options_.min_votes, accept)) {
+    out.push_back(places_.at(c.id).kf);
+  }
+  return out;
+}
+
+LoopCloser::Detection LoopCloser::BestVerified(
+    KeyFrame* kf, const std::function<bool(const place::PlaceId&)>& accept,
+    std::vector<double>* query_ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<KeyFrame*> candidates;
+  {
+    std::lock_guard<std::mutex> index_lock(index_mutex_);
+    for (const place::PlaceCandidate& c :
+         index_.Query(kf->descriptors, options_.candidates, options_.min_votes, accept)) {
+      candidates.push_back(places_.at(c.id).kf);
+    }
+  }
+  query_ms->push_back(MsSince(t0));
+  Detection best;
+  for (KeyFrame* c : candidates) {
+    Detection d;
+    if (Verify(kf, c, &d) && d.inliers > best.inliers) best = std::move(d);
+  }
+  return best;
+}
+
 bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
   if (!options_.enable || !kf) return false;
   Map* map = kf->map();
@@ -151,22 +192,12 @@ bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
   const place::PlaceId id{map->id(), kf->id()};
   bool closed = false;
   if (map->NumKeyFrames() >= options_.min_map_keyframes) {
-    const auto t0 = std::chrono::steady_clock::now();
     auto accept = [&](const place::PlaceId& p) {
-      if (p.map != map->id() || p.keyframe + uint64_t(options_.min_keyframe_age) > kf->id()) {
-        return false;
-      }
-      KeyFrame* c = keyframes_.at(p);
-      return !c->bad() && kf->Weight(c) == 0;
+      const PlaceEntry& e = places_.at(p);
+      return e.map == map->id() && e.kf->id() + uint64_t(options_.min_keyframe_age) <= kf->id() &&
+             !e.kf->bad() && kf->Weight(e.kf) == 0;
     };
-    const std::vector<place::PlaceCandidate> candidates =
-        index_.Query(kf->descriptors, options_.candidates, options_.min_votes, accept);
-    timings_.query_ms.push_back(MsSince(t0));
-    Detection best;
-    for (const place::PlaceCandidate& c : candidates) {
-      Detection d;
-      if (Verify(kf, keyframes_.at(c.id), &d) && d.inliers > best.inliers) best = std::move(d);
-    }
+    Detection best = BestVerified(kf, accept, &timings_.query_ms);
     std::optional<place::PlaceId> match;
     if (best.matched) match = place::PlaceId{map->id(), best.matched->id()};
     if (consistency_.Add(match)) {
@@ -179,39 +210,35 @@ bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
       closed = true;
     }
   }
+  if (!closed && options_.merge && map->NumKeyFrames() >= options_.min_map_keyframes) {
+    // Merge detection: places of older maps (an inactive map has no writer but this stage).
+    auto accept = [&](const place::PlaceId& p) {
+      const PlaceEntry& e = places_.at(p);
+      return e.map < map->id() && !e.kf->map()->discarded() && !e.kf->bad();
+    };
+    const Detection best = BestVerified(kf, accept, &timings_.merge_query_ms);
+    std::optional<place::PlaceId> match;
+    if (best.matched) match = place::PlaceId{best.matched->map()->id(), best.matched->id()};
+    if (merge_consistency_.Add(match)) {
+      MergeMaps(kf, best, abort);
+      closed = true;
+    }
+  }
   const auto t1 = std::chrono::steady_clock::now();
-  index_.Add(id, kf->descriptors);
-  keyframes_[id] = kf;
+  {
+    std::lock_guard<std::mutex> index_lock(index_mutex_);
+    index_.Add(id, kf->descriptors);
+    places_[id] = {kf, map->id()};
+  }
   timings_.insert_ms.push_back(MsSince(t1));
   return closed;
 }
 
-// Called with the map mutex held.
-void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
-  Map* map = kf->map();
-  const std::vector<KeyFrame*> all = map->KeyFrames();  // by id
-  std::map<KeyFrame*, Sim3d, ById> before;              // uncorrected cam_from_world
-  for (KeyFrame* k : all) before[k] = ToSim3(k->cam_from_world());
-  // The neighbourhood of kf moves with the loop Sim(3).
-  const Sim3d cur_new = d.cur_from_matched * ToSim3(d.matched->cam_from_world());
-  std::vector<KeyFrame*> neighbourhood{kf};
-  for (KeyFrame* k : kf->GetCovisibles()) neighbourhood.push_back(k);
-  std::map<KeyFrame*, Sim3d, ById> corrected;
-  for (KeyFrame* k : neighbourhood) {
-    const Rigid3d k_from_cur = k->cam_from_world() * kf->world_from_cam();
-    corrected[k] = ToSim3(k_from_cur) * cur_new;
-  }
-  std::set<MapPoint*, ById> moved;
-  for (auto& [k, s_new] : corrected) {
-    const Sim3d world_new_from_old = s_new.Inverse() * before[k];
-    for (MapPoint* p : k->map_points()) {
-      if (!p || p->bad() || !moved.insert(p).second) continue;
-      p->SetPosition(world_new_from_old * p->position());
-    }
-  }
-  for (auto& [k, s_new] : corrected) k->SetPose(ToRigid(s_new));
-  for (MapPoint* p : moved) p->UpdateNormalAndDepth();
-  // Loop fusion: kf's keypoints take the loop points; duplicates merge into the older point.
+// Called with the map mutex held. Loop fusion: kf's keypoints take the matched window's points
+// (duplicates merge into them), then the window's points, projected into every keyframe of the
+// neighbourhood, replace the duplicates they land on (ORB-SLAM3's SearchAndFuse).
+void LoopCloser::FuseDuplicates(KeyFrame* kf, const Detection& d,
+                                const std::vector<KeyFrame*>& neighbourhood) const {
   for (const auto& [index, loop_point_in] : d.fused) {
     MapPoint* loop_point = loop_point_in->Resolve();
     if (!loop_point) continue;
@@ -225,14 +252,10 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
       loop_point->ComputeDistinctiveDescriptor();
     }
   }
-  // Loop fusion over the neighbourhood (ORB-SLAM3's SearchAndFuse): the points of the matched
-  // window, projected with the corrected poses, replace the duplicates they land on.
   std::vector<MapPoint*> loop_points;
   {
     std::set<MapPoint*, ById> seen;
-    std::vector<KeyFrame*> window{d.matched};
-    for (KeyFrame* k : d.matched->GetBestCovisibles(10)) window.push_back(k);
-    for (KeyFrame* w : window) {
+    for (KeyFrame* w : Window(d.matched)) {
       for (MapPoint* p : w->map_points()) {
         if (p && !p->bad() && seen.insert(p).second) loop_points.push_back(p);
       }
@@ -266,6 +289,40 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
       }
     }
   }
+}
+
+std::vector<KeyFrame*> LoopCloser::Window(KeyFrame* kf) {
+  std::vector<KeyFrame*> window{kf};
+  for (KeyFrame* k : kf->GetBestCovisibles(10)) window.push_back(k);
+  return window;
+}
+
+// Called with the map mutex held.
+void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
+  Map* map = kf->map();
+  const std::vector<KeyFrame*> all = map->KeyFrames();  // by id
+  PoseTable before;                                     // uncorrected cam_from_world
+  for (KeyFrame* k : all) before[k] = ToSim3(k->cam_from_world());
+  // The neighbourhood of kf moves with the loop Sim(3).
+  const Sim3d cur_new = d.cur_from_matched * ToSim3(d.matched->cam_from_world());
+  std::vector<KeyFrame*> neighbourhood{kf};
+  for (KeyFrame* k : kf->GetCovisibles()) neighbourhood.push_back(k);
+  PoseTable corrected;
+  for (KeyFrame* k : neighbourhood) {
+    const Rigid3d k_from_cur = k->cam_from_world() * kf->world_from_cam();
+    corrected[k] = ToSim3(k_from_cur) * cur_new;
+  }
+  std::set<MapPoint*, ById> moved;
+  for (auto& [k, s_new] : corrected) {
+    const Sim3d world_new_from_old = s_new.Inverse() * before[k];
+    for (MapPoint* p : k->map_points()) {
+      if (!p || p->bad() || !moved.insert(p).second) continue;
+      p->SetPosition(world_new_from_old * p->position());
+    }
+  }
+  for (auto& [k, s_new] : corrected) k->SetPose(ToRigid(s_new));
+  for (MapPoint* p : moved) p->UpdateNormalAndDepth();
+  FuseDuplicates(kf, d, neighbourhood);
   // New links across the loop.
   std::map<KeyFrame*, std::set<KeyFrame*, ById>, ById> previous;
   for (KeyFrame* k : neighbourhood) {
@@ -276,18 +333,39 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
     if (!k->bad()) k->UpdateConnections();
   }
   loop_edges_.push_back({kf, d.matched});
+  std::vector<std::pair<KeyFrame*, KeyFrame*>> new_links;
+  for (KeyFrame* k : neighbourhood) {
+    if (k->bad()) continue;
+    for (KeyFrame* c : k->GetCovisibles()) {
+      if (!previous[k].count(c) && !corrected.count(c)) new_links.push_back({k, c});
+    }
+  }
+  PoseTable start = before;
+  for (auto& [k, s] : corrected) start[k] = s;
+  SolveEssentialGraph(map, before, start, {}, new_links);
+  if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
+}
 
-  // Essential graph over Sim(3) vertices.
+// Called with the map mutex held. Vertices: every good keyframe at `start`; fixed: those in
+// `fixed`, or the map's first keyframe when `fixed` is empty. Edges: `new_links` and the loop
+// edges measured from the start poses, then the spanning tree and strong covisibility
+// measured from `measured`. Poses become SE(3) [R | t/s]; every point moves with its reference
+// keyframe.
+void LoopCloser::SolveEssentialGraph(
+    Map* map, const PoseTable& measured, const PoseTable& start_poses,
+    const std::set<KeyFrame*, ById>& fixed,
+    const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links) {
   const auto t0 = std::chrono::steady_clock::now();
   EssentialGraph g;
   std::map<KeyFrame*, int, ById> vertex;
-  for (KeyFrame* k : all) {
-    if (k->bad()) continue;
+  for (KeyFrame* k : map->KeyFrames()) {
+    if (k->bad() || !start_poses.count(k) || !measured.count(k)) continue;
     vertex[k] = static_cast<int>(g.vertices.size());
-    const auto it = corrected.find(k);
-    g.vertices.push_back({it != corrected.end() ? it->second : before[k], k == map->origin()});
+    const bool hold = fixed.empty() ? k == map->origin() : fixed.count(k) > 0;
+    g.vertices.push_back({start_poses.at(k), hold});
   }
-  if (!map->origin() || map->origin()->bad()) g.vertices.front().fixed = true;
+  if (g.vertices.empty()) return;
+  if (fixed.empty() && (!map->origin() || map->origin()->bad())) g.vertices.front().fixed = true;
   std::set<std::pair<int, int>> edges;
   auto add_edge = [&](KeyFrame* a, KeyFrame* b, const Sim3d& a_from_b) {
     if (!vertex.count(a) || !vertex.count(b) || a == b) return;
@@ -295,28 +373,22 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
     if (!edges.insert({std::min(i, j), std::max(i, j)}).second) return;
     g.edges.push_back({i, j, a_from_b, 1.0});
   };
-  // Loop edges first: the new links of the neighbourhood, from the corrected poses.
-  for (KeyFrame* k : neighbourhood) {
-    if (k->bad()) continue;
-    for (KeyFrame* c : k->GetCovisibles()) {
-      if (previous[k].count(c) || corrected.count(c)) continue;
-      add_edge(
-          k, c,
-          g.vertices[vertex[k]].cam_from_world * g.vertices[vertex[c]].cam_from_world.Inverse());
-    }
-  }
-  for (const auto& [a, b] : loop_edges_) {
-    if (a->bad() || b->bad() || !vertex.count(a) || !vertex.count(b)) continue;
+  auto from_start = [&](KeyFrame* a, KeyFrame* b) {
+    if (!vertex.count(a) || !vertex.count(b)) return;
     add_edge(a, b,
              g.vertices[vertex[a]].cam_from_world * g.vertices[vertex[b]].cam_from_world.Inverse());
+  };
+  for (const auto& [a, b] : new_links) from_start(a, b);
+  for (const auto& [a, b] : loop_edges_) {
+    if (!a->bad() && !b->bad()) from_start(a, b);
   }
-  // Spanning tree and strong covisibility, from the poses before the correction.
-  for (KeyFrame* k : all) {
-    if (k->bad()) continue;
-    if (KeyFrame* p = k->parent()) add_edge(k, p, before[k] * before[p].Inverse());
+  for (const auto& [k, v] : vertex) {
+    const Sim3d& mk = measured.at(k);
+    if (KeyFrame* p = k->parent(); p && measured.count(p))
+      add_edge(k, p, mk * measured.at(p).Inverse());
     for (KeyFrame* c : k->GetCovisiblesByWeight(options_.essential_min_weight)) {
-      if (c->id() < k->id() && !c->bad() && before.count(c))
-        add_edge(k, c, before[k] * before[c].Inverse());
+      if (c->id() < k->id() && !c->bad() && measured.count(c))
+        add_edge(k, c, mk * measured.at(c).Inverse());
     }
   }
   EssentialGraphOptions eo;
@@ -344,26 +416,113 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
     p->UpdateNormalAndDepth();
   }
   timings_.essential_ms.push_back(MsSince(t0));
-  if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
 }
 
-// Called with the map mutex held; the solve runs on a copy, written back only when it finished.
+// Called with the map mutex held. The older map of d.matched is welded into kf's map.
+void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
+  merging_ = true;
+  Map* map = kf->map();
+  Map* other = d.matched->map();
+  const int other_id = other->id();
+  // this world <- kf camera <- matched camera <- other world.
+  const Sim3d this_from_other = ToSim3(kf->cam_from_world()).Inverse() * d.cur_from_matched *
+                                ToSim3(d.matched->cam_from_world());
+  spdlog::info(
+      "merge: keyframe {} of map {} finds map {} again at its keyframe {} ({} inliers, {} "
+      "points, scale {:.3f}): welding map {} into map {}",
+      kf->id(), map->id(), other_id, d.matched->id(), d.inliers, d.fused.size(),
+      d.cur_from_matched.scale, other_id, map->id());
+  map->Absorb(other, this_from_other);
+  {
+    std::lock_guard<std::mutex> index_lock(index_mutex_);
+    for (auto& [pid, e] : places_) {
+      if (e.map == other_id) e.map = map->id();
+    }
+  }
+  merges_.push_back({kf->timestamp_ns(), other_id, map->id(), d.inliers, d.cur_from_matched.scale});
+  // Spanning tree: the other map's tree is re-rooted at the matched keyframe, which hangs
+  // under kf.
+  std::vector<KeyFrame*> path{d.matched};
+  while (path.back()->parent() && path.size() < 1000000) path.push_back(path.back()->parent());
+  for (size_t i = path.size() - 1; i > 0; --i) path[i]->ChangeParent(path[i - 1]);
+  d.matched->ChangeParent(kf);
+  // The seam: kf's neighbourhood and the matched window, duplicates fused, connections updated.
+  std::vector<KeyFrame*> neighbourhood{kf};
+  for (KeyFrame* k : kf->GetCovisibles()) neighbourhood.push_back(k);
+  FuseDuplicates(kf, d, neighbourhood);
+  std::set<KeyFrame*, ById> seam(neighbourhood.begin(), neighbourhood.end());
+  for (KeyFrame* k : Window(d.matched)) seam.insert(k);
+  for (KeyFrame* k : seam) {
+    if (!k->bad()) k->UpdateConnections();
+  }
+  for (auto it = seam.begin(); it != seam.end();)
+    it = (*it)->bad() ? seam.erase(it) : std::next(it);
+  loop_edges_.push_back({kf, d.matched});
+  // Local BA on the seam, then the essential graph carries the rest of both maps along: edges
+  // measured after the weld, before the seam moved; the seam held where its BA put it.
+  PoseTable welded;
+  for (KeyFrame* k : map->KeyFrames()) welded[k] = ToSim3(k->cam_from_world());
+  BundleAdjust(map, kf->camera, &seam, options_.merge_ba_iterations, abort);
+  PoseTable after_ba;
+  for (KeyFrame* k : map->KeyFrames()) after_ba[k] = ToSim3(k->cam_from_world());
+  SolveEssentialGraph(map, welded, after_ba, seam, {});
+  if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
+  spdlog::info("merge: map {} welded into map {}: {} keyframes, {} points", other_id, map->id(),
+               map->NumKeyFrames(), map->NumMapPoints());
+  merging_ = false;
+}
+
 void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                                         const std::atomic<bool>* abort) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (BundleAdjust(map, camera, nullptr, options_.global_ba_iterations, abort)) {
+    timings_.global_ba_ms.push_back(MsSince(t0));
+  } else {
+    spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
+  }
+}
+
+// Called with the map mutex held; the solve runs on a copy, written back only when it finished.
+// local: the keyframes to adjust and the points they see, every other observer held fixed;
+// nullptr = every keyframe and point (the map's first keyframe fixed).
+bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
+                              const std::set<KeyFrame*, ById>* local, int iterations,
+                              const std::atomic<bool>* abort) const {
   BaProblem problem;
   std::map<KeyFrame*, int, ById> pose_index;
   std::vector<KeyFrame*> kfs;
-  for (KeyFrame* k : map->KeyFrames()) {
-    if (k->bad()) continue;
+  auto add_pose = [&](KeyFrame* k, bool fixed) {
     pose_index[k] = static_cast<int>(problem.poses.size());
-    problem.poses.push_back({k->cam_from_world(), k == map->origin()});
+    problem.poses.push_back({k->cam_from_world(), fixed});
     kfs.push_back(k);
+  };
+  std::vector<MapPoint*> candidates;
+  if (local) {
+    std::set<MapPoint*, ById> seen;
+    for (KeyFrame* k : *local) {
+      if (k->bad()) continue;
+      add_pose(k, k == map->origin());
+      for (MapPoint* p : k->map_points()) {
+        if (p && !p->bad() && seen.insert(p).second) candidates.push_back(p);
+      }
+    }
+    std::set<KeyFrame*, ById> observers;
+    for (MapPoint* p : candidates) {
+      for (const auto& [okf, idx] : p->observations()) {
+        if (!okf->bad() && !pose_index.count(okf)) observers.insert(okf);
+      }
+    }
+    for (KeyFrame* k : observers) add_pose(k, true);
+  } else {
+    for (KeyFrame* k : map->KeyFrames()) {
+      if (!k->bad()) add_pose(k, k == map->origin());
+    }
+    candidates = map->MapPoints();
   }
-  if (kfs.empty()) return;
-  if (!map->origin() || map->origin()->bad()) problem.poses.front().fixed = true;
+  if (kfs.empty()) return true;
+  if (!local && (!map->origin() || map->origin()->bad())) problem.poses.front().fixed = true;
   std::vector<MapPoint*> points;
-  for (MapPoint* p : map->MapPoints()) {
+  for (MapPoint* p : candidates) {
     if (p->bad() || p->NumObservations() < 2) continue;
     const int pi = static_cast<int>(points.size());
     int n = 0;
@@ -380,21 +539,19 @@ void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
     points.push_back(p);
   }
   BaOptions options;
-  options.max_iterations = options_.global_ba_iterations;
+  options.max_iterations = iterations;
   options.abort = abort;
   const BaSummary summary = SolveBundleAdjustment(camera, &problem, options);
-  if (summary.aborted) {
-    spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
-    return;
-  }
+  if (summary.aborted) return false;
   for (KeyFrame* k : kfs) {
-    if (k != map->origin()) k->SetPose(problem.poses[pose_index[k]].cam_from_world);
+    const BaProblem::Pose& pose = problem.poses[pose_index[k]];
+    if (!pose.fixed) k->SetPose(pose.cam_from_world);
   }
   for (size_t i = 0; i < points.size(); ++i) {
     points[i]->SetPosition(problem.points[i].p_in_world);
     points[i]->UpdateNormalAndDepth();
   }
-  timings_.global_ba_ms.push_back(MsSince(t0));
+  return true;
 }
 
 }  // namespace abslam::loop

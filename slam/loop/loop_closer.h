@@ -10,6 +10,10 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <set>
 #include <vector>
 
 #include "slam/loop/sim3_solver.h"
@@ -36,6 +40,8 @@ struct LoopCloserOptions {
   int essential_iterations = 20;
   bool global_ba = true;  // Loop.globalBA
   int global_ba_iterations = 20;
+  bool merge = true;             // Loop.merge: weld an older map found again into the current one
+  int merge_ba_iterations = 10;  // local BA on the seam of a merge
   place::PlaceIndexOptions index;
   void Check() const;
 };
@@ -48,8 +54,18 @@ struct LoopEvent {
   double scale = 1.0;  // of the loop Sim(3)
 };
 
+// A map merge: map `map` (older, found again) welded into `into_map` (the one tracking grew
+// after a loss), whose frame of reference both then share.
+struct MergeEvent {
+  int64_t timestamp_ns = 0;
+  int map = 0, into_map = 0;
+  int inliers = 0;
+  double scale = 1.0;  // of the weld's similarity
+};
+
 struct LoopTimings {
-  std::vector<double> query_ms, insert_ms, essential_ms, global_ba_ms;
+  // query_ms: loop queries (the merge queries, over older maps, in merge_query_ms).
+  std::vector<double> query_ms, merge_query_ms, insert_ms, essential_ms, global_ba_ms;
 };
 
 class LoopCloser {
@@ -57,10 +73,21 @@ class LoopCloser {
   explicit LoopCloser(const LoopCloserOptions& options = {});
 
   // One keyframe that local mapping has finished. abort (may be null) interrupts the global BA,
-  // which then leaves the map as the essential graph left it. Returns true when a loop closed.
+  // which then leaves the map as the essential graph left it. Returns true when a loop closed
+  // or a merge welded an older map into the keyframe's map.
   bool ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort = nullptr);
 
+  // Relocalisation candidates: keyframes of `map` whose places match the descriptors best, best
+  // first, at most max_results, each with at least options().min_votes votes. Called by
+  // tracking with `map`'s mutex held; safe beside ProcessKeyFrame in another thread (the index
+  // has its own mutex, always taken after a map mutex).
+  std::vector<KeyFrame*> PlaceCandidates(const cv::Mat& descriptors, const Map& map,
+                                         int max_results);
+
   const std::vector<LoopEvent>& loops() const { return loops_; }
+  const std::vector<MergeEvent>& merges() const { return merges_; }
+  // True while a merge is being welded (read by tracking to report a loss meanwhile).
+  bool merging() const { return merging_.load(); }
   const LoopTimings& timings() const { return timings_; }
   const LoopCloserOptions& options() const { return options_; }
 
@@ -71,17 +98,41 @@ class LoopCloser {
     int inliers = 0;
     std::vector<std::pair<int, MapPoint*>> fused;  // keypoint of the current kf -> loop point
   };
+  using PoseTable = std::map<KeyFrame*, Sim3d, ById>;  // cam_from_world per keyframe
   bool Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const;
+  // Candidates of `accept`, verified; the best (most Sim(3) inliers), or matched = nullptr.
+  // The query's time goes to query_ms.
+  Detection BestVerified(KeyFrame* kf, const std::function<bool(const place::PlaceId&)>& accept,
+                         std::vector<double>* query_ms);
   void CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort);
+  void MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort);
+  static std::vector<KeyFrame*> Window(KeyFrame* kf);  // kf and its 10 best covisibles
+  void FuseDuplicates(KeyFrame* kf, const Detection& d,
+                      const std::vector<KeyFrame*>& neighbourhood) const;
+  void SolveEssentialGraph(Map* map, const PoseTable& measured, const PoseTable& start_poses,
+                           const std::set<KeyFrame*, ById>& fixed,
+                           const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links);
   void GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                               const std::atomic<bool>* abort);
+  // False when interrupted (nothing written).
+  bool BundleAdjust(Map* map, const PinholeCamera& camera, const std::set<KeyFrame*, ById>* local,
+                    int iterations, const std::atomic<bool>* abort) const;
 
   LoopCloserOptions options_;
+  // Guards index_ and places_ (tracking queries them for relocalisation).
+  mutable std::mutex index_mutex_;
   place::PlaceIndex index_;
-  place::TemporalConsistency consistency_;
-  std::map<place::PlaceId, KeyFrame*> keyframes_;
+  // Per place: its keyframe and the id of the map that holds it now.
+  struct PlaceEntry {
+    KeyFrame* kf = nullptr;
+    int map = 0;
+  };
+  std::map<place::PlaceId, PlaceEntry> places_;
+  place::TemporalConsistency consistency_, merge_consistency_;
   std::vector<std::pair<KeyFrame*, KeyFrame*>> loop_edges_;
   std::vector<LoopEvent> loops_;
+  std::vector<MergeEvent> merges_;
+  std::atomic<bool> merging_{false};
   LoopTimings timings_;
 };
 

@@ -27,6 +27,14 @@ void KeyFrame::SetPose(const Rigid3d& cam_from_world) {
   world_from_cam_ = cam_from_world.Inverse();
 }
 
+void KeyFrame::MoveToMap(Map* map, EntityId id_offset, const Sim3d& new_world_from_old) {
+  id_ += id_offset;
+  map_ = map;
+  SetPose(new_world_from_old.Apply(world_from_cam_).Inverse());
+  cam_from_parent_.translation *= new_world_from_old.scale;
+  fuse_target_for_kf = ba_local_for_kf = ba_fixed_for_kf = 0;
+}
+
 void KeyFrame::EraseMapPointMatch(MapPoint* point) {
   const int index = point->IndexIn(this);
   if (index >= 0 && map_points_[index] == point) map_points_[index] = nullptr;

@@ -62,6 +62,11 @@ class KeyFrame {
   // For a culled keyframe: its pose relative to its parent at the time it was culled.
   const Rigid3d& cam_from_parent() const { return cam_from_parent_; }
 
+  // Map merging (Map::Absorb): the keyframe joins `map` under id + id_offset, its pose taken
+  // into the new world by new_world_from_old (a similarity; the camera frame takes its scale).
+  // A culled keyframe's offset to its parent is scaled with it; mapping's scratch marks reset.
+  void MoveToMap(Map* map, EntityId id_offset, const Sim3d& new_world_from_old);
+
   bool bad() const { return bad_; }
   // Removes the keyframe from the map: connections, observations, spanning tree (children are
   // re-attached to the best covisible candidates). The object itself stays allocated.

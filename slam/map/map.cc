@@ -18,6 +18,37 @@ MapPoint* Map::CreateMapPoint(const Eigen::Vector3d& p_in_world, KeyFrame* refer
   return p;
 }
 
+void Map::Absorb(Map* other, const Sim3d& this_world_from_other) {
+  if (other == this || other == nullptr) return;
+  const EntityId kf_offset = next_kf_id_ - 1, point_offset = next_point_id_ - 1;
+  // Membership is read before the ids change (the sets are ordered by id).
+  std::vector<bool> kf_active, point_active;
+  for (auto& kf : other->kf_storage_) kf_active.push_back(other->keyframes_.count(kf.get()) > 0);
+  for (auto& p : other->point_storage_) point_active.push_back(other->points_.count(p.get()) > 0);
+  other->keyframes_.clear();
+  other->points_.clear();
+  for (size_t i = 0; i < other->kf_storage_.size(); ++i) {
+    std::unique_ptr<KeyFrame>& kf = other->kf_storage_[i];
+    kf->MoveToMap(this, kf_offset, this_world_from_other);
+    if (kf_active[i]) keyframes_.insert(kf.get());
+    kf_storage_.push_back(std::move(kf));
+  }
+  for (size_t i = 0; i < other->point_storage_.size(); ++i) {
+    std::unique_ptr<MapPoint>& p = other->point_storage_[i];
+    p->MoveToMap(this, point_offset, kf_offset, this_world_from_other);
+    if (point_active[i]) points_.insert(p.get());
+    point_storage_.push_back(std::move(p));
+  }
+  next_kf_id_ += other->next_kf_id_ - 1;
+  next_point_id_ += other->next_point_id_ - 1;
+  other->kf_storage_.clear();
+  other->point_storage_.clear();
+  other->origin_ = nullptr;
+  other->discarded_ = true;
+  other->merged_into_ = this;
+  other->merged_scale_ = this_world_from_other.scale;
+}
+
 Map* Atlas::CreateMap() {
   const int id = static_cast<int>(maps_.size());
   maps_.push_back(std::make_unique<Map>(id));

@@ -47,10 +47,22 @@ class Map {
   KeyFrame* origin() const { return origin_; }
   EntityId max_kf_id() const { return next_kf_id_ - 1; }
 
-  // A discarded map (reset before it grew, docs/tracking.md) never provides the
-  // trajectory.
+  // A discarded map (reset before it grew, docs/tracking.md, or merged into another) never
+  // provides the trajectory.
   bool discarded() const { return discarded_; }
   void SetDiscarded() { discarded_ = true; }
+
+  // Map merging: moves every keyframe and point of `other` (allocated or culled) into this map,
+  // poses and positions taken into this map's world by this_world_from_other. Their ids are
+  // shifted past this map's (one offset for all, so the order within `other` is kept and every
+  // ById container stays sorted); structure (observations, covisibility, spanning tree) comes
+  // along unchanged. `other` is left empty, discarded, merged_into() this map. The caller holds
+  // this map's mutex; no stage may touch `other` meanwhile (an inactive map has no writer but
+  // the mapping thread, which merges).
+  void Absorb(Map* other, const Sim3d& this_world_from_other);
+  // The map this one was merged into (nullptr: none) and the scale of the merge's similarity.
+  Map* merged_into() const { return merged_into_; }
+  double merged_scale() const { return merged_scale_; }
 
  private:
   int id_;
@@ -62,6 +74,8 @@ class Map {
   EntityId next_kf_id_ = 1, next_point_id_ = 1;
   KeyFrame* origin_ = nullptr;
   bool discarded_ = false;
+  Map* merged_into_ = nullptr;
+  double merged_scale_ = 1.0;
 };
 
 // All maps of a run; the last one is active. Owned by the system; tracking creates new maps.

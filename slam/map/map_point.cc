@@ -15,6 +15,17 @@ MapPoint::MapPoint(EntityId id, const Eigen::Vector3d& p_in_world, KeyFrame* ref
       p_in_world_(p_in_world),
       reference_kf_(reference_kf) {}
 
+void MapPoint::MoveToMap(Map* map, EntityId id_offset, EntityId kf_id_offset,
+                         const Sim3d& new_world_from_old) {
+  id_ += id_offset;
+  if (first_kf_id_ > 0) first_kf_id_ += kf_id_offset;
+  map_ = map;
+  p_in_world_ = new_world_from_old * p_in_world_;
+  min_distance_ *= new_world_from_old.scale;
+  max_distance_ *= new_world_from_old.scale;
+  fuse_candidate_for_kf = ba_local_for_kf = 0;
+}
+
 void MapPoint::AddObservation(KeyFrame* kf, int index) { observations_[kf] = index; }
 
 bool MapPoint::EraseObservation(KeyFrame* kf) {

@@ -61,6 +61,12 @@ class MapPoint {
   double FoundRatio() const { return double(n_found_) / std::max(1, n_visible_); }
   int n_found() const { return n_found_; }
 
+  // Map merging (Map::Absorb): the point joins `map` under id + id_offset (its first keyframe's
+  // id shifted by kf_id_offset), its position and distance range taken into the new world by
+  // new_world_from_old; mapping's scratch marks reset.
+  void MoveToMap(Map* map, EntityId id_offset, EntityId kf_id_offset,
+                 const Sim3d& new_world_from_old);
+
   bool bad() const { return bad_; }
   // Marks the point bad, removes it from its keyframes and from the map.
   void SetBadFlag();

@@ -170,7 +170,11 @@ SettingsRegistry<loop::LoopCloserOptions> LoopKeys() {
       .Int("Loop.minProjectionMatches", &O::min_projection_matches, 10, kNoIntMax,
            "candidate-window points found again in the keyframe through the Sim(3)")
       .Int("Loop.detections", &O::required_detections, 1, 10,
-           "consistent detections before a loop is accepted");
+           "consistent detections before a loop is accepted")
+      .Bool("Loop.merge", &O::merge,
+            "map merging: an older map found again after a loss is welded into the current one")
+      .Int("Loop.mergeBAIterations", &O::merge_ba_iterations, 1, 100,
+           "iterations of the local bundle adjustment on a merge's seam");
 }
 
 SettingsRegistry<SystemOptions> MakeSystemKeys() {

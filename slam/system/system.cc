@@ -38,17 +38,25 @@ bool KeyFrameQueue::Empty() const {
   return items_.empty();
 }
 
+std::vector<KeyFrame*> PlaceCandidateSource::Candidates(const Frame& frame) {
+  const Map* map = atlas_->active();  // tracking's map; its mutex is held by the caller
+  if (!map) return {};
+  return closer_->PlaceCandidates(frame.descriptors, *map, kCandidates);
+}
+
 SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera)
     : options_(options),
       camera_(camera),
       mapper_(options.mapping),
       closer_(options.loop),
+      place_candidates_(&closer_, &atlas_),
       queue_(options.queue_capacity) {
   options_.Check();
   options_.tracking.flow_prepare_in_parallel = !options_.deterministic;
   tracker_ = std::make_unique<Tracker>(
       options_.tracking, camera_, &atlas_, [this] { return MappingIdle(); },
       [this] { abort_ba_ = true; });
+  tracker_->SetCandidateSource(&place_candidates_);
   if (!options_.deterministic) mapping_thread_ = std::thread([this] { MappingLoop(); });
 }
 
@@ -105,6 +113,12 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   } else {
     out = tracker_->SkipFrame(timestamp_ns);
   }
+  if (out.state == FrameOutcome::kLost && closer_.merging()) {
+    spdlog::warn(
+        "frame {}: tracking lost while a map merge is being welded; the merge "
+        "completes and tracking relocalises or starts a new map as usual",
+        timestamp_ns);
+  }
   if (!out.new_keyframes.empty()) last_kf_timestamp_ns_ = timestamp_ns;
   for (KeyFrame* kf : out.new_keyframes) {
     if (options_.deterministic) {
@@ -141,8 +155,14 @@ std::vector<StampedPose> SlamSystem::Trajectory() const {
   if (!map) return poses;
   std::lock_guard<std::mutex> lock(map->mutex());
   for (const FrameRecord& r : tracker_->records()) {
-    if (r.map != map || !r.reference_kf) continue;
+    if (!r.reference_kf) continue;
+    // A frame of a merged map: its offset to the reference keyframe is in that map's units.
+    double scale = 1.0;
+    const Map* m = r.map;
+    for (; m && m->merged_into(); m = m->merged_into()) scale *= m->merged_scale();
+    if (m != map) continue;
     Rigid3d cam_from_kf = r.cam_from_ref;
+    cam_from_kf.translation *= scale;
     KeyFrame* kf = r.reference_kf;
     for (int guard = 0; kf && kf->bad() && guard < 100000; ++guard) {
       cam_from_kf = cam_from_kf * kf->cam_from_parent();
@@ -160,6 +180,15 @@ int SlamSystem::NumKeyFrames() const {
   if (!map) return 0;
   std::lock_guard<std::mutex> lock(map->mutex());
   return map->NumKeyFrames();
+}
+
+int SlamSystem::NumMaps() const {
+  int n = 0;
+  for (const auto& m : atlas_.maps()) {
+    std::lock_guard<std::mutex> lock(m->mutex());
+    if (!m->discarded() && m->NumKeyFrames() > 0) ++n;
+  }
+  return n;
 }
 
 int SlamSystem::NumMapPoints() const {
@@ -246,6 +275,7 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   s.map_points = system.NumMapPoints();
   s.maps = system.NumMaps();
   s.loops = system.loops();
+  s.merges = system.merges();
   const loop::LoopTimings& lt = system.loop_timings();
   s.place_query_ms = Percentile(lt.query_ms, 0.5);
   s.place_insert_ms = Percentile(lt.insert_ms, 0.5);

@@ -63,6 +63,21 @@ class KeyFrameQueue {
   bool closed_ = false;
 };
 
+// Relocalisation candidates from place recognition (the loop stage's index) over the keyframes
+// of the atlas's active map, the one tracking relocalises in. Keyframes of older maps are found
+// by merge detection instead (docs/loop-closing.md).
+class PlaceCandidateSource : public KeyFrameCandidateSource {
+ public:
+  static constexpr int kCandidates = 3;
+  PlaceCandidateSource(loop::LoopCloser* closer, const Atlas* atlas)
+      : closer_(closer), atlas_(atlas) {}
+  std::vector<KeyFrame*> Candidates(const Frame& frame) override;
+
+ private:
+  loop::LoopCloser* closer_;
+  const Atlas* atlas_;
+};
+
 class SlamSystem {
  public:
   SlamSystem(const SystemOptions& options, const PinholeCamera& camera);
@@ -77,7 +92,7 @@ class SlamSystem {
   void Finish();
 
   // Frames of the map with the most keyframes (ORB-SLAM3's EuRoC saver), world = its first
-  // keyframe.
+  // keyframe; the frames of maps merged into it are included, in its frame of reference.
   std::vector<StampedPose> Trajectory() const;
   const std::vector<FrameStats>& stats() const { return stats_; }
   // Per tracked frame: ORB extraction time and the tracking thread's CPU time, in ms.
@@ -85,9 +100,11 @@ class SlamSystem {
   const std::vector<double>& track_cpu_ms() const { return track_cpu_ms_; }
   int NumKeyFrames() const;  // of the trajectory's map
   int NumMapPoints() const;
-  int NumMaps() const { return static_cast<int>(atlas_.maps().size()); }
+  // Maps at the end: not reset and not merged into another.
+  int NumMaps() const;
   // Loops closed so far (read after Finish in the threaded runner).
   const std::vector<loop::LoopEvent>& loops() const { return closer_.loops(); }
+  const std::vector<loop::MergeEvent>& merges() const { return closer_.merges(); }
   const loop::LoopTimings& loop_timings() const { return closer_.timings(); }
 
  private:
@@ -99,6 +116,7 @@ class SlamSystem {
   Atlas atlas_;
   LocalMapper mapper_;
   loop::LoopCloser closer_;
+  PlaceCandidateSource place_candidates_;
   std::unique_ptr<Tracker> tracker_;
   std::vector<FrameStats> stats_;
   std::vector<double> extract_ms_, track_cpu_ms_;
@@ -112,11 +130,7 @@ class SlamSystem {
   std::optional<int64_t> last_kf_timestamp_ns_;
 };
 
-// A map merge: map `map` welded into `into_map`.
-struct MergeEvent {
-  int64_t timestamp_ns = 0;
-  int map = 0, into_map = 0;
-};
+using MergeEvent = loop::MergeEvent;
 
 struct RunSummary {
   int frames = 0, tracked = 0, keyframes = 0, map_points = 0, maps = 0;

@@ -21,12 +21,13 @@ struct World {
   std::vector<cv::Mat> descriptors;
 };
 
-inline World MakeWorld(uint32_t seed) {
+// n_points spread over z in [-5, z_max].
+inline World MakeWorld(uint32_t seed, int n_points = 6000, double z_max = 60.0) {
   World w;
   w.camera = PinholeCamera::FromHfov(640, 480, 90.0);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(-12.0, 12.0), uy(-4.0, 3.0), uz(-5.0, 60.0);
-  for (int i = 0; i < 6000; ++i) {
+  std::uniform_real_distribution<double> ux(-12.0, 12.0), uy(-4.0, 3.0), uz(-5.0, z_max);
+  for (int i = 0; i < n_points; ++i) {
     Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
     if (std::abs(p.x()) < 2.0) p.x() += p.x() < 0 ? -2.0 : 2.0;  // keep the corridor free
     w.points.push_back(p);
@@ -45,20 +46,22 @@ inline Rigid3d CamFromWorldAt(int k) {
   return Rigid3d(r_wc, c).Inverse();
 }
 
+// Points seen up to max_depth; a point at octave_distance is detected at level 0.
 inline void Observe(const World& w, const Rigid3d& cam_from_world, std::mt19937* rng,
-                    std::vector<cv::KeyPoint>* kps, cv::Mat* desc) {
+                    std::vector<cv::KeyPoint>* kps, cv::Mat* desc, double max_depth = 80.0,
+                    double octave_distance = 30.0) {
   std::normal_distribution<double> noise(0.0, 0.3);
   kps->clear();
   *desc = cv::Mat();
   for (size_t i = 0; i < w.points.size(); ++i) {
     const Eigen::Vector3d pc = cam_from_world * w.points[i];
-    if (pc.z() < 0.5 || pc.z() > 80) continue;
+    if (pc.z() < 0.5 || pc.z() > max_depth) continue;
     const Eigen::Vector2d uv =
         w.camera.ProjectUnchecked(pc) + Eigen::Vector2d(noise(*rng), noise(*rng));
     if (!w.camera.InImage(uv, 20)) continue;
     // Closer points look bigger: detected at coarser pyramid levels.
-    const int octave =
-        std::clamp(static_cast<int>(std::floor(std::log(30.0 / pc.norm()) / std::log(1.2))), 0, 7);
+    const int octave = std::clamp(
+        static_cast<int>(std::floor(std::log(octave_distance / pc.norm()) / std::log(1.2))), 0, 7);
     kps->emplace_back(cv::Point2f(uv.x(), uv.y()), 31.f, 0.f, 1.f, octave);
     desc->push_back(w.descriptors[i]);
   }
