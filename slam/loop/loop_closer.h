@@ -3,7 +3,9 @@
 // monocular Sim(3) (RANSAC, Ceres refinement, projection check), a chain of consistent
 // detections, then the correction: the current keyframe's neighbourhood moved by the loop
 // Sim(3), duplicated points fused, the essential graph optimised over Sim(3) vertices and a
-// global bundle adjustment. Takes the keyframe's map mutex itself (slam/map/map.h) and runs in
+// global bundle adjustment. The same detection over older maps of the atlas finds a map lost
+// earlier; it is then welded into the keyframe's map (map merging). It also answers tracking's
+// relocalisation queries. Takes the keyframe's map mutex itself (slam/map/map.h) and runs in
 // the thread that calls it (the mapping thread, or the tracking thread under --deterministic),
 // so both runners share one code path.
 #pragma once

@@ -8,3 +8,5 @@ abslam_test(NAME test_slam_shaken_kitti SOURCES shaken_kitti_test.cc DEPS slam_s
 abslam_test(NAME test_slam_pinned_bytes SOURCES pinned_bytes_test.cc DEPS slam_system sim_writer LABELS scenario)
 # The settings registry: strict namespaces, ranges, docs/settings.md up to date.
 abslam_test(NAME test_slam_settings_keys SOURCES settings_keys_test.cc DEPS slam_system LABELS unit)
+# The KITTI clip played twice: the camera kidnapped 90 m back to the start, found again.
+abslam_test(NAME test_slam_kidnapped_kitti SOURCES kidnapped_kitti_test.cc DEPS slam_system slam_eval LABELS scenario)
