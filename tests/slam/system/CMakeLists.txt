@@ -10,3 +10,5 @@ abslam_test(NAME test_slam_pinned_bytes SOURCES pinned_bytes_test.cc DEPS slam_s
 abslam_test(NAME test_slam_settings_keys SOURCES settings_keys_test.cc DEPS slam_system LABELS unit)
 # The KITTI clip played twice: the camera kidnapped 90 m back to the start, found again.
 abslam_test(NAME test_slam_kidnapped_kitti SOURCES kidnapped_kitti_test.cc DEPS slam_system slam_eval LABELS scenario)
+# town-loop with a 1.5 s blackout halfway round: lost, a second map, merged at the lap's end.
+abslam_test(NAME test_slam_blackout SOURCES blackout_test.cc DEPS slam_system slam_eval opencv_imgcodecs LABELS scenario)
