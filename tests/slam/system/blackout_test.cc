@@ -47,16 +47,9 @@ int Blackout::black_frames_ = 0;
 TEST_P(Blackout, EndsWithOneMapAfterAMerge) {
   ASSERT_TRUE(sequence_->ok());
   ASSERT_EQ(black_frames_, 45);  // 1.5 s at 30 fps
-  const Sequence seq = OpenSequence(sequence_->dir());
-  SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
-  options.deterministic = true;
-  std::vector<StampedPose> trajectory;
-  const RunSummary s = RunSequence(seq, options, &trajectory, nullptr);
-  eval::Trajectory est;
-  est.name = "estimate";
-  for (const auto& p : trajectory) est.Add(p.timestamp_ns * 1e-9, p.world_from_cam);
-  const eval::EvalResult e = eval::EvaluateTrajectories(
-      eval::ReadTumTrajectory(sequence_->dir() / "groundtruth.txt"), est);
+  const testing::EvaluatedRun r = testing::RunDeterministic(sequence_->dir(), GetParam());
+  const RunSummary& s = r.summary;
+  const eval::EvalResult& e = r.eval;
   std::printf(
       "mode %s: maps %d, merges %zu, loops %zu, relocalisations %d, completion %.3f, ATE "
       "%.3f %%\n",

@@ -43,6 +43,26 @@ class GeneratedSequence {
   bool ok_ = false;
 };
 
+// A deterministic run of a sequence folder evaluated against its groundtruth.txt.
+struct EvaluatedRun {
+  RunSummary summary;
+  std::vector<StampedPose> trajectory;
+  eval::EvalResult eval;
+};
+
+inline EvaluatedRun RunDeterministic(const std::filesystem::path& dir, bool ab_mode) {
+  const Sequence seq = OpenSequence(dir);
+  SystemOptions options = MakeSystemOptions(seq, nullptr, ab_mode);
+  options.deterministic = true;
+  EvaluatedRun r;
+  r.summary = RunSequence(seq, options, &r.trajectory, nullptr);
+  eval::Trajectory est;
+  est.name = "estimate";
+  for (const auto& p : r.trajectory) est.Add(p.timestamp_ns * 1e-9, p.world_from_cam);
+  r.eval = eval::EvaluateTrajectories(eval::ReadTumTrajectory(dir / "groundtruth.txt"), est);
+  return r;
+}
+
 inline eval::EvalResult RunAndEvaluate(const std::filesystem::path& dir, bool ab_mode) {
   const Sequence seq = OpenSequence(dir);
   SystemOptions options = MakeSystemOptions(seq, nullptr, ab_mode);

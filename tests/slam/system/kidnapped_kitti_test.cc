@@ -12,10 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "slam/eval/evaluate.h"
-#include "slam/io/sequence.h"
-#include "slam/system/system.h"
 #include "tests/common/real_data.h"
+#include "tests/slam/system/generated_run.h"
 
 namespace abslam {
 namespace {
@@ -80,21 +78,14 @@ double KidnappedKitti::second_pass_s_ = 0;
 
 TEST_P(KidnappedKitti, FindsThePlaceAgainAndEndsWithOneMapOfBothPasses) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
-  const Sequence seq = OpenSequence(*dir_);
-  ASSERT_EQ(seq.frames.size(), 320u);
-  SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
-  options.deterministic = true;
-  std::vector<StampedPose> trajectory;
-  const RunSummary s = RunSequence(seq, options, &trajectory, nullptr);
-  eval::Trajectory est;
-  est.name = "estimate";
+  ASSERT_EQ(OpenSequence(*dir_).frames.size(), 320u);
+  const testing::EvaluatedRun r = testing::RunDeterministic(*dir_, GetParam());
+  const RunSummary& s = r.summary;
+  const eval::EvalResult& e = r.eval;
   int first_pass = 0, second_pass = 0;
-  for (const auto& p : trajectory) {
-    est.Add(p.timestamp_ns * 1e-9, p.world_from_cam);
+  for (const auto& p : r.trajectory) {
     (p.timestamp_ns * 1e-9 < second_pass_s_ - 0.05 ? first_pass : second_pass)++;
   }
-  const eval::EvalResult e =
-      eval::EvaluateTrajectories(eval::ReadTumTrajectory(*dir_ / "groundtruth.txt"), est);
   std::printf(
       "mode %s: maps %d, poses %d + %d, relocalisations %d, merges %zu, completion %.3f, ATE "
       "%.3f %%\n",
