@@ -1,5 +1,7 @@
-// Loop detection, verification and correction (loop_closer.h). One file: detection and
-// correction share the map walk and the Sim(3) bookkeeping of the keyframes.
+// Loop and merge detection, verification, loop correction, map merging and the global BA
+// (loop_closer.h). One file of over 500 lines: loop correction and merging share the verified
+// Detection, the loop fusion, the essential-graph builder and the BA job (built under the map
+// mutex, solved in place or in a thread, written back), all on the stage's private state.
 #include "slam/loop/loop_closer.h"
 
 #include <spdlog/spdlog.h>
@@ -299,6 +301,7 @@ std::vector<KeyFrame*> LoopCloser::Window(KeyFrame* kf) {
 
 // Called with the map mutex held.
 void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
+  InterruptGlobalBA();
   Map* map = kf->map();
   const std::vector<KeyFrame*> all = map->KeyFrames();  // by id
   PoseTable before;                                     // uncorrected cam_from_world
@@ -421,6 +424,7 @@ void LoopCloser::SolveEssentialGraph(
 // Called with the map mutex held. The older map of d.matched is welded into kf's map.
 void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
   merging_ = true;
+  InterruptGlobalBA();
   Map* map = kf->map();
   Map* other = d.matched->map();
   const int other_id = other->id();
@@ -432,7 +436,12 @@ void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<b
       "points, scale {:.3f}): welding map {} into map {}",
       kf->id(), map->id(), other_id, d.matched->id(), d.inliers, d.fused.size(),
       d.cur_from_matched.scale, other_id, map->id());
-  map->Absorb(other, this_from_other);
+  {
+    // A global BA of the other map may be writing back in its own thread: wait for it (it
+    // writes nothing once interrupted, and the other map is left discarded).
+    std::lock_guard<std::mutex> other_lock(other->mutex());
+    map->Absorb(other, this_from_other);
+  }
   {
     std::lock_guard<std::mutex> index_lock(index_mutex_);
     for (auto& [pid, e] : places_) {
@@ -475,26 +484,61 @@ void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<b
 void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                                         const std::atomic<bool>* abort) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (BundleAdjust(map, camera, nullptr, options_.global_ba_iterations, abort)) {
-    timings_.global_ba_ms.push_back(MsSince(t0));
-  } else {
-    spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
+  if (!options_.global_ba_thread) {
+    if (BundleAdjust(map, camera, nullptr, options_.global_ba_iterations, abort)) {
+      timings_.global_ba_ms.push_back(MsSince(t0));
+    } else {
+      spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
+    }
+    return;
   }
+  // Threaded runner: the problem is copied here, under the map mutex, and solved by a thread of
+  // its own; the previous one, if still running, is told to stop (it then writes nothing).
+  InterruptGlobalBA();
+  auto job = std::make_shared<BaJob>(BuildBundleAdjustment(map, nullptr));
+  auto stop = std::make_shared<std::atomic<bool>>(false);
+  gba_stop_ = stop;
+  gba_threads_.emplace_back([this, map, camera, job, stop, t0] {
+    BaOptions options;
+    options.max_iterations = options_.global_ba_iterations;
+    options.abort = stop.get();
+    const bool solved = !SolveBundleAdjustment(camera, &job->problem, options).aborted;
+    std::lock_guard<std::mutex> lock(map->mutex());
+    if (!solved || stop->load() || map->discarded()) {
+      spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
+      return;
+    }
+    WriteBackGlobal(job.get());
+    std::lock_guard<std::mutex> timing_lock(gba_timing_mutex_);
+    timings_.global_ba_ms.push_back(MsSince(t0));
+  });
 }
 
-// Called with the map mutex held; the solve runs on a copy, written back only when it finished.
-// local: the keyframes to adjust and the points they see, every other observer held fixed;
-// nullptr = every keyframe and point (the map's first keyframe fixed).
-bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
-                              const std::set<KeyFrame*, ById>* local, int iterations,
-                              const std::atomic<bool>* abort) const {
-  BaProblem problem;
-  std::map<KeyFrame*, int, ById> pose_index;
-  std::vector<KeyFrame*> kfs;
+void LoopCloser::InterruptGlobalBA() {
+  if (gba_stop_) gba_stop_->store(true);
+}
+
+void LoopCloser::Finish(bool interrupt) {
+  if (interrupt) InterruptGlobalBA();
+  for (std::thread& t : gba_threads_) {
+    if (t.joinable()) t.join();
+  }
+  gba_threads_.clear();
+}
+
+LoopCloser::~LoopCloser() { Finish(/*interrupt=*/true); }
+
+// Called with the map mutex held. local: the keyframes to adjust and the points they see, every
+// other observer held fixed; nullptr = every keyframe and point (the map's first keyframe
+// fixed).
+LoopCloser::BaJob LoopCloser::BuildBundleAdjustment(Map* map,
+                                                    const std::set<KeyFrame*, ById>* local) const {
+  BaJob job;
+  BaProblem& problem = job.problem;
   auto add_pose = [&](KeyFrame* k, bool fixed) {
-    pose_index[k] = static_cast<int>(problem.poses.size());
+    job.pose_index[k] = static_cast<int>(problem.poses.size());
     problem.poses.push_back({k->cam_from_world(), fixed});
-    kfs.push_back(k);
+    job.kfs.push_back(k);
   };
   std::vector<MapPoint*> candidates;
   if (local) {
@@ -509,7 +553,7 @@ bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
     std::set<KeyFrame*, ById> observers;
     for (MapPoint* p : candidates) {
       for (const auto& [okf, idx] : p->observations()) {
-        if (!okf->bad() && !pose_index.count(okf)) observers.insert(okf);
+        if (!okf->bad() && !job.pose_index.count(okf)) observers.insert(okf);
       }
     }
     for (KeyFrame* k : observers) add_pose(k, true);
@@ -519,16 +563,15 @@ bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
     }
     candidates = map->MapPoints();
   }
-  if (kfs.empty()) return true;
+  if (job.kfs.empty()) return job;
   if (!local && (!map->origin() || map->origin()->bad())) problem.poses.front().fixed = true;
-  std::vector<MapPoint*> points;
   for (MapPoint* p : candidates) {
     if (p->bad() || p->NumObservations() < 2) continue;
-    const int pi = static_cast<int>(points.size());
+    const int pi = static_cast<int>(job.points.size());
     int n = 0;
     for (const auto& [okf, idx] : p->observations()) {
-      auto it = pose_index.find(okf);
-      if (it == pose_index.end()) continue;
+      auto it = job.pose_index.find(okf);
+      if (it == job.pose_index.end()) continue;
       const cv::KeyPoint& kp = okf->keypoints_un[idx];
       problem.observations.push_back(
           {it->second, pi, {kp.pt.x, kp.pt.y}, okf->pyramid->inv_sigma2[kp.octave]});
@@ -536,21 +579,77 @@ bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
     }
     if (n == 0) continue;
     problem.points.push_back({p->position(), false});
-    points.push_back(p);
+    job.points.push_back(p);
   }
+  return job;
+}
+
+// Called with the map mutex held.
+void LoopCloser::WriteBack(const BaJob& job) const {
+  for (KeyFrame* k : job.kfs) {
+    const BaProblem::Pose& pose = job.problem.poses[job.pose_index.at(k)];
+    if (!pose.fixed) k->SetPose(pose.cam_from_world);
+  }
+  for (size_t i = 0; i < job.points.size(); ++i) {
+    job.points[i]->SetPosition(job.problem.points[i].p_in_world);
+    job.points[i]->UpdateNormalAndDepth();
+  }
+}
+
+// Called with the map mutex held, after a global BA solved in its own thread: mapping and
+// tracking went on meanwhile. Keyframes and points of the problem take the solution (bad ones
+// are skipped); keyframes created since follow their spanning-tree parent's correction, and
+// points created since follow their reference keyframe's.
+void LoopCloser::WriteBackGlobal(BaJob* job) const {
+  std::map<KeyFrame*, Rigid3d, ById> world_old_from_new;  // per corrected keyframe
+  for (KeyFrame* k : job->kfs) {
+    if (k->bad()) continue;
+    const Rigid3d& solved = job->problem.poses[job->pose_index.at(k)].cam_from_world;
+    world_old_from_new[k] = k->world_from_cam() * solved;
+  }
+  for (KeyFrame* k : job->kfs) {
+    const BaProblem::Pose& pose = job->problem.poses[job->pose_index.at(k)];
+    if (!k->bad() && !pose.fixed) k->SetPose(pose.cam_from_world);
+  }
+  std::set<MapPoint*, ById> solved_points;
+  for (size_t i = 0; i < job->points.size(); ++i) {
+    MapPoint* p = job->points[i];
+    if (p->bad()) continue;
+    solved_points.insert(p);
+    p->SetPosition(job->problem.points[i].p_in_world);
+    p->UpdateNormalAndDepth();
+  }
+  Map* map = job->kfs.empty() ? nullptr : job->kfs.front()->map();
+  if (!map) return;
+  for (KeyFrame* k : map->KeyFrames()) {  // by id: a parent comes before its children
+    if (world_old_from_new.count(k)) continue;
+    KeyFrame* parent = k->parent();
+    if (!parent || !world_old_from_new.count(parent)) continue;
+    const Rigid3d correction = world_old_from_new.at(parent);
+    world_old_from_new[k] = correction;
+    k->SetPose(k->cam_from_world() * correction);
+  }
+  for (MapPoint* p : map->MapPoints()) {
+    if (p->bad() || solved_points.count(p)) continue;
+    KeyFrame* ref = p->reference_kf();
+    if (!ref || !world_old_from_new.count(ref)) continue;
+    p->SetPosition(world_old_from_new.at(ref).Inverse() * p->position());
+    p->UpdateNormalAndDepth();
+  }
+}
+
+// Called with the map mutex held; the solve runs on a copy, written back only when it finished.
+bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
+                              const std::set<KeyFrame*, ById>* local, int iterations,
+                              const std::atomic<bool>* abort) const {
+  BaJob job = BuildBundleAdjustment(map, local);
+  if (job.kfs.empty()) return true;
   BaOptions options;
   options.max_iterations = iterations;
   options.abort = abort;
-  const BaSummary summary = SolveBundleAdjustment(camera, &problem, options);
+  const BaSummary summary = SolveBundleAdjustment(camera, &job.problem, options);
   if (summary.aborted) return false;
-  for (KeyFrame* k : kfs) {
-    const BaProblem::Pose& pose = problem.poses[pose_index[k]];
-    if (!pose.fixed) k->SetPose(pose.cam_from_world);
-  }
-  for (size_t i = 0; i < points.size(); ++i) {
-    points[i]->SetPosition(problem.points[i].p_in_world);
-    points[i]->UpdateNormalAndDepth();
-  }
+  WriteBack(job);
   return true;
 }
 

@@ -14,12 +14,15 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
+#include <thread>
 #include <vector>
 
 #include "slam/loop/sim3_solver.h"
 #include "slam/map/map.h"
+#include "slam/optimize/bundle_adjuster.h"
 #include "slam/place/place_index.h"
 #include "slam/place/temporal_consistency.h"
 
@@ -42,6 +45,10 @@ struct LoopCloserOptions {
   int essential_iterations = 20;
   bool global_ba = true;  // Loop.globalBA
   int global_ba_iterations = 20;
+  // The threaded runner's: the global BA solves a copy in a thread of its own and writes it
+  // back when done (keyframes and points created meanwhile follow their parents); a new loop
+  // or merge interrupts it. Off (deterministic runner): it runs in place.
+  bool global_ba_thread = false;
   bool merge = true;             // Loop.merge: weld an older map found again into the current one
   int merge_ba_iterations = 10;  // local BA on the seam of a merge
   place::PlaceIndexOptions index;
@@ -73,6 +80,12 @@ struct LoopTimings {
 class LoopCloser {
  public:
   explicit LoopCloser(const LoopCloserOptions& options = {});
+  ~LoopCloser();
+  LoopCloser(const LoopCloser&) = delete;
+  LoopCloser& operator=(const LoopCloser&) = delete;
+  // Joins a global BA still running in its own thread: lets it finish and write back, or with
+  // `interrupt` stops it (its result is then dropped). Call with no map mutex held.
+  void Finish(bool interrupt = false);
 
   // One keyframe that local mapping has finished. abort (may be null) interrupts the global BA,
   // which then leaves the map as the essential graph left it. Returns true when a loop closed
@@ -116,6 +129,17 @@ class LoopCloser {
                            const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links);
   void GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                               const std::atomic<bool>* abort);
+  // A bundle adjustment copied out of the map: the problem and its keyframes and points.
+  struct BaJob {
+    BaProblem problem;
+    std::map<KeyFrame*, int, ById> pose_index;
+    std::vector<KeyFrame*> kfs;
+    std::vector<MapPoint*> points;
+  };
+  BaJob BuildBundleAdjustment(Map* map, const std::set<KeyFrame*, ById>* local) const;
+  void WriteBack(const BaJob& job) const;
+  void WriteBackGlobal(BaJob* job) const;
+  void InterruptGlobalBA();
   // False when interrupted (nothing written).
   bool BundleAdjust(Map* map, const PinholeCamera& camera, const std::set<KeyFrame*, ById>* local,
                     int iterations, const std::atomic<bool>* abort) const;
@@ -135,6 +159,10 @@ class LoopCloser {
   std::vector<LoopEvent> loops_;
   std::vector<MergeEvent> merges_;
   std::atomic<bool> merging_{false};
+  // Threaded global BA: the running one's stop flag, the threads to join, the timing's guard.
+  std::shared_ptr<std::atomic<bool>> gba_stop_;
+  std::vector<std::thread> gba_threads_;
+  std::mutex gba_timing_mutex_;
   LoopTimings timings_;
 };
 

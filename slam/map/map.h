@@ -5,7 +5,9 @@
 // Lock policy (single writer):
 // - Every read or write of a map's entities happens with that map's mutex() held. No other
 //   lock guards map data; there are no static mutexes. Lock order: at most one map mutex at a
-//   time; the mapping queue's own mutex is never held while taking a map mutex.
+//   time, except a merge, which holds the current map's and then the older map's while it
+//   moves the older map into the current one; the mapping queue's own mutex is never held while
+//   taking a map mutex.
 // - The mapping stage is the only writer of structure and geometry: observations,
 //   covisibility, spanning tree, poses, positions, bad flags, point creation and fusion.
 // - Tracking reads, and writes only: the per-point visible/found counters, the tracking

@@ -44,11 +44,22 @@ std::vector<KeyFrame*> PlaceCandidateSource::Candidates(const Frame& frame) {
   return closer_->PlaceCandidates(frame.descriptors, *map, kCandidates);
 }
 
+namespace {
+
+// The threaded runner runs the global BA in a thread of its own; the deterministic one in place.
+loop::LoopCloserOptions WithGlobalBaThread(const SystemOptions& options) {
+  loop::LoopCloserOptions loop = options.loop;
+  loop.global_ba_thread = !options.deterministic;
+  return loop;
+}
+
+}  // namespace
+
 SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera)
     : options_(options),
       camera_(camera),
       mapper_(options.mapping),
-      closer_(options.loop),
+      closer_(WithGlobalBaThread(options)),
       place_candidates_(&closer_, &atlas_),
       queue_(options.queue_capacity) {
   options_.Check();
@@ -86,6 +97,7 @@ void SlamSystem::Finish() {
   finished_ = true;
   queue_.Close();
   if (mapping_thread_.joinable()) mapping_thread_.join();
+  closer_.Finish();
 }
 
 FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
