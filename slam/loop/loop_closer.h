@@ -3,17 +3,26 @@
 // monocular Sim(3) (RANSAC, Ceres refinement, projection check), a chain of consistent
 // detections, then the correction: the current keyframe's neighbourhood moved by the loop
 // Sim(3), duplicated points fused, the essential graph optimised over Sim(3) vertices and a
-// global bundle adjustment. Takes the keyframe's map mutex itself (slam/map/map.h) and runs in
+// global bundle adjustment. The same detection over older maps of the atlas finds a map lost
+// earlier; it is then welded into the keyframe's map (map merging). It also answers tracking's
+// relocalisation queries. Takes the keyframe's map mutex itself (slam/map/map.h) and runs in
 // the thread that calls it (the mapping thread, or the tracking thread under --deterministic),
 // so both runners share one code path.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
 #include <vector>
 
 #include "slam/loop/sim3_solver.h"
 #include "slam/map/map.h"
+#include "slam/optimize/bundle_adjuster.h"
 #include "slam/place/place_index.h"
 #include "slam/place/temporal_consistency.h"
 
@@ -41,6 +50,12 @@ struct LoopCloserOptions {
   int essential_iterations = 20;
   bool global_ba = true;  // Loop.globalBA
   int global_ba_iterations = 20;
+  // The threaded runner's: the global BA solves a copy in a thread of its own and writes it
+  // back when done (keyframes and points created meanwhile follow their parents); a new loop
+  // or merge interrupts it. Off (deterministic runner): it runs in place.
+  bool global_ba_thread = false;
+  bool merge = true;             // Loop.merge: weld an older map found again into the current one
+  int merge_ba_iterations = 10;  // local BA on the seam of a merge
   place::PlaceIndexOptions index;
   void Check() const;
 };
@@ -53,19 +68,46 @@ struct LoopEvent {
   double scale = 1.0;  // of the loop Sim(3)
 };
 
+// A map merge: map `map` (older, found again) welded into `into_map` (the one tracking grew
+// after a loss), whose frame of reference both then share.
+struct MergeEvent {
+  int64_t timestamp_ns = 0;
+  int map = 0, into_map = 0;
+  int inliers = 0;
+  double scale = 1.0;  // of the weld's similarity
+};
+
 struct LoopTimings {
-  std::vector<double> query_ms, insert_ms, essential_ms, global_ba_ms;
+  // query_ms: loop queries (the merge queries, over older maps, in merge_query_ms).
+  std::vector<double> query_ms, merge_query_ms, insert_ms, essential_ms, global_ba_ms;
 };
 
 class LoopCloser {
  public:
   explicit LoopCloser(const LoopCloserOptions& options = {});
+  ~LoopCloser();
+  LoopCloser(const LoopCloser&) = delete;
+  LoopCloser& operator=(const LoopCloser&) = delete;
+  // Joins a global BA still running in its own thread: lets it finish and write back, or with
+  // `interrupt` stops it (its result is then dropped). Call with no map mutex held.
+  void Finish(bool interrupt = false);
 
   // One keyframe that local mapping has finished. abort (may be null) interrupts the global BA,
-  // which then leaves the map as the essential graph left it. Returns true when a loop closed.
+  // which then leaves the map as the essential graph left it. Returns true when a loop closed
+  // or a merge welded an older map into the keyframe's map.
   bool ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort = nullptr);
 
+  // Relocalisation candidates: keyframes of `map` whose places match the descriptors best, best
+  // first, at most max_results, each with at least options().min_votes votes. Called by
+  // tracking with `map`'s mutex held; safe beside ProcessKeyFrame in another thread (the index
+  // has its own mutex, always taken after a map mutex).
+  std::vector<KeyFrame*> PlaceCandidates(const cv::Mat& descriptors, const Map& map,
+                                         int max_results);
+
   const std::vector<LoopEvent>& loops() const { return loops_; }
+  const std::vector<MergeEvent>& merges() const { return merges_; }
+  // True while a merge is being welded (read by tracking to report a loss meanwhile).
+  bool merging() const { return merging_.load(); }
   const LoopTimings& timings() const { return timings_; }
   const LoopCloserOptions& options() const { return options_; }
 
@@ -77,17 +119,56 @@ class LoopCloser {
     double correction = 0;  // the jump of the current keyframe / the path since `matched`
     std::vector<std::pair<int, MapPoint*>> fused;  // keypoint of the current kf -> loop point
   };
+  using PoseTable = std::map<KeyFrame*, Sim3d, ById>;  // cam_from_world per keyframe
   bool Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const;
+  // Candidates of `accept`, verified; the best (most Sim(3) inliers), or matched = nullptr.
+  // The query's time goes to query_ms.
+  Detection BestVerified(KeyFrame* kf, const std::function<bool(const place::PlaceId&)>& accept,
+                         std::vector<double>* query_ms);
   void CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort);
+  void MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort);
+  static std::vector<KeyFrame*> Window(KeyFrame* kf);  // kf and its 10 best covisibles
+  void FuseDuplicates(KeyFrame* kf, const Detection& d,
+                      const std::vector<KeyFrame*>& neighbourhood) const;
+  void SolveEssentialGraph(Map* map, const PoseTable& measured, const PoseTable& start_poses,
+                           const std::set<KeyFrame*, ById>& fixed,
+                           const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links);
   void GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                               const std::atomic<bool>* abort);
+  // A bundle adjustment copied out of the map: the problem and its keyframes and points.
+  struct BaJob {
+    BaProblem problem;
+    std::map<KeyFrame*, int, ById> pose_index;
+    std::vector<KeyFrame*> kfs;
+    std::vector<MapPoint*> points;
+  };
+  BaJob BuildBundleAdjustment(Map* map, const std::set<KeyFrame*, ById>* local) const;
+  void WriteBack(const BaJob& job) const;
+  void WriteBackGlobal(BaJob* job) const;
+  void InterruptGlobalBA();
+  // False when interrupted (nothing written).
+  bool BundleAdjust(Map* map, const PinholeCamera& camera, const std::set<KeyFrame*, ById>* local,
+                    int iterations, const std::atomic<bool>* abort) const;
 
   LoopCloserOptions options_;
+  // Guards index_ and places_ (tracking queries them for relocalisation).
+  mutable std::mutex index_mutex_;
   place::PlaceIndex index_;
-  place::TemporalConsistency consistency_;
-  std::map<place::PlaceId, KeyFrame*> keyframes_;
+  // Per place: its keyframe and the id of the map that holds it now.
+  struct PlaceEntry {
+    KeyFrame* kf = nullptr;
+    int map = 0;
+  };
+  std::map<place::PlaceId, PlaceEntry> places_;
+  place::TemporalConsistency consistency_, merge_consistency_;
   std::vector<std::pair<KeyFrame*, KeyFrame*>> loop_edges_;
   std::vector<LoopEvent> loops_;
+  std::vector<MergeEvent> merges_;
+  std::atomic<bool> merging_{false};
+  // Threaded global BA: the running one's stop flag, the threads to join, the timing's guard.
+  std::shared_ptr<std::atomic<bool>> gba_stop_;
+  std::vector<std::thread> gba_threads_;
+  std::mutex gba_timing_mutex_;
   LoopTimings timings_;
 };
 

@@ -40,17 +40,36 @@ bool KeyFrameQueue::Empty() const {
   return items_.empty();
 }
 
+std::vector<KeyFrame*> PlaceCandidateSource::Candidates(const Frame& frame) {
+  const Map* map = atlas_->active();  // tracking's map; its mutex is held by the caller
+  if (!map) return {};
+  return closer_->PlaceCandidates(frame.descriptors, *map, kCandidates);
+}
+
+namespace {
+
+// The threaded runner runs the global BA in a thread of its own; the deterministic one in place.
+loop::LoopCloserOptions WithGlobalBaThread(const SystemOptions& options) {
+  loop::LoopCloserOptions loop = options.loop;
+  loop.global_ba_thread = !options.deterministic;
+  return loop;
+}
+
+}  // namespace
+
 SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera)
     : options_(options),
       camera_(camera),
       mapper_(options.mapping),
-      closer_(options.loop),
+      closer_(WithGlobalBaThread(options)),
+      place_candidates_(&closer_, &atlas_),
       queue_(options.queue_capacity) {
   options_.Check();
   options_.tracking.flow_prepare_in_parallel = !options_.deterministic;
   tracker_ = std::make_unique<Tracker>(
       options_.tracking, camera_, &atlas_, [this] { return MappingIdle(); },
       [this] { abort_ba_ = true; });
+  tracker_->SetCandidateSource(&place_candidates_);
   if (!options_.deterministic) mapping_thread_ = std::thread([this] { MappingLoop(); });
 }
 
@@ -80,6 +99,7 @@ void SlamSystem::Finish() {
   finished_ = true;
   queue_.Close();
   if (mapping_thread_.joinable()) mapping_thread_.join();
+  closer_.Finish();
 }
 
 FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
@@ -105,6 +125,12 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
     extract_cpu_ms_.push_back(out.extract_cpu_ms);
   } else {
     out = tracker_->SkipFrame(timestamp_ns);
+  }
+  if (out.state == FrameOutcome::kLost && closer_.merging()) {
+    spdlog::warn(
+        "frame {}: tracking lost while a map merge is being welded; the merge "
+        "completes and tracking relocalises or starts a new map as usual",
+        timestamp_ns);
   }
   if (!out.new_keyframes.empty()) last_kf_timestamp_ns_ = timestamp_ns;
   for (KeyFrame* kf : out.new_keyframes) {
@@ -142,8 +168,14 @@ std::vector<StampedPose> SlamSystem::Trajectory() const {
   if (!map) return poses;
   std::lock_guard<std::mutex> lock(map->mutex());
   for (const FrameRecord& r : tracker_->records()) {
-    if (r.map != map || !r.reference_kf) continue;
+    if (!r.reference_kf) continue;
+    // A frame of a merged map: its offset to the reference keyframe is in that map's units.
+    double scale = 1.0;
+    const Map* m = r.map;
+    for (; m && m->merged_into(); m = m->merged_into()) scale *= m->merged_scale();
+    if (m != map) continue;
     Rigid3d cam_from_kf = r.cam_from_ref;
+    cam_from_kf.translation *= scale;
     KeyFrame* kf = r.reference_kf;
     for (int guard = 0; kf && kf->bad() && guard < 100000; ++guard) {
       cam_from_kf = cam_from_kf * kf->cam_from_parent();
@@ -161,6 +193,15 @@ int SlamSystem::NumKeyFrames() const {
   if (!map) return 0;
   std::lock_guard<std::mutex> lock(map->mutex());
   return map->NumKeyFrames();
+}
+
+int SlamSystem::NumMaps() const {
+  int n = 0;
+  for (const auto& m : atlas_.maps()) {
+    std::lock_guard<std::mutex> lock(m->mutex());
+    if (!m->discarded() && m->NumKeyFrames() > 0) ++n;
+  }
+  return n;
 }
 
 int SlamSystem::NumMapPoints() const {
@@ -248,6 +289,7 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   s.map_points = system.NumMapPoints();
   s.maps = system.NumMaps();
   s.loops = system.loops();
+  s.merges = system.merges();
   const loop::LoopTimings& lt = system.loop_timings();
   s.place_query_ms = Percentile(lt.query_ms, 0.5);
   s.place_insert_ms = Percentile(lt.insert_ms, 0.5);
