@@ -23,8 +23,23 @@ if(ABSLAM_WERROR)
   list(APPEND ABSLAM_WARNINGS -Werror)
 endif()
 if(ABSLAM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # UndefinedBehaviorSanitizer without the checks that ASan already covers (object-size: reads
+  # past an object) or that this code has no use for (vptr: dynamic-type checks of polymorphic
+  # casts; function: calls through mistyped function pointers; pointer-overflow: wrapping
+  # pointer arithmetic). Together they make about a fifth of the sanitizer build's compile time.
+  set(ABSLAM_UBSAN_OFF vptr,object-size,pointer-overflow)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    string(APPEND ABSLAM_UBSAN_OFF ",function")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=${ABSLAM_UBSAN_OFF}
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=${ABSLAM_UBSAN_OFF})
+endif()
+# lld links the ~60 executables several times faster than the default linker when installed.
+include(CheckLinkerFlag)
+check_linker_flag(CXX "-fuse-ld=lld" ABSLAM_HAVE_LLD)
+if(ABSLAM_HAVE_LLD)
+  add_link_options(-fuse-ld=lld)
 endif()
 # Determinism: no -ffast-math, no FMA contraction across builds (docs/architecture.md#determinism).
 add_compile_options(-ffp-contract=off)

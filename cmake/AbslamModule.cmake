@@ -15,9 +15,14 @@ function(abslam_module)
   endif()
 endfunction()
 
-# abslam_test(NAME <test> SOURCES ... DEPS ... [LABELS ...])
+# abslam_test(NAME <test> SOURCES ... DEPS ... [LABELS ...] [COST <seconds>] [ONE_PROCESS])
+# COST is a rough run time in seconds: CTest starts the costliest tests first, so that a long
+# test does not start last and leave one core idle at the end (a fresh clone has no timing
+# history for CTest to order by). ONE_PROCESS registers the executable as one CTest test
+# instead of one per GoogleTest case, for suites whose SetUpTestSuite builds an input that all
+# cases share (a generated sequence), so that it is built once.
 function(abslam_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ONE_PROCESS" "NAME;COST" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_compile_options(${T_NAME} PRIVATE ${ABSLAM_WARNINGS})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
@@ -29,5 +34,14 @@ function(abslam_test)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
+  if(T_ONE_PROCESS)
+    add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" COST ${T_COST})
+  else()
+    gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" COST ${T_COST}
+                         DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()

@@ -11,6 +11,8 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   libcairo2-dev libssl-dev
   parallel
+  # lld: the linker CMake picks when present (faster links of the test executables).
+  lld
   # CI checks (tools/ci/checks.sh, run by tools/test.sh): the sanitizer + libFuzzer build (clang
   # and its runtime libraries), clang-format and clang-tidy (version 14, pinned in .clang-format).
   clang libclang-rt-14-dev clang-format clang-tidy
