@@ -121,8 +121,8 @@ void AutoExposureOptions::Check() const {
 }
 
 void CameraModelOptions::Check() const {
-  Require(render_scale >= 0.5 && render_scale <= 4.0,
-          "camera.distortion.render_scale: expected a number in [0.5, 4]");
+  Require(render_scale == 0.0 || (render_scale >= 0.5 && render_scale <= 4.0),
+          "camera.distortion.render_scale: expected auto or a number in [0.5, 4]");
   photometric.Check();
   auto_exposure.Check();
   Require(gain >= 1.0 && gain <= 64.0, "camera.gain: expected a number in [1, 64]");

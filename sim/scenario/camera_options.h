@@ -68,7 +68,7 @@ struct CameraModelOptions {
   bool enabled = false;  // false: the renderer's own sensor model, bytes as without this stage
   LensType lens = LensType::kPinhole;
   std::array<double, 5> distortion{0, 0, 0, 0, 0};
-  double render_scale = 1.0;  // LensRemapOptions::render_scale
+  double render_scale = 0.0;  // LensRemapOptions::render_scale (0 = auto)
   PhotometricOptions photometric;
   AutoExposureOptions auto_exposure;
   double gain = 1.0;  // initial (and, without auto-exposure, fixed) gain

@@ -208,7 +208,17 @@ void ParseCameraModel(MapReader& r, const std::string& source, CameraModelOption
           d.Fail("camera.distortion.coeffs", "numbers within +-10", k);
       }
     }
-    m->render_scale = d.Double("render_scale", m->render_scale, 0.5, 4.0);
+    if (d.Has("render_scale")) {
+      const YAML::Node n = d.Get("render_scale");
+      double v = 0.0;
+      if (n.IsScalar() && n.Scalar() == "auto") {
+        m->render_scale = 0.0;
+      } else if (n.IsScalar() && YAML::convert<double>::decode(n, v) && v >= 0.5 && v <= 4.0) {
+        m->render_scale = v;
+      } else {
+        d.Fail("camera.distortion.render_scale", "auto or a number in [0.5, 4]", n);
+      }
+    }
   }
   PhotometricOptions& p = m->photometric;
   p.vignetting = ParseTriple(r, "vignetting", p.vignetting);
@@ -398,7 +408,11 @@ void EmitCameraModel(YAML::Emitter& e, const ScenarioCamera& c) {
     e << os.str();
   }
   e << YAML::EndSeq;
-  Emit(e, "render_scale", m.render_scale);
+  if (m.render_scale == 0.0) {
+    e << YAML::Key << "render_scale" << YAML::Value << "auto";
+  } else {
+    Emit(e, "render_scale", m.render_scale);
+  }
   e << YAML::EndMap;
   e << YAML::Key << "vignetting" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (double v : p.vignetting) {

@@ -44,22 +44,29 @@ cv::Mat CameraModel::RemapDepth(const cv::Mat& depth) const {
   return remap_ ? remap_->Apply(depth, cv::INTER_NEAREST) : depth;
 }
 
+void CameraModel::Linearise(const cv::Mat& render8, cv::Mat* linear) const {
+  linear->create(render8.size(), CV_32F);
+  for (int y = 0; y < render8.rows; ++y) {
+    const uint8_t* s = render8.ptr<uint8_t>(y);
+    float* d = linear->ptr<float>(y);
+    for (int x = 0; x < render8.cols; ++x) d[x] = linear_lut_[s[x]];
+  }
+}
+
 cv::Mat CameraModel::Process(const cv::Mat& render8, int64_t frame_index) {
   Require(render8.type() == CV_8UC1 && render8.cols == render_camera_.width &&
               render8.rows == render_camera_.height,
           "CameraModel::Process: expected an 8-bit grey frame of the render camera's size");
   auto t0 = std::chrono::steady_clock::now();
-  cv::Mat linear(render8.size(), CV_32F);
-  for (int y = 0; y < render8.rows; ++y) {
-    const uint8_t* s = render8.ptr<uint8_t>(y);
-    float* d = linear.ptr<float>(y);
-    for (int x = 0; x < render8.cols; ++x) d[x] = linear_lut_[s[x]];
-  }
-  if (remap_) linear = remap_->Apply(linear);
+  Linearise(render8, &linear_);
+  if (remap_) remap_->Apply(linear_, &remapped_);
   remap_s_ += Seconds(t0);
   t0 = std::chrono::steady_clock::now();
   const ExposureSetting e = auto_exposure_.Next();
-  cv::Mat out = chain_.Apply(linear, e, frame_index, seed_);
+  chain_.Blur(remap_ ? remapped_ : linear_, &irradiance_);
+  cv::Mat out;  // returned to the caller: a new image every frame
+  chain_.Expose(irradiance_, e, frame_index, seed_, &out);
+  chain_.Compress(&out);
   auto_exposure_.Observe(out);
   chain_s_ += Seconds(t0);
   exposures_.push_back({frame_index, e.exposure_ms, e.gain});

@@ -39,6 +39,8 @@ class CameraModel {
   const LensModel& lens() const { return lens_; }
   // Renderer frame (CV_8UC1, render_camera() size, clean) -> the camera's CV_8UC1 frame.
   cv::Mat Process(const cv::Mat& render8, int64_t frame_index);
+  // Its first stage: the renderer's 8-bit sRGB codes -> linear radiance (CV_32F, a table).
+  void Linearise(const cv::Mat& render8, cv::Mat* linear) const;
   // Metric depth of the render camera (CV_32F) -> the output's pixels (nearest neighbour: no
   // blending across depth edges); unchanged without a lens remap.
   cv::Mat RemapDepth(const cv::Mat& depth) const;
@@ -58,6 +60,7 @@ class CameraModel {
   uint64_t seed_;
   std::vector<float> linear_lut_;  // 8-bit sRGB -> linear
   std::vector<FrameExposure> exposures_;
+  cv::Mat linear_, remapped_, irradiance_;  // per-frame buffers, reused
   double remap_s_ = 0.0, chain_s_ = 0.0;
 };
 

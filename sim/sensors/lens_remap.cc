@@ -10,8 +10,8 @@
 namespace abslam::sim {
 
 void LensRemapOptions::Check() const {
-  Require(render_scale >= 0.5 && render_scale <= 4.0,
-          "camera.distortion.render_scale: expected a number in [0.5, 4]");
+  Require(render_scale == 0.0 || (render_scale >= 0.5 && render_scale <= 4.0),
+          "camera.distortion.render_scale: expected auto or a number in [0.5, 4]");
   Require(margin_px >= 1 && margin_px <= 64, "LensRemapOptions.margin_px: expected 1..64");
 }
 
@@ -34,16 +34,23 @@ LensRemap::LensRemap(const LensModel& lens, const LensRemapOptions& options) : l
       max_y = std::max(max_y, std::abs(y));
     }
   }
-  PinholeCamera& rc = render_camera_;
-  rc.fx = options.render_scale * lens.intrinsics.fx;
-  rc.fy = options.render_scale * lens.intrinsics.fy;
+  double scale = options.render_scale;
+  if (scale == 0.0) {
+    // Auto: the rays' extent at the output's focal length, shrunk to the output's pixel count
+    // (1 for a lens that does not widen the view; at least 0.5).
+    const double extent_px2 = 4.0 * max_x * lens.intrinsics.fx * max_y * lens.intrinsics.fy;
+    scale = std::clamp(std::sqrt(double(w) * h / extent_px2), 0.5, 1.0);
+  }
   // Centred principal point; the size keeps the output's parity, so that at render_scale 1 an
   // undistorted output pixel falls exactly on a render pixel.
   auto extent = [&](int size, double half_extent) {
-    const int base = int(std::lround(options.render_scale * size));
+    const int base = int(std::lround(scale * size));
     const int pad = std::max(0, int(std::ceil(half_extent - 0.5 * (base - 1))));
     return base + 2 * pad;
   };
+  PinholeCamera& rc = render_camera_;
+  rc.fx = scale * lens.intrinsics.fx;
+  rc.fy = scale * lens.intrinsics.fy;
   rc.width = extent(w, max_x * rc.fx + options.margin_px);
   rc.height = extent(h, max_y * rc.fy + options.margin_px);
   rc.cx = 0.5 * (rc.width - 1);
@@ -56,6 +63,13 @@ LensRemap::LensRemap(const LensModel& lens, const LensRemapOptions& options) : l
       map_y_.at<float>(v, u) = float(rc.fy * ny.at<double>(v, u) + rc.cy);
     }
   }
+  cv::convertMaps(map_x_, map_y_, map_xy_, map_frac_, CV_16SC2);
+}
+
+void LensRemap::Apply(const cv::Mat& render, cv::Mat* out) const {
+  Require(render.cols == render_camera_.width && render.rows == render_camera_.height,
+          "LensRemap::Apply: expected an image of the render camera's size");
+  cv::remap(render, *out, map_xy_, map_frac_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
 }
 
 cv::Mat LensRemap::Apply(const cv::Mat& render, int interpolation) const {

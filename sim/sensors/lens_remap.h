@@ -13,8 +13,9 @@ namespace abslam::sim {
 
 struct LensRemapOptions {
   // Focal length of the wide render over the output's (1 = the same pixel size at the image
-  // centre; a barrel lens compresses the edges, so they are oversampled anyway).
-  double render_scale = 1.0;
+  // centre; a barrel lens compresses the edges, so they are oversampled anyway). 0 = auto: the
+  // scale at which the render has as many pixels as the output (at most 1, at least 0.5).
+  double render_scale = 0.0;
   int margin_px = 2;  // around the outermost ray, so bilinear lookups stay inside
   void Check() const;
 };
@@ -29,11 +30,17 @@ class LensRemap {
   // Wide render (render_camera() size, CV_32FC1 or CV_8UC1) -> output image (lens size).
   // interpolation: cv::INTER_LINEAR (images) or cv::INTER_NEAREST (depth).
   cv::Mat Apply(const cv::Mat& render, int interpolation = 1) const;
+  // Bilinear, into *out (reallocated only when its size or type differs), through the
+  // fixed-point maps (1/32 px) built once: no per-frame conversion of the maps.
+  void Apply(const cv::Mat& render, cv::Mat* out) const;
+  // The focal scale the render uses (render_scale, or the auto one).
+  double render_scale() const { return render_camera_.fx / lens_.intrinsics.fx; }
 
  private:
   LensModel lens_;
   PinholeCamera render_camera_;
-  cv::Mat map_x_, map_y_;  // CV_32F, output size: source pixel of each output pixel
+  cv::Mat map_x_, map_y_;      // CV_32F, output size: source pixel of each output pixel
+  cv::Mat map_xy_, map_frac_;  // the same as cv::convertMaps' CV_16SC2 + CV_16UC1 pair
 };
 
 }  // namespace abslam::sim

@@ -7,6 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "slam/util/error.h"
 
@@ -93,21 +96,42 @@ uint8_t PhotometricChain::Quantise(double v) const {
 
 cv::Mat PhotometricChain::Apply(const cv::Mat& radiance, const ExposureSetting& e,
                                 int64_t frame_index, uint64_t noise_seed) const {
+  cv::Mat irradiance, out;
+  Blur(radiance, &irradiance);
+  Expose(irradiance, e, frame_index, noise_seed, &out);
+  Compress(&out);
+  return out;
+}
+
+void PhotometricChain::Blur(const cv::Mat& radiance, cv::Mat* irradiance) const {
   Require(radiance.type() == CV_32FC1 && radiance.cols == width_ && radiance.rows == height_,
           "PhotometricChain::Apply: expected CV_32F radiance of the output size");
-  cv::Mat blurred;
   if (options_.psf_sigma_px > 0.0) {
-    cv::GaussianBlur(radiance, blurred, cv::Size(), options_.psf_sigma_px, options_.psf_sigma_px,
-                     cv::BORDER_REPLICATE);
+    cv::GaussianBlur(radiance, *irradiance, cv::Size(), options_.psf_sigma_px,
+                     options_.psf_sigma_px, cv::BORDER_REPLICATE);
+  } else {
+    *irradiance = radiance;
   }
-  const cv::Mat& irradiance = options_.psf_sigma_px > 0.0 ? blurred : radiance;
+}
+
+void PhotometricChain::Expose(const cv::Mat& irradiance, const ExposureSetting& e,
+                              int64_t frame_index, uint64_t noise_seed, cv::Mat* out8) const {
+  Require(irradiance.type() == CV_32FC1 && irradiance.cols == width_ && irradiance.rows == height_,
+          "PhotometricChain::Apply: expected CV_32F radiance of the output size");
   const float exposure = float(e.exposure_ms / options_.reference_exposure_ms);
   const float to_unit = float(e.gain / options_.full_well_electrons * (kLutSize - 1));
   const float read = float(options_.read_noise_electrons);
   const float shot = options_.shot_noise ? 1.0f : 0.0f;
   const float lut_max = float(kLutSize - 1);
   const std::vector<float>& g = GaussianTable();
-  cv::Mat out(height_, width_, CV_8UC1);
+  out8->create(height_, width_, CV_8UC1);
+  // Two loops per row: the arithmetic into a row of table indices (four pixels at a time with
+  // SSE2: the same IEEE operations in the same order as the scalar tail, so the same bytes),
+  // then the table lookups.
+  const int w = width_;  // locals: the stores below may not alias them
+  const uint8_t* lut = lut_.data();
+  std::vector<int32_t> index(static_cast<size_t>(w) + 4);
+  int32_t* idx = index.data();
   for (int y = 0; y < height_; ++y) {
     const float* src = irradiance.ptr<float>(y);
     const float* vig = vignetting_.ptr<float>(y);
@@ -115,21 +139,40 @@ cv::Mat PhotometricChain::Apply(const cv::Mat& radiance, const ExposureSetting& 
     const float* po = dsnu_.ptr<float>(y);
     const float* n_shot = g.data() + NoiseRowStart(noise_seed, frame_index, y, 0, width_);
     const float* n_read = g.data() + NoiseRowStart(noise_seed, frame_index, y, 1, width_);
-    uint8_t* dst = out.ptr<uint8_t>(y);
-    for (int x = 0; x < width_; ++x) {
+    int x = 0;
+#ifdef __SSE2__
+    const __m128 v_zero = _mm_setzero_ps(), v_exposure = _mm_set1_ps(exposure),
+                 v_shot = _mm_set1_ps(shot), v_read = _mm_set1_ps(read),
+                 v_unit = _mm_set1_ps(to_unit), v_max = _mm_set1_ps(lut_max),
+                 v_half = _mm_set1_ps(0.5f);
+    for (; x + 4 <= w; x += 4) {
+      const __m128 mu = _mm_mul_ps(
+          _mm_mul_ps(_mm_max_ps(_mm_loadu_ps(src + x), v_zero), _mm_loadu_ps(vig + x)), v_exposure);
+      __m128 n = _mm_add_ps(
+          _mm_add_ps(mu, _mm_mul_ps(_mm_mul_ps(v_shot, _mm_sqrt_ps(mu)), _mm_loadu_ps(n_shot + x))),
+          _mm_mul_ps(v_read, _mm_loadu_ps(n_read + x)));
+      n = _mm_add_ps(_mm_mul_ps(n, _mm_loadu_ps(pg + x)), _mm_loadu_ps(po + x));
+      const __m128 i =
+          _mm_add_ps(_mm_min_ps(_mm_max_ps(_mm_mul_ps(n, v_unit), v_zero), v_max), v_half);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(idx + x), _mm_cvttps_epi32(i));
+    }
+#endif
+    for (; x < w; ++x) {
       const float mu = std::max(src[x], 0.0f) * vig[x] * exposure;  // electrons
       float n = mu + shot * std::sqrt(mu) * n_shot[x] + read * n_read[x];
       n = n * pg[x] + po[x];
-      const float idx = std::min(std::max(n * to_unit, 0.0f), lut_max);
-      dst[x] = lut_[size_t(idx + 0.5f)];
+      idx[x] = int32_t(std::min(std::max(n * to_unit, 0.0f), lut_max) + 0.5f);
     }
+    uint8_t* dst = out8->ptr<uint8_t>(y);
+    for (x = 0; x < w; ++x) dst[x] = lut[idx[x]];
   }
-  if (options_.jpeg_quality > 0) {
-    std::vector<uint8_t> buf;
-    cv::imencode(".jpg", out, buf, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality});
-    out = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
-  }
-  return out;
+}
+
+void PhotometricChain::Compress(cv::Mat* out8) const {
+  if (options_.jpeg_quality <= 0) return;
+  std::vector<uint8_t> buf;
+  cv::imencode(".jpg", *out8, buf, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality});
+  *out8 = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
 }
 
 cv::Mat PhotometricChain::VignetteImage16() const {

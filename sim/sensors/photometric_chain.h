@@ -33,6 +33,15 @@ class PhotometricChain {
   // temporal noise (frame-to-frame independent); the fixed pattern comes from camera_seed.
   cv::Mat Apply(const cv::Mat& radiance, const ExposureSetting& exposure, int64_t frame_index,
                 uint64_t noise_seed) const;
+  // Apply's stages, each one pass over the image (the benchmark times them one by one). Blur:
+  // radiance -> irradiance (the lens PSF; a shallow copy without one). Expose: irradiance ->
+  // 8-bit (vignetting, exposure x gain, shot and read noise, fixed pattern, response,
+  // quantisation) into *out8, reallocated only when its size or type differs. Compress: JPEG
+  // encode and decode in place (nothing at jpeg_quality 0).
+  void Blur(const cv::Mat& radiance, cv::Mat* irradiance) const;
+  void Expose(const cv::Mat& irradiance, const ExposureSetting& exposure, int64_t frame_index,
+              uint64_t noise_seed, cv::Mat* out8) const;
+  void Compress(cv::Mat* out8) const;
   // The stages one at a time (tests): vignetting factor at a pixel, the fixed-pattern gain and
   // offset (electrons) at a pixel, the 8-bit output of a normalised sensor value.
   double Vignetting(int x, int y) const;

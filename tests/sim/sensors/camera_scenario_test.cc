@@ -53,6 +53,7 @@ TEST(CameraScenario, NoModelKeysKeepsTheRendererSensorAndItsYaml) {
 TEST(CameraScenario, ResolvedYamlRoundTrips) {
   for (const char* yaml :
        {"name: t\ncamera: {preset: kitti-like}\n", "name: t\ncamera: {preset: dashcam}\n",
+        "name: t\ncamera: {distortion: {model: radtan, render_scale: 1.5}}\n",
         "name: t\ncamera: {distortion: {model: equidistant, coeffs: [0.01, -0.002]}, "
         "response: {type: points, points: [[0, 0], [0.4, 0.6], [1, 1]]}}\n"}) {
     const Scenario a = ParseScenario(yaml);
@@ -76,6 +77,12 @@ TEST(CameraScenario, BadInputNamesTheKey) {
             std::string::npos);
   EXPECT_NE(ErrorOf("name: t\ncamera: {vignetting: [-2.0]}\n").find("camera.vignetting"),
             std::string::npos);
+  EXPECT_NE(ErrorOf("name: t\ncamera: {distortion: {model: radtan, render_scale: big}}\n")
+                .find("camera.distortion.render_scale"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: t\ncamera: {distortion: {model: radtan, render_scale: 0.2}}\n")
+                .find("camera.distortion.render_scale"),
+            std::string::npos);
   EXPECT_EQ(ErrorOf("name: t\ncamera: {preset: dashcam}\n"), "");
 }
 
@@ -85,7 +92,7 @@ TEST(CameraScenario, ModelIsDeterministicWithEveryStageOn) {
   const PinholeCamera out = PinholeCamera::FromHfov(320, 180, s.camera.hfov_deg);
   CameraModel a(s.camera.model, out, s.camera.exposure_ms, 5),
       b(s.camera.model, out, s.camera.exposure_ms, 5);
-  ASSERT_GT(a.render_camera().width, 320);
+  ASSERT_GT(a.render_camera().width / a.render_camera().fx, 320 / out.fx);  // the lens remaps
   cv::Mat render(a.render_camera().height, a.render_camera().width, CV_8U);
   cv::randu(render, 0, 255);
   for (int k = 0; k < 5; ++k) {

@@ -68,49 +68,70 @@ TEST(LensModel, RejectsFoldingCoefficients) {
 
 // A blob drawn in the wide render around the ray of a 3D point: a Gaussian in the render's
 // pixels is locally affine-distorted by the remap, so its centre stays where the point projects.
+// Both render scales (1: the centre sampled 1:1; auto: the output's pixel count) and both
+// lookups (float maps; the fixed-point maps of the camera model).
 TEST(LensRemap, KnownPointsLandWhereTheModelProjectsThem) {
-  for (const LensModel& lens : {RadTanLens(), FisheyeLens()}) {
-    const LensRemap remap(lens, LensRemapOptions{});
-    const PinholeCamera& rc = remap.render_camera();
-    EXPECT_GT(rc.width, lens.intrinsics.width);
-    std::vector<Eigen::Vector3d> points;
-    for (double x : {-2.6, -1.1, 0.0, 0.9, 2.4})
-      for (double y : {-1.5, -0.4, 0.3, 1.4}) points.emplace_back(x, y, 2.5 + 0.2 * x);
-    cv::Mat render(rc.height, rc.width, CV_32F, cv::Scalar(0.f));
-    const double sigma = 1.6;
-    for (const auto& p : points) {
-      const Eigen::Vector2d c = *rc.Project(p);
-      for (int v = int(c.y()) - 8; v <= int(c.y()) + 8; ++v)
-        for (int u = int(c.x()) - 8; u <= int(c.x()) + 8; ++u)
-          if (u >= 0 && v >= 0 && u < rc.width && v < rc.height)
-            render.at<float>(v, u) += float(std::exp(
-                -((u - c.x()) * (u - c.x()) + (v - c.y()) * (v - c.y())) / (2 * sigma * sigma)));
-    }
-    const cv::Mat out = remap.Apply(render);
-    ASSERT_EQ(out.cols, lens.intrinsics.width);
-    int found = 0;
-    double worst = 0.0;
-    for (const auto& p : points) {
-      const Eigen::Vector2d uv = *lens.Project(p);
-      if (!(uv.x() > 6 && uv.y() > 6 && uv.x() < lens.intrinsics.width - 7 &&
-            uv.y() < lens.intrinsics.height - 7))
-        continue;
-      // Intensity-weighted centroid over a window around the brightest pixel near uv.
-      double sw = 0, su = 0, sv = 0;
-      for (int v = int(uv.y()) - 5; v <= int(uv.y()) + 5; ++v)
-        for (int u = int(uv.x()) - 5; u <= int(uv.x()) + 5; ++u) {
-          const double w = out.at<float>(v, u);
-          sw += w;
-          su += w * u;
-          sv += w * v;
+  for (const LensModel& lens : {RadTanLens(), FisheyeLens()})
+    for (const double scale : {1.0, 0.0})
+      for (const bool fixed_point : {false, true}) {
+        LensRemapOptions o;
+        o.render_scale = scale;
+        const LensRemap remap(lens, o);
+        const PinholeCamera& rc = remap.render_camera();
+        EXPECT_GT(rc.width / rc.fx, lens.intrinsics.width / lens.intrinsics.fx);  // a wider view
+        if (scale == 0.0) {
+          EXPECT_LT(remap.render_scale(), 1.0);
+          // The output's pixel count, unless the scale stops at its lower bound.
+          if (remap.render_scale() > 0.5) {
+            EXPECT_LE(double(rc.width) * rc.height,
+                      1.03 * lens.intrinsics.width * lens.intrinsics.height);
+          }
         }
-      ASSERT_GT(sw, 0.5);
-      worst = std::max(worst, (Eigen::Vector2d(su / sw, sv / sw) - uv).norm());
-      ++found;
-    }
-    EXPECT_GE(found, 16) << LensTypeName(lens.type);
-    EXPECT_LT(worst, 0.1) << LensTypeName(lens.type);
-  }
+        std::vector<Eigen::Vector3d> points;
+        for (double x : {-2.6, -1.1, 0.0, 0.9, 2.4})
+          for (double y : {-1.5, -0.4, 0.3, 1.4}) points.emplace_back(x, y, 2.5 + 0.2 * x);
+        cv::Mat render(rc.height, rc.width, CV_32F, cv::Scalar(0.f));
+        const double sigma = 1.6 * remap.render_scale();  // 1.6 output pixels at the centre
+        for (const auto& p : points) {
+          const Eigen::Vector2d c = *rc.Project(p);
+          for (int v = int(c.y()) - 8; v <= int(c.y()) + 8; ++v)
+            for (int u = int(c.x()) - 8; u <= int(c.x()) + 8; ++u)
+              if (u >= 0 && v >= 0 && u < rc.width && v < rc.height)
+                render.at<float>(v, u) +=
+                    float(std::exp(-((u - c.x()) * (u - c.x()) + (v - c.y()) * (v - c.y())) /
+                                   (2 * sigma * sigma)));
+        }
+        cv::Mat out;
+        if (fixed_point) {
+          remap.Apply(render, &out);
+        } else {
+          out = remap.Apply(render);
+        }
+        ASSERT_EQ(out.cols, lens.intrinsics.width);
+        int found = 0;
+        double worst = 0.0;
+        for (const auto& p : points) {
+          const Eigen::Vector2d uv = *lens.Project(p);
+          if (!(uv.x() > 6 && uv.y() > 6 && uv.x() < lens.intrinsics.width - 7 &&
+                uv.y() < lens.intrinsics.height - 7))
+            continue;
+          // Intensity-weighted centroid over a window around the brightest pixel near uv.
+          double sw = 0, su = 0, sv = 0;
+          for (int v = int(uv.y()) - 5; v <= int(uv.y()) + 5; ++v)
+            for (int u = int(uv.x()) - 5; u <= int(uv.x()) + 5; ++u) {
+              const double w = out.at<float>(v, u);
+              sw += w;
+              su += w * u;
+              sv += w * v;
+            }
+          ASSERT_GT(sw, 0.5);
+          worst = std::max(worst, (Eigen::Vector2d(su / sw, sv / sw) - uv).norm());
+          ++found;
+        }
+        EXPECT_GE(found, 16) << LensTypeName(lens.type) << " scale " << scale;
+        EXPECT_LT(worst, 0.1) << LensTypeName(lens.type) << " scale " << scale << " fixed "
+                              << fixed_point;
+      }
 }
 
 TEST(LensRemap, PinholeIsTheIdentity) {

@@ -139,6 +139,42 @@ TEST(PhotometricChain, JpegKeepsTheMeanAndChangesThePixels) {
   EXPECT_LT(Std(b - a + 128), Std(a - a + 128) + 20);  // a smoothing, not a different image
 }
 
+// The exposure pass (four pixels at a time, then a scalar tail) against the chain's formula
+// evaluated pixel by pixel in double precision, on a width that is not a multiple of 4: within
+// one grey level everywhere (float against double), equal in nearly every pixel.
+TEST(PhotometricChain, ExposePassIsThePerPixelFormula) {
+  PhotometricOptions o;
+  o.full_well_electrons = 5000;
+  o.read_noise_electrons = 4.0;
+  o.prnu = 0.01;
+  o.dsnu_electrons = 3.0;
+  o.vignetting = {-0.3, 0.0, 0.0};
+  o.response.gamma = 1.8;
+  const int w = 67, h = 9;
+  const PhotometricChain chain(o, w, h, 33.0, 4.0);
+  cv::Mat radiance(h, w, CV_32F);
+  cv::randu(radiance, -0.05f, 1.2f);  // below 0 and beyond full well too
+  const ExposureSetting e{7.0, 1.5};
+  cv::Mat out;
+  chain.Expose(radiance, e, 3, 11, &out);
+  const std::vector<float>& g = GaussianTable();
+  int equal = 0;
+  for (int y = 0; y < h; ++y) {
+    const size_t a = NoiseRowStart(11, 3, y, 0, w), b = NoiseRowStart(11, 3, y, 1, w);
+    for (int x = 0; x < w; ++x) {
+      const double mu = std::max(0.0, double(radiance.at<float>(y, x))) * chain.Vignetting(x, y) *
+                        o.full_well_electrons * e.exposure_ms / o.reference_exposure_ms;
+      double n = mu + std::sqrt(mu) * g[a + size_t(x)] + o.read_noise_electrons * g[b + size_t(x)];
+      n = n * chain.PixelGain(x, y) + chain.PixelOffset(x, y);
+      const int want = chain.Quantise(n * e.gain / o.full_well_electrons);
+      const int got = out.at<uint8_t>(y, x);
+      EXPECT_LE(std::abs(got - want), 1) << x << "," << y;
+      equal += got == want;
+    }
+  }
+  EXPECT_GE(equal, int(0.98 * w * h));
+}
+
 TEST(PhotometricChain, DeterministicAndFramesDiffer) {
   PhotometricOptions o = Plain();
   o.read_noise_electrons = 20;

@@ -1,0 +1,2 @@
+add_executable(camera_model_bench camera_model_bench.cc)
+target_link_libraries(camera_model_bench PRIVATE sim_sensors benchmark::benchmark)
