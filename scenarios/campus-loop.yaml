@@ -7,6 +7,9 @@ duration_s: 82
 scene: campus
 vehicle: {preset: robot, speed_mps: 2.0}
 camera:
+  # The renderer's own sensor model, as in default.yaml: the loop test is about drift and
+  # place recognition, on the campus frames.
+  preset: none
   mount: {forward_m: 0.3, up_m: 0.45, pitch_deg: -8}
   exposure_ms: 8
 road:

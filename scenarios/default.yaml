@@ -8,6 +8,9 @@ duration_s: 20
 scene: town
 vehicle: {preset: car, speed_mps: 10}
 camera:
+  # The renderer's own sensor model (docs/camera.md#presets): the reference drive of the
+  # stress sweep, the demo and the short suite run, on the camera the other town drives share.
+  preset: none
   width: 640
   height: 480
   hfov_deg: 90

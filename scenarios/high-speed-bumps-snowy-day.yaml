@@ -6,6 +6,15 @@ duration_s: 20
 scene: town
 vehicle: {preset: car, speed_mps: 12}
 camera:
+  # The kitti-like camera (docs/camera.md#presets): a real daylight camera's noise, response,
+  # vignetting, lens blur and auto-exposure, fitted to the KITTI clip. The scenario keeps its
+  # own 640x480, 90 deg, 30 Hz geometry: the bumps and the shake are the test, the camera
+  # should be a real one.
+  preset: kitti-like
+  width: 640
+  height: 480
+  hfov_deg: 90
+  fps: 30
   exposure_ms: 8
 road:
   route: [[0, 0], [100, 0], [180, 10], [260, 8], [310, -5]]

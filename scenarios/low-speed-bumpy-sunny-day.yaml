@@ -6,6 +6,15 @@ duration_s: 20
 scene: campus
 vehicle: {preset: robot, speed_mps: 1.5}
 camera:
+  # The kitti-like camera (docs/camera.md#presets): a real daylight camera's noise, response,
+  # vignetting, lens blur and auto-exposure, fitted to the KITTI clip. The scenario keeps its
+  # own 640x480, 90 deg, 30 Hz geometry: the bumps and the shake are the test, the camera
+  # should be a real one.
+  preset: kitti-like
+  width: 640
+  height: 480
+  hfov_deg: 90
+  fps: 30
   mount: {forward_m: 0.3, up_m: 0.45, pitch_deg: -8}
   exposure_ms: 8
 road:

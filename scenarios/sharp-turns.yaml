@@ -4,6 +4,9 @@ seed: 0
 duration_s: 20
 scene: town
 vehicle: {preset: car, speed_mps: 9}
+camera:
+  # The renderer's own sensor model, as in default.yaml: fast rotation is the only difference.
+  preset: none
 road:
   route: [[0, 0], [50, 0], [62, 3], [68, 12], [70, 25], [70, 60], [73, 72], [82, 78], [95, 80],
           [140, 80], [152, 77], [158, 68], [160, 55], [160, 20]]

@@ -4,6 +4,10 @@ seed: 0
 duration_s: 20
 scene: town
 vehicle: {preset: car, speed_mps: 10}
+camera:
+  # The renderer's own sensor model, as in default.yaml: a control differs from it only in
+  # the road.
+  preset: none
 road:
   route: [[0, 0], [80, 0], [150, 12], [220, 10], [270, -8]]
   width_m: 7

@@ -7,6 +7,9 @@ duration_s: 71
 scene: town
 vehicle: {preset: car, speed_mps: 9}
 camera:
+  # The renderer's own sensor model, as in default.yaml: the loop test is about drift and
+  # place recognition on the frames of the other town drives.
+  preset: none
   width: 640
   height: 480
   hfov_deg: 90

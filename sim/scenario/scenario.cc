@@ -283,8 +283,16 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
                "noise_sigma", "rolling_shutter_ms", "distortion", "vignetting", "photometric",
                "response", "jpeg_quality", "gain", "auto_exposure"});
   if (r.Has("preset")) {
-    c->preset = r.Choice("preset", "", CameraPresetNames());
-    ParseCamera(YAML::Load(CameraPresetYaml(c->preset)), "camera preset " + c->preset, c);
+    // "none" names the choice of no preset: the renderer's own sensor model, unless model keys
+    // follow (the same as leaving the key out).
+    std::vector<std::string> names = CameraPresetNames();
+    names.push_back("none");
+    c->preset = r.Choice("preset", "", names);
+    if (c->preset == "none") {
+      c->preset.clear();
+    } else {
+      ParseCamera(YAML::Load(CameraPresetYaml(c->preset)), "camera preset " + c->preset, c);
+    }
   }
   c->width = int(r.Int("width", c->width, 16, 8192));
   c->height = int(r.Int("height", c->height, 16, 8192));

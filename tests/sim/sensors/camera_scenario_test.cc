@@ -50,6 +50,16 @@ TEST(CameraScenario, NoModelKeysKeepsTheRendererSensorAndItsYaml) {
   EXPECT_EQ(v.camera.model.photometric.vignetting[0], -0.2);
 }
 
+TEST(CameraScenario, PresetNoneIsTheRendererSensor) {
+  const Scenario none = ParseScenario("name: t\ncamera: {preset: none, exposure_ms: 7}\n");
+  const Scenario plain = ParseScenario("name: t\ncamera: {exposure_ms: 7}\n");
+  EXPECT_FALSE(none.camera.model.enabled);
+  EXPECT_EQ(none.camera.preset, "");
+  EXPECT_EQ(ScenarioToYaml(none), ScenarioToYaml(plain));
+  EXPECT_TRUE(
+      ParseScenario("name: t\ncamera: {preset: none, jpeg_quality: 80}\n").camera.model.enabled);
+}
+
 TEST(CameraScenario, ResolvedYamlRoundTrips) {
   for (const char* yaml :
        {"name: t\ncamera: {preset: kitti-like}\n", "name: t\ncamera: {preset: dashcam}\n",
