@@ -1,5 +1,7 @@
 #include "sim/generate/image_stage.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 
 #include "sim/sensors/camera_model.h"
@@ -14,7 +16,14 @@ class CameraModelStage : public ImageStage {
   explicit CameraModelStage(const Scenario& s)
       : model_(s.camera.model,
                PinholeCamera::FromHfov(s.camera.width, s.camera.height, s.camera.hfov_deg),
-               s.camera.exposure_ms, s.seed) {}
+               s.camera.exposure_ms, s.seed) {
+    const PinholeCamera& r = model_.render_camera();
+    if (model_.lens().HasDistortion()) {
+      spdlog::info("camera model: {} lens, render {}x{} at {:.3f} x the output's focal length",
+                   LensTypeName(model_.lens().type), r.width, r.height,
+                   r.fx / model_.lens().intrinsics.fx);
+    }
+  }
   cv::Mat Apply(const cv::Mat& image, const FrameInfo& frame) override {
     const auto t0 = std::chrono::steady_clock::now();
     cv::Mat out = model_.Process(image, frame.index);
