@@ -20,7 +20,7 @@ ImageSource::ImageSource(const Scenario& s, const PinholeCamera& camera,
     o.vignetting = false;
   }
   o.seed = s.seed;
-  o.grey = true;
+  o.grey = !s.camera.colour;
   o.fps = s.camera.fps;
   o.blur = options.blur;
   o.max_subframe_step_px = options.max_subframe_step_px;

@@ -16,7 +16,7 @@ class CameraModelStage : public ImageStage {
   explicit CameraModelStage(const Scenario& s)
       : model_(s.camera.model,
                PinholeCamera::FromHfov(s.camera.width, s.camera.height, s.camera.hfov_deg),
-               s.camera.exposure_ms, s.seed) {
+               s.camera.exposure_ms, s.seed, s.camera.colour ? 3 : 1) {
     const PinholeCamera& r = model_.render_camera();
     if (model_.lens().HasDistortion()) {
       spdlog::info("camera model: {} lens, render {}x{} at {:.3f} x the output's focal length",

@@ -138,8 +138,8 @@ const std::string& CameraPresetYaml(const std::string& name) {
   // 10 Hz, global shutter; the noise, response and falloff figures are fitted to the KITTI clip
   // by `abslam realism` (docs/camera.md). hfov_deg is 2 atan(613 / 707.09).
   //
-  // dashcam: a consumer dash camera: 1280x720, wide angle with barrel distortion, rolling
-  // shutter, strong gamma, JPEG. Written grey (the renderer's grey path; docs/camera.md).
+  // dashcam: a consumer dash camera: 1280x720 colour, wide angle with barrel distortion,
+  // rolling shutter, sRGB response, JPEG.
   static const std::vector<std::pair<std::string, std::string>> kPresets = {
       {"kitti-like",
        "width: 1226\n"
@@ -160,6 +160,7 @@ const std::string& CameraPresetYaml(const std::string& name) {
        "fps: 30\n"
        "exposure_ms: 4.0\n"
        "rolling_shutter_ms: 25.0\n"
+       "colour: true\n"
        "distortion: {model: radtan, coeffs: [-0.30, 0.09, 0.0005, -0.0003, 0.0]}\n"
        "vignetting: [-0.45, 0.1, 0.0]\n"
        "photometric: {full_well_electrons: 4000.0, read_noise_electrons: 6.0, prnu: 0.01,\n"

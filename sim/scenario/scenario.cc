@@ -280,8 +280,8 @@ void ParseCameraModel(MapReader& r, const std::string& source, CameraModelOption
 void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera* c) {
   MapReader r(n, "camera", source,
               {"preset", "width", "height", "hfov_deg", "fps", "mount", "exposure_ms",
-               "noise_sigma", "rolling_shutter_ms", "distortion", "vignetting", "photometric",
-               "response", "jpeg_quality", "gain", "auto_exposure"});
+               "noise_sigma", "rolling_shutter_ms", "colour", "distortion", "vignetting",
+               "photometric", "response", "jpeg_quality", "gain", "auto_exposure"});
   if (r.Has("preset")) {
     // "none" names the choice of no preset: the renderer's own sensor model, unless model keys
     // follow (the same as leaving the key out).
@@ -314,6 +314,7 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
   c->noise_sigma = r.Double("noise_sigma", c->noise_sigma, 0.0, 50.0);
   c->rolling_shutter_ms =
       r.Double("rolling_shutter_ms", c->rolling_shutter_ms, 0.0, 1000.0 / c->fps);
+  c->colour = r.Bool("colour", c->colour);
   ParseCameraModel(r, source, &c->model);
 }
 
@@ -566,6 +567,8 @@ std::string ScenarioToYaml(const Scenario& s) {
   Emit(e, "exposure_ms", c.exposure_ms);
   Emit(e, "noise_sigma", c.noise_sigma);
   Emit(e, "rolling_shutter_ms", c.rolling_shutter_ms);
+  // Written only when set, so that grey scenarios keep their scenario.yaml bytes.
+  if (c.colour) e << YAML::Key << "colour" << YAML::Value << true;
   if (c.model.enabled) EmitCameraModel(e, c);
   e << YAML::EndMap;
   e << YAML::Key << "road" << YAML::Value << YAML::BeginMap;

@@ -36,6 +36,7 @@ struct ScenarioCamera {
   double exposure_ms = 8.0;
   double noise_sigma = 1.0;
   double rolling_shutter_ms = 0.0;  // readout time top to bottom; 0 = global shutter
+  bool colour = false;              // 8-bit BGR frames (the renderer's colour path); else grey
   // camera.preset fills the fields above and the model; explicit keys override. Without a
   // preset or any model key (distortion, vignetting, photometric, response, jpeg_quality, gain,
   // auto_exposure) the model is off and the renderer's own sensor model makes the images.

@@ -10,6 +10,9 @@
 namespace abslam::sim {
 namespace {
 
+// Seed of channel c's noise: the seed itself for channel 0 (grey output is channel 0).
+uint64_t ChannelSeed(uint64_t seed, int c) { return seed ^ (uint64_t(c) * 0x9E3779B97F4A7C15ull); }
+
 double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -17,15 +20,21 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 CameraModel::CameraModel(const CameraModelOptions& options, const PinholeCamera& output,
-                         double initial_exposure_ms, uint64_t seed)
+                         double initial_exposure_ms, uint64_t seed, int channels)
     : options_(options),
       lens_(LensModel::FromPinhole(output, options.lens, options.distortion)),
       render_camera_(output),
-      chain_(options.photometric, output.width, output.height, output.cx, output.cy),
       auto_exposure_(options.auto_exposure, {initial_exposure_ms, options.gain},
                      options.photometric.response),
       seed_(seed) {
   options.Check();
+  Require(channels == 1 || channels == 3, "CameraModel: expected 1 or 3 channels");
+  // Channel 0 keeps the camera's seed (a grey camera's pattern); the others take their own.
+  for (int c = 0; c < channels; ++c) {
+    PhotometricOptions p = options.photometric;
+    p.camera_seed = ChannelSeed(p.camera_seed, c);
+    chains_.emplace_back(p, output.width, output.height, output.cx, output.cy);
+  }
   if (lens_.type != LensType::kPinhole) {
     LensRemapOptions remap;
     remap.render_scale = options.render_scale;
@@ -53,21 +62,45 @@ void CameraModel::Linearise(const cv::Mat& render8, cv::Mat* linear) const {
   }
 }
 
-cv::Mat CameraModel::Process(const cv::Mat& render8, int64_t frame_index) {
-  Require(render8.type() == CV_8UC1 && render8.cols == render_camera_.width &&
-              render8.rows == render_camera_.height,
-          "CameraModel::Process: expected an 8-bit grey frame of the render camera's size");
+void CameraModel::ProcessPlane(const cv::Mat& plane8, const ExposureSetting& e, int64_t frame_index,
+                               int channel, cv::Mat* out8) {
   auto t0 = std::chrono::steady_clock::now();
-  Linearise(render8, &linear_);
+  Linearise(plane8, &linear_);
   if (remap_) remap_->Apply(linear_, &remapped_);
   remap_s_ += Seconds(t0);
   t0 = std::chrono::steady_clock::now();
+  const PhotometricChain& chain = chains_[size_t(channel)];
+  chain.Blur(remap_ ? remapped_ : linear_, &irradiance_);
+  chain.Expose(irradiance_, e, frame_index, ChannelSeed(seed_, channel), out8);
+  chain_s_ += Seconds(t0);
+}
+
+cv::Mat CameraModel::Process(const cv::Mat& render8, int64_t frame_index) {
+  const int channels = int(chains_.size());
+  Require(render8.type() == CV_8UC(channels) && render8.cols == render_camera_.width &&
+              render8.rows == render_camera_.height,
+          channels == 1
+              ? "CameraModel::Process: expected an 8-bit grey frame of the render camera's size"
+              : "CameraModel::Process: expected an 8-bit BGR frame of the render camera's size");
   const ExposureSetting e = auto_exposure_.Next();
-  chain_.Blur(remap_ ? remapped_ : linear_, &irradiance_);
   cv::Mat out;  // returned to the caller: a new image every frame
-  chain_.Expose(irradiance_, e, frame_index, seed_, &out);
-  chain_.Compress(&out);
-  auto_exposure_.Observe(out);
+  if (channels == 1) {
+    ProcessPlane(render8, e, frame_index, 0, &out);
+  } else {
+    cv::split(render8, planes_);
+    std::vector<cv::Mat> done(planes_.size());
+    for (int c = 0; c < channels; ++c)
+      ProcessPlane(planes_[size_t(c)], e, frame_index, c, &done[size_t(c)]);
+    cv::merge(done, out);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  chains_.front().Compress(&out);
+  if (channels == 1) {
+    auto_exposure_.Observe(out);
+  } else {
+    cv::cvtColor(out, grey_, cv::COLOR_BGR2GRAY);
+    auto_exposure_.Observe(grey_);
+  }
   chain_s_ += Seconds(t0);
   exposures_.push_back({frame_index, e.exposure_ms, e.gain});
   return out;

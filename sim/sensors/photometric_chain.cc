@@ -172,7 +172,7 @@ void PhotometricChain::Compress(cv::Mat* out8) const {
   if (options_.jpeg_quality <= 0) return;
   std::vector<uint8_t> buf;
   cv::imencode(".jpg", *out8, buf, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality});
-  *out8 = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
+  *out8 = cv::imdecode(buf, out8->channels() == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
 }
 
 cv::Mat PhotometricChain::VignetteImage16() const {

@@ -37,7 +37,7 @@ class PhotometricChain {
   // radiance -> irradiance (the lens PSF; a shallow copy without one). Expose: irradiance ->
   // 8-bit (vignetting, exposure x gain, shot and read noise, fixed pattern, response,
   // quantisation) into *out8, reallocated only when its size or type differs. Compress: JPEG
-  // encode and decode in place (nothing at jpeg_quality 0).
+  // encode and decode in place, grey or BGR (nothing at jpeg_quality 0).
   void Blur(const cv::Mat& radiance, cv::Mat* irradiance) const;
   void Expose(const cv::Mat& irradiance, const ExposureSetting& exposure, int64_t frame_index,
               uint64_t noise_seed, cv::Mat* out8) const;

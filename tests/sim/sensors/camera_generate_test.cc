@@ -10,6 +10,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/core.hpp>
+
+#include "slam/feature/preprocess.h"
 #include "slam/io/sequence.h"
 #include "tests/common/abslam_shell.h"
 
@@ -50,6 +53,19 @@ TEST_F(CameraGenerate, EveryStageOnIsDeterministicAndWritesItsFiles) {
   EXPECT_EQ(seq.layout, "euroc");
   EXPECT_DOUBLE_EQ(seq.camera.dist[0], -0.3);
   EXPECT_DOUBLE_EQ(seq.camera.dist[1], 0.09);
+  // The dashcam is colour: BGR frames whose channels differ (their own noise), which the SLAM's
+  // reader converts to grey.
+  ASSERT_GE(seq.frames.size(), 10u);
+  const std::optional<cv::Mat> image = abslam::LoadImage(seq.frames[5]);
+  ASSERT_TRUE(image.has_value());
+  ASSERT_EQ(image->type(), CV_8UC3);
+  std::vector<cv::Mat> bgr;
+  cv::split(*image, bgr);
+  EXPECT_GT(cv::norm(bgr[0], bgr[1], cv::NORM_L1) / double(image->total()), 0.5);
+  EXPECT_GT(cv::mean(*image)[0], 10.0);
+  const cv::Mat grey = abslam::ToGrey(*image, seq.rgb);
+  EXPECT_EQ(grey.type(), CV_8UC1);
+  EXPECT_EQ(grey.size(), image->size());
 }
 
 }  // namespace
