@@ -9,8 +9,9 @@ camera:
   # The dashcam camera (docs/camera.md#presets): a consumer camera at night, small pixels
   # (4000 e- full well, 6 e- read noise), gain up to 8x, sRGB response, strong vignetting,
   # JPEG 85, a slow auto-exposure. The scenario keeps its 640x480, 90 deg, 30 Hz pinhole
-  # geometry and a global shutter: the SLAM models neither rolling shutter nor, in the suite,
-  # a wide-angle lens, and the bumps are what is tested.
+  # geometry, a global shutter and grey frames: the SLAM models neither rolling shutter nor,
+  # in the suite, a wide-angle lens, and it works in grey (colour frames render in-process,
+  # not in the render worker processes); the bumps are what is tested.
   preset: dashcam
   width: 640
   height: 480
@@ -18,6 +19,7 @@ camera:
   fps: 30
   rolling_shutter_ms: 0
   distortion: {model: pinhole}
+  colour: false
   mount: {forward_m: 0.3, up_m: 0.45, pitch_deg: -8}
   exposure_ms: 16
 road:
