@@ -39,6 +39,9 @@ TEST(CameraScenario, PresetFillsAndKeysOverride) {
   EXPECT_EQ(d.camera.model.lens, LensType::kRadialTangential);
   EXPECT_GT(d.camera.rolling_shutter_ms, 0.0);
   EXPECT_GT(d.camera.model.photometric.jpeg_quality, 0);
+  EXPECT_TRUE(d.camera.colour);
+  EXPECT_FALSE(ParseScenario("name: t\ncamera: {preset: dashcam, colour: false}\n").camera.colour);
+  EXPECT_FALSE(ParseScenario("name: t\ncamera: {preset: kitti-like}\n").camera.colour);
 }
 
 TEST(CameraScenario, NoModelKeysKeepsTheRendererSensorAndItsYaml) {
@@ -92,6 +95,8 @@ TEST(CameraScenario, BadInputNamesTheKey) {
             std::string::npos);
   EXPECT_NE(ErrorOf("name: t\ncamera: {distortion: {model: radtan, render_scale: 0.2}}\n")
                 .find("camera.distortion.render_scale"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: t\ncamera: {colour: sometimes}\n").find("camera.colour"),
             std::string::npos);
   EXPECT_EQ(ErrorOf("name: t\ncamera: {preset: dashcam}\n"), "");
 }
