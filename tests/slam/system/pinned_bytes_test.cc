@@ -72,16 +72,16 @@ void ExpectPinned(const Sequence& seq, const Pinned& pinned, size_t max_frames) 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {false, "e5ca9d54d23452e59d43cc6ba6dd551b84c1170c23de9741a64b240c09b32d36",
-                "0b4fcf8da7df5a9583a1198e6a9fbbaeb2b63f10b279d707b46446a4b698b50f"},
+               {false, "9283e5fe09da4dd0dbd21c875941cfc3ac99c01fe35aeb6fcad5bc3a5004be14",
+                "016963c6e32e605d5c4052b68eb55c0e06986b7ec432ddb5df1799fd43e75a9f"},
                SIZE_MAX);
 }
 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {true, "afaab8acec4625fc27942b8f2582e4e8646b00af838521c245fa67a809a99b67",
-                "3f647fb859c1ff93e856804b0ec3b84d2e7603e4fbf9f15471a904934644d3eb"},
+               {true, "797bcb928be75394bf9108ca045cc5f01c0355c0df4c72ddfab5a9e6a39bbb48",
+                "2e3041688d927532da920c853add24f40f22e67c24f1ca7cd4d5c765e97a2f71"},
                SIZE_MAX);
 }
 
