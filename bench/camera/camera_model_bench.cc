@@ -13,8 +13,9 @@
 namespace abslam::sim {
 namespace {
 
-// The three cameras of docs/camera.md's cost table: 640x480 90 deg pinhole with the chain,
-// the same with radtan distortion, and the kitti-like preset's chain at 1226x370.
+// The cameras of docs/camera.md's stage table: 640x480 90 deg pinhole with the chain, the same
+// with radtan distortion rendered at scale 1 and at the auto scale, and a kitti-like chain at
+// 1226x370.
 enum Config { kPinhole = 0, kRadtan = 1, kRadtanAuto = 2, kKittiLike = 3 };
 
 CameraModelOptions Options(int config) {
