@@ -208,7 +208,17 @@ void ParseCameraModel(MapReader& r, const std::string& source, CameraModelOption
           d.Fail("camera.distortion.coeffs", "numbers within +-10", k);
       }
     }
-    m->render_scale = d.Double("render_scale", m->render_scale, 0.5, 4.0);
+    if (d.Has("render_scale")) {
+      const YAML::Node n = d.Get("render_scale");
+      double v = 0.0;
+      if (n.IsScalar() && n.Scalar() == "auto") {
+        m->render_scale = 0.0;
+      } else if (n.IsScalar() && YAML::convert<double>::decode(n, v) && v >= 0.5 && v <= 4.0) {
+        m->render_scale = v;
+      } else {
+        d.Fail("camera.distortion.render_scale", "auto or a number in [0.5, 4]", n);
+      }
+    }
   }
   PhotometricOptions& p = m->photometric;
   p.vignetting = ParseTriple(r, "vignetting", p.vignetting);
@@ -270,11 +280,19 @@ void ParseCameraModel(MapReader& r, const std::string& source, CameraModelOption
 void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera* c) {
   MapReader r(n, "camera", source,
               {"preset", "width", "height", "hfov_deg", "fps", "mount", "exposure_ms",
-               "noise_sigma", "rolling_shutter_ms", "distortion", "vignetting", "photometric",
-               "response", "jpeg_quality", "gain", "auto_exposure"});
+               "noise_sigma", "rolling_shutter_ms", "colour", "distortion", "vignetting",
+               "photometric", "response", "jpeg_quality", "gain", "auto_exposure"});
   if (r.Has("preset")) {
-    c->preset = r.Choice("preset", "", CameraPresetNames());
-    ParseCamera(YAML::Load(CameraPresetYaml(c->preset)), "camera preset " + c->preset, c);
+    // "none" names the choice of no preset: the renderer's own sensor model, unless model keys
+    // follow (the same as leaving the key out).
+    std::vector<std::string> names = CameraPresetNames();
+    names.push_back("none");
+    c->preset = r.Choice("preset", "", names);
+    if (c->preset == "none") {
+      c->preset.clear();
+    } else {
+      ParseCamera(YAML::Load(CameraPresetYaml(c->preset)), "camera preset " + c->preset, c);
+    }
   }
   c->width = int(r.Int("width", c->width, 16, 8192));
   c->height = int(r.Int("height", c->height, 16, 8192));
@@ -296,6 +314,7 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
   c->noise_sigma = r.Double("noise_sigma", c->noise_sigma, 0.0, 50.0);
   c->rolling_shutter_ms =
       r.Double("rolling_shutter_ms", c->rolling_shutter_ms, 0.0, 1000.0 / c->fps);
+  c->colour = r.Bool("colour", c->colour);
   ParseCameraModel(r, source, &c->model);
 }
 
@@ -398,7 +417,11 @@ void EmitCameraModel(YAML::Emitter& e, const ScenarioCamera& c) {
     e << os.str();
   }
   e << YAML::EndSeq;
-  Emit(e, "render_scale", m.render_scale);
+  if (m.render_scale == 0.0) {
+    e << YAML::Key << "render_scale" << YAML::Value << "auto";
+  } else {
+    Emit(e, "render_scale", m.render_scale);
+  }
   e << YAML::EndMap;
   e << YAML::Key << "vignetting" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (double v : p.vignetting) {
@@ -544,6 +567,8 @@ std::string ScenarioToYaml(const Scenario& s) {
   Emit(e, "exposure_ms", c.exposure_ms);
   Emit(e, "noise_sigma", c.noise_sigma);
   Emit(e, "rolling_shutter_ms", c.rolling_shutter_ms);
+  // Written only when set, so that grey scenarios keep their scenario.yaml bytes.
+  if (c.colour) e << YAML::Key << "colour" << YAML::Value << true;
   if (c.model.enabled) EmitCameraModel(e, c);
   e << YAML::EndMap;
   e << YAML::Key << "road" << YAML::Value << YAML::BeginMap;
