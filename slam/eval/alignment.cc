@@ -1,11 +1,11 @@
 // Association and Umeyama alignment, following evo core/sync.py and core/geometry.py.
 #include "slam/eval/alignment.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "slam/geometry/point_alignment.h"
 #include "slam/util/error.h"
 
 namespace abslam::eval {
@@ -67,44 +67,14 @@ std::optional<AlignMode> ParseAlignMode(const std::string& name) {
 
 UmeyamaResult UmeyamaAlign(const std::vector<Eigen::Vector3d>& source,
                            const std::vector<Eigen::Vector3d>& target, bool with_scale) {
-  Require(source.size() == target.size() && !source.empty(),
-          "Umeyama alignment needs equally many source and target points (at least 1)");
-  const double n = static_cast<double>(source.size());
-  Eigen::Vector3d mean_x = Eigen::Vector3d::Zero(), mean_y = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < source.size(); ++i) {
-    mean_x += source[i];
-    mean_y += target[i];
+  if (with_scale && !source.empty()) {
+    bool spread = false;
+    for (const Eigen::Vector3d& p : source) spread = spread || p != source.front();
+    Require(spread, "Sim(3) alignment impossible: all estimate positions coincide");
   }
-  mean_x /= n;
-  mean_y /= n;
-  double sigma_x = 0.0;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < source.size(); ++i) {
-    const Eigen::Vector3d dx = source[i] - mean_x;
-    sigma_x += dx.squaredNorm();
-    cov += (target[i] - mean_y) * dx.transpose();
-  }
-  sigma_x /= n;
-  cov /= n;
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d d = svd.singularValues();
-  const Eigen::Matrix3d& u = svd.matrixU();
-  const Eigen::Matrix3d& v = svd.matrixV();
-  UmeyamaResult result;
-  int rank = 0;
-  for (int k = 0; k < 3; ++k) rank += d[k] > std::numeric_limits<double>::epsilon() ? 1 : 0;
-  result.degenerate = rank < 2;
-  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
-  if (u.determinant() * v.determinant() < 0.0) s(2, 2) = -1.0;
-  const Eigen::Matrix3d r = u * s * v.transpose();
-  double c = 1.0;
-  if (with_scale) {
-    Require(sigma_x > 0.0, "Sim(3) alignment impossible: all estimate positions coincide");
-    c = (d.asDiagonal() * s).trace() / sigma_x;
-  }
-  const Eigen::Vector3d t = mean_y - c * (r * mean_x);
-  result.target_from_source = Sim3d(c, Eigen::Quaterniond(r), t);
-  return result;
+  const PointAlignment a =
+      AlignPoints(source, target, with_scale ? AlignScale::kUmeyama : AlignScale::kFixed);
+  return {a.target_from_source, a.degenerate};
 }
 
 }  // namespace abslam::eval

@@ -39,7 +39,8 @@ struct UmeyamaResult {
   bool degenerate = false;
 };
 
-// Umeyama (1991) least squares: target ~= c R source + t. Sizes must match and be >= 1.
+// Umeyama (1991) least squares: target ~= c R source + t (slam/geometry/point_alignment.h, with
+// Umeyama's scale). Sizes must match and be >= 1.
 // Throws InputError when with_scale and the source points all coincide.
 UmeyamaResult UmeyamaAlign(const std::vector<Eigen::Vector3d>& source,
                            const std::vector<Eigen::Vector3d>& target, bool with_scale);

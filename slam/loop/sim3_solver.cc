@@ -1,4 +1,4 @@
-// Sim(3) RANSAC with Horn/Umeyama minimal solutions and its Ceres refinement (sim3_solver.h).
+// Sim(3) RANSAC with closed-form minimal solutions and its Ceres refinement (sim3_solver.h).
 #include "slam/loop/sim3_solver.h"
 
 #include <ceres/ceres.h>
@@ -9,37 +9,10 @@
 #include <cmath>
 #include <random>
 
+#include "slam/geometry/point_alignment.h"
 #include "slam/util/error.h"
 
 namespace abslam::loop {
-
-Sim3d Sim3FromPointPairs(const std::vector<Eigen::Vector3d>& a,
-                         const std::vector<Eigen::Vector3d>& b) {
-  Require(a.size() == b.size() && a.size() >= 3, "Sim3FromPointPairs: needs >= 3 pairs");
-  const double n = static_cast<double>(a.size());
-  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < a.size(); ++i) {
-    ca += a[i];
-    cb += b[i];
-  }
-  ca /= n;
-  cb /= n;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < a.size(); ++i) cov += (a[i] - ca) * (b[i] - cb).transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1.0;
-  const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
-  // Horn's monocular scale: sum(a' . R b') / sum |R b'|^2 over the centred points.
-  double num = 0.0, den = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    const Eigen::Vector3d rb = r * (b[i] - cb);
-    num += (a[i] - ca).dot(rb);
-    den += rb.squaredNorm();
-  }
-  const double s = den > 0 ? num / den : 1.0;
-  return Sim3d(s, Eigen::Quaterniond(r), ca - s * (r * cb));
-}
 
 void Sim3RansacOptions::Check() const {
   Require(probability > 0 && probability < 1, "Sim3 RANSAC: probability must be in (0, 1)");
@@ -111,7 +84,7 @@ Sim3Estimate SolveSim3Ransac(const PinholeCamera& cam1, const PinholeCamera& cam
     }
     // Degenerate (collinear or coincident) samples give no rotation.
     if ((a[1] - a[0]).cross(a[2] - a[0]).norm() < 1e-12) continue;
-    const Sim3d s = Sim3FromPointPairs(a, b);
+    const Sim3d s = AlignPoints(b, a, AlignScale::kHorn).target_from_source;
     if (!(s.scale > 0) || !std::isfinite(s.scale)) continue;
     int count = 0;
     std::vector<bool> inliers = Sim3Inliers(cam1, cam2, matches, s, options.chi2, &count);
@@ -130,7 +103,7 @@ Sim3Estimate SolveSim3Ransac(const PinholeCamera& cam1, const PinholeCamera& cam
       ia.push_back(matches[i].p_in_cam1);
       ib.push_back(matches[i].p_in_cam2);
     }
-    const Sim3d refit = Sim3FromPointPairs(ia, ib);
+    const Sim3d refit = AlignPoints(ib, ia, AlignScale::kHorn).target_from_source;
     int count = 0;
     std::vector<bool> inliers = Sim3Inliers(cam1, cam2, matches, refit, options.chi2, &count);
     if (count >= best.num_inliers) {

@@ -1,7 +1,8 @@
-// Monocular Sim(3) between two keyframes with free scale, from map points seen by both:
-// Horn/Umeyama closed form on 3-point samples inside RANSAC, an inlier test by reprojection in
-// both images, then a Ceres refinement of the 7 parameters with the points held fixed (loop
-// closing and map merging, docs/loop-closing.md). The solver knows nothing of the map classes.
+// Monocular Sim(3) between two keyframes with free scale, from map points seen by both: the
+// closed-form alignment of slam/geometry/point_alignment.h (Horn's scale) on 3-point samples
+// inside RANSAC, an inlier test by reprojection in both images, then a Ceres refinement of the 7
+// parameters with the points held fixed (loop closing and map merging, docs/loop-closing.md). The
+// solver knows nothing of the map classes.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,11 +23,6 @@ struct Sim3Match {
   Eigen::Vector2d uv2 = Eigen::Vector2d::Zero();
   double sigma2_1 = 1.0, sigma2_2 = 1.0;
 };
-
-// The similarity a_from_b with a = s R b + t that fits b to a in least squares (Umeyama, with
-// Horn's scale for the monocular case). Needs at least 3 non-collinear pairs.
-Sim3d Sim3FromPointPairs(const std::vector<Eigen::Vector3d>& a,
-                         const std::vector<Eigen::Vector3d>& b);
 
 struct Sim3RansacOptions {
   double probability = 0.99;

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "slam/geometry/camera.h"
+#include "slam/geometry/point_alignment.h"
 #include "slam/geometry/rigid3.h"
+#include "slam/util/error.h"
 
 namespace abslam {
 namespace {
@@ -23,6 +27,36 @@ TEST(Sim3d, InverseAndApply) {
   const Eigen::Vector3d p(0.3, -0.2, 4.0);
   EXPECT_LT((s.Inverse() * (s * p) - p).norm(), 1e-12);
   EXPECT_NEAR((s * p - s * Eigen::Vector3d::Zero()).norm(), 2.5 * p.norm(), 1e-12);
+}
+
+// Points of a known similarity: every scale estimate recovers it exactly; a fixed scale keeps
+// the rotation and centres the translation; a set shrunk by noise-free pairs keeps its scale.
+TEST(AlignPoints, RecoversAKnownSimilarity) {
+  const Sim3d truth(
+      2.5, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+      Eigen::Vector3d(0.8, -0.2, 1.5));
+  std::vector<Eigen::Vector3d> source, target;
+  for (int i = 0; i < 20; ++i) {
+    source.emplace_back(std::sin(1.3 * i), std::cos(0.7 * i) * 2.0, 0.1 * i);
+    target.push_back(truth * source.back());
+  }
+  for (AlignScale scale : {AlignScale::kUmeyama, AlignScale::kHorn}) {
+    const PointAlignment a = AlignPoints(source, target, scale);
+    EXPECT_FALSE(a.degenerate);
+    EXPECT_NEAR(a.target_from_source.scale, 2.5, 1e-9);
+    EXPECT_LT(RotationAngle(a.target_from_source.rotation.conjugate() * truth.rotation), 1e-9);
+    EXPECT_LT((a.target_from_source.translation - truth.translation).norm(), 1e-9);
+  }
+  const PointAlignment fixed = AlignPoints(source, target, AlignScale::kFixed);
+  EXPECT_EQ(fixed.target_from_source.scale, 1.0);
+  EXPECT_LT(RotationAngle(fixed.target_from_source.rotation.conjugate() * truth.rotation), 1e-9);
+  // Collinear points are flagged; coincident ones have no Umeyama scale, Horn's is 1.
+  const std::vector<Eigen::Vector3d> line{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  EXPECT_TRUE(AlignPoints(line, line, AlignScale::kHorn).degenerate);
+  const std::vector<Eigen::Vector3d> same(3, Eigen::Vector3d(1, 2, 3));
+  EXPECT_THROW(AlignPoints(same, line, AlignScale::kUmeyama), InputError);
+  EXPECT_EQ(AlignPoints(same, line, AlignScale::kHorn).target_from_source.scale, 1.0);
+  EXPECT_THROW(AlignPoints(same, {}, AlignScale::kFixed), InputError);
 }
 
 TEST(PinholeCamera, ProjectUnprojectAndDistortionRoundTrip) {

@@ -1,4 +1,4 @@
-// Sim(3) solver: the closed form and RANSAC recover a known similarity exactly, outliers are
+// Sim(3) solver: RANSAC recovers a known similarity exactly, outliers are
 // rejected, the refinement holds the answer, and too few inliers give no estimate.
 #include "slam/loop/sim3_solver.h"
 
@@ -44,16 +44,6 @@ void ExpectSim3Near(const Sim3d& a, const Sim3d& b, double tol) {
   EXPECT_NEAR(a.scale, b.scale, tol);
   EXPECT_LT(RotationAngle(a.rotation.conjugate() * b.rotation), tol);
   EXPECT_LT((a.translation - b.translation).norm(), tol);
-}
-
-TEST(Sim3Solver, ClosedFormIsExactOnExactPairs) {
-  const Sim3d truth = TrueSim3();
-  std::vector<Eigen::Vector3d> a, b;
-  for (const Sim3Match& m : Matches(truth, 20, 0, 1)) {
-    a.push_back(m.p_in_cam1);
-    b.push_back(m.p_in_cam2);
-  }
-  ExpectSim3Near(Sim3FromPointPairs(a, b), truth, 1e-9);
 }
 
 TEST(Sim3Solver, RansacRecoversScaleWithOutliers) {
