@@ -49,18 +49,6 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 Sim3d ToSim3(const Rigid3d& r) { return Sim3d(1.0, r.rotation, r.translation); }
 Rigid3d ToRigid(const Sim3d& s) { return Rigid3d(s.rotation, s.translation / s.scale); }
 
-// Length of the keyframe path from `from` to `to` (ids in between, map order), map units.
-double KeyFramePathLength(const Map& map, const KeyFrame* from, const KeyFrame* to) {
-  double length = 0;
-  const KeyFrame* last = nullptr;
-  for (const KeyFrame* k : map.KeyFrames()) {
-    if (k->bad() || k->id() < from->id() || k->id() > to->id()) continue;
-    if (last) length += (k->CameraCenter() - last->CameraCenter()).norm();
-    last = k;
-  }
-  return length;
-}
-
 }  // namespace
 
 LoopCloser::LoopCloser(const LoopCloserOptions& options)
@@ -136,7 +124,9 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   if (candidate->map() == kf->map()) {
     const Eigen::Vector3d centre_new = cur_from_world_new.Inverse() * Eigen::Vector3d::Zero();
     const double jump = (centre_new - kf->CameraCenter()).norm();
-    const double path = KeyFramePathLength(*kf->map(), candidate, kf);
+    const auto from = path_at_.find(candidate), to = path_at_.find(kf);
+    const double path =
+        from != path_at_.end() && to != path_at_.end() ? to->second - from->second : 0.0;
     if (jump > options_.max_correction * path) {
       spdlog::debug("loop: keyframe {} on {} rejected: correction {:.3f} over a path of {:.3f}",
                     kf->id(), candidate->id(), jump, path);
@@ -222,6 +212,12 @@ bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
   std::unique_lock<std::mutex> lock(map->mutex());
   if (kf->bad() || map->discarded()) return false;
   const place::PlaceId id{map->id(), kf->id()};
+  // The running keyframe path: the step from the previous keyframe when it is of the same map
+  // (a new map after a loss starts from where the last one stopped counting).
+  if (map == path_map_) path_travelled_ += (kf->CameraCenter() - path_centre_).norm();
+  path_map_ = map;
+  path_centre_ = kf->CameraCenter();
+  path_at_[kf] = path_travelled_;
   bool closed = false;
   if (map->NumKeyFrames() >= options_.min_map_keyframes) {
     auto accept = [&](const place::PlaceId& p) {
@@ -347,16 +343,19 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
     const Rigid3d k_from_cur = k->cam_from_world() * kf->world_from_cam();
     corrected[k] = ToSim3(k_from_cur) * cur_new;
   }
-  std::set<MapPoint*, ById> moved;
+  // Each point seen by the neighbourhood moves once, with the first keyframe that sees it, and
+  // later follows that keyframe through the essential graph (its reference keyframe may lie
+  // outside the neighbourhood, uncorrected: ORB-SLAM3's mnCorrectedReference).
+  PointAnchors anchors;
   for (auto& [k, s_new] : corrected) {
     const Sim3d world_new_from_old = s_new.Inverse() * before[k];
     for (MapPoint* p : k->map_points()) {
-      if (!p || p->bad() || !moved.insert(p).second) continue;
+      if (!p || p->bad() || !anchors.emplace(p, k).second) continue;
       p->SetPosition(world_new_from_old * p->position());
     }
   }
   for (auto& [k, s_new] : corrected) k->SetPose(ToRigid(s_new));
-  for (MapPoint* p : moved) p->UpdateNormalAndDepth();
+  for (const auto& [p, k] : anchors) p->UpdateNormalAndDepth();
   FuseDuplicates(kf, d, neighbourhood);
   // New links across the loop.
   std::map<KeyFrame*, std::set<KeyFrame*, ById>, ById> previous;
@@ -377,19 +376,20 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
   }
   PoseTable start = before;
   for (auto& [k, s] : corrected) start[k] = s;
-  SolveEssentialGraph(map, before, start, {}, new_links);
+  SolveEssentialGraph(map, before, start, {}, new_links, anchors);
   if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
 }
 
 // Called with the map mutex held. Vertices: every good keyframe at `start`; fixed: those in
 // `fixed`, or the map's first keyframe when `fixed` is empty. Edges: `new_links` and the loop
 // edges measured from the start poses, then the spanning tree and strong covisibility
-// measured from `measured`. Poses become SE(3) [R | t/s]; every point moves with its reference
-// keyframe.
-void LoopCloser::SolveEssentialGraph(
-    Map* map, const PoseTable& measured, const PoseTable& start_poses,
-    const std::set<KeyFrame*, ById>& fixed,
-    const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links) {
+// measured from `measured`. Poses become SE(3) [R | t/s]; every point moves with its anchor in
+// `anchors`, else with its reference keyframe.
+void LoopCloser::SolveEssentialGraph(Map* map, const PoseTable& measured,
+                                     const PoseTable& start_poses,
+                                     const std::set<KeyFrame*, ById>& fixed,
+                                     const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links,
+                                     const PointAnchors& anchors) {
   const auto t0 = std::chrono::steady_clock::now();
   EssentialGraph g;
   std::map<KeyFrame*, int, ById> vertex;
@@ -429,12 +429,17 @@ void LoopCloser::SolveEssentialGraph(
   EssentialGraphOptions eo;
   eo.max_iterations = options_.essential_iterations;
   const std::vector<EssentialGraph::Vertex> start = g.vertices;
-  OptimizeEssentialGraph(&g, eo);
+  const EssentialGraphSummary es = OptimizeEssentialGraph(&g, eo);
+  spdlog::info(
+      "loop: essential graph of {} keyframes, {} edges: {} iterations, cost {:.4g} -> {:.4g}",
+      g.vertices.size(), g.edges.size(), es.iterations, es.initial_cost, es.final_cost);
   for (const auto& [k, v] : vertex) k->SetPose(ToRigid(g.vertices[v].cam_from_world));
-  // Points follow their reference keyframe (or the first keyframe observing them).
+  // Points follow their anchor, else their reference keyframe (or the first keyframe observing
+  // them).
   for (MapPoint* p : map->MapPoints()) {
     if (p->bad()) continue;
-    KeyFrame* ref = p->reference_kf();
+    const auto anchor = anchors.find(p);
+    KeyFrame* ref = anchor != anchors.end() ? anchor->second : p->reference_kf();
     if (!ref || ref->bad() || !vertex.count(ref)) {
       ref = nullptr;
       for (const auto& [okf, idx] : p->observations()) {
@@ -506,7 +511,14 @@ void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<b
   BundleAdjust(map, kf->camera, &seam, options_.merge_ba_iterations, abort);
   PoseTable after_ba;
   for (KeyFrame* k : map->KeyFrames()) after_ba[k] = ToSim3(k->cam_from_world());
-  SolveEssentialGraph(map, welded, after_ba, seam, {});
+  // The points the seam's BA placed stay with the seam.
+  PointAnchors anchors;
+  for (KeyFrame* k : seam) {
+    for (MapPoint* p : k->map_points()) {
+      if (p && !p->bad()) anchors.emplace(p, k);
+    }
+  }
+  SolveEssentialGraph(map, welded, after_ba, seam, {}, anchors);
   if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
   spdlog::info("merge: map {} welded into map {}: {} keyframes, {} points", other_id, map->id(),
                map->NumKeyFrames(), map->NumMapPoints());
@@ -681,6 +693,10 @@ bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
   options.abort = abort;
   const BaSummary summary = SolveBundleAdjustment(camera, &job.problem, options);
   if (summary.aborted) return false;
+  spdlog::info(
+      "loop: bundle adjustment of {} keyframes, {} points: {} iterations, cost {:.4g} -> {:.4g}",
+      job.kfs.size(), job.points.size(), summary.iterations, summary.initial_cost,
+      summary.final_cost);
   WriteBack(job);
   return true;
 }

@@ -18,6 +18,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "slam/loop/sim3_solver.h"
@@ -41,7 +42,7 @@ struct LoopCloserOptions {
   double fuse_radius_px = 4.0;  // loop fusion into the corrected neighbourhood
   int required_detections = 3;  // Loop.detections: consistent detections before a loop
   // Loop.maxCorrection: the loop Sim(3) may move the current keyframe by at most this fraction
-  // of the keyframe path between it and the matched keyframe. Drift grows with the distance
+  // of the keyframe path travelled since the matched keyframe. Drift grows with the distance
   // travelled; a look-alike place far along the route (repeated facades, tiled road) asks for
   // a jump the size of the path itself.
   double max_correction = 0.3;
@@ -130,9 +131,12 @@ class LoopCloser {
   static std::vector<KeyFrame*> Window(KeyFrame* kf);  // kf and its 10 best covisibles
   void FuseDuplicates(KeyFrame* kf, const Detection& d,
                       const std::vector<KeyFrame*>& neighbourhood) const;
+  // Per point, the keyframe whose motion it follows through the essential graph.
+  using PointAnchors = std::map<MapPoint*, KeyFrame*, ById>;
   void SolveEssentialGraph(Map* map, const PoseTable& measured, const PoseTable& start_poses,
                            const std::set<KeyFrame*, ById>& fixed,
-                           const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links);
+                           const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links,
+                           const PointAnchors& anchors);
   void GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                               const std::atomic<bool>* abort);
   // A bundle adjustment copied out of the map: the problem and its keyframes and points.
@@ -162,6 +166,13 @@ class LoopCloser {
   std::map<place::PlaceId, PlaceEntry> places_;
   place::TemporalConsistency consistency_, merge_consistency_;
   std::vector<std::pair<KeyFrame*, KeyFrame*>> loop_edges_;
+  // Keyframe path travelled when each keyframe reached the stage (camera-centre steps between
+  // successive keyframes of one map, in map units), for the drift bound; the last keyframe's
+  // map and centre.
+  std::unordered_map<const KeyFrame*, double> path_at_;
+  double path_travelled_ = 0;
+  const Map* path_map_ = nullptr;
+  Eigen::Vector3d path_centre_ = Eigen::Vector3d::Zero();
   std::vector<LoopEvent> loops_;
   std::vector<MergeEvent> merges_;
   std::atomic<bool> merging_{false};
