@@ -1,7 +1,9 @@
 // Loop and merge detection, verification, loop correction, map merging and the global BA
-// (loop_closer.h). One file of over 500 lines: loop correction and merging share the verified
-// Detection, the loop fusion, the essential-graph builder and the BA job (built under the map
-// mutex, solved in place or in a thread, written back), all on the stage's private state.
+// (loop_closer.h). One file of over 500 lines: detection, loop correction and merging share the
+// verified Detection, the loop fusion and the map's essential-graph builder, all on the stage's
+// private state (place index, consistency chains, loop edges, running keyframe path). The
+// solvers (sim3_solver.h, essential_graph.h) and the copied-out bundle adjustment
+// (map_bundle.h) are parts of their own, with their own tests.
 #include "slam/loop/loop_closer.h"
 
 #include <spdlog/spdlog.h>
@@ -12,6 +14,7 @@
 #include <set>
 
 #include "slam/loop/essential_graph.h"
+#include "slam/loop/map_bundle.h"
 #include "slam/map/descriptor.h"
 #include "slam/optimize/bundle_adjuster.h"
 #include "slam/util/error.h"
@@ -460,7 +463,7 @@ void LoopCloser::SolveEssentialGraph(Map* map, const PoseTable& measured,
 
 // Called with the map mutex held. The older map of d.matched is welded into kf's map.
 void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
-  merging_ = true;
+  merge_under_way_ = ++merges_started_;
   InterruptGlobalBA();
   Map* map = kf->map();
   Map* other = d.matched->map();
@@ -522,7 +525,7 @@ void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<b
   if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
   spdlog::info("merge: map {} welded into map {}: {} keyframes, {} points", other_id, map->id(),
                map->NumKeyFrames(), map->NumMapPoints());
-  merging_ = false;
+  merge_under_way_ = 0;
 }
 
 void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
@@ -539,7 +542,7 @@ void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
   // Threaded runner: the problem is copied here, under the map mutex, and solved by a thread of
   // its own; the previous one, if still running, is told to stop (it then writes nothing).
   InterruptGlobalBA();
-  auto job = std::make_shared<BaJob>(BuildBundleAdjustment(map, nullptr));
+  auto job = std::make_shared<MapBundleJob>(BuildMapBundleJob(map, nullptr));
   auto stop = std::make_shared<std::atomic<bool>>(false);
   gba_stop_ = stop;
   gba_threads_.emplace_back([this, map, camera, job, stop, t0] {
@@ -552,7 +555,7 @@ void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
       spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
       return;
     }
-    WriteBackGlobal(job.get());
+    WriteBackFollowing(job.get());
     std::lock_guard<std::mutex> timing_lock(gba_timing_mutex_);
     timings_.global_ba_ms.push_back(MsSince(t0));
   });
@@ -572,121 +575,11 @@ void LoopCloser::Finish(bool interrupt) {
 
 LoopCloser::~LoopCloser() { Finish(/*interrupt=*/true); }
 
-// Called with the map mutex held. local: the keyframes to adjust and the points they see, every
-// other observer held fixed; nullptr = every keyframe and point (the map's first keyframe
-// fixed).
-LoopCloser::BaJob LoopCloser::BuildBundleAdjustment(Map* map,
-                                                    const std::set<KeyFrame*, ById>* local) const {
-  BaJob job;
-  BaProblem& problem = job.problem;
-  auto add_pose = [&](KeyFrame* k, bool fixed) {
-    job.pose_index[k] = static_cast<int>(problem.poses.size());
-    problem.poses.push_back({k->cam_from_world(), fixed});
-    job.kfs.push_back(k);
-  };
-  std::vector<MapPoint*> candidates;
-  if (local) {
-    std::set<MapPoint*, ById> seen;
-    for (KeyFrame* k : *local) {
-      if (k->bad()) continue;
-      add_pose(k, k == map->origin());
-      for (MapPoint* p : k->map_points()) {
-        if (p && !p->bad() && seen.insert(p).second) candidates.push_back(p);
-      }
-    }
-    std::set<KeyFrame*, ById> observers;
-    for (MapPoint* p : candidates) {
-      for (const auto& [okf, idx] : p->observations()) {
-        if (!okf->bad() && !job.pose_index.count(okf)) observers.insert(okf);
-      }
-    }
-    for (KeyFrame* k : observers) add_pose(k, true);
-  } else {
-    for (KeyFrame* k : map->KeyFrames()) {
-      if (!k->bad()) add_pose(k, k == map->origin());
-    }
-    candidates = map->MapPoints();
-  }
-  if (job.kfs.empty()) return job;
-  if (!local && (!map->origin() || map->origin()->bad())) problem.poses.front().fixed = true;
-  for (MapPoint* p : candidates) {
-    if (p->bad() || p->NumObservations() < 2) continue;
-    const int pi = static_cast<int>(job.points.size());
-    int n = 0;
-    for (const auto& [okf, idx] : p->observations()) {
-      auto it = job.pose_index.find(okf);
-      if (it == job.pose_index.end()) continue;
-      const cv::KeyPoint& kp = okf->keypoints_un[idx];
-      problem.observations.push_back(
-          {it->second, pi, {kp.pt.x, kp.pt.y}, okf->pyramid->inv_sigma2[kp.octave]});
-      ++n;
-    }
-    if (n == 0) continue;
-    problem.points.push_back({p->position(), false});
-    job.points.push_back(p);
-  }
-  return job;
-}
-
-// Called with the map mutex held.
-void LoopCloser::WriteBack(const BaJob& job) const {
-  for (KeyFrame* k : job.kfs) {
-    const BaProblem::Pose& pose = job.problem.poses[job.pose_index.at(k)];
-    if (!pose.fixed) k->SetPose(pose.cam_from_world);
-  }
-  for (size_t i = 0; i < job.points.size(); ++i) {
-    job.points[i]->SetPosition(job.problem.points[i].p_in_world);
-    job.points[i]->UpdateNormalAndDepth();
-  }
-}
-
-// Called with the map mutex held, after a global BA solved in its own thread: mapping and
-// tracking went on meanwhile. Keyframes and points of the problem take the solution (bad ones
-// are skipped); keyframes created since follow their spanning-tree parent's correction, and
-// points created since follow their reference keyframe's.
-void LoopCloser::WriteBackGlobal(BaJob* job) const {
-  std::map<KeyFrame*, Rigid3d, ById> world_old_from_new;  // per corrected keyframe
-  for (KeyFrame* k : job->kfs) {
-    if (k->bad()) continue;
-    const Rigid3d& solved = job->problem.poses[job->pose_index.at(k)].cam_from_world;
-    world_old_from_new[k] = k->world_from_cam() * solved;
-  }
-  for (KeyFrame* k : job->kfs) {
-    const BaProblem::Pose& pose = job->problem.poses[job->pose_index.at(k)];
-    if (!k->bad() && !pose.fixed) k->SetPose(pose.cam_from_world);
-  }
-  std::set<MapPoint*, ById> solved_points;
-  for (size_t i = 0; i < job->points.size(); ++i) {
-    MapPoint* p = job->points[i];
-    if (p->bad()) continue;
-    solved_points.insert(p);
-    p->SetPosition(job->problem.points[i].p_in_world);
-    p->UpdateNormalAndDepth();
-  }
-  Map* map = job->kfs.empty() ? nullptr : job->kfs.front()->map();
-  if (!map) return;
-  for (KeyFrame* k : map->KeyFrames()) {  // by id: a parent comes before its children
-    if (world_old_from_new.count(k)) continue;
-    KeyFrame* parent = k->parent();
-    if (!parent || !world_old_from_new.count(parent)) continue;
-    const Rigid3d correction = world_old_from_new.at(parent);
-    world_old_from_new[k] = correction;
-    k->SetPose(k->cam_from_world() * correction);
-  }
-  for (MapPoint* p : map->MapPoints()) {
-    if (p->bad() || solved_points.count(p)) continue;
-    KeyFrame* ref = p->reference_kf();
-    if (!ref || !world_old_from_new.count(ref)) continue;
-    p->SetPosition(world_old_from_new.at(ref).Inverse() * p->position());
-    p->UpdateNormalAndDepth();
-  }
-}
-
 // Called with the map mutex held; the solve runs on a copy, written back only when it finished.
 bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
                               const std::set<KeyFrame*, ById>* local, int iterations,
                               const std::atomic<bool>* abort) const {
-  BaJob job = BuildBundleAdjustment(map, local);
+  MapBundleJob job = BuildMapBundleJob(map, local);
   if (job.kfs.empty()) return true;
   BaOptions options;
   options.max_iterations = iterations;

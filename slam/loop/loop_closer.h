@@ -23,7 +23,6 @@
 
 #include "slam/loop/sim3_solver.h"
 #include "slam/map/map.h"
-#include "slam/optimize/bundle_adjuster.h"
 #include "slam/place/place_index.h"
 #include "slam/place/temporal_consistency.h"
 
@@ -107,8 +106,9 @@ class LoopCloser {
 
   const std::vector<LoopEvent>& loops() const { return loops_; }
   const std::vector<MergeEvent>& merges() const { return merges_; }
-  // True while a merge is being welded (read by tracking to report a loss meanwhile).
-  bool merging() const { return merging_.load(); }
+  // 0 while no merge is being welded, else the merge's number in the run (1 for the first);
+  // read by the system to report a tracking loss meanwhile, once per merge.
+  int merge_under_way() const { return merge_under_way_.load(); }
   const LoopTimings& timings() const { return timings_; }
   const LoopCloserOptions& options() const { return options_; }
 
@@ -139,16 +139,6 @@ class LoopCloser {
                            const PointAnchors& anchors);
   void GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                               const std::atomic<bool>* abort);
-  // A bundle adjustment copied out of the map: the problem and its keyframes and points.
-  struct BaJob {
-    BaProblem problem;
-    std::map<KeyFrame*, int, ById> pose_index;
-    std::vector<KeyFrame*> kfs;
-    std::vector<MapPoint*> points;
-  };
-  BaJob BuildBundleAdjustment(Map* map, const std::set<KeyFrame*, ById>* local) const;
-  void WriteBack(const BaJob& job) const;
-  void WriteBackGlobal(BaJob* job) const;
   void InterruptGlobalBA();
   // False when interrupted (nothing written).
   bool BundleAdjust(Map* map, const PinholeCamera& camera, const std::set<KeyFrame*, ById>* local,
@@ -175,7 +165,8 @@ class LoopCloser {
   Eigen::Vector3d path_centre_ = Eigen::Vector3d::Zero();
   std::vector<LoopEvent> loops_;
   std::vector<MergeEvent> merges_;
-  std::atomic<bool> merging_{false};
+  std::atomic<int> merge_under_way_{0};
+  int merges_started_ = 0;
   // Threaded global BA: the running one's stop flag, the threads to join, the timing's guard.
   std::shared_ptr<std::atomic<bool>> gba_stop_;
   std::vector<std::thread> gba_threads_;

@@ -40,10 +40,8 @@ bool KeyFrameQueue::Empty() const {
   return items_.empty();
 }
 
-std::vector<KeyFrame*> PlaceCandidateSource::Candidates(const Frame& frame) {
-  const Map* map = atlas_->active();  // tracking's map; its mutex is held by the caller
-  if (!map) return {};
-  return closer_->PlaceCandidates(frame.descriptors, *map, kCandidates);
+std::vector<KeyFrame*> PlaceCandidateSource::Candidates(const Frame& frame, const Map& map) {
+  return closer_->PlaceCandidates(frame.descriptors, map, kCandidates);
 }
 
 namespace {
@@ -62,7 +60,7 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
       camera_(camera),
       mapper_(options.mapping),
       closer_(WithGlobalBaThread(options)),
-      place_candidates_(&closer_, &atlas_),
+      place_candidates_(&closer_),
       queue_(options.queue_capacity) {
   options_.Check();
   options_.tracking.flow_prepare_in_parallel = !options_.deterministic;
@@ -126,11 +124,14 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   } else {
     out = tracker_->SkipFrame(timestamp_ns);
   }
-  if (out.state == FrameOutcome::kLost && closer_.merging()) {
+  // A loss while the mapping thread welds a merge is reported once per merge.
+  const int merge = closer_.merge_under_way();
+  if (out.state == FrameOutcome::kLost && merge != 0 && merge != merge_loss_reported_) {
     spdlog::warn(
-        "frame {}: tracking lost while a map merge is being welded; the merge "
-        "completes and tracking relocalises or starts a new map as usual",
-        timestamp_ns);
+        "frame {}: tracking lost while map merge {} is being welded; the merge completes and "
+        "tracking relocalises or starts a new map as usual",
+        timestamp_ns, merge);
+    merge_loss_reported_ = merge;
   }
   if (!out.new_keyframes.empty()) last_kf_timestamp_ns_ = timestamp_ns;
   for (KeyFrame* kf : out.new_keyframes) {

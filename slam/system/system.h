@@ -69,13 +69,11 @@ class KeyFrameQueue {
 class PlaceCandidateSource : public KeyFrameCandidateSource {
  public:
   static constexpr int kCandidates = 3;
-  PlaceCandidateSource(loop::LoopCloser* closer, const Atlas* atlas)
-      : closer_(closer), atlas_(atlas) {}
-  std::vector<KeyFrame*> Candidates(const Frame& frame) override;
+  explicit PlaceCandidateSource(loop::LoopCloser* closer) : closer_(closer) {}
+  std::vector<KeyFrame*> Candidates(const Frame& frame, const Map& map) override;
 
  private:
   loop::LoopCloser* closer_;
-  const Atlas* atlas_;
 };
 
 class SlamSystem {
@@ -129,6 +127,7 @@ class SlamSystem {
   bool finished_ = false;
   int64_t current_timestamp_ns_ = 0;
   std::optional<int64_t> last_kf_timestamp_ns_;
+  int merge_loss_reported_ = 0;  // the merge during which a tracking loss was last reported
 };
 
 using MergeEvent = loop::MergeEvent;

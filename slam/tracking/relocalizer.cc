@@ -100,9 +100,19 @@ KeyFrame* Relocalizer::Relocalize(Frame* frame, const Map& map,
   }
   if (source_) {
     const std::unordered_set<const KeyFrame*> tried(nearest.begin(), nearest.end());
-    for (KeyFrame* kf : source_->Candidates(*frame)) {
+    for (KeyFrame* kf : source_->Candidates(*frame, map)) {
       if (kf && !kf->bad() && !tried.count(kf) && TryKeyFrame(frame, kf, out)) return kf;
     }
+  }
+  frame->cam_from_world.reset();
+  std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);
+  return nullptr;
+}
+
+KeyFrame* Relocalizer::RelocalizeByPlace(Frame* frame, const Map& map, TrackOutput* out) {
+  if (!source_) return nullptr;
+  for (KeyFrame* kf : source_->Candidates(*frame, map)) {
+    if (kf && !kf->bad() && TryKeyFrame(frame, kf, out)) return kf;
   }
   frame->cam_from_world.reset();
   std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);

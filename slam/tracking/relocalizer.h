@@ -2,7 +2,8 @@
 // candidate keyframes, brute-force Hamming with the 0.75 ratio test, PnP RANSAC, then
 // ORB-SLAM3's projection-search refinement to 50 inliers. The candidates are first the active
 // map's keyframes nearest the last known camera centre (the most recent first when there is
-// none); a KeyFrameCandidateSource (place recognition) may add more after them.
+// none); a KeyFrameCandidateSource (place recognition) may add more after them, and finds
+// candidates in the older maps of the atlas.
 #pragma once
 
 #include <cstdint>
@@ -17,13 +18,13 @@ namespace abslam {
 class KeyFrame;
 class Map;
 
-// A source of keyframes that may show the same place as a frame, best first; they may belong to
-// any map of the atlas. The Relocalizer tries them after its own nearest keyframes, skipping
-// the ones already tried.
+// A source of keyframes of `map` that may show the same place as a frame, best first. The
+// Relocalizer tries them after its own nearest keyframes, skipping the ones already tried.
+// Called with `map`'s mutex held.
 class KeyFrameCandidateSource {
  public:
   virtual ~KeyFrameCandidateSource() = default;
-  virtual std::vector<KeyFrame*> Candidates(const Frame& frame) = 0;
+  virtual std::vector<KeyFrame*> Candidates(const Frame& frame, const Map& map) = 0;
 };
 
 class Relocalizer {
@@ -39,6 +40,9 @@ class Relocalizer {
   // `map`'s frame. out->n_orb_matches: the most descriptor matches of any candidate.
   KeyFrame* Relocalize(Frame* frame, const Map& map,
                        const std::optional<Eigen::Vector3d>& last_center, TrackOutput* out);
+  // The candidate source's keyframes of `map` only (an older map of the atlas, where no camera
+  // centre is known); nullptr without a source. Called with `map`'s mutex held.
+  KeyFrame* RelocalizeByPlace(Frame* frame, const Map& map, TrackOutput* out);
 
  private:
   std::vector<KeyFrame*> NearestKeyFrames(const Map& map,

@@ -142,6 +142,7 @@ TrackOutput Tracker::TrackPrepared(Frame* frame) {
   } else {
     TrackFrame(frame, &out);
   }
+  if (older_map_lock_.owns_lock()) older_map_lock_.unlock();
   return out;
 }
 
@@ -230,17 +231,35 @@ bool Tracker::TrackLostFrame(Frame* frame, TrackOutput* out) {
     return true;
   }
   KeyFrame* kf = relocalizer_.Relocalize(frame, *map_, last_known_center_, out);
+  if (!kf) kf = RelocalizeInOlderMap(frame, out);
   if (!kf) return false;
-  if (kf->map() != map_) {
-    // A keyframe of another map (a candidate source's): switching the active map belongs to map
-    // merging (docs/loop-closing.md). Until then the frame stays lost.
-    frame->cam_from_world.reset();
-    std::fill(frame->map_points.begin(), frame->map_points.end(), nullptr);
-    return false;
-  }
   last_reloc_frame_id_ = frame->id;
   reference_kf_ = kf;
   return true;
+}
+
+KeyFrame* Tracker::RelocalizeInOlderMap(Frame* frame, TrackOutput* out) {
+  // Older maps, newest first, through place recognition only. Lock order: the active map (held
+  // by TrackPrepared), then an older one, as map merging takes them.
+  const auto& maps = atlas_->maps();
+  for (auto it = maps.rbegin(); it != maps.rend(); ++it) {
+    Map* older = it->get();
+    if (older == map_ || older->id() > map_->id()) continue;
+    std::unique_lock<std::mutex> lock(older->mutex());
+    if (older->discarded() || older->NumKeyFrames() <= kYoungMapKeyFrames) continue;
+    KeyFrame* kf = relocalizer_.RelocalizeByPlace(frame, *older, out);
+    if (!kf) continue;
+    // Tracking moves to the older map; the one it leaves is kept as it is.
+    spdlog::info("relocalised in map {} (left map {} with {} keyframes)", older->id(), map_->id(),
+                 map_->NumKeyFrames());
+    map_ = older;
+    out->map = older;
+    older_map_lock_ = std::move(lock);  // released at the end of TrackPrepared
+    motion_.Reset();
+    if (recovery_) recovery_->Reset();
+    return kf;
+  }
+  return nullptr;
 }
 
 bool Tracker::TrackLocalMap(Frame* frame, TrackOutput* out) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -62,6 +63,9 @@ class Tracker {
   bool TrackFromLastFrame(Frame* frame, TrackOutput* out);
   // State RECENTLY_LOST: the anchor's prediction (AB mode), else relocalisation.
   bool TrackLostFrame(Frame* frame, TrackOutput* out);
+  // Place recognition in the older maps of the atlas (not discarded, not young): on success the
+  // tracker continues in that map, whose mutex it then holds until the frame is done.
+  KeyFrame* RelocalizeInOlderMap(Frame* frame, TrackOutput* out);
   bool TrackReferenceKeyFrame(Frame* frame, TrackOutput* out);
   // AB mode with no motion: TrackReferenceKeyFrame when it keeps >= Flow.gateMin points,
   // else the flow path from a zero-motion prior.
@@ -103,6 +107,7 @@ class Tracker {
   int last_inliers_ = 0;
   std::optional<Eigen::Vector3d> last_known_center_;  // relocalisation searches near it
   std::vector<FrameRecord> records_;
+  std::unique_lock<std::mutex> older_map_lock_;  // the map moved to by RelocalizeInOlderMap
 };
 
 }  // namespace abslam

@@ -6,3 +6,6 @@ abslam_test(NAME test_loop_merge SOURCES merge_test.cc DEPS slam_loop slam_track
 # The drift bound on a loop's correction, on a route whose start stands again further on.
 abslam_test(NAME test_loop_look_alike SOURCES look_alike_test.cc
             DEPS slam_loop slam_tracking slam_mapping LABELS unit)
+# The copied-out bundle adjustment and its write-back.
+abslam_test(NAME test_loop_map_bundle SOURCES map_bundle_test.cc
+            DEPS slam_loop slam_tracking slam_mapping LABELS unit)

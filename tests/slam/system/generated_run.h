@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,10 +51,13 @@ struct EvaluatedRun {
   eval::EvalResult eval;
 };
 
-inline EvaluatedRun RunDeterministic(const std::filesystem::path& dir, bool ab_mode) {
+// `adjust` (optional) changes the options before the run.
+inline EvaluatedRun RunDeterministic(const std::filesystem::path& dir, bool ab_mode,
+                                     const std::function<void(SystemOptions*)>& adjust = {}) {
   const Sequence seq = OpenSequence(dir);
   SystemOptions options = MakeSystemOptions(seq, nullptr, ab_mode);
   options.deterministic = true;
+  if (adjust) adjust(&options);
   EvaluatedRun r;
   r.summary = RunSequence(seq, options, &r.trajectory, nullptr);
   eval::Trajectory est;

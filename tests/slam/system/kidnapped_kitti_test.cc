@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tests/common/real_data.h"
+#include "tests/slam/system/clip_sequence.h"
 #include "tests/slam/system/generated_run.h"
 
 namespace abslam {
@@ -20,23 +21,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> Lines(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line[0] != '#') out.push_back(line);
-  }
-  return out;
-}
-
 // The clip twice in a temporary KITTI folder (images as symbolic links). Returns the first
 // timestamp of the second pass, in seconds.
 double BuildTwicePlayedClip(const fs::path& clip, const fs::path& dir) {
   fs::remove_all(dir);
   fs::create_directories(dir / "image_0");
   fs::copy_file(clip / "calib.txt", dir / "calib.txt");
-  const std::vector<std::string> times = Lines(clip / "times.txt");
-  const std::vector<std::string> gt = Lines(clip / "groundtruth.txt");
+  const std::vector<std::string> times = testing::DataLines(clip / "times.txt");
+  const std::vector<std::string> gt = testing::DataLines(clip / "groundtruth.txt");
   EXPECT_EQ(times.size(), 160u);
   EXPECT_EQ(gt.size(), 160u);
   const double pass = std::stod(times.back()) + 0.1;
@@ -59,32 +51,26 @@ double BuildTwicePlayedClip(const fs::path& clip, const fs::path& dir) {
 class KidnappedKitti : public ::testing::TestWithParam<bool> {
  protected:
   static void SetUpTestSuite() {
-    if (!testing_data::HaveKittiClip()) return;
-    dir_ = new fs::path(fs::temp_directory_path() /
-                        ("abslam-kidnapped-kitti-" + std::to_string(::getpid())));
-    second_pass_s_ = BuildTwicePlayedClip(testing_data::KittiClip(), *dir_);
+    sequence_ = new testing::ClipSequence("kidnapped-kitti", BuildTwicePlayedClip);
   }
   static void TearDownTestSuite() {
-    if (dir_) fs::remove_all(*dir_);
-    delete dir_;
-    dir_ = nullptr;
+    delete sequence_;
+    sequence_ = nullptr;
   }
-  static fs::path* dir_;
-  static double second_pass_s_;
+  static testing::ClipSequence* sequence_;
 };
 
-fs::path* KidnappedKitti::dir_ = nullptr;
-double KidnappedKitti::second_pass_s_ = 0;
+testing::ClipSequence* KidnappedKitti::sequence_ = nullptr;
 
 TEST_P(KidnappedKitti, FindsThePlaceAgainAndEndsWithOneMapOfBothPasses) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
-  ASSERT_EQ(OpenSequence(*dir_).frames.size(), 320u);
-  const testing::EvaluatedRun r = testing::RunDeterministic(*dir_, GetParam());
+  ASSERT_EQ(OpenSequence(sequence_->dir()).frames.size(), 320u);
+  const testing::EvaluatedRun r = testing::RunDeterministic(sequence_->dir(), GetParam());
   const RunSummary& s = r.summary;
   const eval::EvalResult& e = r.eval;
   int first_pass = 0, second_pass = 0;
   for (const auto& p : r.trajectory) {
-    (p.timestamp_ns * 1e-9 < second_pass_s_ - 0.05 ? first_pass : second_pass)++;
+    (p.timestamp_ns * 1e-9 < sequence_->value() - 0.05 ? first_pass : second_pass)++;
   }
   std::printf(
       "mode %s: maps %d, poses %d + %d, relocalisations %d, merges %zu, completion %.3f, ATE "

@@ -102,7 +102,7 @@ TEST(Initializer, TwoViewsOfTheWorldGiveTheInitialMap) {
 class FixedCandidates : public KeyFrameCandidateSource {
  public:
   explicit FixedCandidates(std::vector<KeyFrame*> keyframes) : keyframes_(std::move(keyframes)) {}
-  std::vector<KeyFrame*> Candidates(const Frame&) override {
+  std::vector<KeyFrame*> Candidates(const Frame&, const Map&) override {
     ++calls;
     return keyframes_;
   }
