@@ -1,7 +1,9 @@
 // Loop and merge detection, verification, loop correction, map merging and the global BA
-// (loop_closer.h). One file of over 500 lines: loop correction and merging share the verified
-// Detection, the loop fusion, the essential-graph builder and the BA job (built under the map
-// mutex, solved in place or in a thread, written back), all on the stage's private state.
+// (loop_closer.h). One file of over 500 lines: detection, loop correction and merging share the
+// verified Detection, the loop fusion and the map's essential-graph builder, all on the stage's
+// private state (place index, consistency chains, loop edges, running keyframe path). The
+// solvers (sim3_solver.h, essential_graph.h) and the copied-out bundle adjustment
+// (map_bundle.h) are parts of their own, with their own tests.
 #include "slam/loop/loop_closer.h"
 
 #include <spdlog/spdlog.h>
@@ -12,6 +14,7 @@
 #include <set>
 
 #include "slam/loop/essential_graph.h"
+#include "slam/loop/map_bundle.h"
 #include "slam/map/descriptor.h"
 #include "slam/optimize/bundle_adjuster.h"
 #include "slam/util/error.h"
@@ -48,18 +51,6 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 
 Sim3d ToSim3(const Rigid3d& r) { return Sim3d(1.0, r.rotation, r.translation); }
 Rigid3d ToRigid(const Sim3d& s) { return Rigid3d(s.rotation, s.translation / s.scale); }
-
-// Length of the keyframe path from `from` to `to` (ids in between, map order), map units.
-double KeyFramePathLength(const Map& map, const KeyFrame* from, const KeyFrame* to) {
-  double length = 0;
-  const KeyFrame* last = nullptr;
-  for (const KeyFrame* k : map.KeyFrames()) {
-    if (k->bad() || k->id() < from->id() || k->id() > to->id()) continue;
-    if (last) length += (k->CameraCenter() - last->CameraCenter()).norm();
-    last = k;
-  }
-  return length;
-}
 
 }  // namespace
 
@@ -136,7 +127,9 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   if (candidate->map() == kf->map()) {
     const Eigen::Vector3d centre_new = cur_from_world_new.Inverse() * Eigen::Vector3d::Zero();
     const double jump = (centre_new - kf->CameraCenter()).norm();
-    const double path = KeyFramePathLength(*kf->map(), candidate, kf);
+    const auto from = path_at_.find(candidate), to = path_at_.find(kf);
+    const double path =
+        from != path_at_.end() && to != path_at_.end() ? to->second - from->second : 0.0;
     if (jump > options_.max_correction * path) {
       spdlog::debug("loop: keyframe {} on {} rejected: correction {:.3f} over a path of {:.3f}",
                     kf->id(), candidate->id(), jump, path);
@@ -222,6 +215,12 @@ bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
   std::unique_lock<std::mutex> lock(map->mutex());
   if (kf->bad() || map->discarded()) return false;
   const place::PlaceId id{map->id(), kf->id()};
+  // The running keyframe path: the step from the previous keyframe when it is of the same map
+  // (a new map after a loss starts from where the last one stopped counting).
+  if (map == path_map_) path_travelled_ += (kf->CameraCenter() - path_centre_).norm();
+  path_map_ = map;
+  path_centre_ = kf->CameraCenter();
+  path_at_[kf] = path_travelled_;
   bool closed = false;
   if (map->NumKeyFrames() >= options_.min_map_keyframes) {
     auto accept = [&](const place::PlaceId& p) {
@@ -347,16 +346,19 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
     const Rigid3d k_from_cur = k->cam_from_world() * kf->world_from_cam();
     corrected[k] = ToSim3(k_from_cur) * cur_new;
   }
-  std::set<MapPoint*, ById> moved;
+  // Each point seen by the neighbourhood moves once, with the first keyframe that sees it, and
+  // later follows that keyframe through the essential graph (its reference keyframe may lie
+  // outside the neighbourhood, uncorrected: ORB-SLAM3's mnCorrectedReference).
+  PointAnchors anchors;
   for (auto& [k, s_new] : corrected) {
     const Sim3d world_new_from_old = s_new.Inverse() * before[k];
     for (MapPoint* p : k->map_points()) {
-      if (!p || p->bad() || !moved.insert(p).second) continue;
+      if (!p || p->bad() || !anchors.emplace(p, k).second) continue;
       p->SetPosition(world_new_from_old * p->position());
     }
   }
   for (auto& [k, s_new] : corrected) k->SetPose(ToRigid(s_new));
-  for (MapPoint* p : moved) p->UpdateNormalAndDepth();
+  for (const auto& [p, k] : anchors) p->UpdateNormalAndDepth();
   FuseDuplicates(kf, d, neighbourhood);
   // New links across the loop.
   std::map<KeyFrame*, std::set<KeyFrame*, ById>, ById> previous;
@@ -377,19 +379,20 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
   }
   PoseTable start = before;
   for (auto& [k, s] : corrected) start[k] = s;
-  SolveEssentialGraph(map, before, start, {}, new_links);
+  SolveEssentialGraph(map, before, start, {}, new_links, anchors);
   if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
 }
 
 // Called with the map mutex held. Vertices: every good keyframe at `start`; fixed: those in
 // `fixed`, or the map's first keyframe when `fixed` is empty. Edges: `new_links` and the loop
 // edges measured from the start poses, then the spanning tree and strong covisibility
-// measured from `measured`. Poses become SE(3) [R | t/s]; every point moves with its reference
-// keyframe.
-void LoopCloser::SolveEssentialGraph(
-    Map* map, const PoseTable& measured, const PoseTable& start_poses,
-    const std::set<KeyFrame*, ById>& fixed,
-    const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links) {
+// measured from `measured`. Poses become SE(3) [R | t/s]; every point moves with its anchor in
+// `anchors`, else with its reference keyframe.
+void LoopCloser::SolveEssentialGraph(Map* map, const PoseTable& measured,
+                                     const PoseTable& start_poses,
+                                     const std::set<KeyFrame*, ById>& fixed,
+                                     const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links,
+                                     const PointAnchors& anchors) {
   const auto t0 = std::chrono::steady_clock::now();
   EssentialGraph g;
   std::map<KeyFrame*, int, ById> vertex;
@@ -429,12 +432,17 @@ void LoopCloser::SolveEssentialGraph(
   EssentialGraphOptions eo;
   eo.max_iterations = options_.essential_iterations;
   const std::vector<EssentialGraph::Vertex> start = g.vertices;
-  OptimizeEssentialGraph(&g, eo);
+  const EssentialGraphSummary es = OptimizeEssentialGraph(&g, eo);
+  spdlog::info(
+      "loop: essential graph of {} keyframes, {} edges: {} iterations, cost {:.4g} -> {:.4g}",
+      g.vertices.size(), g.edges.size(), es.iterations, es.initial_cost, es.final_cost);
   for (const auto& [k, v] : vertex) k->SetPose(ToRigid(g.vertices[v].cam_from_world));
-  // Points follow their reference keyframe (or the first keyframe observing them).
+  // Points follow their anchor, else their reference keyframe (or the first keyframe observing
+  // them).
   for (MapPoint* p : map->MapPoints()) {
     if (p->bad()) continue;
-    KeyFrame* ref = p->reference_kf();
+    const auto anchor = anchors.find(p);
+    KeyFrame* ref = anchor != anchors.end() ? anchor->second : p->reference_kf();
     if (!ref || ref->bad() || !vertex.count(ref)) {
       ref = nullptr;
       for (const auto& [okf, idx] : p->observations()) {
@@ -455,7 +463,7 @@ void LoopCloser::SolveEssentialGraph(
 
 // Called with the map mutex held. The older map of d.matched is welded into kf's map.
 void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort) {
-  merging_ = true;
+  merge_under_way_ = ++merges_started_;
   InterruptGlobalBA();
   Map* map = kf->map();
   Map* other = d.matched->map();
@@ -506,11 +514,18 @@ void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<b
   BundleAdjust(map, kf->camera, &seam, options_.merge_ba_iterations, abort);
   PoseTable after_ba;
   for (KeyFrame* k : map->KeyFrames()) after_ba[k] = ToSim3(k->cam_from_world());
-  SolveEssentialGraph(map, welded, after_ba, seam, {});
+  // The points the seam's BA placed stay with the seam.
+  PointAnchors anchors;
+  for (KeyFrame* k : seam) {
+    for (MapPoint* p : k->map_points()) {
+      if (p && !p->bad()) anchors.emplace(p, k);
+    }
+  }
+  SolveEssentialGraph(map, welded, after_ba, seam, {}, anchors);
   if (options_.global_ba) GlobalBundleAdjustment(map, kf->camera, abort);
   spdlog::info("merge: map {} welded into map {}: {} keyframes, {} points", other_id, map->id(),
                map->NumKeyFrames(), map->NumMapPoints());
-  merging_ = false;
+  merge_under_way_ = 0;
 }
 
 void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
@@ -527,7 +542,7 @@ void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
   // Threaded runner: the problem is copied here, under the map mutex, and solved by a thread of
   // its own; the previous one, if still running, is told to stop (it then writes nothing).
   InterruptGlobalBA();
-  auto job = std::make_shared<BaJob>(BuildBundleAdjustment(map, nullptr));
+  auto job = std::make_shared<MapBundleJob>(BuildMapBundleJob(map, nullptr));
   auto stop = std::make_shared<std::atomic<bool>>(false);
   gba_stop_ = stop;
   gba_threads_.emplace_back([this, map, camera, job, stop, t0] {
@@ -540,7 +555,7 @@ void LoopCloser::GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
       spdlog::info("loop: global BA interrupted, map left as the essential graph placed it");
       return;
     }
-    WriteBackGlobal(job.get());
+    WriteBackFollowing(job.get());
     std::lock_guard<std::mutex> timing_lock(gba_timing_mutex_);
     timings_.global_ba_ms.push_back(MsSince(t0));
   });
@@ -560,127 +575,21 @@ void LoopCloser::Finish(bool interrupt) {
 
 LoopCloser::~LoopCloser() { Finish(/*interrupt=*/true); }
 
-// Called with the map mutex held. local: the keyframes to adjust and the points they see, every
-// other observer held fixed; nullptr = every keyframe and point (the map's first keyframe
-// fixed).
-LoopCloser::BaJob LoopCloser::BuildBundleAdjustment(Map* map,
-                                                    const std::set<KeyFrame*, ById>* local) const {
-  BaJob job;
-  BaProblem& problem = job.problem;
-  auto add_pose = [&](KeyFrame* k, bool fixed) {
-    job.pose_index[k] = static_cast<int>(problem.poses.size());
-    problem.poses.push_back({k->cam_from_world(), fixed});
-    job.kfs.push_back(k);
-  };
-  std::vector<MapPoint*> candidates;
-  if (local) {
-    std::set<MapPoint*, ById> seen;
-    for (KeyFrame* k : *local) {
-      if (k->bad()) continue;
-      add_pose(k, k == map->origin());
-      for (MapPoint* p : k->map_points()) {
-        if (p && !p->bad() && seen.insert(p).second) candidates.push_back(p);
-      }
-    }
-    std::set<KeyFrame*, ById> observers;
-    for (MapPoint* p : candidates) {
-      for (const auto& [okf, idx] : p->observations()) {
-        if (!okf->bad() && !job.pose_index.count(okf)) observers.insert(okf);
-      }
-    }
-    for (KeyFrame* k : observers) add_pose(k, true);
-  } else {
-    for (KeyFrame* k : map->KeyFrames()) {
-      if (!k->bad()) add_pose(k, k == map->origin());
-    }
-    candidates = map->MapPoints();
-  }
-  if (job.kfs.empty()) return job;
-  if (!local && (!map->origin() || map->origin()->bad())) problem.poses.front().fixed = true;
-  for (MapPoint* p : candidates) {
-    if (p->bad() || p->NumObservations() < 2) continue;
-    const int pi = static_cast<int>(job.points.size());
-    int n = 0;
-    for (const auto& [okf, idx] : p->observations()) {
-      auto it = job.pose_index.find(okf);
-      if (it == job.pose_index.end()) continue;
-      const cv::KeyPoint& kp = okf->keypoints_un[idx];
-      problem.observations.push_back(
-          {it->second, pi, {kp.pt.x, kp.pt.y}, okf->pyramid->inv_sigma2[kp.octave]});
-      ++n;
-    }
-    if (n == 0) continue;
-    problem.points.push_back({p->position(), false});
-    job.points.push_back(p);
-  }
-  return job;
-}
-
-// Called with the map mutex held.
-void LoopCloser::WriteBack(const BaJob& job) const {
-  for (KeyFrame* k : job.kfs) {
-    const BaProblem::Pose& pose = job.problem.poses[job.pose_index.at(k)];
-    if (!pose.fixed) k->SetPose(pose.cam_from_world);
-  }
-  for (size_t i = 0; i < job.points.size(); ++i) {
-    job.points[i]->SetPosition(job.problem.points[i].p_in_world);
-    job.points[i]->UpdateNormalAndDepth();
-  }
-}
-
-// Called with the map mutex held, after a global BA solved in its own thread: mapping and
-// tracking went on meanwhile. Keyframes and points of the problem take the solution (bad ones
-// are skipped); keyframes created since follow their spanning-tree parent's correction, and
-// points created since follow their reference keyframe's.
-void LoopCloser::WriteBackGlobal(BaJob* job) const {
-  std::map<KeyFrame*, Rigid3d, ById> world_old_from_new;  // per corrected keyframe
-  for (KeyFrame* k : job->kfs) {
-    if (k->bad()) continue;
-    const Rigid3d& solved = job->problem.poses[job->pose_index.at(k)].cam_from_world;
-    world_old_from_new[k] = k->world_from_cam() * solved;
-  }
-  for (KeyFrame* k : job->kfs) {
-    const BaProblem::Pose& pose = job->problem.poses[job->pose_index.at(k)];
-    if (!k->bad() && !pose.fixed) k->SetPose(pose.cam_from_world);
-  }
-  std::set<MapPoint*, ById> solved_points;
-  for (size_t i = 0; i < job->points.size(); ++i) {
-    MapPoint* p = job->points[i];
-    if (p->bad()) continue;
-    solved_points.insert(p);
-    p->SetPosition(job->problem.points[i].p_in_world);
-    p->UpdateNormalAndDepth();
-  }
-  Map* map = job->kfs.empty() ? nullptr : job->kfs.front()->map();
-  if (!map) return;
-  for (KeyFrame* k : map->KeyFrames()) {  // by id: a parent comes before its children
-    if (world_old_from_new.count(k)) continue;
-    KeyFrame* parent = k->parent();
-    if (!parent || !world_old_from_new.count(parent)) continue;
-    const Rigid3d correction = world_old_from_new.at(parent);
-    world_old_from_new[k] = correction;
-    k->SetPose(k->cam_from_world() * correction);
-  }
-  for (MapPoint* p : map->MapPoints()) {
-    if (p->bad() || solved_points.count(p)) continue;
-    KeyFrame* ref = p->reference_kf();
-    if (!ref || !world_old_from_new.count(ref)) continue;
-    p->SetPosition(world_old_from_new.at(ref).Inverse() * p->position());
-    p->UpdateNormalAndDepth();
-  }
-}
-
 // Called with the map mutex held; the solve runs on a copy, written back only when it finished.
 bool LoopCloser::BundleAdjust(Map* map, const PinholeCamera& camera,
                               const std::set<KeyFrame*, ById>* local, int iterations,
                               const std::atomic<bool>* abort) const {
-  BaJob job = BuildBundleAdjustment(map, local);
+  MapBundleJob job = BuildMapBundleJob(map, local);
   if (job.kfs.empty()) return true;
   BaOptions options;
   options.max_iterations = iterations;
   options.abort = abort;
   const BaSummary summary = SolveBundleAdjustment(camera, &job.problem, options);
   if (summary.aborted) return false;
+  spdlog::info(
+      "loop: bundle adjustment of {} keyframes, {} points: {} iterations, cost {:.4g} -> {:.4g}",
+      job.kfs.size(), job.points.size(), summary.iterations, summary.initial_cost,
+      summary.final_cost);
   WriteBack(job);
   return true;
 }

@@ -18,11 +18,11 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "slam/loop/sim3_solver.h"
 #include "slam/map/map.h"
-#include "slam/optimize/bundle_adjuster.h"
 #include "slam/place/place_index.h"
 #include "slam/place/temporal_consistency.h"
 
@@ -41,7 +41,7 @@ struct LoopCloserOptions {
   double fuse_radius_px = 4.0;  // loop fusion into the corrected neighbourhood
   int required_detections = 3;  // Loop.detections: consistent detections before a loop
   // Loop.maxCorrection: the loop Sim(3) may move the current keyframe by at most this fraction
-  // of the keyframe path between it and the matched keyframe. Drift grows with the distance
+  // of the keyframe path travelled since the matched keyframe. Drift grows with the distance
   // travelled; a look-alike place far along the route (repeated facades, tiled road) asks for
   // a jump the size of the path itself.
   double max_correction = 0.3;
@@ -106,8 +106,9 @@ class LoopCloser {
 
   const std::vector<LoopEvent>& loops() const { return loops_; }
   const std::vector<MergeEvent>& merges() const { return merges_; }
-  // True while a merge is being welded (read by tracking to report a loss meanwhile).
-  bool merging() const { return merging_.load(); }
+  // 0 while no merge is being welded, else the merge's number in the run (1 for the first);
+  // read by the system to report a tracking loss meanwhile, once per merge.
+  int merge_under_way() const { return merge_under_way_.load(); }
   const LoopTimings& timings() const { return timings_; }
   const LoopCloserOptions& options() const { return options_; }
 
@@ -130,21 +131,14 @@ class LoopCloser {
   static std::vector<KeyFrame*> Window(KeyFrame* kf);  // kf and its 10 best covisibles
   void FuseDuplicates(KeyFrame* kf, const Detection& d,
                       const std::vector<KeyFrame*>& neighbourhood) const;
+  // Per point, the keyframe whose motion it follows through the essential graph.
+  using PointAnchors = std::map<MapPoint*, KeyFrame*, ById>;
   void SolveEssentialGraph(Map* map, const PoseTable& measured, const PoseTable& start_poses,
                            const std::set<KeyFrame*, ById>& fixed,
-                           const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links);
+                           const std::vector<std::pair<KeyFrame*, KeyFrame*>>& new_links,
+                           const PointAnchors& anchors);
   void GlobalBundleAdjustment(Map* map, const PinholeCamera& camera,
                               const std::atomic<bool>* abort);
-  // A bundle adjustment copied out of the map: the problem and its keyframes and points.
-  struct BaJob {
-    BaProblem problem;
-    std::map<KeyFrame*, int, ById> pose_index;
-    std::vector<KeyFrame*> kfs;
-    std::vector<MapPoint*> points;
-  };
-  BaJob BuildBundleAdjustment(Map* map, const std::set<KeyFrame*, ById>* local) const;
-  void WriteBack(const BaJob& job) const;
-  void WriteBackGlobal(BaJob* job) const;
   void InterruptGlobalBA();
   // False when interrupted (nothing written).
   bool BundleAdjust(Map* map, const PinholeCamera& camera, const std::set<KeyFrame*, ById>* local,
@@ -162,9 +156,17 @@ class LoopCloser {
   std::map<place::PlaceId, PlaceEntry> places_;
   place::TemporalConsistency consistency_, merge_consistency_;
   std::vector<std::pair<KeyFrame*, KeyFrame*>> loop_edges_;
+  // Keyframe path travelled when each keyframe reached the stage (camera-centre steps between
+  // successive keyframes of one map, in map units), for the drift bound; the last keyframe's
+  // map and centre.
+  std::unordered_map<const KeyFrame*, double> path_at_;
+  double path_travelled_ = 0;
+  const Map* path_map_ = nullptr;
+  Eigen::Vector3d path_centre_ = Eigen::Vector3d::Zero();
   std::vector<LoopEvent> loops_;
   std::vector<MergeEvent> merges_;
-  std::atomic<bool> merging_{false};
+  std::atomic<int> merge_under_way_{0};
+  int merges_started_ = 0;
   // Threaded global BA: the running one's stop flag, the threads to join, the timing's guard.
   std::shared_ptr<std::atomic<bool>> gba_stop_;
   std::vector<std::thread> gba_threads_;

@@ -15,3 +15,7 @@ abslam_test(NAME test_slam_kidnapped_kitti SOURCES kidnapped_kitti_test.cc DEPS 
 # One process, so that both modes run on one generated sequence.
 abslam_test(NAME test_slam_blackout SOURCES blackout_test.cc DEPS slam_system slam_eval opencv_imgcodecs
             LABELS scenario COST 100 ONE_PROCESS)
+# Relocalisation over the atlas: the camera, lost in a second map, is carried to a place only
+# the first map knows and continues in it.
+abslam_test(NAME test_slam_atlas_relocalisation SOURCES atlas_relocalisation_test.cc
+            DEPS slam_system slam_eval opencv_imgcodecs LABELS scenario COST 30)
