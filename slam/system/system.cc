@@ -102,12 +102,19 @@ void SlamSystem::Finish() {
   closer_.Finish();
 }
 
+bool SlamSystem::Usable(const std::optional<cv::Mat>& image) const {
+  return image && !image->empty() && image->cols == camera_.width && image->rows == camera_.height;
+}
+
+void SlamSystem::SetNextFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns, bool rgb) {
+  if (!options_.deterministic && Usable(image)) tracker_->SetNextImage(*image, timestamp_ns, rgb);
+}
+
 FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
                                     bool rgb) {
   TrackOutput out;
   double track_ms = 0.0, track_cpu_ms = 0.0;
-  const bool usable =
-      image && !image->empty() && image->cols == camera_.width && image->rows == camera_.height;
+  const bool usable = Usable(image);
   if (image && !image->empty() && !usable) {
     spdlog::warn("frame {}: image is {}x{}, calibration says {}x{}: skipped", timestamp_ns,
                  image->cols, image->rows, camera_.width, camera_.height);
@@ -260,9 +267,18 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   SlamSystem system(options, sequence.camera);
   const int total = static_cast<int>(sequence.frames.size());
   int done = 0;
-  for (const SequenceFrame& f : sequence.frames) {
-    const std::optional<cv::Mat> image = LoadImage(f);
-    system.ProcessFrame(image, f.timestamp_ns, sequence.rgb);
+  // One image ahead: the threaded runner extracts it while the current one is tracked.
+  std::optional<cv::Mat> next;
+  if (total > 0) next = LoadImage(sequence.frames[0]);
+  for (int i = 0; i < total; ++i) {
+    const std::optional<cv::Mat> image = std::move(next);
+    next.reset();
+    if (i + 1 < total) {
+      const SequenceFrame& n = sequence.frames[i + 1];
+      next = LoadImage(n);
+      system.SetNextFrame(next, n.timestamp_ns, sequence.rgb);
+    }
+    system.ProcessFrame(image, sequence.frames[i].timestamp_ns, sequence.rgb);
     if (on_frame) on_frame(++done, total);
   }
   system.Finish();

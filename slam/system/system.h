@@ -88,6 +88,10 @@ class SlamSystem {
   // One input frame; `image` empty = unreadable (skipped, recorded). Returns its stats row.
   FrameStats ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
                           bool rgb = false);
+  // The threaded runner's pipelining: the frame that follows the next ProcessFrame's, whose ORB
+  // extraction then runs on a second thread while that frame is tracked. Ignored by the
+  // deterministic runner and for an unusable image.
+  void SetNextFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns, bool rgb = false);
   // Waits for mapping to finish the queued keyframes and stops the mapping thread.
   void Finish();
 
@@ -109,6 +113,7 @@ class SlamSystem {
   const loop::LoopTimings& loop_timings() const { return closer_.timings(); }
 
  private:
+  bool Usable(const std::optional<cv::Mat>& image) const;  // of the calibration's size
   void MappingLoop();
   bool MappingIdle() const;
 

@@ -50,15 +50,46 @@ Tracker::Tracker(const TrackingOptions& options, const PinholeCamera& camera, At
 
 Tracker::~Tracker() = default;
 
-Frame Tracker::MakeFrame(const cv::Mat& grey, int64_t timestamp_ns) {
-  const EntityId frames_since_init = next_frame_id_ - init_frame_id_;
+OrbExtractor* Tracker::ExtractorFor(EntityId frame_id) const {
+  const EntityId frames_since_init = frame_id - init_frame_id_;
   const bool use_init = state_ == TrackState::kNotInitialized ||
                         frames_since_init < static_cast<EntityId>(options_.fps);
+  return (use_init ? init_extractor_ : extractor_).get();
+}
+
+Frame Tracker::MakeFrame(const cv::Mat& grey, int64_t timestamp_ns, double* extract_ms,
+                         double* extract_cpu_ms) {
+  OrbExtractor* extractor = ExtractorFor(next_frame_id_);
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
-  (use_init ? init_extractor_ : extractor_)->Extract(grey, &keypoints, &descriptors);
-  return Frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors),
-               camera_, pyramid_, bounds_);
+  if (std::optional<ExtractionAhead::Result> ahead = ahead_.Take(extractor, timestamp_ns)) {
+    keypoints = std::move(ahead->keypoints);
+    descriptors = std::move(ahead->descriptors);
+    *extract_ms = ahead->wall_ms;
+    *extract_cpu_ms = ahead->cpu_ms;
+    ++frames_extracted_ahead_;
+  } else {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = ThreadCpuMs();
+    extractor->Extract(grey, &keypoints, &descriptors);
+    *extract_cpu_ms = ThreadCpuMs() - c0;
+    *extract_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  Frame frame(next_frame_id_++, timestamp_ns, std::move(keypoints), std::move(descriptors), camera_,
+              pyramid_, bounds_);
+  // The next image's extraction overlaps this frame's tracking. The extractor is chosen by the
+  // state before this frame is tracked; the next MakeFrame checks the choice.
+  if (!next_grey_.empty()) {
+    ahead_.Start(ExtractorFor(next_frame_id_), next_grey_, next_timestamp_ns_);
+    next_grey_.release();
+  }
+  return frame;
+}
+
+void Tracker::SetNextImage(const cv::Mat& image, int64_t timestamp_ns, bool rgb) {
+  next_grey_ = ToGrey(image, rgb);
+  next_timestamp_ns_ = timestamp_ns;
 }
 
 void Tracker::StartNewMapIfLost() {
@@ -108,12 +139,8 @@ TrackOutput Tracker::Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb)
       (flow_path_->Shaken() || (seeds_ && !seeds_->Empty()))) {
     flow_images = std::async(std::launch::async, [this] { flow_->Prepare(); });
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  const double c0 = ThreadCpuMs();
-  Frame frame = MakeFrame(grey, timestamp_ns);
-  const double extract_cpu_ms = ThreadCpuMs() - c0;
-  const double extract_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  double extract_ms = 0.0, extract_cpu_ms = 0.0;
+  Frame frame = MakeFrame(grey, timestamp_ns, &extract_ms, &extract_cpu_ms);
   if (flow_images.valid()) flow_images.get();
   TrackOutput out = TrackPrepared(&frame);
   out.extract_ms = extract_ms;

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "slam/feature/extraction_ahead.h"
 #include "slam/feature/orb_extractor.h"
 #include "slam/map/map.h"
 #include "slam/tracking/flow_path.h"
@@ -38,6 +39,11 @@ class Tracker {
 
   // One input image (grey or colour; rgb as Camera.RGB). Timestamps strictly increasing.
   TrackOutput Track(const cv::Mat& image, int64_t timestamp_ns, bool rgb = false);
+  // The image that follows the one the next Track call is given (the threaded runner's
+  // pipelining): that call starts its ORB extraction on a second thread as soon as its own
+  // frame is extracted, and the following Track takes the result (the same bytes as an
+  // extraction in place; redone in place if the tracker's state chose the other extractor).
+  void SetNextImage(const cv::Mat& image, int64_t timestamp_ns, bool rgb = false);
   // A prepared frame: keypoints (measured pixels) and descriptors from any source, e.g. a
   // simulator's ground-truth correspondences. The flow path is unavailable for such frames.
   TrackOutput TrackKeypoints(std::vector<cv::KeyPoint> keypoints, cv::Mat descriptors,
@@ -51,10 +57,17 @@ class Tracker {
 
   TrackState state() const { return state_; }
   const std::vector<FrameRecord>& records() const { return records_; }
+  // Frames whose keypoints came from the extraction started ahead (SetNextImage).
+  int frames_extracted_ahead() const { return frames_extracted_ahead_; }
 
  private:
   void StartNewMapIfLost();
-  Frame MakeFrame(const cv::Mat& grey, int64_t timestamp_ns);
+  // The frame's keypoints, from the extraction started ahead when it matches, else extracted
+  // here; the extraction's wall and CPU ms in *extract_ms, *extract_cpu_ms.
+  Frame MakeFrame(const cv::Mat& grey, int64_t timestamp_ns, double* extract_ms,
+                  double* extract_cpu_ms);
+  // The initialisation extractor (more features) until a map is a second old, else the usual.
+  OrbExtractor* ExtractorFor(EntityId frame_id) const;
   TrackOutput TrackPrepared(Frame* frame);
   void Initialize(Frame* frame, TrackOutput* out);
   void TrackFrame(Frame* frame, TrackOutput* out);
@@ -82,6 +95,10 @@ class Tracker {
   std::function<bool()> mapping_idle_;
   std::function<void()> interrupt_mapping_;
   std::unique_ptr<OrbExtractor> extractor_, init_extractor_;
+  ExtractionAhead ahead_;  // after the extractors: it may use one until destroyed
+  cv::Mat next_grey_;      // SetNextImage's image, until Track starts its extraction
+  int64_t next_timestamp_ns_ = 0;
+  int frames_extracted_ahead_ = 0;
   std::unique_ptr<FlowMatcher> flow_;  // AB mode only, shared by the flow parts
 
   // The parts (the flow parts exist in AB mode only).
