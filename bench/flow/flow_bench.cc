@@ -1,9 +1,10 @@
 // Cost of each step of the optical-flow path at 640x480 on one core, at the sizes a shaken run
 // gives (docs/performance.md has the table and where the sizes come from): the frame's
 // preparation (Gaussian filter, KLT pyramid, the phase correlation's small image), KLT forward
-// and backward, snapping, the rotation histogram, PnP RANSAC on the flow pairs, pose
-// optimisation on the union, the phase correlation, and the seeds' KLT.
-// Run with taskset -c 0 and --benchmark_repetitions; read the min under load.
+// and backward (the flow path's kernel, and OpenCV's for comparison), snapping, the rotation
+// histogram, PnP RANSAC on the flow pairs, pose optimisation on the union, the phase
+// correlation, and the seeds' KLT. Run with taskset -c 0 and --benchmark_repetitions; read the
+// min under load.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -14,6 +15,7 @@
 
 #include "slam/match/flow_matcher.h"
 #include "slam/match/keypoint_grid.h"
+#include "slam/match/klt.h"
 #include "slam/match/rotation_histogram.h"
 #include "slam/optimize/pose_optimizer.h"
 #include "slam/solve/pnp.h"
@@ -73,12 +75,21 @@ void BM_GaussianFilter(benchmark::State& state) {
 }
 BENCHMARK(BM_GaussianFilter)->ComputeStatistics("min", Min)->Unit(benchmark::kMillisecond);
 
+// The pyramid FlowMatcher builds (bordered levels, no derivative images) and OpenCV's with its
+// Scharr derivatives, which calcOpticalFlowPyrLK needs.
 void BM_KltPyramid(benchmark::State& state) {
+  const cv::Mat a = Texture(640, 480, 1);
+  std::vector<cv::Mat> pyramid;
+  for (auto _ : state) abslam::BuildKltPyramid(a, 21, 3, &pyramid);
+}
+BENCHMARK(BM_KltPyramid)->ComputeStatistics("min", Min)->Unit(benchmark::kMillisecond);
+
+void BM_OpenCvPyramid(benchmark::State& state) {
   const cv::Mat a = Texture(640, 480, 1);
   std::vector<cv::Mat> pyramid;
   for (auto _ : state) cv::buildOpticalFlowPyramid(a, pyramid, cv::Size(21, 21), 3, true);
 }
-BENCHMARK(BM_KltPyramid)->ComputeStatistics("min", Min)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvPyramid)->ComputeStatistics("min", Min)->Unit(benchmark::kMillisecond);
 
 // A textured frame and its copy shifted by (6.5, -3.2) px pushed into a FlowMatcher with
 // `options`, and `n` seeded random queries inside the image: the tracking benchmarks' set-up.
@@ -114,8 +125,10 @@ BENCHMARK(BM_Track)
     ->Unit(benchmark::kMillisecond);
 
 // Forward and backward KLT passes alone, with the settings FlowMatcher uses (backward: at most
-// 10 iterations), on pyramids built as PushFrame builds them.
-void KltPass(benchmark::State& state, bool backward) {
+// 10 iterations), on pyramids built as PushFrame builds them; `kernel`: the flow path's
+// KltTrack with its code path, or OpenCV's calcOpticalFlowPyrLK on its own pyramids.
+enum class Kernel { kAuto, kBase, kOpenCv };
+void KltPass(benchmark::State& state, bool backward, Kernel kernel) {
   const abslam::FlowOptions opt;
   const ShiftedPair pair(opt, static_cast<int>(state.range(0)));
   cv::Mat fa, fb;
@@ -123,27 +136,52 @@ void KltPass(benchmark::State& state, bool backward) {
   cv::GaussianBlur(pair.b, fb, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
   std::vector<cv::Mat> pa, pb;
   const cv::Size win(opt.window, opt.window);
-  cv::buildOpticalFlowPyramid(fa, pa, win, opt.pyramid_levels, true);
-  cv::buildOpticalFlowPyramid(fb, pb, win, opt.pyramid_levels, true);
+  if (kernel == Kernel::kOpenCv) {
+    cv::buildOpticalFlowPyramid(fa, pa, win, opt.pyramid_levels, true);
+    cv::buildOpticalFlowPyramid(fb, pb, win, opt.pyramid_levels, true);
+  } else {
+    abslam::BuildKltPyramid(fa, opt.window, opt.pyramid_levels, &pa);
+    abslam::BuildKltPyramid(fb, opt.window, opt.pyramid_levels, &pb);
+  }
   std::vector<cv::Point2f> from, to;
   for (const auto& q : pair.queries) {
     from.push_back(backward ? q.uv_prev + cv::Point2f(6.5f, -3.2f) : q.uv_prev);
   }
+  abslam::KltParams klt;
+  klt.max_iterations = backward ? 10 : opt.max_iterations;
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                  backward ? 10 : opt.max_iterations, opt.epsilon);
+                                  klt.max_iterations, opt.epsilon);
   std::vector<uchar> status;
   std::vector<float> err;
   for (auto _ : state) {
     to = from;
-    cv::calcOpticalFlowPyrLK(backward ? pb : pa, backward ? pa : pb, from, to, status, err, win,
-                             opt.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+    if (kernel == Kernel::kOpenCv) {
+      cv::calcOpticalFlowPyrLK(backward ? pb : pa, backward ? pa : pb, from, to, status, err, win,
+                               opt.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+    } else {
+      abslam::KltTrack(
+          backward ? pb : pa, backward ? pa : pb, from, &to, &status, klt,
+          kernel == Kernel::kBase ? abslam::KltKernel::kBase : abslam::KltKernel::kAuto);
+    }
     benchmark::DoNotOptimize(to.data());
   }
 }
-void BM_KltForward(benchmark::State& state) { KltPass(state, false); }
-void BM_KltBackward(benchmark::State& state) { KltPass(state, true); }
+void BM_KltForward(benchmark::State& state) { KltPass(state, false, Kernel::kAuto); }
+void BM_KltBackward(benchmark::State& state) { KltPass(state, true, Kernel::kAuto); }
+void BM_KltForwardBase(benchmark::State& state) { KltPass(state, false, Kernel::kBase); }
+void BM_OpenCvKltForward(benchmark::State& state) { KltPass(state, false, Kernel::kOpenCv); }
+void BM_OpenCvKltBackward(benchmark::State& state) { KltPass(state, true, Kernel::kOpenCv); }
 BENCHMARK(BM_KltForward)->Arg(64)->ComputeStatistics("min", Min)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KltBackward)->Arg(64)->ComputeStatistics("min", Min)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KltForwardBase)->Arg(64)->ComputeStatistics("min", Min)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OpenCvKltForward)
+    ->Arg(64)
+    ->ComputeStatistics("min", Min)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OpenCvKltBackward)
+    ->Arg(64)
+    ->ComputeStatistics("min", Min)
+    ->Unit(benchmark::kMicrosecond);
 
 // Snapping: the grid over ~1000 keypoints and 64 nearest-keypoint look-ups.
 void BM_Snap(benchmark::State& state) {

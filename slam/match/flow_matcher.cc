@@ -8,6 +8,7 @@
 #include <string>
 
 #include "slam/match/keypoint_grid.h"
+#include "slam/match/klt.h"
 #include "slam/util/error.h"
 
 namespace abslam {
@@ -64,8 +65,7 @@ const cv::Mat& FlowMatcher::Filtered(FrameImages* f) const {
 
 const std::vector<cv::Mat>& FlowMatcher::Pyramid(FrameImages* f) const {
   if (!f->has_pyramid) {
-    cv::buildOpticalFlowPyramid(Filtered(f), f->pyramid, cv::Size(options_.window, options_.window),
-                                options_.pyramid_levels, true);
+    BuildKltPyramid(Filtered(f), options_.window, options_.pyramid_levels, &f->pyramid);
     f->has_pyramid = true;
   }
   return f->pyramid;
@@ -197,9 +197,11 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
                                           const std::vector<cv::KeyPoint>& cur_keypoints) const {
   std::vector<FlowMatch> out;
   if (!has_previous_ || queries.empty()) return out;
-  const cv::Size win(options_.window, options_.window);
-  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                  options_.max_iterations, options_.epsilon);
+  KltParams klt;
+  klt.window = options_.window;
+  klt.max_level = options_.pyramid_levels;
+  klt.max_iterations = options_.max_iterations;
+  klt.epsilon = options_.epsilon;
   const size_t n = queries.size();
   std::vector<cv::Point2f> prev(n), cur(n);
   for (size_t i = 0; i < n; ++i) {
@@ -207,11 +209,9 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
     cur[i] = queries[i].uv_predicted;
   }
   std::vector<uchar> status;
-  std::vector<float> err;
   const std::vector<cv::Mat>& prev_pyramid = Pyramid(&Prev());
   const std::vector<cv::Mat>& cur_pyramid = Pyramid(&Cur());
-  cv::calcOpticalFlowPyrLK(prev_pyramid, cur_pyramid, prev, cur, status, err, win,
-                           options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  KltTrack(prev_pyramid, cur_pyramid, prev, &cur, &status, klt);
   // Where the prediction was given and the track failed, retry from zero motion: under a bump
   // the constant-velocity guess can be further off than no guess at all.
   std::vector<int> retry;
@@ -223,9 +223,7 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
     std::vector<cv::Point2f> p2(retry.size()), c2(retry.size());
     for (size_t k = 0; k < retry.size(); ++k) p2[k] = c2[k] = prev[retry[k]];
     std::vector<uchar> s2;
-    std::vector<float> e2;
-    cv::calcOpticalFlowPyrLK(prev_pyramid, cur_pyramid, p2, c2, s2, e2, win,
-                             options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+    KltTrack(prev_pyramid, cur_pyramid, p2, &c2, &s2, klt);
     for (size_t k = 0; k < retry.size(); ++k) {
       if (s2[k]) {
         status[retry[k]] = 1;
@@ -249,11 +247,10 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   // The backward pass starts from the tracked position itself, with no hint: seeding it with
   // the original point would let a wrong forward track confirm itself. Fewer iterations
   // suffice because a good track lands back within a fraction of a pixel.
-  const cv::TermCriteria back_criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                       std::min(options_.max_iterations, 10), options_.epsilon);
+  KltParams back_klt = klt;
+  back_klt.max_iterations = std::min(options_.max_iterations, 10);
   back = fwd;
-  cv::calcOpticalFlowPyrLK(cur_pyramid, prev_pyramid, fwd, back, back_status, err, win,
-                           options_.pyramid_levels, back_criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  KltTrack(cur_pyramid, prev_pyramid, fwd, &back, &back_status, back_klt);
   const float snap = static_cast<float>(options_.snap_radius_px);
   KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));
   out.reserve(alive.size());

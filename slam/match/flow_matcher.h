@@ -83,7 +83,7 @@ class FlowMatcher {
   // One frame's images, each made when first needed. `grey` is the frame's own copy.
   struct FrameImages {
     cv::Mat grey, filtered, small, spectrum;  // small: CV_32F, spectrum: CV_32FC2
-    std::vector<cv::Mat> pyramid;             // with derivatives, as calcOpticalFlowPyrLK uses
+    std::vector<cv::Mat> pyramid;             // bordered levels (BuildKltPyramid)
     bool has_filtered = false, has_pyramid = false, has_small = false;
     void Forget() { has_filtered = has_pyramid = has_small = false, spectrum.release(); }
   };

@@ -10,31 +10,13 @@
 #include "slam/match/keypoint_grid.h"
 #include "slam/match/rotation_histogram.h"
 #include "slam/util/error.h"
+#include "tests/slam/match_flow/texture.h"
 
 namespace abslam {
 namespace {
 
-// Smooth random texture: white noise blurred, so that KLT has gradients everywhere.
-cv::Mat Texture(int w, int h, uint32_t seed) {
-  cv::Mat noise(h, w, CV_32F);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.f, 255.f);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) noise.at<float>(y, x) = u(rng);
-  cv::Mat blurred;
-  cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 2.0);
-  cv::normalize(blurred, blurred, 0, 255, cv::NORM_MINMAX);
-  cv::Mat out;
-  blurred.convertTo(out, CV_8U);
-  return out;
-}
-
-cv::Mat Shift(const cv::Mat& img, float dx, float dy) {
-  cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
-  cv::Mat out;
-  cv::warpAffine(img, out, m, img.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT_101);
-  return out;
-}
+using testing_texture::Shift;
+using testing_texture::Texture;
 
 std::vector<FlowQuery> GridQueries(int w, int h, int step) {
   std::vector<FlowQuery> q;
