@@ -7,7 +7,7 @@
 #include <cstring>
 #include <opencv2/core.hpp>
 #include <vector>
-#ifdef __AVX2__
+#if defined(__AVX2__) || defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
@@ -34,6 +34,15 @@ inline F8 Load8(const uint8_t* p) {
       _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
   F8 f;
   std::memcpy(&f, &v, sizeof f);
+  return f;
+#elif defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i w16 = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
+  const __m128 lo = _mm_cvtepi32_ps(_mm_unpacklo_epi16(w16, zero));
+  const __m128 hi = _mm_cvtepi32_ps(_mm_unpackhi_epi16(w16, zero));
+  F8 f;
+  std::memcpy(&f, &lo, sizeof lo);
+  std::memcpy(reinterpret_cast<char*>(&f) + sizeof lo, &hi, sizeof hi);
   return f;
 #else
   U8 u;
@@ -92,9 +101,23 @@ void MakeTemplate(const cv::Mat& img, int x, int y, float ax, float ay, int w, T
     for (int c = 0; c < stride; c += kKltLanes)
       StoreF(tp->patch + r * stride + c, bl.At(row + c, step));
   }
+  // Where the window reaches past the image, the border's mirrored content would move the wrong
+  // way: its gradients are weighted by the share of the interpolated pixel inside the image
+  // (as OpenCV's zero derivatives beyond the border do), and columns past the window's side get
+  // zero gradients. Either way they then add nothing.
+  float col_in[KltParams::kMaxWindow + 2 * kKltLanes], row_in = 1.f;
+  const bool at_border = x < 0 || y < 0 || x + w >= img.cols || y + w >= img.rows;
+  for (int c = 0; c < stride; ++c) {
+    const auto in = [&](int u) { return u >= 0 && u < img.cols ? 1.f : 0.f; };
+    col_in[c] = c >= w ? 0.f : at_border ? (1.f - ax) * in(x + c) + ax * in(x + c + 1) : 1.f;
+  }
   F8 s11{}, s12{}, s22{};
   const F8 k3 = F8{} + 3.f, k10 = F8{} + 10.f, k32 = F8{} + (1.f / 32.f);
   for (int r = 0; r < w; ++r) {
+    if (at_border) {
+      const auto in = [&](int v) { return v >= 0 && v < img.rows ? 1.f : 0.f; };
+      row_in = (1.f - ay) * in(y + r) + ay * in(y + r + 1);
+    }
     const float* up = tp->patch + r * stride;
     const float* mid = up + stride;
     const float* down = mid + stride;
@@ -111,11 +134,8 @@ void MakeTemplate(const cv::Mat& img, int x, int y, float ax, float ay, int w, T
                      k10 * (LoadF(down + c + 1) - LoadF(up + c + 1)) +
                      k3 * (LoadF(down + c + 2) - LoadF(up + c + 2))) *
                     k32;
-      // Columns past the window's side get zero gradients: they then add nothing.
-      F8 gxv = dx, gyv = dy;
-      for (int l = 0; l < kKltLanes; ++l) {
-        if (c + l >= w) gxv[l] = gyv[l] = 0.f;
-      }
+      const F8 weight = LoadF(col_in + c) * row_in;
+      const F8 gxv = dx * weight, gyv = dy * weight;
       StoreF(t + c, LoadF(mid + c + 1));
       StoreF(gx + c, gxv);
       StoreF(gy + c, gyv);
