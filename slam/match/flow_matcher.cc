@@ -65,7 +65,13 @@ const cv::Mat& FlowMatcher::Filtered(FrameImages* f) const {
 
 const std::vector<cv::Mat>& FlowMatcher::Pyramid(FrameImages* f) const {
   if (!f->has_pyramid) {
-    BuildKltPyramid(Filtered(f), options_.window, options_.pyramid_levels, &f->pyramid);
+    if (options_.opencv_klt) {
+      cv::buildOpticalFlowPyramid(Filtered(f), f->pyramid,
+                                  cv::Size(options_.window, options_.window),
+                                  options_.pyramid_levels, true);
+    } else {
+      BuildKltPyramid(Filtered(f), options_.window, options_.pyramid_levels, &f->pyramid);
+    }
     f->has_pyramid = true;
   }
   return f->pyramid;
@@ -193,15 +199,31 @@ std::optional<cv::Point2d> FlowMatcher::ShiftFromAnchor() const {
   return ShiftFrom(&anchor_);
 }
 
+void FlowMatcher::Lk(const std::vector<cv::Mat>& from_pyramid,
+                     const std::vector<cv::Mat>& to_pyramid, const std::vector<cv::Point2f>& from,
+                     std::vector<cv::Point2f>* to, std::vector<uchar>* status,
+                     int max_iterations) const {
+  if (options_.opencv_klt) {
+    std::vector<float> err;
+    cv::calcOpticalFlowPyrLK(from_pyramid, to_pyramid, from, *to, *status, err,
+                             cv::Size(options_.window, options_.window), options_.pyramid_levels,
+                             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                              max_iterations, options_.epsilon),
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
+    return;
+  }
+  KltParams klt;
+  klt.window = options_.window;
+  klt.max_level = options_.pyramid_levels;
+  klt.max_iterations = max_iterations;
+  klt.epsilon = options_.epsilon;
+  KltTrack(from_pyramid, to_pyramid, from, to, status, klt);
+}
+
 std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
                                           const std::vector<cv::KeyPoint>& cur_keypoints) const {
   std::vector<FlowMatch> out;
   if (!has_previous_ || queries.empty()) return out;
-  KltParams klt;
-  klt.window = options_.window;
-  klt.max_level = options_.pyramid_levels;
-  klt.max_iterations = options_.max_iterations;
-  klt.epsilon = options_.epsilon;
   const size_t n = queries.size();
   std::vector<cv::Point2f> prev(n), cur(n);
   for (size_t i = 0; i < n; ++i) {
@@ -211,7 +233,7 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   std::vector<uchar> status;
   const std::vector<cv::Mat>& prev_pyramid = Pyramid(&Prev());
   const std::vector<cv::Mat>& cur_pyramid = Pyramid(&Cur());
-  KltTrack(prev_pyramid, cur_pyramid, prev, &cur, &status, klt);
+  Lk(prev_pyramid, cur_pyramid, prev, &cur, &status, options_.max_iterations);
   // Where the prediction was given and the track failed, retry from zero motion: under a bump
   // the constant-velocity guess can be further off than no guess at all.
   std::vector<int> retry;
@@ -223,7 +245,7 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
     std::vector<cv::Point2f> p2(retry.size()), c2(retry.size());
     for (size_t k = 0; k < retry.size(); ++k) p2[k] = c2[k] = prev[retry[k]];
     std::vector<uchar> s2;
-    KltTrack(prev_pyramid, cur_pyramid, p2, &c2, &s2, klt);
+    Lk(prev_pyramid, cur_pyramid, p2, &c2, &s2, options_.max_iterations);
     for (size_t k = 0; k < retry.size(); ++k) {
       if (s2[k]) {
         status[retry[k]] = 1;
@@ -247,10 +269,8 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   // The backward pass starts from the tracked position itself, with no hint: seeding it with
   // the original point would let a wrong forward track confirm itself. Fewer iterations
   // suffice because a good track lands back within a fraction of a pixel.
-  KltParams back_klt = klt;
-  back_klt.max_iterations = std::min(options_.max_iterations, 10);
   back = fwd;
-  KltTrack(cur_pyramid, prev_pyramid, fwd, &back, &back_status, back_klt);
+  Lk(cur_pyramid, prev_pyramid, fwd, &back, &back_status, std::min(options_.max_iterations, 10));
   const float snap = static_cast<float>(options_.snap_radius_px);
   KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));
   out.reserve(alive.size());

@@ -27,7 +27,11 @@ struct FlowOptions {
   // pyramid reaches.
   bool global_shift = true;
   double global_shift_min_response = 0.2;  // phaseCorrelate's peak response below: no estimate
-  void Check() const;                      // throws InputError naming "Flow.<key>"
+  // Flow.opencvKlt: KLT by OpenCV's calcOpticalFlowPyrLK (fixed point, pyramids with derivative
+  // images) instead of the flow path's own kernel (klt.h, float, 2.6x faster); the two agree to
+  // a few hundredths of a pixel.
+  bool opencv_klt = false;
+  void Check() const;  // throws InputError naming "Flow.<key>"
 };
 
 struct FlowQuery {
@@ -83,12 +87,17 @@ class FlowMatcher {
   // One frame's images, each made when first needed. `grey` is the frame's own copy.
   struct FrameImages {
     cv::Mat grey, filtered, small, spectrum;  // small: CV_32F, spectrum: CV_32FC2
-    std::vector<cv::Mat> pyramid;             // bordered levels (BuildKltPyramid)
+    std::vector<cv::Mat> pyramid;             // BuildKltPyramid's, or OpenCV's with derivatives
     bool has_filtered = false, has_pyramid = false, has_small = false;
     void Forget() { has_filtered = has_pyramid = has_small = false, spectrum.release(); }
   };
   const cv::Mat& Filtered(FrameImages* f) const;
   const std::vector<cv::Mat>& Pyramid(FrameImages* f) const;
+  // One KLT pass between two pyramids (Flow.opencvKlt chooses the kernel): `to` holds the
+  // initial guesses on entry.
+  void Lk(const std::vector<cv::Mat>& from_pyramid, const std::vector<cv::Mat>& to_pyramid,
+          const std::vector<cv::Point2f>& from, std::vector<cv::Point2f>* to,
+          std::vector<uchar>* status, int max_iterations) const;
   const cv::Mat& Small(FrameImages* f) const;  // empty with Flow.globalShift off
   // Phase-correlation shift from `from` to the current frame; GlobalShift and ShiftFromAnchor
   // differ only in where they start.

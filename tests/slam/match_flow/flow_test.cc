@@ -45,6 +45,29 @@ TEST(FlowMatcher, RecoversKnownSubpixelShift) {
   EXPECT_LT(worst, 0.15);
 }
 
+// Flow.opencvKlt: OpenCV's calcOpticalFlowPyrLK and the own kernel keep the same tracks, a few
+// hundredths of a pixel apart, through the whole matcher (retry, backward check).
+TEST(FlowMatcher, OpenCvKltAndOwnKernelKeepTheSameTracks) {
+  const cv::Mat a = Texture(320, 240, 11), b = Shift(a, -12.6f, 8.2f);
+  FlowOptions with_opencv;
+  with_opencv.opencv_klt = true;
+  FlowMatcher own(FlowOptions{}), opencv(with_opencv);
+  for (FlowMatcher* f : {&own, &opencv}) {
+    f->PushFrame(a);
+    f->PushFrame(b);
+  }
+  const auto queries = GridQueries(320, 240, 12);
+  const auto m_own = own.Track(queries, {}), m_opencv = opencv.Track(queries, {});
+  ASSERT_GE(m_own.size(), queries.size() * 9 / 10);
+  ASSERT_EQ(m_own.size(), m_opencv.size());
+  double worst = 0;
+  for (size_t i = 0; i < m_own.size(); ++i) {
+    EXPECT_EQ(m_own[i].query, m_opencv[i].query);
+    worst = std::max(worst, cv::norm(m_own[i].uv_cur - m_opencv[i].uv_cur));
+  }
+  EXPECT_LT(worst, 0.05);
+}
+
 TEST(FlowMatcher, BadPredictionFallsBackToZeroMotion) {
   const cv::Mat a = Texture(320, 240, 2);
   FlowMatcher flow(FlowOptions{});
