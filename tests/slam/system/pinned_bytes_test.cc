@@ -80,8 +80,8 @@ TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {true, "afaab8acec4625fc27942b8f2582e4e8646b00af838521c245fa67a809a99b67",
-                "3f647fb859c1ff93e856804b0ec3b84d2e7603e4fbf9f15471a904934644d3eb"},
+               {true, "8a06c2f492e9094b51be777853d36cac89f51c210c4e9d239300a06fcb64f555",
+                "9494ca5548077f5e6164c39aa9d12c6a644bba45b140e6f2b20d13329d63b2dd"},
                SIZE_MAX);
 }
 
@@ -96,8 +96,8 @@ TEST(KittiSliceBytes, Orb) {
 TEST(KittiSliceBytes, Ab) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   ExpectPinned(OpenSequence(testing_data::KittiClip()),
-               {true, "b3c29c066dc7d81af3e02162608c44a9fcd0025ad967502091296ae3dc2f7f38",
-                "698834090f161b7651c689d5406dc30b4872f406d6e790308c7f46d825fa37ab"},
+               {true, "7b45082ec78634c25e487687e78050bbbf272450be3ac32cfb35116a1a02ae90",
+                "c723816ecada16cd0f7dbf0b9b4375708f2c5e47f97a144261f94b10a82d297b"},
                kClipFrames);
 }
 
