@@ -39,6 +39,9 @@ TEST(CameraScenario, PresetFillsAndKeysOverride) {
   EXPECT_EQ(d.camera.model.lens, LensType::kRadialTangential);
   EXPECT_GT(d.camera.rolling_shutter_ms, 0.0);
   EXPECT_GT(d.camera.model.photometric.jpeg_quality, 0);
+  EXPECT_TRUE(d.camera.colour);
+  EXPECT_FALSE(ParseScenario("name: t\ncamera: {preset: dashcam, colour: false}\n").camera.colour);
+  EXPECT_FALSE(ParseScenario("name: t\ncamera: {preset: kitti-like}\n").camera.colour);
 }
 
 TEST(CameraScenario, NoModelKeysKeepsTheRendererSensorAndItsYaml) {
@@ -50,9 +53,20 @@ TEST(CameraScenario, NoModelKeysKeepsTheRendererSensorAndItsYaml) {
   EXPECT_EQ(v.camera.model.photometric.vignetting[0], -0.2);
 }
 
+TEST(CameraScenario, PresetNoneIsTheRendererSensor) {
+  const Scenario none = ParseScenario("name: t\ncamera: {preset: none, exposure_ms: 7}\n");
+  const Scenario plain = ParseScenario("name: t\ncamera: {exposure_ms: 7}\n");
+  EXPECT_FALSE(none.camera.model.enabled);
+  EXPECT_EQ(none.camera.preset, "");
+  EXPECT_EQ(ScenarioToYaml(none), ScenarioToYaml(plain));
+  EXPECT_TRUE(
+      ParseScenario("name: t\ncamera: {preset: none, jpeg_quality: 80}\n").camera.model.enabled);
+}
+
 TEST(CameraScenario, ResolvedYamlRoundTrips) {
   for (const char* yaml :
        {"name: t\ncamera: {preset: kitti-like}\n", "name: t\ncamera: {preset: dashcam}\n",
+        "name: t\ncamera: {distortion: {model: radtan, render_scale: 1.5}}\n",
         "name: t\ncamera: {distortion: {model: equidistant, coeffs: [0.01, -0.002]}, "
         "response: {type: points, points: [[0, 0], [0.4, 0.6], [1, 1]]}}\n"}) {
     const Scenario a = ParseScenario(yaml);
@@ -76,6 +90,14 @@ TEST(CameraScenario, BadInputNamesTheKey) {
             std::string::npos);
   EXPECT_NE(ErrorOf("name: t\ncamera: {vignetting: [-2.0]}\n").find("camera.vignetting"),
             std::string::npos);
+  EXPECT_NE(ErrorOf("name: t\ncamera: {distortion: {model: radtan, render_scale: big}}\n")
+                .find("camera.distortion.render_scale"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: t\ncamera: {distortion: {model: radtan, render_scale: 0.2}}\n")
+                .find("camera.distortion.render_scale"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: t\ncamera: {colour: sometimes}\n").find("camera.colour"),
+            std::string::npos);
   EXPECT_EQ(ErrorOf("name: t\ncamera: {preset: dashcam}\n"), "");
 }
 
@@ -85,7 +107,7 @@ TEST(CameraScenario, ModelIsDeterministicWithEveryStageOn) {
   const PinholeCamera out = PinholeCamera::FromHfov(320, 180, s.camera.hfov_deg);
   CameraModel a(s.camera.model, out, s.camera.exposure_ms, 5),
       b(s.camera.model, out, s.camera.exposure_ms, 5);
-  ASSERT_GT(a.render_camera().width, 320);
+  ASSERT_GT(a.render_camera().width / a.render_camera().fx, 320 / out.fx);  // the lens remaps
   cv::Mat render(a.render_camera().height, a.render_camera().width, CV_8U);
   cv::randu(render, 0, 255);
   for (int k = 0; k < 5; ++k) {

@@ -72,16 +72,16 @@ void ExpectPinned(const Sequence& seq, const Pinned& pinned, size_t max_frames) 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {false, "e5ca9d54d23452e59d43cc6ba6dd551b84c1170c23de9741a64b240c09b32d36",
-                "0b4fcf8da7df5a9583a1198e6a9fbbaeb2b63f10b279d707b46446a4b698b50f"},
+               {false, "9283e5fe09da4dd0dbd21c875941cfc3ac99c01fe35aeb6fcad5bc3a5004be14",
+                "016963c6e32e605d5c4052b68eb55c0e06986b7ec432ddb5df1799fd43e75a9f"},
                SIZE_MAX);
 }
 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {true, "8a06c2f492e9094b51be777853d36cac89f51c210c4e9d239300a06fcb64f555",
-                "9494ca5548077f5e6164c39aa9d12c6a644bba45b140e6f2b20d13329d63b2dd"},
+               {true, "25b3817edbf731d352938bae7de72119aae081cb75f3f5197a88aaf88e669bd4",
+                "1f25d707bb23092a35997f21954b58ce5f52559c637d701324938c9172702c39"},
                SIZE_MAX);
 }
 
