@@ -19,3 +19,5 @@ abslam_test(NAME test_slam_blackout SOURCES blackout_test.cc DEPS slam_system sl
 # the first map knows and continues in it.
 abslam_test(NAME test_slam_atlas_relocalisation SOURCES atlas_relocalisation_test.cc
             DEPS slam_system slam_eval opencv_imgcodecs LABELS scenario COST 30)
+# The threaded runner's next-frame extraction on the KITTI clip tracks as extraction in place.
+abslam_test(NAME test_slam_extraction_ahead SOURCES extraction_ahead_run_test.cc DEPS slam_system LABELS unit)
