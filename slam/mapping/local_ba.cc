@@ -117,6 +117,8 @@ void LocalMapper::LocalBundleAdjustment(KeyFrame* kf, std::unique_lock<std::mute
   lock->unlock();
   const BaSummary summary = SolveBundleAdjustment(camera, &problem, options);
   lock->lock();
+  stats->ba_observation_iterations +=
+      static_cast<long>(problem.observations.size()) * std::max(summary.iterations, 1);
 
   std::vector<Rigid3d> solved;
   for (KeyFrame* k : local) solved.push_back(problem.poses[pose_index[k]].cam_from_world);

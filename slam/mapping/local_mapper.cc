@@ -152,6 +152,7 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
     // KLT correspondences after the ORB ones: a keypoint the ORB search matched keeps that match.
     if (kf2 == linked) matches.insert(matches.end(), kf->flow_links.begin(), kf->flow_links.end());
     n_matches += static_cast<int>(matches.size());
+    stats->triangulation_matches += static_cast<long>(matches.size());
     const Eigen::Matrix<double, 3, 4> p2 = k * kf2->cam_from_world().ToMatrix3x4();
     const Eigen::Matrix3d rwc2 = kf2->world_from_cam().RotationMatrix();
     for (const auto& [i1, i2] : matches) {
@@ -219,6 +220,7 @@ void LocalMapper::SearchInNeighbors(KeyFrame* kf, MappingStats* stats) {
       if (p && !p->bad()) points.push_back(p);
     }
     stats->fused += matcher.Fuse(t, points, 3.0);
+    stats->fuse_candidates += static_cast<long>(points.size());
   }
   std::vector<MapPoint*> candidates;
   for (KeyFrame* t : targets) {
@@ -229,6 +231,7 @@ void LocalMapper::SearchInNeighbors(KeyFrame* kf, MappingStats* stats) {
     }
   }
   stats->fused += matcher.Fuse(kf, candidates, 3.0);
+  stats->fuse_candidates += static_cast<long>(candidates.size());
   for (MapPoint* p : kf->map_points()) {
     if (p && !p->bad()) {
       p->ComputeDistinctiveDescriptor();

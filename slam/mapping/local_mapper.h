@@ -48,6 +48,10 @@ struct MappingOptions {
 struct MappingStats {
   int new_points = 0, culled_points = 0, fused = 0, culled_keyframes = 0, ba_outliers = 0;
   int ba_rejected = 0;  // local BAs discarded as diverged (local_ba.cc)
+  // The work done, for the deterministic runner's model of a busy mapper: triangulation
+  // candidates tested, fusion candidates projected, and the local BA's observations times the
+  // iterations it ran.
+  long triangulation_matches = 0, fuse_candidates = 0, ba_observation_iterations = 0;
 };
 
 class LocalMapper {

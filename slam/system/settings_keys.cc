@@ -137,13 +137,21 @@ SettingsRegistry<loop::LoopCloserOptions> LoopKeys() {
       .Int("Loop.mergeBAIterations", &O::merge_ba_iterations, 1, 100, "iterations of the local bundle adjustment on a merge's seam");
 }
 
+SettingsRegistry<MappingCostOptions> MappingCostKeys() {
+  using O = MappingCostOptions;
+  return SettingsRegistry<O>()
+      .Real("Tracking.modeledMappingTime", &O::fixed_s, 0.0, kNoMax, "deterministic runner: mapping time charged per keyframe on top of its work, seconds")
+      .Real("Tracking.mappingCostFuse", &O::fuse_candidate_us, 0.0, kNoMax, "deterministic runner: mapping time per point projected by the fusion, microseconds")
+      .Real("Tracking.mappingCostBA", &O::ba_observation_us, 0.0, kNoMax, "deterministic runner: mapping time per local BA observation and iteration, microseconds");
+}
+
 SettingsRegistry<SystemOptions> MakeSystemKeys() {
   using O = SystemOptions;
   return SettingsRegistry<O>()
       .Nest(&O::tracking, TrackingKeys())
       .Nest(&O::mapping, MappingKeys())
       .Nest(&O::loop, LoopKeys())
-      .Real("Tracking.modeledMappingTime", &O::modeled_mapping_s, 0.0, kNoMax, "deterministic runner: mapping counts as busy this long after a keyframe, seconds")
+      .Nest(&O::mapping_cost, MappingCostKeys())
       .Int("System.queueCapacity", &O::queue_capacity, 1, 1000, "keyframes waiting for mapping (threaded runner)");
 }
 

@@ -63,7 +63,8 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
       mapper_(options.mapping),
       closer_(WithGlobalBaThread(options)),
       place_candidates_(&closer_, &atlas_),
-      queue_(options.queue_capacity) {
+      queue_(options.queue_capacity),
+      cost_model_(options.mapping_cost) {
   options_.Check();
   options_.tracking.flow_prepare_in_parallel = !options_.deterministic;
   tracker_ = std::make_unique<Tracker>(
@@ -76,10 +77,7 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
 SlamSystem::~SlamSystem() { Finish(); }
 
 bool SlamSystem::MappingIdle() const {
-  if (options_.deterministic) {
-    return !last_kf_timestamp_ns_ || current_timestamp_ns_ - *last_kf_timestamp_ns_ >=
-                                         static_cast<int64_t>(options_.modeled_mapping_s * 1e9);
-  }
+  if (options_.deterministic) return cost_model_.Idle(current_timestamp_ns_);
   return !mapping_busy_.load() && queue_.Empty();
 }
 
@@ -88,7 +86,13 @@ void SlamSystem::MappingLoop() {
   while (queue_.Pop(&kf)) {
     mapping_busy_ = true;
     abort_ba_ = false;
-    mapper_.ProcessKeyFrame(kf, &abort_ba_);
+    const double c0 = ThreadCpuMs();
+    const MappingStats work = mapper_.ProcessKeyFrame(kf, &abort_ba_);
+    // The figures the deterministic runner's cost model is fitted to.
+    spdlog::debug(
+        "mapping keyframe {}: {:.1f} ms CPU, {} fusion candidates, {} BA observation "
+        "iterations",
+        kf->id(), ThreadCpuMs() - c0, work.fuse_candidates, work.ba_observation_iterations);
     closer_.ProcessKeyFrame(kf, nullptr);
     mapping_busy_ = false;
   }
@@ -132,10 +136,9 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
         "completes and tracking relocalises or starts a new map as usual",
         timestamp_ns);
   }
-  if (!out.new_keyframes.empty()) last_kf_timestamp_ns_ = timestamp_ns;
   for (KeyFrame* kf : out.new_keyframes) {
     if (options_.deterministic) {
-      mapper_.ProcessKeyFrame(kf, nullptr);
+      cost_model_.Charge(timestamp_ns, mapper_.ProcessKeyFrame(kf, nullptr));
       closer_.ProcessKeyFrame(kf, nullptr);
     } else {
       abort_ba_ = true;

@@ -21,6 +21,7 @@
 #include "slam/io/trajectory_io.h"
 #include "slam/loop/loop_closer.h"
 #include "slam/mapping/local_mapper.h"
+#include "slam/system/mapping_cost_model.h"
 #include "slam/tracking/tracker.h"
 
 namespace abslam {
@@ -31,12 +32,9 @@ struct SystemOptions {
   loop::LoopCloserOptions loop;  // Loop.*: closing after local mapping (docs/loop-closing.md)
   bool deterministic = false;
   int queue_capacity = 4;  // keyframes waiting for mapping (threaded runner)
-  // Deterministic runner: mapping finishes instantly there, so ORB-SLAM's "mapping idle" term
-  // would hold on every frame and nearly every frame would become a keyframe, local BA then
-  // dominating the run (docs/tracking.md). Instead mapping counts as
-  // busy for this long (timestamps) after each keyframe, about what one keyframe costs the
-  // real-time mapper; the threaded runner uses the real state.
-  double modeled_mapping_s = 0.15;
+  // Deterministic runner: how long mapping counts as busy after each keyframe
+  // (mapping_cost_model.h); the threaded runner uses the mapper's real state.
+  MappingCostOptions mapping_cost;
   void Check() const;
 };
 
@@ -128,7 +126,7 @@ class SlamSystem {
   std::atomic<bool> mapping_busy_{false};
   bool finished_ = false;
   int64_t current_timestamp_ns_ = 0;
-  std::optional<int64_t> last_kf_timestamp_ns_;
+  MappingCostModel cost_model_;  // deterministic runner
 };
 
 using MergeEvent = loop::MergeEvent;

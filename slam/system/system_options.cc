@@ -13,7 +13,7 @@ void SystemOptions::Check() const {
   mapping.Check();
   loop.Check();
   Require(queue_capacity >= 1, "System.queueCapacity: expected >= 1");
-  Require(modeled_mapping_s >= 0, "Tracking.modeledMappingTime: expected a number of seconds >= 0");
+  mapping_cost.Check();
 }
 
 SystemOptions MakeSystemOptions(const Sequence& sequence, const Settings* settings, bool ab_mode) {

@@ -12,3 +12,5 @@ abslam_test(NAME test_slam_settings_keys SOURCES settings_keys_test.cc DEPS slam
 abslam_test(NAME test_slam_kidnapped_kitti SOURCES kidnapped_kitti_test.cc DEPS slam_system slam_eval LABELS scenario)
 # town-loop with a 1.5 s blackout halfway round: lost, a second map, merged at the lap's end.
 abslam_test(NAME test_slam_blackout SOURCES blackout_test.cc DEPS slam_system slam_eval opencv_imgcodecs LABELS scenario)
+# The deterministic runner's model of a busy mapper.
+abslam_test(NAME test_slam_mapping_cost_model SOURCES mapping_cost_model_test.cc DEPS slam_system LABELS unit)

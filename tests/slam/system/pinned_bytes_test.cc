@@ -72,32 +72,32 @@ void ExpectPinned(const Sequence& seq, const Pinned& pinned, size_t max_frames) 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {false, "e5ca9d54d23452e59d43cc6ba6dd551b84c1170c23de9741a64b240c09b32d36",
-                "0b4fcf8da7df5a9583a1198e6a9fbbaeb2b63f10b279d707b46446a4b698b50f"},
+               {false, "aea88e174532a7d8c14e93c2054f4e9d847bf3672ad9469b70c491b468268824",
+                "a54d987c9fb042ab2a91301c5ffd276afbb68701406a89c77307062338c53930"},
                SIZE_MAX);
 }
 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {true, "afaab8acec4625fc27942b8f2582e4e8646b00af838521c245fa67a809a99b67",
-                "3f647fb859c1ff93e856804b0ec3b84d2e7603e4fbf9f15471a904934644d3eb"},
+               {true, "6d885f623c7da4faced8a762c722f84deccb01efd3fc8a2dca906147107140b5",
+                "2305fe3f14aa6830ad574c39941570907e4465468feee4f0d3cf51cab357740c"},
                SIZE_MAX);
 }
 
 TEST(KittiSliceBytes, Orb) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   ExpectPinned(OpenSequence(testing_data::KittiClip()),
-               {false, "13dc7f66d55652c97882c3f6b454c2a68b731eb0a8b6d3f17b7eed0df6bd3da3",
-                "2179a6e7a49a4bb49bbb05edbc3ce9e7d59137e9de37ea95cf0d413b1134a8ba"},
+               {false, "9eb4d92fdb67dba18ef281fe8e38d38cf9e8d6574703282b413a14d9124b0d28",
+                "7ccfd791d2f04a2b748312d6fd4d84ff740176d60a6ee727e699a203f22a9f30"},
                kClipFrames);
 }
 
 TEST(KittiSliceBytes, Ab) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   ExpectPinned(OpenSequence(testing_data::KittiClip()),
-               {true, "b3c29c066dc7d81af3e02162608c44a9fcd0025ad967502091296ae3dc2f7f38",
-                "698834090f161b7651c689d5406dc30b4872f406d6e790308c7f46d825fa37ab"},
+               {true, "67af76d4c1b5cb02194dc0cee2dc329f45083a7383574ad5f245c5862aeb73d1",
+                "8e1039376eb2377e701507940f07c2523ee4b15479a8309ab9f9ade86f21e360"},
                kClipFrames);
 }
 
