@@ -14,3 +14,5 @@ abslam_test(NAME test_slam_kidnapped_kitti SOURCES kidnapped_kitti_test.cc DEPS 
 abslam_test(NAME test_slam_blackout SOURCES blackout_test.cc DEPS slam_system slam_eval opencv_imgcodecs LABELS scenario)
 # The deterministic runner's model of a busy mapper.
 abslam_test(NAME test_slam_mapping_cost_model SOURCES mapping_cost_model_test.cc DEPS slam_system LABELS unit)
+# The KITTI clip's accuracy level in both modes (long: the full clip twice).
+abslam_test(NAME test_slam_kitti_accuracy SOURCES kitti_accuracy_test.cc DEPS slam_system slam_eval LABELS full)
