@@ -61,7 +61,8 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
       mapper_(options.mapping),
       closer_(WithGlobalBaThread(options)),
       place_candidates_(&closer_),
-      queue_(options.queue_capacity) {
+      queue_(options.queue_capacity),
+      cost_model_(options.mapping_cost) {
   options_.Check();
   options_.tracking.flow_prepare_in_parallel = !options_.deterministic;
   tracker_ = std::make_unique<Tracker>(
@@ -74,10 +75,7 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
 SlamSystem::~SlamSystem() { Finish(); }
 
 bool SlamSystem::MappingIdle() const {
-  if (options_.deterministic) {
-    return !last_kf_timestamp_ns_ || current_timestamp_ns_ - *last_kf_timestamp_ns_ >=
-                                         static_cast<int64_t>(options_.modeled_mapping_s * 1e9);
-  }
+  if (options_.deterministic) return cost_model_.Idle(current_timestamp_ns_);
   return !mapping_busy_.load() && queue_.Empty();
 }
 
@@ -86,7 +84,13 @@ void SlamSystem::MappingLoop() {
   while (queue_.Pop(&kf)) {
     mapping_busy_ = true;
     abort_ba_ = false;
-    mapper_.ProcessKeyFrame(kf, &abort_ba_);
+    const double c0 = ThreadCpuMs();
+    const MappingStats work = mapper_.ProcessKeyFrame(kf, &abort_ba_);
+    // The figures the deterministic runner's cost model is fitted to.
+    spdlog::debug(
+        "mapping keyframe {}: {:.1f} ms CPU, {} fusion candidates, {} BA observation "
+        "iterations",
+        kf->id(), ThreadCpuMs() - c0, work.fuse_candidates, work.ba_observation_iterations);
     closer_.ProcessKeyFrame(kf, nullptr);
     mapping_busy_ = false;
   }
@@ -140,15 +144,22 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
         timestamp_ns, merge);
     merge_loss_reported_ = merge;
   }
-  if (!out.new_keyframes.empty()) last_kf_timestamp_ns_ = timestamp_ns;
+  // The deterministic runner charges the keyframes one frame hands over (the initial pair, or
+  // one keyframe) as one mapping job.
+  MappingStats frame_work;
   for (KeyFrame* kf : out.new_keyframes) {
     if (options_.deterministic) {
-      mapper_.ProcessKeyFrame(kf, nullptr);
+      const MappingStats work = mapper_.ProcessKeyFrame(kf, nullptr);
+      frame_work.fuse_candidates += work.fuse_candidates;
+      frame_work.ba_observation_iterations += work.ba_observation_iterations;
       closer_.ProcessKeyFrame(kf, nullptr);
     } else {
       abort_ba_ = true;
       queue_.Push(kf);
     }
+  }
+  if (options_.deterministic && !out.new_keyframes.empty()) {
+    cost_model_.Charge(timestamp_ns, frame_work);
   }
   FrameStats row;
   row.timestamp_ns = timestamp_ns;

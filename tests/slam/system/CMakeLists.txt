@@ -21,3 +21,7 @@ abslam_test(NAME test_slam_atlas_relocalisation SOURCES atlas_relocalisation_tes
             DEPS slam_system slam_eval opencv_imgcodecs LABELS scenario COST 30)
 # The threaded runner's next-frame extraction on the KITTI clip tracks as extraction in place.
 abslam_test(NAME test_slam_extraction_ahead SOURCES extraction_ahead_run_test.cc DEPS slam_system LABELS unit)
+# The deterministic runner's model of a busy mapper.
+abslam_test(NAME test_slam_mapping_cost_model SOURCES mapping_cost_model_test.cc DEPS slam_system LABELS unit)
+# The KITTI clip's accuracy level in both modes (long: the full clip twice).
+abslam_test(NAME test_slam_kitti_accuracy SOURCES kitti_accuracy_test.cc DEPS slam_system slam_eval LABELS full)
