@@ -28,9 +28,11 @@ struct FlowOptions {
   bool global_shift = true;
   double global_shift_min_response = 0.2;  // phaseCorrelate's peak response below: no estimate
   // Flow.opencvKlt: KLT by OpenCV's calcOpticalFlowPyrLK (fixed point, pyramids with derivative
-  // images) instead of the flow path's own kernel (klt.h, float, 2.6x faster); the two agree to
-  // a few hundredths of a pixel.
-  bool opencv_klt = false;
+  // images) or the flow path's own kernel (klt.h, float, 2.6x faster); the two agree to a few
+  // hundredths of a pixel per track. OpenCV's is the default: with the own kernel AB loses a
+  // third of the high-speed-bumps-snowy-night drive (completion 0.606 against 1.000), which
+  // outweighs its speed until that is understood (docs/performance.md).
+  bool opencv_klt = true;
   void Check() const;  // throws InputError naming "Flow.<key>"
 };
 

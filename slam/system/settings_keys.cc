@@ -35,7 +35,7 @@ SettingsRegistry<FlowOptions> FlowMatcherKeys() {
       .Real("Flow.snapRadius", &O::snap_radius_px, 0.0, 20.0, "a track attaches to an ORB keypoint within this distance, pixels")
       .Bool("Flow.globalShift", &O::global_shift, "phase correlation of whole frames gives the dominant image shift")
       .Real("Flow.globalShiftMinResponse", &O::global_shift_min_response, 0.0, 1.0, "phase correlation peaks below this response give no shift")
-      .Bool("Flow.opencvKlt", &O::opencv_klt, "KLT by OpenCV's calcOpticalFlowPyrLK instead of the flow path's own (faster) kernel");
+      .Bool("Flow.opencvKlt", &O::opencv_klt, "KLT by OpenCV's calcOpticalFlowPyrLK (1) or by the flow path's own, faster kernel (0)");
 }
 
 SettingsRegistry<FlowBudgetOptions> FlowBudgetKeys() {

@@ -49,9 +49,10 @@ TEST(FlowMatcher, RecoversKnownSubpixelShift) {
 // hundredths of a pixel apart, through the whole matcher (retry, backward check).
 TEST(FlowMatcher, OpenCvKltAndOwnKernelKeepTheSameTracks) {
   const cv::Mat a = Texture(320, 240, 11), b = Shift(a, -12.6f, 8.2f);
-  FlowOptions with_opencv;
+  FlowOptions with_opencv, with_own;
   with_opencv.opencv_klt = true;
-  FlowMatcher own(FlowOptions{}), opencv(with_opencv);
+  with_own.opencv_klt = false;
+  FlowMatcher own(with_own), opencv(with_opencv);
   for (FlowMatcher* f : {&own, &opencv}) {
     f->PushFrame(a);
     f->PushFrame(b);

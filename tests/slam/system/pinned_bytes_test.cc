@@ -80,8 +80,8 @@ TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {true, "25b3817edbf731d352938bae7de72119aae081cb75f3f5197a88aaf88e669bd4",
-                "1f25d707bb23092a35997f21954b58ce5f52559c637d701324938c9172702c39"},
+               {true, "797bcb928be75394bf9108ca045cc5f01c0355c0df4c72ddfab5a9e6a39bbb48",
+                "2e3041688d927532da920c853add24f40f22e67c24f1ca7cd4d5c765e97a2f71"},
                SIZE_MAX);
 }
 
@@ -96,8 +96,8 @@ TEST(KittiSliceBytes, Orb) {
 TEST(KittiSliceBytes, Ab) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   ExpectPinned(OpenSequence(testing_data::KittiClip()),
-               {true, "7b45082ec78634c25e487687e78050bbbf272450be3ac32cfb35116a1a02ae90",
-                "c723816ecada16cd0f7dbf0b9b4375708f2c5e47f97a144261f94b10a82d297b"},
+               {true, "b3c29c066dc7d81af3e02162608c44a9fcd0025ad967502091296ae3dc2f7f38",
+                "698834090f161b7651c689d5406dc30b4872f406d6e790308c7f46d825fa37ab"},
                kClipFrames);
 }
 
