@@ -4,11 +4,10 @@
 #include <cmath>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
 #include <string>
 
 #include "slam/match/keypoint_grid.h"
-#include "slam/match/klt.h"
+#include "slam/match/klt_backend.h"
 #include "slam/util/error.h"
 
 namespace abslam {
@@ -35,7 +34,22 @@ void FlowOptions::Check() const {
       "Flow.snapRadius: expected a real in [0, 20] pixels, got " + std::to_string(snap_radius_px));
 }
 
-FlowMatcher::FlowMatcher(const FlowOptions& options) : options_(options) { options_.Check(); }
+namespace {
+
+std::unique_ptr<const KltBackend> MakeKlt(const FlowOptions& options) {
+  options.Check();
+  KltBackendOptions klt;
+  klt.window = options.window;
+  klt.pyramid_levels = options.pyramid_levels;
+  klt.epsilon = options.epsilon;
+  return options.opencv_klt ? MakeOpenCvKlt(klt) : MakeOwnKlt(klt);
+}
+
+}  // namespace
+
+FlowMatcher::FlowMatcher(const FlowOptions& options) : options_(options), klt_(MakeKlt(options)) {}
+
+FlowMatcher::~FlowMatcher() = default;
 
 void FlowMatcher::PushFrame(const cv::Mat& grey) {
   CV_Assert(grey.type() == CV_8UC1);
@@ -65,13 +79,7 @@ const cv::Mat& FlowMatcher::Filtered(FrameImages* f) const {
 
 const std::vector<cv::Mat>& FlowMatcher::Pyramid(FrameImages* f) const {
   if (!f->has_pyramid) {
-    if (options_.opencv_klt) {
-      cv::buildOpticalFlowPyramid(Filtered(f), f->pyramid,
-                                  cv::Size(options_.window, options_.window),
-                                  options_.pyramid_levels, true);
-    } else {
-      BuildKltPyramid(Filtered(f), options_.window, options_.pyramid_levels, &f->pyramid);
-    }
+    klt_->BuildPyramid(Filtered(f), &f->pyramid);
     f->has_pyramid = true;
   }
   return f->pyramid;
@@ -199,27 +207,6 @@ std::optional<cv::Point2d> FlowMatcher::ShiftFromAnchor() const {
   return ShiftFrom(&anchor_);
 }
 
-void FlowMatcher::Lk(const std::vector<cv::Mat>& from_pyramid,
-                     const std::vector<cv::Mat>& to_pyramid, const std::vector<cv::Point2f>& from,
-                     std::vector<cv::Point2f>* to, std::vector<uchar>* status,
-                     int max_iterations) const {
-  if (options_.opencv_klt) {
-    std::vector<float> err;
-    cv::calcOpticalFlowPyrLK(from_pyramid, to_pyramid, from, *to, *status, err,
-                             cv::Size(options_.window, options_.window), options_.pyramid_levels,
-                             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                              max_iterations, options_.epsilon),
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
-    return;
-  }
-  KltParams klt;
-  klt.window = options_.window;
-  klt.max_level = options_.pyramid_levels;
-  klt.max_iterations = max_iterations;
-  klt.epsilon = options_.epsilon;
-  KltTrack(from_pyramid, to_pyramid, from, to, status, klt);
-}
-
 std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
                                           const std::vector<cv::KeyPoint>& cur_keypoints) const {
   std::vector<FlowMatch> out;
@@ -233,7 +220,7 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   std::vector<uchar> status;
   const std::vector<cv::Mat>& prev_pyramid = Pyramid(&Prev());
   const std::vector<cv::Mat>& cur_pyramid = Pyramid(&Cur());
-  Lk(prev_pyramid, cur_pyramid, prev, &cur, &status, options_.max_iterations);
+  klt_->Track(prev_pyramid, cur_pyramid, prev, &cur, &status, options_.max_iterations);
   // Where the prediction was given and the track failed, retry from zero motion: under a bump
   // the constant-velocity guess can be further off than no guess at all.
   std::vector<int> retry;
@@ -245,7 +232,7 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
     std::vector<cv::Point2f> p2(retry.size()), c2(retry.size());
     for (size_t k = 0; k < retry.size(); ++k) p2[k] = c2[k] = prev[retry[k]];
     std::vector<uchar> s2;
-    Lk(prev_pyramid, cur_pyramid, p2, &c2, &s2, options_.max_iterations);
+    klt_->Track(prev_pyramid, cur_pyramid, p2, &c2, &s2, options_.max_iterations);
     for (size_t k = 0; k < retry.size(); ++k) {
       if (s2[k]) {
         status[retry[k]] = 1;
@@ -270,7 +257,8 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
   // the original point would let a wrong forward track confirm itself. Fewer iterations
   // suffice because a good track lands back within a fraction of a pixel.
   back = fwd;
-  Lk(cur_pyramid, prev_pyramid, fwd, &back, &back_status, std::min(options_.max_iterations, 10));
+  klt_->Track(cur_pyramid, prev_pyramid, fwd, &back, &back_status,
+              std::min(options_.max_iterations, 10));
   const float snap = static_cast<float>(options_.snap_radius_px);
   KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));
   out.reserve(alive.size());

@@ -4,11 +4,14 @@
 // descriptor, an octave and an angle. Pixels are measured (distorted) image coordinates.
 #pragma once
 
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 
 namespace abslam {
+
+class KltBackend;
 
 struct FlowOptions {
   int gaussian_kernel = 5;       // odd; the paper's Gaussian pre-filter of the flow path
@@ -52,6 +55,7 @@ struct FlowMatch {
 class FlowMatcher {
  public:
   explicit FlowMatcher(const FlowOptions& options);
+  ~FlowMatcher();
 
   // Makes `grey` the current frame (copied into a kept buffer); the old current frame becomes
   // the previous one. Call once per input frame, in order. The Gaussian filter, the KLT
@@ -89,17 +93,12 @@ class FlowMatcher {
   // One frame's images, each made when first needed. `grey` is the frame's own copy.
   struct FrameImages {
     cv::Mat grey, filtered, small, spectrum;  // small: CV_32F, spectrum: CV_32FC2
-    std::vector<cv::Mat> pyramid;             // BuildKltPyramid's, or OpenCV's with derivatives
+    std::vector<cv::Mat> pyramid;             // built by klt_ (KltBackend)
     bool has_filtered = false, has_pyramid = false, has_small = false;
     void Forget() { has_filtered = has_pyramid = has_small = false, spectrum.release(); }
   };
   const cv::Mat& Filtered(FrameImages* f) const;
   const std::vector<cv::Mat>& Pyramid(FrameImages* f) const;
-  // One KLT pass between two pyramids (Flow.opencvKlt chooses the kernel): `to` holds the
-  // initial guesses on entry.
-  void Lk(const std::vector<cv::Mat>& from_pyramid, const std::vector<cv::Mat>& to_pyramid,
-          const std::vector<cv::Point2f>& from, std::vector<cv::Point2f>* to,
-          std::vector<uchar>* status, int max_iterations) const;
   const cv::Mat& Small(FrameImages* f) const;  // empty with Flow.globalShift off
   // Phase-correlation shift from `from` to the current frame; GlobalShift and ShiftFromAnchor
   // differ only in where they start.
@@ -108,6 +107,7 @@ class FlowMatcher {
   FrameImages& Prev() const { return frames_[1 - cur_]; }
 
   FlowOptions options_;
+  std::unique_ptr<const KltBackend> klt_;  // Flow.opencvKlt's choice
   // The previous and the current frame (they swap roles at each PushFrame) and the anchor.
   mutable FrameImages frames_[2], anchor_;
   int cur_ = 0;
