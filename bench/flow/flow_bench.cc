@@ -127,7 +127,7 @@ BENCHMARK(BM_Track)
 // Forward and backward KLT passes alone, with the settings FlowMatcher uses (backward: at most
 // 10 iterations), on pyramids built as PushFrame builds them; `kernel`: the flow path's
 // KltTrack with its code path, or OpenCV's calcOpticalFlowPyrLK on its own pyramids.
-enum class Kernel { kAuto, kBase, kOpenCv };
+enum class Kernel { kAuto, kBase, kOpenCv, kOpenCvNoErr };
 void KltPass(benchmark::State& state, bool backward, Kernel kernel) {
   const abslam::FlowOptions opt;
   const ShiftedPair pair(opt, static_cast<int>(state.range(0)));
@@ -136,7 +136,8 @@ void KltPass(benchmark::State& state, bool backward, Kernel kernel) {
   cv::GaussianBlur(pair.b, fb, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
   std::vector<cv::Mat> pa, pb;
   const cv::Size win(opt.window, opt.window);
-  if (kernel == Kernel::kOpenCv) {
+  const bool opencv = kernel == Kernel::kOpenCv || kernel == Kernel::kOpenCvNoErr;
+  if (opencv) {
     cv::buildOpticalFlowPyramid(fa, pa, win, opt.pyramid_levels, true);
     cv::buildOpticalFlowPyramid(fb, pb, win, opt.pyramid_levels, true);
   } else {
@@ -158,6 +159,10 @@ void KltPass(benchmark::State& state, bool backward, Kernel kernel) {
     if (kernel == Kernel::kOpenCv) {
       cv::calcOpticalFlowPyrLK(backward ? pb : pa, backward ? pa : pb, from, to, status, err, win,
                                opt.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+    } else if (kernel == Kernel::kOpenCvNoErr) {
+      cv::calcOpticalFlowPyrLK(backward ? pb : pa, backward ? pa : pb, from, to, status,
+                               cv::noArray(), win, opt.pyramid_levels, criteria,
+                               cv::OPTFLOW_USE_INITIAL_FLOW);
     } else {
       abslam::KltTrack(
           backward ? pb : pa, backward ? pa : pb, from, &to, &status, klt,
@@ -171,6 +176,20 @@ void BM_KltBackward(benchmark::State& state) { KltPass(state, true, Kernel::kAut
 void BM_KltForwardBase(benchmark::State& state) { KltPass(state, false, Kernel::kBase); }
 void BM_OpenCvKltForward(benchmark::State& state) { KltPass(state, false, Kernel::kOpenCv); }
 void BM_OpenCvKltBackward(benchmark::State& state) { KltPass(state, true, Kernel::kOpenCv); }
+void BM_OpenCvKltForwardNoErr(benchmark::State& state) {
+  KltPass(state, false, Kernel::kOpenCvNoErr);
+}
+void BM_OpenCvKltBackwardNoErr(benchmark::State& state) {
+  KltPass(state, true, Kernel::kOpenCvNoErr);
+}
+BENCHMARK(BM_OpenCvKltForwardNoErr)
+    ->Arg(64)
+    ->ComputeStatistics("min", Min)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OpenCvKltBackwardNoErr)
+    ->Arg(64)
+    ->ComputeStatistics("min", Min)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KltForward)->Arg(64)->ComputeStatistics("min", Min)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KltBackward)->Arg(64)->ComputeStatistics("min", Min)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KltForwardBase)->Arg(64)->ComputeStatistics("min", Min)->Unit(benchmark::kMicrosecond);

@@ -18,8 +18,8 @@ class OpenCvKlt final : public KltBackend {
   void Track(const std::vector<cv::Mat>& from_pyramid, const std::vector<cv::Mat>& to_pyramid,
              const std::vector<cv::Point2f>& from, std::vector<cv::Point2f>* to,
              std::vector<uchar>* status, int max_iterations) const override {
-    std::vector<float> err;
-    cv::calcOpticalFlowPyrLK(from_pyramid, to_pyramid, from, *to, *status, err,
+    // No error output: OpenCV then skips the residual's extra pass over each window.
+    cv::calcOpticalFlowPyrLK(from_pyramid, to_pyramid, from, *to, *status, cv::noArray(),
                              cv::Size(o_.window, o_.window), o_.pyramid_levels,
                              cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                                               max_iterations, o_.epsilon),
