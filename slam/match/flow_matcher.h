@@ -31,10 +31,12 @@ struct FlowOptions {
   bool global_shift = true;
   double global_shift_min_response = 0.2;  // phaseCorrelate's peak response below: no estimate
   // Flow.opencvKlt: KLT by OpenCV's calcOpticalFlowPyrLK (fixed point, pyramids with derivative
-  // images) or the flow path's own kernel (klt.h, float, 2.6x faster); the two agree to a few
-  // hundredths of a pixel per track. OpenCV's is the default: with the own kernel AB loses a
-  // third of the high-speed-bumps-snowy-night drive (completion 0.606 against 1.000), which
-  // outweighs its speed until that is understood (docs/performance.md).
+  // images) or the flow path's own kernel (klt.h, float, about 2.5x faster per pass), chosen
+  // once when the matcher is made (klt_backend.h). On the same frames and points the two keep
+  // the same tracks to about a ten-thousandth of a pixel, but a shaken run amplifies any
+  // difference, and over the seeded bumpy drives the own kernel loses a run where OpenCV's does
+  // not more often than the other way round; OpenCV's stays the default
+  // (docs/performance.md).
   bool opencv_klt = true;
   void Check() const;  // throws InputError naming "Flow.<key>"
 };
