@@ -123,6 +123,18 @@ BENCHMARK(BM_Track)
     ->Arg(500)
     ->ComputeStatistics("min", Min)
     ->Unit(benchmark::kMillisecond);
+// The same with the own KLT kernel (Flow.opencvKlt 0).
+void BM_TrackOwnKlt(benchmark::State& state) {
+  abslam::FlowOptions own;
+  own.opencv_klt = false;
+  const ShiftedPair pair(own, static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(pair.flow.Track(pair.queries, {}));
+}
+BENCHMARK(BM_TrackOwnKlt)
+    ->Arg(64)
+    ->Arg(150)
+    ->ComputeStatistics("min", Min)
+    ->Unit(benchmark::kMillisecond);
 
 // Forward and backward KLT passes alone, with the settings FlowMatcher uses (backward: at most
 // 10 iterations), on pyramids built as PushFrame builds them; `kernel`: the flow path's
