@@ -1,8 +1,15 @@
-// The accuracy level on the real KITTI 07 clip in the deterministic runner, both modes, with the
-// mapping cost model's keyframe timing (Tracking.mappingCostFuse 1.35, Tracking.mappingCostBA
-// 0.375, no fixed charge; the defaults keep the fixed 0.15 s charge, docs/tracking.md): completion
-// at ORB-SLAM3's (0.975) and the ATE (sim3-aligned RMSE over the 90.6 m path) under 0.36 %.
-// Label `full`: two clip runs.
+// The accuracy level on the real KITTI 07 clip in the deterministic runner, both modes.
+// KittiAccuracy: with the mapping cost model's keyframe timing (Tracking.mappingCostFuse 1.35,
+// Tracking.mappingCostBA 0.375, no fixed charge; the defaults keep the fixed 0.15 s charge,
+// docs/tracking.md): completion at ORB-SLAM3's (0.975) and the ATE (sim3-aligned RMSE over the
+// 90.6 m path) under 0.36 %.
+// KittiRadialTerm: at the default settings, with a radial term k1 = 0.02 added to the clip's
+// pinhole calibration. The clip's error is scale lost in its two turns, and that residual
+// pincushion of the rectified images is its cause (docs/results.md, "KITTI clip: where the
+// error comes from"): with it both modes reach ATE 0.30 % and below. The term is a measured
+// property of this camera, not a shipped setting; the test guards that tracking and mapping
+// reach that level once the camera model is right.
+// Label `full`: four clip runs.
 #include <gtest/gtest.h>
 
 #include "slam/eval/evaluate.h"
@@ -14,31 +21,60 @@ namespace abslam {
 namespace {
 
 class KittiAccuracy : public ::testing::TestWithParam<bool> {};
+class KittiRadialTerm : public ::testing::TestWithParam<bool> {};
+
+struct ClipRun {
+  eval::EvalResult eval;
+  RunSummary summary;
+};
+
+ClipRun RunClip(const Sequence& seq, const SystemOptions& options) {
+  std::vector<StampedPose> trajectory;
+  ClipRun run;
+  run.summary = RunSequence(seq, options, &trajectory, nullptr);
+  eval::Trajectory est;
+  est.name = "estimate";
+  for (const auto& p : trajectory) est.Add(p.timestamp_ns * 1e-9, p.world_from_cam);
+  run.eval = eval::EvaluateTrajectories(eval::ReadTumTrajectory(seq.root / "groundtruth.txt"), est);
+  return run;
+}
 
 TEST_P(KittiAccuracy, CompletesAtOrbSlam3sLevelWithAteUnderPointThreeSixPercent) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
-  const std::filesystem::path clip = testing_data::KittiClip();
-  const Sequence seq = OpenSequence(clip);
+  const Sequence seq = OpenSequence(testing_data::KittiClip());
   SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
   options.deterministic = true;
   options.mapping_cost.fixed_s = 0.0;
   options.mapping_cost.fuse_candidate_us = 1.35;
   options.mapping_cost.ba_observation_us = 0.375;
-  std::vector<StampedPose> trajectory;
-  const RunSummary summary = RunSequence(seq, options, &trajectory, nullptr);
-  eval::Trajectory est;
-  est.name = "estimate";
-  for (const auto& p : trajectory) est.Add(p.timestamp_ns * 1e-9, p.world_from_cam);
-  const eval::EvalResult e =
-      eval::EvaluateTrajectories(eval::ReadTumTrajectory(clip / "groundtruth.txt"), est);
+  const ClipRun run = RunClip(seq, options);
+  const eval::EvalResult& e = run.eval;
   std::printf("mode %s: completion %.3f ATE %.3f %%, keyframes %d\n", GetParam() ? "ab" : "orb",
-              e.completion, e.ate_pct, summary.keyframes);
+              e.completion, e.ate_pct, run.summary.keyframes);
   EXPECT_GE(e.completion, 0.975);
   EXPECT_LE(e.ate_pct, 0.36);
-  EXPECT_EQ(summary.maps, 1);
+  EXPECT_EQ(run.summary.maps, 1);
+}
+
+TEST_P(KittiRadialTerm, ReachesThreeTenthsPercentWithTheClipsRadialTerm) {
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  Sequence seq = OpenSequence(testing_data::KittiClip());
+  ASSERT_FALSE(seq.camera.HasDistortion());
+  seq.camera.dist[0] = 0.02;
+  SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
+  options.deterministic = true;
+  const ClipRun run = RunClip(seq, options);
+  const eval::EvalResult& e = run.eval;
+  std::printf("mode %s, k1 0.02: completion %.3f ATE %.3f %%, keyframes %d\n",
+              GetParam() ? "ab" : "orb", e.completion, e.ate_pct, run.summary.keyframes);
+  EXPECT_GE(e.completion, 0.975);
+  EXPECT_LE(e.ate_pct, 0.30);
+  EXPECT_EQ(run.summary.maps, 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, KittiAccuracy, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Ab" : "Orb"; });
+INSTANTIATE_TEST_SUITE_P(Modes, KittiRadialTerm, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "Ab" : "Orb"; });
 
 }  // namespace
