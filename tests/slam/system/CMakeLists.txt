@@ -23,5 +23,5 @@ abslam_test(NAME test_slam_atlas_relocalisation SOURCES atlas_relocalisation_tes
 abslam_test(NAME test_slam_extraction_ahead SOURCES extraction_ahead_run_test.cc DEPS slam_system LABELS unit)
 # The deterministic runner's model of a busy mapper.
 abslam_test(NAME test_slam_mapping_cost_model SOURCES mapping_cost_model_test.cc DEPS slam_system LABELS unit)
-# The KITTI clip's accuracy level in both modes (long: the full clip twice).
+# The KITTI clip's accuracy level in both modes (long: fourteen runs of the clip, about 4 min).
 abslam_test(NAME test_slam_kitti_accuracy SOURCES kitti_accuracy_test.cc DEPS slam_system slam_eval LABELS full)

@@ -9,8 +9,13 @@
 // error comes from"): with it both modes reach ATE 0.30 % and below. The term is a measured
 // property of this camera, not a shipped setting; the test guards that tracking and mapping
 // reach that level once the camera model is right.
-// Label `full`: four clip runs.
+// KittiThreadedRadialTerm: the same camera in the threaded runner (mapping in its own thread,
+// so keyframe timing follows the machine's load): over 5 runs the median completion at least
+// 0.975 and the median ATE at most 0.30 %.
+// Label `full`: fourteen clip runs.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "slam/eval/evaluate.h"
 #include "slam/io/sequence.h"
@@ -22,6 +27,15 @@ namespace {
 
 class KittiAccuracy : public ::testing::TestWithParam<bool> {};
 class KittiRadialTerm : public ::testing::TestWithParam<bool> {};
+class KittiThreadedRadialTerm : public ::testing::TestWithParam<bool> {};
+
+// The clip with its residual radial term (see above).
+Sequence ClipWithRadialTerm() {
+  Sequence seq = OpenSequence(testing_data::KittiClip());
+  EXPECT_FALSE(seq.camera.HasDistortion());
+  seq.camera.dist[0] = 0.02;
+  return seq;
+}
 
 struct ClipRun {
   eval::EvalResult eval;
@@ -58,9 +72,7 @@ TEST_P(KittiAccuracy, CompletesAtOrbSlam3sLevelWithAteUnderPointThreeSixPercent)
 
 TEST_P(KittiRadialTerm, ReachesThreeTenthsPercentWithTheClipsRadialTerm) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
-  Sequence seq = OpenSequence(testing_data::KittiClip());
-  ASSERT_FALSE(seq.camera.HasDistortion());
-  seq.camera.dist[0] = 0.02;
+  const Sequence seq = ClipWithRadialTerm();
   SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
   options.deterministic = true;
   const ClipRun run = RunClip(seq, options);
@@ -72,9 +84,30 @@ TEST_P(KittiRadialTerm, ReachesThreeTenthsPercentWithTheClipsRadialTerm) {
   EXPECT_EQ(run.summary.maps, 1);
 }
 
+TEST_P(KittiThreadedRadialTerm, MedianOfFiveRunsIsAtMostThreeTenthsPercent) {
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  const Sequence seq = ClipWithRadialTerm();
+  SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
+  options.deterministic = false;
+  std::vector<double> ate, completion;
+  for (int r = 0; r < 5; ++r) {
+    const ClipRun run = RunClip(seq, options);
+    std::printf("mode %s, threaded run %d: completion %.3f ATE %.3f %%\n",
+                GetParam() ? "ab" : "orb", r, run.eval.completion, run.eval.ate_pct);
+    completion.push_back(run.eval.completion);
+    ate.push_back(run.eval.ate_pct);
+  }
+  std::sort(ate.begin(), ate.end());
+  std::sort(completion.begin(), completion.end());
+  EXPECT_GE(completion[2], 0.975);
+  EXPECT_LE(ate[2], 0.30);
+}
+
 INSTANTIATE_TEST_SUITE_P(Modes, KittiAccuracy, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "Ab" : "Orb"; });
 INSTANTIATE_TEST_SUITE_P(Modes, KittiRadialTerm, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Ab" : "Orb"; });
+INSTANTIATE_TEST_SUITE_P(Modes, KittiThreadedRadialTerm, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "Ab" : "Orb"; });
 
 }  // namespace
