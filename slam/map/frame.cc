@@ -228,6 +228,10 @@ int Frame::AddFlowOnlyKeypoint(const cv::Point2f& uv_measured, const cv::Mat& de
   if (descriptors.empty()) {
     descriptors = descriptor_row.clone();
   } else {
+    // A copy of this frame shares the descriptor buffer, and push_back writes into its spare
+    // rows in place, so two copies appending would overwrite each other's rows: a shared
+    // buffer is copied first.
+    if (descriptors.u != nullptr && descriptors.u->refcount > 1) descriptors = descriptors.clone();
     descriptors.push_back(descriptor_row);
   }
   map_points.push_back(nullptr);

@@ -52,6 +52,20 @@ struct MappingStats {
   // candidates tested, fusion candidates projected, and the local BA's observations times the
   // iterations it ran.
   long triangulation_matches = 0, fuse_candidates = 0, ba_observation_iterations = 0;
+
+  // Sums the work of several keyframes (one frame can hand over more than one).
+  MappingStats& operator+=(const MappingStats& o) {
+    new_points += o.new_points;
+    culled_points += o.culled_points;
+    fused += o.fused;
+    culled_keyframes += o.culled_keyframes;
+    ba_outliers += o.ba_outliers;
+    ba_rejected += o.ba_rejected;
+    triangulation_matches += o.triangulation_matches;
+    fuse_candidates += o.fuse_candidates;
+    ba_observation_iterations += o.ba_observation_iterations;
+    return *this;
+  }
 };
 
 class LocalMapper {

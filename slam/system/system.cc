@@ -84,13 +84,17 @@ void SlamSystem::MappingLoop() {
   while (queue_.Pop(&kf)) {
     mapping_busy_ = true;
     abort_ba_ = false;
-    const double c0 = ThreadCpuMs();
+    // The figures the deterministic runner's cost model is fitted to; the CPU clock is read
+    // only when they are logged.
+    const bool log_work = spdlog::should_log(spdlog::level::debug);
+    const double c0 = log_work ? ThreadCpuMs() : 0.0;
     const MappingStats work = mapper_.ProcessKeyFrame(kf, &abort_ba_);
-    // The figures the deterministic runner's cost model is fitted to.
-    spdlog::debug(
-        "mapping keyframe {}: {:.1f} ms CPU, {} fusion candidates, {} BA observation "
-        "iterations",
-        kf->id(), ThreadCpuMs() - c0, work.fuse_candidates, work.ba_observation_iterations);
+    if (log_work) {
+      spdlog::debug(
+          "mapping keyframe {}: {:.1f} ms CPU, {} fusion candidates, {} BA observation "
+          "iterations",
+          kf->id(), ThreadCpuMs() - c0, work.fuse_candidates, work.ba_observation_iterations);
+    }
     closer_.ProcessKeyFrame(kf, nullptr);
     mapping_busy_ = false;
   }
@@ -149,9 +153,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   MappingStats frame_work;
   for (KeyFrame* kf : out.new_keyframes) {
     if (options_.deterministic) {
-      const MappingStats work = mapper_.ProcessKeyFrame(kf, nullptr);
-      frame_work.fuse_candidates += work.fuse_candidates;
-      frame_work.ba_observation_iterations += work.ba_observation_iterations;
+      frame_work += mapper_.ProcessKeyFrame(kf, nullptr);
       closer_.ProcessKeyFrame(kf, nullptr);
     } else {
       abort_ba_ = true;

@@ -12,7 +12,7 @@ void SystemOptions::Check() const {
   tracking.Check();
   mapping.Check();
   loop.Check();
-  Require(queue_capacity >= 1, "System.queueCapacity: expected >= 1");
+  Require(queue_capacity >= 1 && queue_capacity <= 1000, "System.queueCapacity: expected 1..1000");
   mapping_cost.Check();
 }
 

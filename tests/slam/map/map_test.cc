@@ -1,5 +1,6 @@
 // Map data: the 64x48 grid search against brute force, the epipolar-band cell walk, covisibility
-// weights (edges at >= 15 shared points), point replacement and keyframe removal.
+// weights (edges at >= 15 shared points), point replacement and keyframe removal, and flow-only
+// keypoints appended to copies of one frame.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,6 +48,29 @@ TEST(FeatureGrid, InAreaMatchesBruteForce) {
     }
     EXPECT_EQ(got_inner, expect);
   }
+}
+
+// Copies of a frame share its descriptor buffer; rows appended to each copy stay its own, also
+// when the buffer has spare rows from an earlier append.
+TEST(Frame, FlowOnlyKeypointsOnCopiesKeepTheirOwnDescriptors) {
+  const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
+  Frame a = MakeFrame(1, RandomPoints(20, 3), cam);
+  const cv::Mat row1(1, 32, CV_8U, cv::Scalar(1));
+  a.AddFlowOnlyKeypoint({100.f, 100.f}, row1, 0, 0.f);  // push_back leaves spare rows
+  Frame b = a;
+  const cv::Mat row_a(1, 32, CV_8U, cv::Scalar(7)), row_b(1, 32, CV_8U, cv::Scalar(9));
+  const int ia = a.AddFlowOnlyKeypoint({200.f, 120.f}, row_a, 0, 0.f);
+  const int ib = b.AddFlowOnlyKeypoint({300.f, 140.f}, row_b, 1, 0.f);
+  ASSERT_EQ(ia, 21);
+  ASSERT_EQ(ib, 21);
+  EXPECT_EQ(a.descriptors.rows, 22);
+  EXPECT_EQ(b.descriptors.rows, 22);
+  EXPECT_EQ(a.descriptors.at<uint8_t>(ia, 5), 7);
+  EXPECT_EQ(b.descriptors.at<uint8_t>(ib, 5), 9);
+  EXPECT_EQ(a.descriptors.at<uint8_t>(20, 0), 1);
+  EXPECT_EQ(b.descriptors.at<uint8_t>(20, 0), 1);
+  EXPECT_TRUE(a.flow_only[ia]);
+  EXPECT_FALSE(a.flow_only[3]);
 }
 
 TEST(FeatureGrid, NearLineCoversTheBand) {
