@@ -4,11 +4,14 @@
 // descriptor, an octave and an angle. Pixels are measured (distorted) image coordinates.
 #pragma once
 
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 
 namespace abslam {
+
+class KltBackend;
 
 struct FlowOptions {
   int gaussian_kernel = 5;       // odd; the paper's Gaussian pre-filter of the flow path
@@ -28,10 +31,12 @@ struct FlowOptions {
   bool global_shift = true;
   double global_shift_min_response = 0.2;  // phaseCorrelate's peak response below: no estimate
   // Flow.opencvKlt: KLT by OpenCV's calcOpticalFlowPyrLK (fixed point, pyramids with derivative
-  // images) or the flow path's own kernel (klt.h, float, 2.6x faster); the two agree to a few
-  // hundredths of a pixel per track. OpenCV's is the default: with the own kernel AB loses a
-  // third of the high-speed-bumps-snowy-night drive (completion 0.606 against 1.000), which
-  // outweighs its speed until that is understood (docs/performance.md).
+  // images) or the flow path's own kernel (klt.h, float, about 2.5x faster per pass), chosen
+  // once when the matcher is made (klt_backend.h). On the same frames and points the two keep
+  // the same tracks to about a ten-thousandth of a pixel, but a shaken run amplifies any
+  // difference, and over the seeded bumpy drives the own kernel loses a run where OpenCV's does
+  // not more often than the other way round; OpenCV's stays the default
+  // (docs/performance.md).
   bool opencv_klt = true;
   void Check() const;  // throws InputError naming "Flow.<key>"
 };
@@ -52,6 +57,7 @@ struct FlowMatch {
 class FlowMatcher {
  public:
   explicit FlowMatcher(const FlowOptions& options);
+  ~FlowMatcher();
 
   // Makes `grey` the current frame (copied into a kept buffer); the old current frame becomes
   // the previous one. Call once per input frame, in order. The Gaussian filter, the KLT
@@ -89,17 +95,12 @@ class FlowMatcher {
   // One frame's images, each made when first needed. `grey` is the frame's own copy.
   struct FrameImages {
     cv::Mat grey, filtered, small, spectrum;  // small: CV_32F, spectrum: CV_32FC2
-    std::vector<cv::Mat> pyramid;             // BuildKltPyramid's, or OpenCV's with derivatives
+    std::vector<cv::Mat> pyramid;             // built by klt_ (KltBackend)
     bool has_filtered = false, has_pyramid = false, has_small = false;
     void Forget() { has_filtered = has_pyramid = has_small = false, spectrum.release(); }
   };
   const cv::Mat& Filtered(FrameImages* f) const;
   const std::vector<cv::Mat>& Pyramid(FrameImages* f) const;
-  // One KLT pass between two pyramids (Flow.opencvKlt chooses the kernel): `to` holds the
-  // initial guesses on entry.
-  void Lk(const std::vector<cv::Mat>& from_pyramid, const std::vector<cv::Mat>& to_pyramid,
-          const std::vector<cv::Point2f>& from, std::vector<cv::Point2f>* to,
-          std::vector<uchar>* status, int max_iterations) const;
   const cv::Mat& Small(FrameImages* f) const;  // empty with Flow.globalShift off
   // Phase-correlation shift from `from` to the current frame; GlobalShift and ShiftFromAnchor
   // differ only in where they start.
@@ -108,6 +109,7 @@ class FlowMatcher {
   FrameImages& Prev() const { return frames_[1 - cur_]; }
 
   FlowOptions options_;
+  std::unique_ptr<const KltBackend> klt_;  // Flow.opencvKlt's choice
   // The previous and the current frame (they swap roles at each PushFrame) and the anchor.
   mutable FrameImages frames_[2], anchor_;
   int cur_ = 0;
