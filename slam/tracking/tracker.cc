@@ -252,9 +252,11 @@ bool Tracker::TrackFromLastFrame(Frame* frame, TrackOutput* out) {
                        : TrackReferenceKeyFrame(frame, out);
 }
 
-bool Tracker::TrackLostFrame(Frame* frame, TrackOutput* out) {
+bool Tracker::TrackLostFrame(Frame* frame, TrackOutput* out, bool* recovered) {
+  *recovered = false;
   if (recovery_ && recovery_->Recover(frame, map_, out)) {
     reference_kf_ = frame->reference_kf;
+    *recovered = true;
     return true;
   }
   KeyFrame* kf = relocalizer_.Relocalize(frame, *map_, last_known_center_, out);
@@ -289,7 +291,7 @@ KeyFrame* Tracker::RelocalizeInOlderMap(Frame* frame, TrackOutput* out) {
   return nullptr;
 }
 
-bool Tracker::TrackLocalMap(Frame* frame, TrackOutput* out) {
+bool Tracker::TrackLocalMap(Frame* frame, TrackOutput* out, bool recovered) {
   double th = 1.0;
   if (frame->id < last_reloc_frame_id_ + 2) th = 5.0;
   if (state_ == TrackState::kRecentlyLost || state_ == TrackState::kLost) th = 15.0;
@@ -297,8 +299,13 @@ bool Tracker::TrackLocalMap(Frame* frame, TrackOutput* out) {
   if (r.reference) reference_kf_ = r.reference;
   last_inliers_ = r.inliers;
   out->n_inliers = r.inliers;
+  // ORB-SLAM3 holds the frames that follow a relocalisation to 50 inliers, as its pose may be
+  // wrong. A frame recovered from the anchor's prediction continues the anchor's track rather
+  // than a relocalisation's, so it is not held to that bar even when a relocalisation came just
+  // before the anchor: it passes as a relocalised frame does in RECENTLY_LOST.
   const EntityId max_frames = static_cast<EntityId>(options_.fps);
-  if (frame->id < last_reloc_frame_id_ + max_frames && r.inliers < 50) return false;
+  const bool after_reloc = frame->id < last_reloc_frame_id_ + max_frames && !recovered;
+  if (after_reloc && r.inliers < 50) return false;
   if (state_ == TrackState::kRecentlyLost && r.inliers > 10) return true;
   return r.inliers >= 30;
 }
@@ -344,11 +351,12 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
   motion_.ResolveReplacedPoints();
   bool ok = false;
   bool relocalized = false;
+  bool recovered = false;
   frame->reference_kf = reference_kf_;
   if (state_ == TrackState::kOk) {
     ok = TrackFromLastFrame(frame, out);
   } else if (state_ == TrackState::kRecentlyLost) {
-    ok = relocalized = TrackLostFrame(frame, out);
+    ok = relocalized = TrackLostFrame(frame, out, &recovered);
     if (!ok && frame->timestamp_ns - lost_timestamp_ns_ >
                    static_cast<int64_t>(options_.lost_timeout_s * 1e9)) {
       state_ = TrackState::kLost;
@@ -356,7 +364,7 @@ void Tracker::TrackFrame(Frame* frame, TrackOutput* out) {
   }
   if (ok) {
     frame->reference_kf = reference_kf_;
-    ok = TrackLocalMap(frame, out);
+    ok = TrackLocalMap(frame, out, recovered);
     if (ok) state_ = TrackState::kOk;
   }
   if (!ok && state_ == TrackState::kOk) {

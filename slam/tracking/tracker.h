@@ -74,8 +74,9 @@ class Tracker {
   void TrackFrame(Frame* frame, TrackOutput* out);
   // State OK: the motion model (through the flow gate in AB mode), else the reference keyframe.
   bool TrackFromLastFrame(Frame* frame, TrackOutput* out);
-  // State RECENTLY_LOST: the anchor's prediction (AB mode), else relocalisation.
-  bool TrackLostFrame(Frame* frame, TrackOutput* out);
+  // State RECENTLY_LOST: the anchor's prediction (AB mode; *recovered set), else
+  // relocalisation.
+  bool TrackLostFrame(Frame* frame, TrackOutput* out, bool* recovered);
   // Place recognition in the older maps of the atlas (not discarded, not young): on success the
   // tracker continues in that map, whose mutex it then holds until the frame is done.
   KeyFrame* RelocalizeInOlderMap(Frame* frame, TrackOutput* out);
@@ -84,7 +85,8 @@ class Tracker {
   // else the flow path from a zero-motion prior.
   bool TrackReferenceKeyFrameOrFlow(Frame* frame, TrackOutput* out);
   bool TrackWithMotionModel(Frame* frame, TrackOutput* out);
-  bool TrackLocalMap(Frame* frame, TrackOutput* out);
+  // recovered: the frame's pose came from the lost-frame recovery.
+  bool TrackLocalMap(Frame* frame, TrackOutput* out, bool recovered = false);
   bool NeedNewKeyFrame(const Frame& frame) const;
   KeyFrame* CreateNewKeyFrame(Frame* frame);
   void Record(const Frame& frame, bool tracked);
