@@ -14,6 +14,8 @@ road:
   route: [[0, 0], [20, 0], [32, 4], [38, 14], [40, 28], [40, 70], [43, 82], [52, 88], [65, 90],
           [110, 90]]
   width_m: 7
+  # Smooth residential asphalt: KITTI 07's road is smooth at the camera's scale (docs/camera.md).
+  surface_grain: 0.35
   roughness: {amplitude_m: 0.003, wavelength_m: 3.0}
   bumps: []
 shake:

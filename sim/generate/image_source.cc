@@ -13,6 +13,7 @@ ImageSource::ImageSource(const Scenario& s, const PinholeCamera& camera,
   o.scene = s.scene;
   o.time_of_day = s.time_of_day;
   o.weather = s.weather;
+  o.shadows = s.shadows;
   o.noise_sigma = s.camera.noise_sigma;
   if (s.camera.model.enabled) {  // the camera model adds its own (sim/sensors/camera_model.h)
     o.noise_sigma = 0.0;

@@ -29,6 +29,8 @@ struct RoadGeometry {
   std::vector<CenterlineSample> centerline;  // spacing <= 1 m
   double road_width_m = 7.0;
   int lanes = 2;
+  // Contrast of the asphalt texture's fine grain and speckles: 1 the default texture, 0 smooth.
+  double surface_grain = 1.0;
 };
 
 }  // namespace abslam::sim

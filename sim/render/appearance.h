@@ -42,6 +42,8 @@ struct Appearance {
   ExposureControl exposure;
   bool headlights = false;
   bool street_lamps = false;
+  // The sun casts shadows (a shadow map around the camera, gl_passes.cc); day only.
+  bool sun_shadows = false;
 };
 
 // Throws InputError for an unknown time of day or weather. The seed picks small variations

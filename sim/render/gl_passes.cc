@@ -142,6 +142,10 @@ void GlRenderer::Impl::SetLights(Uniforms& u, const Rigid3d& world_from_cam) {
   glUniform1f(u["u_snow"], appearance.weather.snow_cover);
   const Eigen::Vector3f cam_pos = world_from_cam.translation.cast<float>();
   SetVec3(u["u_cam_pos"], cam_pos);
+  if (programs.shadows) {
+    glUniformMatrix4fv(u["u_shadow_from_world"], 1, GL_FALSE, shadow_from_world.data());
+    glUniform1i(u["u_shadow"], 2);
+  }
   if (!programs.night) return;
   SetSpots(u, world_from_cam, true);
   // The nearest lamps that lie in front of (or just behind) the camera.
@@ -335,9 +339,53 @@ void GlRenderer::Impl::DrawParticles(const Rigid3d& world_from_cam,
   glDisable(GL_BLEND);
 }
 
+void GlRenderer::Impl::DrawShadowMap(const Rigid3d& world_from_cam) {
+  using render_detail::kShadowAheadM;
+  using render_detail::kShadowDepthM;
+  using render_detail::kShadowHalfM;
+  using render_detail::kShadowMapPx;
+  if (shadow_map.size == 0) shadow_map.Make(kShadowMapPx);
+  // Light frame: z along the sun's rays, x and y across them.
+  const Eigen::Vector3f along = -appearance.lighting.sun_direction.normalized();
+  const Eigen::Vector3f ax = (std::abs(along.z()) < 0.999f ? along.cross(Eigen::Vector3f::UnitZ())
+                                                           : Eigen::Vector3f::UnitX().eval())
+                                 .normalized();
+  const Eigen::Vector3f ay = along.cross(ax);
+  Eigen::Vector3f ahead = world_from_cam.RotationMatrix().col(2).cast<float>();
+  ahead.z() = 0.f;
+  ahead = ahead.norm() > 1e-3f ? ahead.normalized() : Eigen::Vector3f::Zero();
+  const Eigen::Vector3f centre = world_from_cam.translation.cast<float>() + kShadowAheadM * ahead;
+  const float texel = 2.f * kShadowHalfM / kShadowMapPx;
+  const float cx = std::round(ax.dot(centre) / texel) * texel;
+  const float cy = std::round(ay.dot(centre) / texel) * texel;
+  const float cz = along.dot(centre);
+  Eigen::Matrix4f clip;
+  clip << ax.x() / kShadowHalfM, ax.y() / kShadowHalfM, ax.z() / kShadowHalfM, -cx / kShadowHalfM,
+      ay.x() / kShadowHalfM, ay.y() / kShadowHalfM, ay.z() / kShadowHalfM, -cy / kShadowHalfM,
+      along.x() / kShadowDepthM, along.y() / kShadowDepthM, along.z() / kShadowDepthM,
+      -cz / kShadowDepthM, 0.f, 0.f, 0.f, 1.f;
+  Eigen::Matrix4f to_unit;  // clip [-1, 1] -> texture coordinates and depth [0, 1]
+  to_unit << 0.5f, 0.f, 0.f, 0.5f, 0.f, 0.5f, 0.f, 0.5f, 0.f, 0.f, 0.5f, 0.5f, 0.f, 0.f, 0.f, 1.f;
+  shadow_from_world = to_unit * clip;
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_map.fbo);
+  glViewport(0, 0, kShadowMapPx, kShadowMapPx);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  // Slope-scaled offset: a lit surface does not shadow itself (no acne at grazing sun).
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.5f, 4.f);
+  DrawScene(world_from_cam, clip, true, false);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, shadow_map.depth_tex);
+  glActiveTexture(GL_TEXTURE0);
+}
+
 void GlRenderer::Impl::RenderSubframe(const Rigid3d& world_from_cam, double time_s,
                                       const ColorTarget& target, bool fused) {
   const Eigen::Matrix4f clip_from_world = ToFloat(projection * world_from_cam.Inverse().ToMatrix());
+  if (programs.shadows) DrawShadowMap(world_from_cam);
   glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);

@@ -36,8 +36,10 @@ void GlRenderer::SetAppearance(const Appearance& appearance) {
   d.context.MakeCurrent();
   d.appearance = appearance;
   const bool wet = appearance.weather.wetness > 0.f, snow = appearance.weather.snow_cover > 0.f;
-  if (appearance.night != d.programs.night || wet != d.programs.wet || snow != d.programs.snow) {
-    d.programs.SetConditions(appearance.night, wet, snow);
+  const bool shadows = appearance.sun_shadows && !appearance.night;
+  if (appearance.night != d.programs.night || wet != d.programs.wet || snow != d.programs.snow ||
+      shadows != d.programs.shadows) {
+    d.programs.SetConditions(appearance.night, wet, snow, shadows);
   }
   d.UploadParticles();
 }

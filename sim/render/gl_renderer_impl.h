@@ -56,6 +56,12 @@ constexpr int kMaxPointLights = 4;
 constexpr int kAeDownsample = 8;
 constexpr int kMaxGather = 16;     // sub-frames the reprojection blur traces
 constexpr float kSkyDipDeg = 3.f;  // the sky pass covers rays at most this far below level
+// The sun's shadow map: a square of 2 x kShadowHalfM on a side (8.8 cm texels) centred
+// kShadowAheadM ahead of the camera, kShadowDepthM deep either way along the sun's rays.
+constexpr int kShadowMapPx = 1024;
+constexpr float kShadowHalfM = 45.f;
+constexpr float kShadowAheadM = 35.f;
+constexpr float kShadowDepthM = 200.f;
 
 }  // namespace render_detail
 
@@ -81,7 +87,9 @@ struct GlRenderer::Impl {
   GLsizei particle_vertices = 0;
   gl::Programs programs;
   gl::Targets targets;
-  GLuint last_tex = 0;  // float texture holding the last linear exposure
+  gl::ShadowMap shadow_map;           // made on the first shadowed sub-frame
+  Eigen::Matrix4f shadow_from_world;  // world -> shadow map texture coordinates and depth
+  GLuint last_tex = 0;                // float texture holding the last linear exposure
   std::vector<render_detail::Batch> batches;
   // Level-of-detail groups: bounding box of level 0, and the level drawn this frame.
   std::vector<Eigen::Vector3f> group_lo, group_hi;
@@ -128,6 +136,10 @@ struct GlRenderer::Impl {
 
   void DrawParticles(const Rigid3d& world_from_cam, const Eigen::Matrix4f& clip_from_world,
                      double time_s, bool fused);
+
+  // The sun's depth over the shadow map's square for a camera at world_from_cam (the square
+  // follows the camera in whole texels, so still surfaces keep their shadow edges).
+  void DrawShadowMap(const Rigid3d& world_from_cam);
 
   // One sub-frame into `target`: linear radiance, or the final sensor value when fused.
   void RenderSubframe(const Rigid3d& world_from_cam, double time_s, const gl::ColorTarget& target,

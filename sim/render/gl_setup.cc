@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "sim/render/gl_shaders.h"
@@ -29,7 +30,7 @@ GLuint Program::Use() {
 }
 
 Programs::Programs(bool grey) : base(grey ? "#define GREY 1\n" : "") {
-  SetConditions(false, false, false);
+  SetConditions(false, false, false, false);
   accum.Make(base, shaders::kFullscreenVertex, shaders::kAccumulateFragment);
   resolve.Make(base, shaders::kFullscreenVertex, shaders::kResolveFragment);
   depth.Make(base, shaders::kDepthVertex, shaders::kDepthFragment);
@@ -43,10 +44,11 @@ Programs::~Programs() {
   for (auto& [key, p] : gather_) glDeleteProgram(p.id);
 }
 
-void Programs::SetConditions(bool night_lights, bool wet_road, bool snow_cover) {
+void Programs::SetConditions(bool night_lights, bool wet_road, bool snow_cover, bool sun_shadows) {
   const std::string lights = base + (night_lights ? "#define PIXEL_LIGHTS 1\n" : "") +
                              (wet_road ? "#define WET 1\n" : "") +
-                             (snow_cover ? "#define SNOW 1\n" : "");
+                             (snow_cover ? "#define SNOW 1\n" : "") +
+                             (sun_shadows ? "#define SHADOWS 1\n" : "");
   for (int fused = 0; fused < 2; ++fused) {
     const std::string f = fused ? "#define FUSED 1\n" : "";
     for (int alpha = 0; alpha < 2; ++alpha) {
@@ -60,6 +62,36 @@ void Programs::SetConditions(bool night_lights, bool wet_road, bool snow_cover) 
   night = night_lights;
   wet = wet_road;
   snow = snow_cover;
+  shadows = sun_shadows;
+}
+
+ShadowMap::~ShadowMap() {
+  if (fbo) glDeleteFramebuffers(1, &fbo);
+  if (depth_tex) glDeleteTextures(1, &depth_tex);
+}
+
+void ShadowMap::Make(int n) {
+  size = n;
+  glGenTextures(1, &depth_tex);
+  glBindTexture(GL_TEXTURE_2D, depth_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, n, n, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+               nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+  const float lit[4] = {1.f, 1.f, 1.f, 1.f};
+  glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, lit);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_tex, 0);
+  glDrawBuffer(GL_NONE);
+  glReadBuffer(GL_NONE);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("render: shadow map framebuffer incomplete");
+  }
 }
 
 Program& Programs::Gather(int count, bool fused) {

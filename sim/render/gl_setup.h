@@ -35,7 +35,7 @@ struct Programs {
   Programs(const Programs&) = delete;
   Programs& operator=(const Programs&) = delete;
 
-  void SetConditions(bool night, bool wet, bool snow);
+  void SetConditions(bool night, bool wet, bool snow, bool shadows);
   // The reprojection gather for up to `count` taps; fused: writes 8-bit sensor values.
   Program& Gather(int count, bool fused);
 
@@ -43,7 +43,7 @@ struct Programs {
   Program scene[2][2];          // [fused][alpha test]
   Program sky[2], particle[2];  // [fused]
   Program accum, resolve, depth;
-  bool night = false, wet = false, snow = false;
+  bool night = false, wet = false, snow = false, shadows = false;
 
  private:
   std::map<int, Program> gather_;  // by 2 * count + fused, compiled on first use
@@ -63,6 +63,15 @@ struct Targets {
   ColorTarget out_rgba;    // colour: final 8-bit exposure, read back
   ColorTarget depth;       // metric z (RenderDepth)
   ColorTarget ae;          // downsampled exposure for auto-exposure metering
+};
+
+// The sun's shadow map: a square depth texture (compare mode, bilinear: 2x2 percentage-closer
+// filtering; outside it everything is lit), made on first use.
+struct ShadowMap {
+  ~ShadowMap();
+  void Make(int size);
+  int size = 0;
+  GLuint fbo = 0, depth_tex = 0;
 };
 
 // The sensor's standard normal table (sensor_encode.h) as an RG8 snorm texture.

@@ -6,6 +6,8 @@
 //   ALPHA_TEST    cut-out textures (leaves, fences)
 //   WET           specular highlights of headlights and lamps (rain); dry nights skip them
 //   SNOW          snow cover on up-facing surfaces (per-pixel albedo blend)
+//   SHADOWS       the sun's light and highlights are scaled per pixel by the shadow map's
+//                 visibility (u_shadow, 2x2 percentage-closer); the sky light is not shadowed
 //   Without PIXEL_LIGHTS and SNOW the scene shading is albedo * v_mul + v_add with both terms
 //   (light, specular, emissive, fog, wet darkening) folded per vertex: fewer varyings and
 //   less per-pixel work (fragment shading dominates on llvmpipe).
@@ -117,6 +119,12 @@ out C v_add;
 out vec3 v_pos;
 out vec3 v_normal;
 #endif
+#ifdef SHADOWS
+uniform mat4 u_shadow_from_world;  // world -> shadow map texture coordinates and depth, [0, 1]
+out vec3 v_shadow;
+out C v_sun_mul;  // the sun's part of the shading, scaled by the visibility per pixel
+out C v_sun_add;
+#endif
 void main() {
   vec3 n = normalize(a_normal);
   vec3 to_cam = u_cam_pos - a_pos;
@@ -133,6 +141,20 @@ void main() {
     spec = ks * u_sun_color * pow(max(dot(n, normalize(u_sun_dir + view)), 0.0), mix(20.0, 80.0, wet));
   }
   float fog = exp(-u_fog_density * dist);
+#ifdef SHADOWS
+  C sun = u_sun_color * ndl;
+  light -= sun;
+  v_shadow = (u_shadow_from_world * vec4(a_pos, 1.0)).xyz;
+#ifdef PER_PIXEL_ALBEDO
+  v_sun_mul = sun;
+  v_sun_add = spec;
+  spec = C(0.0);
+#else
+  v_sun_mul = sun * ((1.0 - 0.45 * wet) * fog);
+  v_sun_add = spec * fog;
+  spec = C(0.0);
+#endif
+#endif
 #ifdef PER_PIXEL_ALBEDO
   v_light = light;
   v_spec = spec;
@@ -184,6 +206,12 @@ uniform vec3 u_point_pos[4];
 uniform C u_point_color[4];
 uniform float u_point_inv_range2[4];
 #endif
+#ifdef SHADOWS
+in vec3 v_shadow;
+in C v_sun_mul;
+in C v_sun_add;
+uniform sampler2DShadow u_shadow;
+#endif
 uniform sampler2D u_tex;
 uniform bool u_has_tex;
 uniform C u_base_color;
@@ -200,8 +228,15 @@ void main() {
 #endif
     albedo *= TEXC(t);
   }
+#ifdef SHADOWS
+  float lit = texture(u_shadow, v_shadow);
+#endif
 #ifndef PER_PIXEL_ALBEDO
+#ifdef SHADOWS
+  o_color = OUTPUT(albedo * (v_mul + lit * v_sun_mul) + (v_add + lit * v_sun_add));
+#else
   o_color = OUTPUT(albedo * v_mul + v_add);
+#endif
 #else
 #ifdef SNOW
   albedo = mix(albedo, C(0.80) * (0.75 + 0.6 * Luma(albedo)), v_snow);
@@ -209,6 +244,10 @@ void main() {
   albedo *= 1.0 - 0.45 * v_wet;
   C light = v_light;
   C spec = v_spec;
+#ifdef SHADOWS
+  light += lit * v_sun_mul;
+  spec += lit * v_sun_add;
+#endif
 #ifdef PIXEL_LIGHTS
   vec3 n = normalize(v_normal);
   vec3 view = normalize(u_cam_pos - v_pos);

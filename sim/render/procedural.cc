@@ -79,7 +79,7 @@ void AddGrain(cv::Mat& bgr, double sigma, double speckle_density, cv::RNG& rng) 
   }
 }
 
-cv::Mat MakeRoadSurface(int lanes, double width_m, double length_m, uint64_t seed) {
+cv::Mat MakeRoadSurface(int lanes, double width_m, double length_m, uint64_t seed, double grain) {
   cv::RNG rng(seed * 7919 + 1);
   const int w = 512, h = 1024;
   const double px_per_m_x = w / width_m, px_per_m_y = h / length_m;
@@ -104,7 +104,7 @@ cv::Mat MakeRoadSurface(int lanes, double width_m, double length_m, uint64_t see
       p = q;
     }
   }
-  AddGrain(img, 14.0, 0.004, rng);
+  AddGrain(img, 14.0 * grain, 0.004 * grain, rng);
   // Markings (slightly worn: grain applied on top at lower strength below).
   const cv::Scalar white(215, 218, 220);
   const int line_w = std::max(3, int(std::lround(0.12 * px_per_m_x)));
@@ -120,7 +120,7 @@ cv::Mat MakeRoadSurface(int lanes, double width_m, double length_m, uint64_t see
       cv::rectangle(img, cv::Rect(x, y0, line_w, y1 - y0), white, cv::FILLED);
     }
   }
-  AddGrain(img, 6.0, 0.002, rng);
+  AddGrain(img, 6.0 * grain, 0.002 * grain, rng);
   return img;
 }
 

@@ -18,8 +18,10 @@ Texture TextureFromBgr(const cv::Mat& bgr, const std::string& name, const cv::Ma
 void AddGrain(cv::Mat& bgr, double sigma, double speckle_density, cv::RNG& rng);
 
 // Carriageway texture: uv.x 0..1 across the road (left to right), v covers `length_m` metres.
-// Lane lines at k/lanes (dashed), solid edge lines, asphalt grain, cracks and patches.
-cv::Mat MakeRoadSurface(int lanes, double width_m, double length_m, uint64_t seed);
+// Lane lines at k/lanes (dashed), solid edge lines, asphalt grain, cracks and patches. grain
+// scales the fine grain's contrast and the speckles' density (1 = the default texture).
+cv::Mat MakeRoadSurface(int lanes, double width_m, double length_m, uint64_t seed,
+                        double grain = 1.0);
 // Kerb and shoulder: paving slabs with joints, 4 m x 4 m per tile.
 cv::Mat MakeShoulder(uint64_t seed);
 // Grass and dirt, 8 m x 8 m per tile.

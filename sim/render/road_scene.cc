@@ -13,9 +13,10 @@ namespace abslam::sim {
 
 SceneGeometry RoadScene(const RoadGeometry& road, uint64_t seed) {
   SceneGeometry g;
-  g.textures.push_back(TextureFromBgr(
-      MakeRoadSurface(std::max(1, road.lanes), road.road_width_m, kRoadTextureLengthM, seed),
-      "procedural:road"));
+  g.textures.push_back(
+      TextureFromBgr(MakeRoadSurface(std::max(1, road.lanes), road.road_width_m,
+                                     kRoadTextureLengthM, seed, road.surface_grain),
+                     "procedural:road"));
   g.textures.push_back(TextureFromBgr(MakeShoulder(seed), "procedural:shoulder"));
   g.textures.push_back(TextureFromBgr(MakeGround(seed), "procedural:ground"));
   g.materials.resize(kNumRoadMaterials);

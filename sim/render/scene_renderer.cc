@@ -170,6 +170,7 @@ SceneRenderer::SceneRenderer(const RendererOptions& options,
   options_.Check();
   Impl& d = *impl_;
   d.appearance = AppearanceFor(options_.time_of_day, options_.weather, options_.seed);
+  d.appearance.sun_shadows = options_.shadows;
   // The sensor's noise table (~50 ms: a million Box-Muller values), beside the scene build;
   // render workers forked below then inherit it instead of each computing their own.
   std::future<void> noise_table = std::async(std::launch::async, [] { NoiseTable(); });

@@ -32,6 +32,7 @@ struct RendererOptions {
   double fps = 30.0;             // frame_index / fps = time of falling rain and snow
   bool shot_noise = true;        // signal-dependent noise (grows with night-time gain)
   bool vignetting = true;        // darker image corners
+  bool shadows = false;          // the sun casts shadows (day; Appearance::sun_shadows)
   SceneGeometry extra_geometry;  // added to the scene as is (test markers, props)
   // Exposure blur adapts the number of rendered sub-frames to the image-space motion: the
   // given poses are thinned (evenly) until consecutive ones move the image by at most this

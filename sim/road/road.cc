@@ -40,6 +40,8 @@ void RoadOptions::Check() const {
   Require(roughness_amplitude_m >= 0.0 && roughness_amplitude_m <= 30.0,
           "road.roughness.amplitude_m: expected a number >= 0 (after shake.scale)");
   Require(roughness_wavelength_m >= 0.2, "road.roughness.wavelength_m: expected >= 0.2 m");
+  Require(surface_grain >= 0.0 && surface_grain <= 2.0,
+          "road.surface_grain: expected a number in [0, 2]");
   Require(before_start_m >= 0.0 && after_end_m >= 0.0, "road ends: expected non-negative lengths");
 }
 
@@ -49,6 +51,7 @@ RoadOptions RoadOptionsFromScenario(const Scenario& s) {
   o.roughness_amplitude_m = s.road.roughness_amplitude_m * s.shake.scale;
   o.roughness_wavelength_m = s.road.roughness_wavelength_m;
   o.bumps = s.road.bumps;
+  o.surface_grain = s.road.surface_grain;
   for (auto& b : o.bumps) b.height_m *= s.shake.scale;
   o.seed = s.seed;
   o.before_start_m = std::max(30.0, 3.0 * s.speed_mps + 15.0);
@@ -286,6 +289,7 @@ RoadGeometry Road::BuildGeometry() const {
   RoadGeometry geometry;
   geometry.road_width_m = options_.width_m;
   geometry.lanes = options_.width_m >= 5.0 ? 2 : 1;
+  geometry.surface_grain = options_.surface_grain;
   const std::vector<double> rows = RowStations();
   size_t begin = 0;
   while (begin + 1 < rows.size()) {

@@ -26,6 +26,7 @@ struct RoadOptions {
   bool closed = false;
   double kerb_height_m = 0.12;
   double sidewalk_width_m = 2.0;
+  double surface_grain = 1.0;  // RoadGeometry::surface_grain
   void Check() const;
 };
 

@@ -319,13 +319,15 @@ void ParseCamera(const YAML::Node& n, const std::string& source, ScenarioCamera*
 }
 
 void ParseRoad(const YAML::Node& n, const std::string& source, ScenarioRoad* road) {
-  MapReader r(n, "road", source, {"route", "closed", "width_m", "roughness", "bumps"});
+  MapReader r(n, "road", source,
+              {"route", "closed", "width_m", "surface_grain", "roughness", "bumps"});
   if (r.Has("route")) road->route = ParseRoute(r.Get("route"), r);
   road->closed = r.Bool("closed", road->closed);
   if (road->closed && road->route.size() < 3) {
     r.Fail("road.route", "at least 3 waypoints for a closed route");
   }
   road->width_m = r.Double("width_m", road->width_m, 1.0, 50.0);
+  road->surface_grain = r.Double("surface_grain", road->surface_grain, 0.0, 2.0);
   if (r.Has("roughness")) {
     MapReader g(r.Get("roughness"), "road.roughness", source, {"amplitude_m", "wavelength_m"});
     road->roughness_amplitude_m = g.Double("amplitude_m", road->roughness_amplitude_m, 0.0, 0.3);
@@ -386,9 +388,10 @@ Scenario ParseRoot(const YAML::Node& root, const std::string& source) {
     }
   }
   if (r.Has("conditions")) {
-    MapReader c(r.Get("conditions"), "conditions", source, {"time", "weather"});
+    MapReader c(r.Get("conditions"), "conditions", source, {"time", "weather", "shadows"});
     s.time_of_day = c.Choice("time", s.time_of_day, {"day", "night"});
     s.weather = c.Choice("weather", s.weather, {"clear", "rain", "snow"});
+    s.shadows = c.Bool("shadows", s.shadows);
   }
   if (r.Has("imu")) ParseImu(r.Get("imu"), source, &s.imu);
   return s;
@@ -584,6 +587,7 @@ std::string ScenarioToYaml(const Scenario& s) {
   e << YAML::EndSeq;
   if (s.road.closed) e << YAML::Key << "closed" << YAML::Value << true;  // open routes as before
   Emit(e, "width_m", s.road.width_m);
+  if (s.road.surface_grain != 1.0) Emit(e, "surface_grain", s.road.surface_grain);
   e << YAML::Key << "roughness" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Emit(e, "amplitude_m", s.road.roughness_amplitude_m);
   Emit(e, "wavelength_m", s.road.roughness_wavelength_m);
@@ -607,6 +611,7 @@ std::string ScenarioToYaml(const Scenario& s) {
   e << YAML::Key << "conditions" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "time" << YAML::Value << s.time_of_day;
   e << YAML::Key << "weather" << YAML::Value << s.weather;
+  if (s.shadows) e << YAML::Key << "shadows" << YAML::Value << YAML::TrueFalseBool << true;
   e << YAML::EndMap;
   e << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "rate_hz" << YAML::Value << s.imu.rate_hz;

@@ -52,6 +52,8 @@ struct ScenarioRoad {
   double width_m = 7.0;
   double roughness_amplitude_m = 0.0;  // amplitude of the equivalent sinusoid (RMS * sqrt 2)
   double roughness_wavelength_m = 2.0;
+  // Contrast of the asphalt texture's fine grain (RoadGeometry::surface_grain): 1 default.
+  double surface_grain = 1.0;
   std::vector<BumpSpec> bumps{BumpSpec{}};
 };
 
@@ -86,6 +88,7 @@ struct Scenario {
   ScenarioImu imu;
   std::string time_of_day = "day";  // day | night
   std::string weather = "clear";    // clear | rain | snow
+  bool shadows = false;             // conditions.shadows: the sun casts shadows (day)
 
   // Range and consistency checks (the parser calls it); throws InputError naming the key.
   void Check() const;

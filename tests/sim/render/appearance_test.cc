@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "render_test_util.h"
+#include "sim/render/procedural.h"
 #include "slam/util/error.h"
 
 namespace abslam::sim {
@@ -162,6 +163,55 @@ TEST(Conditions, SnowMakesTheGroundBrighter) {
     ground[snow] = cv::mean(img(cv::Rect(0, img.rows * 2 / 3, img.cols, img.rows / 3)))[0];
   }
   EXPECT_GT(ground[1], ground[0] + 20.0) << "clear " << ground[0] << " snow " << ground[1];
+}
+
+// The sun's shadows darken part of the scene to its sky light (a few times darker) and brighten
+// nothing; the frames stay deterministic.
+TEST(Conditions, SunShadowsDarkenPartOfTheSceneOnly) {
+  const RoadGeometry road = TestRoute();
+  const Rigid3d pose = PoseAlong(road, 40.0);
+  cv::Mat img[3];
+  for (int k = 0; k < 3; ++k) {
+    RendererOptions o = testing::Options("town");
+    o.shadows = k > 0;
+    o.noise_sigma = 0.0;
+    o.shot_noise = false;
+    SceneRenderer renderer(o, road);
+    img[k] = renderer.RenderExposure({pose}, 3);
+  }
+  EXPECT_EQ(cv::norm(img[1], img[2], cv::NORM_INF), 0.0);
+  int darker = 0, brighter = 0, lit = 0;
+  for (int y = 0; y < img[0].rows; ++y) {
+    for (int x = 0; x < img[0].cols; ++x) {
+      const int a = img[0].at<uint8_t>(y, x), b = img[1].at<uint8_t>(y, x);
+      lit += a > 40;
+      darker += a > 40 && b < 0.7 * a;
+      brighter += b > a + 1;
+    }
+  }
+  const double n = double(img[0].total());
+  EXPECT_GT(darker / n, 0.05) << "shadowed fraction " << darker / n << " of " << lit / n;
+  EXPECT_LT(brighter / n, 0.001) << brighter;
+}
+
+// The asphalt's grain scales with surface_grain (the cracks, patches and lines stay): 1 is the
+// default texture.
+TEST(Scenes, RoadGrainScalesTheAsphaltTexture) {
+  const cv::Mat standard = MakeRoadSurface(2, 7.0, 64.0, 3);
+  EXPECT_EQ(cv::norm(standard, MakeRoadSurface(2, 7.0, 64.0, 3, 1.0), cv::NORM_INF), 0.0);
+  double fine[3];
+  const double grains[3] = {1.0, 0.35, 0.0};
+  for (int k = 0; k < 3; ++k) {
+    cv::Mat grey, f, smooth;
+    cv::cvtColor(MakeRoadSurface(2, 7.0, 64.0, 3, grains[k]), grey, cv::COLOR_BGR2GRAY);
+    grey.convertTo(f, CV_32F);
+    cv::GaussianBlur(f, smooth, cv::Size(0, 0), 2.0);
+    cv::Scalar m, sd;
+    cv::meanStdDev(f - smooth, m, sd);
+    fine[k] = sd[0];
+  }
+  EXPECT_LT(fine[1], 0.7 * fine[0]) << fine[0] << " " << fine[1];
+  EXPECT_LT(fine[2], 0.85 * fine[1]) << fine[1] << " " << fine[2];
 }
 
 TEST(Determinism, EveryEffectOnGivesIdenticalFrames) {

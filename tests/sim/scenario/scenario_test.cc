@@ -94,6 +94,8 @@ TEST(Scenario, ErrorsNameTheKeyPath) {
       {"name: x\nconditions: {weather: fog}\n", "conditions.weather", "clear, rain, snow"},
       {"name: x\nconditions: {time: dusk}\n", "conditions.time", "day, night"},
       {"name: x\nimu: {noise: maybe}\n", "imu.noise", "true or false"},
+      {"name: x\nconditions: {shadows: 2}\n", "conditions.shadows", "true or false"},
+      {"name: x\nroad: {surface_grain: 3}\n", "road.surface_grain", "[0, 2]"},
       {"name: x\ncamera: 5\n", "camera", "a mapping"},
   };
   for (const Case& c : cases) {
@@ -136,8 +138,8 @@ TEST(Scenario, ResolvedYamlRoundTrips) {
       "length_m: 0.3}],"
       " roughness: {amplitude_m: 0.01, wavelength_m: 0.7}}\n"
       "shake: {scale: 1.5, mount_vibration: {amplitude_deg: 0.3, freq_hz: 15}}\n"
-      "conditions: {time: night, weather: snow}\ncamera: {rolling_shutter_ms: 5}\nimu: {noise: "
-      "true}\n");
+      "conditions: {time: night, weather: snow, shadows: true}\ncamera: {rolling_shutter_ms: 5}\n"
+      "imu: {noise: true}\n");
   const std::string yaml = ScenarioToYaml(a);
   const Scenario b = ParseScenario(yaml, "resolved");
   EXPECT_EQ(ScenarioToYaml(b), yaml);
@@ -150,6 +152,21 @@ TEST(Scenario, ResolvedYamlRoundTrips) {
   EXPECT_EQ(b.time_of_day, "night");
   EXPECT_DOUBLE_EQ(b.camera.rolling_shutter_ms, 5.0);
   EXPECT_TRUE(b.imu.noise);
+  EXPECT_TRUE(b.shadows);
+}
+
+TEST(Scenario, RoadGrainAndShadowsDefaultOffAndParse) {
+  const Scenario d = ParseScenario("name: x\n");
+  EXPECT_FALSE(d.shadows);
+  EXPECT_DOUBLE_EQ(d.road.surface_grain, 1.0);
+  // The defaults write no key: resolved scenarios of shipped drives keep their bytes.
+  EXPECT_EQ(ScenarioToYaml(d).find("surface_grain"), std::string::npos);
+  EXPECT_EQ(ScenarioToYaml(d).find("shadows"), std::string::npos);
+  const Scenario s =
+      ParseScenario("name: x\nroad: {surface_grain: 0.35}\nconditions: {shadows: true}\n");
+  EXPECT_DOUBLE_EQ(s.road.surface_grain, 0.35);
+  EXPECT_TRUE(s.shadows);
+  EXPECT_DOUBLE_EQ(ParseScenario(ScenarioToYaml(s), "resolved").road.surface_grain, 0.35);
 }
 
 TEST(Scenario, ShippedScenariosParse) {
