@@ -1,7 +1,7 @@
 # A KITTI-like drive: the kitti-like camera (1226x370 grey, 82 deg, 10 Hz, global shutter, the
 # photometric chain fitted to the KITTI clip by `abslam realism`) on a car through the town at
-# 8 m/s with a left and a right corner, as in the first 160 frames of KITTI sequence 07. Not part
-# of the standard suite baseline (docs/camera.md).
+# 8 m/s with a left and a right corner, as in the first 160 frames of KITTI sequence 07, under
+# a sun that casts shadows, on smooth asphalt (KITTI's street has both); docs/camera.md.
 name: kitti-like-town
 seed: 0
 duration_s: 16
@@ -21,4 +21,4 @@ road:
 shake:
   scale: 1.0
   mount_vibration: {amplitude_deg: 0.2, freq_hz: 15}
-conditions: {time: day, weather: clear}
+conditions: {time: day, weather: clear, shadows: true}

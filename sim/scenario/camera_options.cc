@@ -152,7 +152,7 @@ const std::string& CameraPresetYaml(const std::string& name) {
        "              dsnu_electrons: 2.0, psf_sigma_px: 0.35, reference_exposure_ms: 2.0}\n"
        "response: {type: gamma, gamma: 1.25}\n"
        "auto_exposure: {target: 0.36, lag_frames: 1, speed: 0.3, step_ev: 0.0625,\n"
-       "                dead_band_ev: 0.1, max_exposure_ms: 8.0}\n"},
+       "                dead_band_ev: 0.3, max_exposure_ms: 8.0}\n"},
       {"dashcam",
        "width: 1280\n"
        "height: 720\n"
