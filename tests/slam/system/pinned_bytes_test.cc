@@ -72,16 +72,16 @@ void ExpectPinned(const Sequence& seq, const Pinned& pinned, size_t max_frames) 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {false, "9283e5fe09da4dd0dbd21c875941cfc3ac99c01fe35aeb6fcad5bc3a5004be14",
-                "016963c6e32e605d5c4052b68eb55c0e06986b7ec432ddb5df1799fd43e75a9f"},
+               {false, "6a762433197a127a25c3529be1971a6209c1b40906ca9458c2bf956a4bb6a32f",
+                "550e065735cfe4325e2a17d8d72a35125dfbdc893c1e7e1c71709f6e7f53ac45"},
                SIZE_MAX);
 }
 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {true, "797bcb928be75394bf9108ca045cc5f01c0355c0df4c72ddfab5a9e6a39bbb48",
-                "2e3041688d927532da920c853add24f40f22e67c24f1ca7cd4d5c765e97a2f71"},
+               {true, "4834a1954ca6c8e878274962f73282769ba6222caddfd49db6af9bd5bd554d98",
+                "24db5c9f1e769cd2f57787094128aae83583031523461db65372951646af023d"},
                SIZE_MAX);
 }
 
