@@ -1,6 +1,8 @@
 // GlRenderer::Impl's draw passes (gl_renderer_impl.h): lights and sensor uniforms, scene batches
 // in frustum- and distance-culled cells with level of detail, sky, particles, exposure blur by
-// accumulation or by reprojection gather, row bands, and the read-back.
+// accumulation or by reprojection gather, row bands, the sun's shadow map, and the read-back.
+// One file over 500 lines: every pass sets and reads the same GL state of Impl (programs,
+// framebuffers, uniforms) in a fixed order, which reads best in one place.
 #include <algorithm>
 #include <cmath>
 #include <random>
