@@ -53,6 +53,16 @@ ClipRun RunClip(const Sequence& seq, const SystemOptions& options) {
   return run;
 }
 
+// One deterministic clip run at ORB-SLAM3's completion, under max_ate_pct, in one map.
+void ExpectLevel(const ClipRun& run, const char* label, double max_ate_pct) {
+  const eval::EvalResult& e = run.eval;
+  std::printf("%s: completion %.3f ATE %.3f %%, keyframes %d\n", label, e.completion, e.ate_pct,
+              run.summary.keyframes);
+  EXPECT_GE(e.completion, 0.975);
+  EXPECT_LE(e.ate_pct, max_ate_pct);
+  EXPECT_EQ(run.summary.maps, 1);
+}
+
 TEST_P(KittiAccuracy, CompletesAtOrbSlam3sLevelWithAteUnderPointThreeSixPercent) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const Sequence seq = OpenSequence(testing_data::KittiClip());
@@ -61,13 +71,7 @@ TEST_P(KittiAccuracy, CompletesAtOrbSlam3sLevelWithAteUnderPointThreeSixPercent)
   options.mapping_cost.fixed_s = 0.0;
   options.mapping_cost.fuse_candidate_us = 1.35;
   options.mapping_cost.ba_observation_us = 0.375;
-  const ClipRun run = RunClip(seq, options);
-  const eval::EvalResult& e = run.eval;
-  std::printf("mode %s: completion %.3f ATE %.3f %%, keyframes %d\n", GetParam() ? "ab" : "orb",
-              e.completion, e.ate_pct, run.summary.keyframes);
-  EXPECT_GE(e.completion, 0.975);
-  EXPECT_LE(e.ate_pct, 0.36);
-  EXPECT_EQ(run.summary.maps, 1);
+  ExpectLevel(RunClip(seq, options), GetParam() ? "ab" : "orb", 0.36);
 }
 
 TEST_P(KittiRadialTerm, ReachesThreeTenthsPercentWithTheClipsRadialTerm) {
@@ -75,13 +79,7 @@ TEST_P(KittiRadialTerm, ReachesThreeTenthsPercentWithTheClipsRadialTerm) {
   const Sequence seq = ClipWithRadialTerm();
   SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
   options.deterministic = true;
-  const ClipRun run = RunClip(seq, options);
-  const eval::EvalResult& e = run.eval;
-  std::printf("mode %s, k1 0.02: completion %.3f ATE %.3f %%, keyframes %d\n",
-              GetParam() ? "ab" : "orb", e.completion, e.ate_pct, run.summary.keyframes);
-  EXPECT_GE(e.completion, 0.975);
-  EXPECT_LE(e.ate_pct, 0.30);
-  EXPECT_EQ(run.summary.maps, 1);
+  ExpectLevel(RunClip(seq, options), GetParam() ? "ab, k1 0.02" : "orb, k1 0.02", 0.30);
 }
 
 TEST_P(KittiThreadedRadialTerm, MedianOfFiveRunsIsAtMostThreeTenthsPercent) {
