@@ -5,7 +5,7 @@
 name: kitti-like-town
 seed: 0
 duration_s: 16
-scene: town
+scene: street
 vehicle: {preset: car, speed_mps: 8}
 camera:
   preset: kitti-like

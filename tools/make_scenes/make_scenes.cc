@@ -1,5 +1,5 @@
-// Writes the scene assets (OBJ + MTL meshes, PNG textures, scene.yaml) of scenes/town and
-// scenes/campus. Deterministic: running it twice writes identical bytes.
+// Writes the scene assets (OBJ + MTL meshes, PNG textures, scene.yaml) of scenes/town,
+// scenes/campus and scenes/street. Deterministic: running it twice writes identical bytes.
 //   make_scenes <scenes_root>
 #include <spdlog/spdlog.h>
 #include <opencv2/imgcodecs.hpp>
@@ -14,6 +14,7 @@
 #include "slam/util/error.h"
 #include "tools/make_scenes/mesh_writer.h"
 #include "tools/make_scenes/scene_textures.h"
+#include "tools/make_scenes/street_clutter.h"
 
 namespace fs = std::filesystem;
 using Eigen::Vector2f;
@@ -21,13 +22,6 @@ using Eigen::Vector3f;
 
 namespace abslam::make_scenes {
 namespace {
-
-void WritePng(const fs::path& path, const cv::Mat& img) {
-  std::vector<uint8_t> bytes;
-  Require(cv::imencode(".png", img, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9}),
-          "cannot encode " + path.string());
-  WriteFileAtomic(path, std::string(bytes.begin(), bytes.end()));
-}
 
 // A texture file of a scene: its name and the generator and seed that paint it.
 struct TextureFile {
@@ -75,23 +69,63 @@ void Block(MeshWriter& m, int facade, int wall, int roof, float w, float depth, 
          {uw, 0});
 }
 
-void Building(const fs::path& dir, int k) {
+// How a building is written: `textures` prefixes every texture file name (a scene reusing
+// another scene's textures names their folder, e.g. "../town/"; empty: the facade texture is
+// written next to the mesh). With `relief` every window gets a sill, a lintel and two jambs
+// standing out of the facade and every floor a cornice ledge, so that the sun casts their
+// shadows and the near facades carry corners at the scale of a few centimetres.
+struct BuildingStyle {
+  std::string textures;
+  bool relief = false;
+};
+
+// Window frames, sills and floor ledges over the pane rectangles the facade texture paints
+// (Facade in scene_textures.cc: pane (px0, py0) - (px1, py1) in its 512 px square).
+void Relief(MeshWriter& m, int ledge, float w, float h, int floors, int columns) {
+  const int n = 512;
+  const int ground_h = n / (floors + 1) + 20;
+  const int floor_h = (n - ground_h) / floors, col_w = n / columns;
+  const auto x_of = [&](float px) { return w / 2 - px / n * w; };
+  const auto z_of = [&](float py) { return h * (1 - py / n); };
+  for (int f = 0; f <= floors; ++f) {  // cornices between floors
+    const float z = z_of(f * floor_h + 8.f);
+    m.Box(ledge, {-w / 2, 0.f, z}, {w / 2, 0.12f, z + 0.12f}, 1.f, true);
+  }
+  for (int f = 0; f < floors; ++f) {
+    for (int c = 0; c < columns; ++c) {
+      const float px0 = c * col_w + col_w / 5.f, py0 = f * floor_h + floor_h / 4.f;
+      const float px1 = px0 + col_w * 3 / 5.f, py1 = py0 + floor_h / 2.f;
+      const float xl = x_of(px1 + 6), xr = x_of(px0 - 6), zb = z_of(py1 + 6), zt = z_of(py0 - 6);
+      m.Box(ledge, {x_of(px1 + 12), 0.f, zb - 0.09f}, {x_of(px0 - 12), 0.16f, zb}, 1.f, true);
+      m.Box(ledge, {xl - 0.04f, 0.f, zt}, {xr + 0.04f, 0.09f, zt + 0.14f}, 1.f, true);
+      m.Box(ledge, {xl, 0.f, zb}, {xl + 0.09f, 0.06f, zt}, 1.f, true);
+      m.Box(ledge, {xr - 0.09f, 0.f, zb}, {xr, 0.06f, zt}, 1.f, true);
+    }
+  }
+}
+
+void Building(const fs::path& dir, int k, const BuildingStyle& style = {}) {
   const float widths[] = {12.f, 10.f, 14.f, 11.f};
   const int floors[] = {3, 2, 4, 3};
   const int columns[] = {4, 3, 5, 4};
   const float w = widths[k], depth = 9.f;
   const float h = 3.2f * floors[k] + 4.0f;
+  const std::string facade_png = "facade_" + std::to_string(k) + ".png";
   FacadeLayout layout{floors[k], columns[k], true};
-  WritePng(dir / ("facade_" + std::to_string(k) + ".png"), Facade(layout, 100 + k));
+  if (style.textures.empty()) WritePng(dir / facade_png, Facade(layout, 100 + k));
+  const std::string& t = style.textures;
   MeshWriter m;
-  const int facade =
-      m.AddMaterial({"facade_" + std::to_string(k), "facade_" + std::to_string(k) + ".png"});
-  const int side = m.AddMaterial({"wall", "side_wall.png"});
-  const int roof = m.AddMaterial({"roof", "roof.png"});
-  const int glass = m.AddMaterial({"window_lit", "glass.png"});
-  const int sign = m.AddMaterial({"sign", "signs.png"});
-  const int metal = m.AddMaterial({"metal", "metal.png"});
+  const int facade = m.AddMaterial({"facade_" + std::to_string(k), t + facade_png});
+  const int side = m.AddMaterial({"wall", t + "side_wall.png"});
+  const int roof = m.AddMaterial({"roof", t + "roof.png"});
+  const int glass = m.AddMaterial({"window_lit", t + "glass.png"});
+  const int sign = m.AddMaterial({"sign", t + "signs.png"});
+  const int metal = m.AddMaterial({"metal", t + "metal.png"});
   Block(m, facade, side, roof, w, depth, h, 0.4f);
+  if (style.relief) {
+    const int ledge = m.AddMaterial({"ledge", t + "side_wall.png", {0.95f, 0.95f, 0.9f}});
+    Relief(m, ledge, w, h, floors[k], columns[k]);
+  }
   // Lit windows at night: the same panes as the texture, a few centimetres in front.
   const int n = 512;
   const int ground_h = n / (floors[k] + 1) + 20;
@@ -266,6 +300,59 @@ lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.
 )");
 }
 
+// Scene "street": the town's street as dense as a residential one (KITTI's): houses in an
+// unbroken row with window frames, sills and ledges in relief, cars parked along both kerbs,
+// front gardens behind fences, garden walls and hedges, bins and bicycles on the pavement,
+// more sign poles. Cars, trees, poles, lamps and textures are the town's files (../town/).
+void Street(const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::string town = "../town/";
+  for (int k = 0; k < 4; ++k) Building(dir, k, {town, true});
+  WriteStreetClutter(dir, town);
+  WriteFileAtomic(
+      dir / "scene.yaml",
+      R"(# Scene "street": the town's street at a residential street's density: houses in an
+# unbroken row with window frames, sills and ledges in relief, cars parked along both kerbs,
+# fences, garden walls and hedges in front of the houses, bins and bicycles on the pavement.
+# Written by tools/make_scenes. Cars, trees, poles and lamps are scenes/town's files. Asset
+# frame and levels of detail as scenes/town/scene.yaml.
+name: street
+assets:
+  building_0: building_0.obj
+  building_1: building_1.obj
+  building_2: building_2.obj
+  building_3: building_3.obj
+  car_0: [../town/car_0.obj, ../town/car_0_mid.obj, ../town/car_0_far.obj]
+  car_1: [../town/car_1.obj, ../town/car_1_mid.obj, ../town/car_1_far.obj]
+  car_2: [../town/car_2.obj, ../town/car_2_mid.obj, ../town/car_2_far.obj]
+  car_3: [../town/car_3.obj, ../town/car_3_mid.obj, ../town/car_3_far.obj]
+  tree_0: [../town/tree_0.obj, ../town/tree_0.obj, ../town/tree_0_far.obj]
+  tree_1: [../town/tree_1.obj, ../town/tree_1.obj, ../town/tree_1_far.obj]
+  sign_0: [../town/sign_pole_0.obj, ../town/sign_pole_0_far.obj]
+  sign_1: [../town/sign_pole_1.obj, ../town/sign_pole_1_far.obj]
+  sign_2: [../town/sign_pole_2.obj, ../town/sign_pole_2_far.obj]
+  sign_3: [../town/sign_pole_3.obj, ../town/sign_pole_3_far.obj]
+  lamp: [../town/lamp.obj, ../town/lamp_far.obj]
+  bollard: [../town/bollard.obj, ../town/bollard_far.obj]
+  fence: [fence.obj, fence_far.obj]
+  garden_wall: [garden_wall.obj, garden_wall_far.obj]
+  hedge_0: hedge_0.obj
+  hedge_1: hedge_1.obj
+  bin_0: bin_0.obj
+  bin_1: bin_1.obj
+  bicycle: bicycle.obj
+rows:
+  - {assets: [building_0, building_1, building_2, building_3], side: both, offset_m: 5.5, spacing_m: 14.5, probability: 1.0}
+  - {assets: [car_0, car_1, car_2, car_3], side: both, offset_m: 1.4, spacing_m: 5.8, jitter_m: 0.6, probability: 0.85, yaw_jitter_deg: 2}
+  - {assets: [fence, garden_wall, hedge_0, hedge_1], side: both, offset_m: 3.8, spacing_m: 4.05, probability: 0.9}
+  - {assets: [bin_0, bin_1, bicycle], side: both, offset_m: 2.9, spacing_m: 7, jitter_m: 2, probability: 0.45, yaw_jitter_deg: 8}
+  - {assets: [tree_0, tree_1], side: both, offset_m: 2.7, spacing_m: 15, jitter_m: 3, probability: 0.6}
+  - {assets: [sign_0, sign_1, sign_2, sign_3], side: both, offset_m: 0.5, spacing_m: 22, jitter_m: 6, probability: 0.8}
+  - {assets: [bollard], side: both, offset_m: 0.35, spacing_m: 6, jitter_m: 1, probability: 0.35}
+lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.2, color: [16, 14, 10], range_m: 25}
+)");
+}
+
 void Campus(const fs::path& dir) {
   fs::create_directories(dir);
   SharedTextures(dir);
@@ -384,6 +471,7 @@ int main(int argc, char** argv) {
     const fs::path root = argv[1];
     abslam::make_scenes::Town(root / "town");
     abslam::make_scenes::Campus(root / "campus");
+    abslam::make_scenes::Street(root / "street");
   } catch (const abslam::InputError& e) {
     spdlog::error("{}", e.what());
     return 2;

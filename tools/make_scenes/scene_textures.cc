@@ -1,10 +1,13 @@
 #include "tools/make_scenes/scene_textures.h"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <string>
 
 #include "sim/render/procedural.h"
+#include "slam/util/atomic_file.h"
+#include "slam/util/error.h"
 
 namespace abslam::make_scenes {
 namespace {
@@ -330,6 +333,13 @@ cv::Mat OfficeFacade(uint32_t seed) {
     cv::putText(img, "BUILDING " + std::string(1, static_cast<char>('A' + rng.uniform(0, 8))),
                 {130, 390}, cv::FONT_HERSHEY_DUPLEX, 1.3, cv::Scalar(40, 40, 40), 3, cv::LINE_AA);
   });
+}
+
+void WritePng(const std::filesystem::path& path, const cv::Mat& img) {
+  std::vector<uint8_t> bytes;
+  Require(cv::imencode(".png", img, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9}),
+          "cannot encode " + path.string());
+  WriteFileAtomic(path, std::string(bytes.begin(), bytes.end()));
 }
 
 }  // namespace abslam::make_scenes

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 namespace abslam::make_scenes {
@@ -29,5 +30,8 @@ cv::Mat Hedge(uint32_t seed);         // tiles every 2 m
 cv::Mat Wood(uint32_t seed);          // tiles every 1 m
 cv::Mat Lawn(uint32_t seed);          // tiles every 4 m, mowing stripes
 cv::Mat OfficeFacade(uint32_t seed);  // campus building front, 512 x 512
+
+// Writes img as a PNG (maximum compression: the same image gives the same bytes), atomically.
+void WritePng(const std::filesystem::path& path, const cv::Mat& img);
 
 }  // namespace abslam::make_scenes
