@@ -2,8 +2,10 @@
 # unbroken row with window frames, sills and ledges in relief, cars parked along both kerbs,
 # fences, garden walls and hedges in front of the houses, bins and bicycles on the pavement.
 # Written by tools/make_scenes. Cars, trees, poles and lamps are scenes/town's files. Asset
-# frame and levels of detail as scenes/town/scene.yaml.
+# frame and levels of detail as scenes/town/scene.yaml. clearance_m keeps every footprint
+# 0.2 m beyond the road edge, bends included.
 name: street
+clearance_m: 0.2
 assets:
   building_0: building_0.obj
   building_1: building_1.obj

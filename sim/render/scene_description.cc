@@ -40,8 +40,11 @@ SceneDescription ParseSceneDescription(const fs::path& file) {
   } catch (const YAML::Exception& e) {
     throw InputError(file.string() + ": " + e.what());
   }
-  CheckKeys(root, {"name", "assets", "rows", "lamps"}, "scene", file);
+  CheckKeys(root, {"name", "assets", "rows", "lamps", "clearance_m"}, "scene", file);
   SceneDescription d;
+  d.clearance_m = Get<double>(root, "clearance_m", d.clearance_m, "scene", file);
+  Require(!root["clearance_m"] || d.clearance_m >= 0,
+          file.string() + ": 'clearance_m' expected >= 0 (metres beyond the road edge)");
   if (root["assets"]) {
     Require(root["assets"].IsMap(), file.string() + ": 'assets' must map names to files");
     for (const auto& kv : root["assets"]) {

@@ -43,7 +43,16 @@ struct SceneDescription {
   std::map<std::string, std::vector<std::string>> assets;
   std::vector<SceneRow> rows;
   SceneLamps lamps;
+  // When set (>= 0): an instance is placed only if every corner of its footprint (the extent
+  // of the asset below kFootprintHeightM) stays this far beyond the road edge, measured from
+  // the nearest centreline sample, so that nothing a car could hit stands on the road where a
+  // bend brings another part of it near. Unset: the instance's origin alone is tested.
+  double clearance_m = -1.0;
 };
+
+// Height below which an asset's vertices make its footprint (lamp arms, tree crowns and
+// shop signs above it may overhang the road).
+constexpr float kFootprintHeightM = 2.5f;
 
 // Levels of detail an asset may list.
 constexpr int kMaxLodLevels = 16;

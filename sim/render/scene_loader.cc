@@ -27,6 +27,8 @@ namespace {
 struct Asset {
   SceneGeometry geometry;
   float half_length_m = 0.f;  // extent along x, for spacing
+  // Extent in x and y of the vertices below kFootprintHeightM (empty: lo > hi).
+  Eigen::Vector2f footprint_lo{1e9f, 1e9f}, footprint_hi{-1e9f, -1e9f};
 };
 
 Texture LoadTexture(const fs::path& path, const fs::path& referenced_by) {
@@ -148,6 +150,10 @@ Asset LoadAsset(const fs::path& file, const Appearance& look, TextureCache& cach
       const aiVector3D& p = am->mVertices[v];
       m.positions.emplace_back(p.x, p.y, p.z);
       asset.half_length_m = std::max(asset.half_length_m, std::abs(p.x));
+      if (p.z < kFootprintHeightM) {
+        asset.footprint_lo = asset.footprint_lo.cwiseMin(Eigen::Vector2f(p.x, p.y));
+        asset.footprint_hi = asset.footprint_hi.cwiseMax(Eigen::Vector2f(p.x, p.y));
+      }
       const aiVector3D n = am->mNormals ? am->mNormals[v] : aiVector3D(0, 0, 1);
       m.normals.emplace_back(n.x, n.y, n.z);
       const aiVector3D t = am->mTextureCoords[0] ? am->mTextureCoords[0][v] : aiVector3D(0, 0, 0);
@@ -169,6 +175,19 @@ double DistanceToRoad(const Eigen::Vector3d& p, const std::vector<CenterlineSamp
     best = std::min(best, (p - s.position).head<2>().squaredNorm());
   }
   return std::sqrt(best);
+}
+
+// Whether the footprint of `asset` turned by r and put at p keeps `clearance_m` beyond the
+// edge of a road of half width `half_width`.
+bool FootprintClear(const Asset& asset, const Eigen::Matrix3d& r, const Eigen::Vector3d& p,
+                    double half_width, double clearance_m, const std::vector<CenterlineSample>& c) {
+  const Eigen::Vector2f lo = asset.footprint_lo, hi = asset.footprint_hi;
+  if (lo.x() > hi.x()) return true;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), 0.0);
+    if (DistanceToRoad(p + r * corner, c) < half_width + clearance_m) return false;
+  }
+  return true;
 }
 
 // Interpolated centreline sample at arc length s.
@@ -378,8 +397,13 @@ PlacedScene LoadAndPlaceScene(const fs::path& scene_dir,
         Eigen::Matrix3d r;
         r << x, front, z;
         r = r * Eigen::AngleAxisd(yaw, z).toRotationMatrix();
-        AddInstance(assets.at(row.assets[which]), r.cast<float>(), p.cast<float>(), out.geometry,
-                    material_base, &next_group);
+        const AssetLevels& asset = assets.at(row.assets[which]);
+        if (desc.clearance_m >= 0 && !FootprintClear(asset.levels.front(), r, p, half_width,
+                                                     desc.clearance_m, road.centerline)) {
+          continue;
+        }
+        AddInstance(asset, r.cast<float>(), p.cast<float>(), out.geometry, material_base,
+                    &next_group);
       }
     }
   }

@@ -1,4 +1,5 @@
-# Deterministic asset tool: writes scenes/town and scenes/campus (OBJ + MTL + PNG + scene.yaml).
+# Deterministic asset tool: writes scenes/town, scenes/campus and scenes/street (OBJ + MTL + PNG +
+# scene.yaml).
 add_executable(make_scenes make_scenes.cc mesh_writer.cc scene_textures.cc street_clutter.cc)
 target_compile_options(make_scenes PRIVATE ${ABSLAM_WARNINGS})
 target_include_directories(make_scenes PRIVATE ${PROJECT_SOURCE_DIR})

@@ -10,3 +10,4 @@ abslam_test(NAME test_render_pipeline SOURCES pipeline_test.cc DEPS sim_render $
 abslam_test(NAME test_render_road_lod SOURCES road_lod_test.cc DEPS sim_render LABELS unit)
 abslam_test(NAME test_render_process SOURCES render_process_test.cc DEPS sim_render ${OpenCV_LIBS}
             LABELS unit)
+abslam_test(NAME test_render_street_scene SOURCES street_scene_test.cc DEPS sim_render LABELS unit)

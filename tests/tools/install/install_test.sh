@@ -12,6 +12,7 @@ OUT=$(realpath "$OUT/install")
 PREFIX=$OUT/prefix
 cmake --install "$BUILD" --prefix "$PREFIX" >"$OUT/install.log" || { cat "$OUT/install.log"; exit 1; }
 for f in bin/abslam share/abslam/scenes/town/scene.yaml share/abslam/scenes/campus/scene.yaml \
+  share/abslam/scenes/street/scene.yaml \
   share/abslam/scenarios/default.yaml share/doc/abslam/README.md share/doc/abslam/formats.md; do
   [[ -e "$PREFIX/$f" ]] || { echo "not installed: $f"; exit 1; }
 done

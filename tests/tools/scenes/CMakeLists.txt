@@ -1,0 +1,5 @@
+# make_scenes writes the committed scenes/ byte for byte (town, campus and street).
+add_test(NAME make_scenes_committed
+  COMMAND bash -c "rm -rf \"$1\" && mkdir -p \"$1\" && \"$2\" \"$1\" && diff -r \"$1\" \"$3\""
+          _ ${CMAKE_CURRENT_BINARY_DIR}/scenes $<TARGET_FILE:make_scenes> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(make_scenes_committed PROPERTIES LABELS unit TIMEOUT 120)
