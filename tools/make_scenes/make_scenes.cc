@@ -69,14 +69,15 @@ void Block(MeshWriter& m, int facade, int wall, int roof, float w, float depth, 
          {uw, 0});
 }
 
-// How a building is written: `textures` prefixes every texture file name (a scene reusing
-// another scene's textures names their folder, e.g. "../town/"; empty: the facade texture is
-// written next to the mesh). With `relief` every window gets a sill, a lintel and two jambs
-// standing out of the facade and every floor a cornice ledge, so that the sun casts their
-// shadows and the near facades carry corners at the scale of a few centimetres.
+// How a building is written: `shared` prefixes the texture files it shares with another scene
+// (e.g. "../town/"; empty: the files next to the mesh). The facade texture is written next to
+// the mesh, in pale render with `light_render`. With `relief` every window gets a sill, a lintel
+// and two jambs standing out of the facade and every floor a cornice ledge, so that the sun
+// casts their shadows and the near facades carry corners at the scale of a few centimetres.
 struct BuildingStyle {
-  std::string textures;
+  std::string shared;
   bool relief = false;
+  bool light_render = false;
 };
 
 // Window frames, sills and floor ledges over the pane rectangles the facade texture paints
@@ -111,11 +112,11 @@ void Building(const fs::path& dir, int k, const BuildingStyle& style = {}) {
   const float w = widths[k], depth = 9.f;
   const float h = 3.2f * floors[k] + 4.0f;
   const std::string facade_png = "facade_" + std::to_string(k) + ".png";
-  FacadeLayout layout{floors[k], columns[k], true};
-  if (style.textures.empty()) WritePng(dir / facade_png, Facade(layout, 100 + k));
-  const std::string& t = style.textures;
+  FacadeLayout layout{floors[k], columns[k], true, style.light_render};
+  WritePng(dir / facade_png, Facade(layout, 100 + k));
+  const std::string& t = style.shared;
   MeshWriter m;
-  const int facade = m.AddMaterial({"facade_" + std::to_string(k), t + facade_png});
+  const int facade = m.AddMaterial({"facade_" + std::to_string(k), facade_png});
   const int side = m.AddMaterial({"wall", t + "side_wall.png"});
   const int roof = m.AddMaterial({"roof", t + "roof.png"});
   const int glass = m.AddMaterial({"window_lit", t + "glass.png"});
@@ -300,14 +301,14 @@ lamps: {asset: lamp, spacing_m: 28, offset_m: 0.5, height_m: 6.0, head_out_m: 1.
 )");
 }
 
-// Scene "street": the town's street as dense as a residential one (KITTI's): houses in an
-// unbroken row with window frames, sills and ledges in relief, cars parked along both kerbs,
-// front gardens behind fences, garden walls and hedges, bins and bicycles on the pavement,
+// Scene "street": the town's street as dense as a residential one (KITTI's): pale rendered
+// houses in an unbroken row with window frames, sills and ledges in relief, cars parked along both
+// kerbs, front gardens behind fences, garden walls and hedges, bins and bicycles on the pavement,
 // more sign poles. Cars, trees, poles, lamps and textures are the town's files (../town/).
 void Street(const fs::path& dir) {
   fs::create_directories(dir);
   const std::string town = "../town/";
-  for (int k = 0; k < 4; ++k) Building(dir, k, {town, true});
+  for (int k = 0; k < 4; ++k) Building(dir, k, {town, true, true});
   WriteStreetClutter(dir, town);
   WriteFileAtomic(
       dir / "scene.yaml",

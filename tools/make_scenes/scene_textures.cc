@@ -77,7 +77,12 @@ cv::Mat Facade(const FacadeLayout& layout, uint32_t seed) {
   const int n = 512;
   const cv::Scalar palette[] = {{150, 170, 190}, {120, 135, 165}, {175, 175, 170},
                                 {110, 120, 140}, {160, 190, 205}, {135, 150, 150}};
-  const cv::Scalar wall = palette[rng.uniform(0, 6)];
+  // Rendered house fronts (lime-washed, white and pale pastel render, as a residential street's):
+  // dark panes stand out from them in shade as in sun.
+  const cv::Scalar light[] = {{190, 196, 200}, {172, 186, 200}, {200, 202, 194},
+                              {178, 186, 190}, {186, 198, 208}, {192, 192, 184}};
+  const int pick = rng.uniform(0, 6);
+  const cv::Scalar wall = layout.light_render ? light[pick] : palette[pick];
   cv::Mat img(n, n, CV_8UC3, wall);
   Blotches(img, 500, 6, 14, rng);
   Grain(img, 7, 0.002, rng);

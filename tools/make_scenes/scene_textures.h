@@ -10,8 +10,9 @@ namespace abslam::make_scenes {
 
 struct FacadeLayout {
   int floors = 3;
-  int columns = 4;   // window columns
-  bool shop = true;  // ground floor shop window, door and sign band
+  int columns = 4;            // window columns
+  bool shop = true;           // ground floor shop window, door and sign band
+  bool light_render = false;  // a pale rendered wall instead of the town's painted colours
 };
 
 cv::Mat Facade(const FacadeLayout& layout, uint32_t seed);  // whole front, 512 x 512
