@@ -1,7 +1,8 @@
 # A KITTI-like drive: the kitti-like camera (1226x370 grey, 82 deg, 10 Hz, global shutter, the
-# photometric chain fitted to the KITTI clip by `abslam realism`) on a car through the town at
-# 8 m/s with a left and a right corner, as in the first 160 frames of KITTI sequence 07, under
-# a sun that casts shadows, on smooth asphalt (KITTI's street has both); docs/camera.md.
+# photometric chain fitted to the KITTI clip by `abslam realism`) on a car at 8 m/s with a left
+# and a right corner, as in the first 160 frames of KITTI sequence 07, under a sun that casts
+# shadows, on smooth asphalt, through the street scene: the town's assets as densely as KITTI's
+# residential street is lined (KITTI's street has all three); docs/camera.md.
 name: kitti-like-town
 seed: 0
 duration_s: 16
