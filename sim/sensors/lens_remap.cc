@@ -37,9 +37,9 @@ LensRemap::LensRemap(const LensModel& lens, const LensRemapOptions& options) : l
   double scale = options.render_scale;
   if (scale == 0.0) {
     // Auto: the rays' extent at the output's focal length, shrunk to the output's pixel count
-    // (1 for a lens that does not widen the view; at least 0.5).
+    // (1 for a lens that does not widen the view; at least kAutoRenderScaleMin).
     const double extent_px2 = 4.0 * max_x * lens.intrinsics.fx * max_y * lens.intrinsics.fy;
-    scale = std::clamp(std::sqrt(double(w) * h / extent_px2), 0.5, 1.0);
+    scale = std::clamp(std::sqrt(double(w) * h / extent_px2), kAutoRenderScaleMin, 1.0);
   }
   // Centred principal point; the size keeps the output's parity, so that at render_scale 1 an
   // undistorted output pixel falls exactly on a render pixel.

@@ -11,10 +11,16 @@
 
 namespace abslam::sim {
 
+// The lowest scale `auto` chooses: a wide lens (a fisheye) would need less to keep the output's
+// pixel count, but then its image centre is interpolated from under 0.6 render pixels per
+// output pixel, and the SLAM loses frames there (docs/camera.md, "Distorted sequences").
+constexpr double kAutoRenderScaleMin = 0.6;
+
 struct LensRemapOptions {
   // Focal length of the wide render over the output's (1 = the same pixel size at the image
   // centre; a barrel lens compresses the edges, so they are oversampled anyway). 0 = auto: the
-  // scale at which the render has as many pixels as the output (at most 1, at least 0.5).
+  // scale at which the render has as many pixels as the output, within
+  // [kAutoRenderScaleMin, 1]. An explicit scale may be as low as 0.5.
   double render_scale = 0.0;
   int margin_px = 2;  // around the outermost ray, so bilinear lookups stay inside
   void Check() const;

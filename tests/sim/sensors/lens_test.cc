@@ -81,8 +81,13 @@ TEST(LensRemap, KnownPointsLandWhereTheModelProjectsThem) {
         EXPECT_GT(rc.width / rc.fx, lens.intrinsics.width / lens.intrinsics.fx);  // a wider view
         if (scale == 0.0) {
           EXPECT_LT(remap.render_scale(), 1.0);
+          EXPECT_GE(remap.render_scale(), kAutoRenderScaleMin);
+          // The 71 deg fisheye would keep the output's pixel count at 0.5: it stops at the floor.
+          if (lens.type == LensType::kEquidistant) {
+            EXPECT_DOUBLE_EQ(remap.render_scale(), kAutoRenderScaleMin);
+          }
           // The output's pixel count, unless the scale stops at its lower bound.
-          if (remap.render_scale() > 0.5) {
+          if (remap.render_scale() > kAutoRenderScaleMin) {
             EXPECT_LE(double(rc.width) * rc.height,
                       1.03 * lens.intrinsics.width * lens.intrinsics.height);
           }
