@@ -3,14 +3,16 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 namespace abslam::make_scenes {
 
 struct FacadeLayout {
   int floors = 3;
-  int columns = 4;   // window columns
-  bool shop = true;  // ground floor shop window, door and sign band
+  int columns = 4;            // window columns
+  bool shop = true;           // ground floor shop window, door and sign band
+  bool light_render = false;  // a pale rendered wall instead of the town's painted colours
 };
 
 cv::Mat Facade(const FacadeLayout& layout, uint32_t seed);  // whole front, 512 x 512
@@ -29,5 +31,8 @@ cv::Mat Hedge(uint32_t seed);         // tiles every 2 m
 cv::Mat Wood(uint32_t seed);          // tiles every 1 m
 cv::Mat Lawn(uint32_t seed);          // tiles every 4 m, mowing stripes
 cv::Mat OfficeFacade(uint32_t seed);  // campus building front, 512 x 512
+
+// Writes img as a PNG (maximum compression: the same image gives the same bytes), atomically.
+void WritePng(const std::filesystem::path& path, const cv::Mat& img);
 
 }  // namespace abslam::make_scenes
