@@ -175,9 +175,10 @@ SuiteInput LoadSequenceInput(const fs::path& dir) {
   for (char& c : in.name) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '-';
   }
-  // Fingerprint: the index and calibration files and the image list (not the pixels).
+  // Fingerprint: where the sequence really is (links resolved, so two spellings of one folder
+  // share a cache entry), its index and calibration files and the image list (not the pixels).
   std::ostringstream fp;
-  fp << in.path.string() << "\n";
+  fp << fs::weakly_canonical(in.path).string() << "\n";
   for (const char* f : {"groundtruth.txt", "times.txt", "calib.txt", "rgb.txt", "calib.yaml",
                         "mav0/cam0/data.csv", "mav0/cam0/sensor.yaml"}) {
     if (fs::is_regular_file(dir / f)) fp << f << "\n" << ReadFileToString(dir / f);

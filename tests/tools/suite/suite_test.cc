@@ -197,6 +197,26 @@ TEST(CacheKey, ChangesWithContentOverridesOnly) {
   EXPECT_NE(a.CacheKey().find(AbslamVersion().empty() ? "" : "s-"), std::string::npos);
 }
 
+TEST_F(SuiteTest, ASequenceReachedThroughALinkSharesItsCacheEntry) {
+  const fs::path seq = root_ / "real" / "clip";
+  fs::create_directories(seq);
+  std::ofstream(seq / "rgb.txt") << "0 rgb/0.png\n";
+  std::ofstream(seq / "groundtruth.txt") << "0 0 0 0 0 0 0 1\n";
+  fs::create_directory_symlink(root_ / "real", root_ / "linked");
+  const fs::path other = root_ / "copy" / "clip";
+  fs::create_directories(other);
+  fs::copy(seq, other, fs::copy_options::recursive);
+
+  Job direct;
+  direct.input = LoadSequenceInput(seq);
+  Job linked = direct;
+  linked.input = LoadSequenceInput(root_ / "linked" / "clip");
+  Job copied = direct;
+  copied.input = LoadSequenceInput(other);
+  EXPECT_EQ(direct.CacheKey(), linked.CacheKey());
+  EXPECT_NE(direct.CacheKey(), copied.CacheKey());  // a different folder may hold other pixels
+}
+
 TEST_F(SuiteTest, CrashHangAndLossAreFailedWithLogsAndTheOthersGoOn) {
   Scenario("good", "ate=0.4");
   Scenario("crashy", "crash");
