@@ -15,6 +15,7 @@
 
 #include "slam/loop/essential_graph.h"
 #include "slam/loop/map_bundle.h"
+#include "slam/loop/path_distance.h"
 #include "slam/map/descriptor.h"
 #include "slam/optimize/bundle_adjuster.h"
 #include "slam/util/error.h"
@@ -127,9 +128,7 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   if (candidate->map() == kf->map()) {
     const Eigen::Vector3d centre_new = cur_from_world_new.Inverse() * Eigen::Vector3d::Zero();
     const double jump = (centre_new - kf->CameraCenter()).norm();
-    const auto from = path_at_.find(candidate), to = path_at_.find(kf);
-    const double path =
-        from != path_at_.end() && to != path_at_.end() ? to->second - from->second : 0.0;
+    const double path = PathSince(candidate, kf);
     if (jump > options_.max_correction * path) {
       spdlog::debug("loop: keyframe {} on {} rejected: correction {:.3f} over a path of {:.3f}",
                     kf->id(), candidate->id(), jump, path);
@@ -170,6 +169,17 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   out->correction = correction;
   out->fused = std::move(found);
   return true;
+}
+
+double LoopCloser::PathSince(const KeyFrame* older, const KeyFrame* kf) const {
+  const auto from = path_at_.find(older), to = path_at_.find(kf);
+  if (from == path_at_.end() || to == path_at_.end()) return 0.0;
+  std::vector<std::pair<double, double>> links;
+  for (const auto& [a, b] : loop_edges_) {
+    const auto pa = path_at_.find(a), pb = path_at_.find(b);
+    if (pa != path_at_.end() && pb != path_at_.end()) links.push_back({pa->second, pb->second});
+  }
+  return PathDistance(from->second, to->second, links);
 }
 
 std::vector<KeyFrame*> LoopCloser::PlaceCandidates(const cv::Mat& descriptors, const Map& map,

@@ -41,9 +41,10 @@ struct LoopCloserOptions {
   double fuse_radius_px = 4.0;  // loop fusion into the corrected neighbourhood
   int required_detections = 3;  // Loop.detections: consistent detections before a loop
   // Loop.maxCorrection: the loop Sim(3) may move the current keyframe by at most this fraction
-  // of the keyframe path travelled since the matched keyframe. Drift grows with the distance
-  // travelled; a look-alike place far along the route (repeated facades, tiled road) asks for
-  // a jump the size of the path itself.
+  // of the keyframe path travelled since the matched keyframe, where a closed loop or merge
+  // seam counts as a shortcut (its correction removed the drift across it). Drift grows with
+  // the distance travelled; a look-alike place far along the route (repeated facades, tiled
+  // road) asks for a jump the size of the path itself, also on a second lap after a loop.
   double max_correction = 0.3;
   int consistency_gap = 10;        // matched keyframe ids within this of the previous match
   int essential_min_weight = 100;  // covisibility edges of the essential graph
@@ -122,6 +123,9 @@ class LoopCloser {
   };
   using PoseTable = std::map<KeyFrame*, Sim3d, ById>;  // cam_from_world per keyframe
   bool Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const;
+  // The keyframe path from older to kf for the drift bound: along the path travelled, taking
+  // the closed loops and merge seams as shortcuts (path_distance.h).
+  double PathSince(const KeyFrame* older, const KeyFrame* kf) const;
   // Candidates of `accept`, verified; the best (most Sim(3) inliers), or matched = nullptr.
   // The query's time goes to query_ms.
   Detection BestVerified(KeyFrame* kf, const std::function<bool(const place::PlaceId&)>& accept,

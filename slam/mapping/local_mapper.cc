@@ -57,6 +57,9 @@ MappingStats LocalMapper::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>*
   if (!Aborted(abort)) SearchInNeighbors(kf, &stats);
   if (!Aborted(abort) && map->NumKeyFrames() > 2) LocalBundleAdjustment(kf, &lock, abort, &stats);
   KeyFrameCulling(kf, &stats);
+  spdlog::debug(
+      "keyframe {} mapped: {} points culled, {} fused, {} BA outliers, {} keyframes culled",
+      kf->id(), stats.culled_points, stats.fused, stats.ba_outliers, stats.culled_keyframes);
   return stats;
 }
 
