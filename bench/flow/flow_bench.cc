@@ -111,8 +111,8 @@ struct ShiftedPair {
   }
 };
 
-// Forward KLT, backward check and snapping together (FlowMatcher::Track). 64 points is the
-// median flow candidate count of a shaken run, 150 the seed budget.
+// Forward KLT, backward check and snapping together (FlowMatcher::Track), the default kernel
+// (OpenCV's). 64 points is the median flow candidate count of a shaken run, 150 the seed budget.
 void BM_Track(benchmark::State& state) {
   const ShiftedPair pair(abslam::FlowOptions{}, static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(pair.flow.Track(pair.queries, {}));
@@ -133,6 +133,28 @@ void BM_TrackOwnKlt(benchmark::State& state) {
 BENCHMARK(BM_TrackOwnKlt)
     ->Arg(64)
     ->Arg(150)
+    ->ComputeStatistics("min", Min)
+    ->Unit(benchmark::kMillisecond);
+// 150 points, each with a keypoint at its true position, of which the given percentage have
+// their snap confirmed (SnapConfirm) and skip the backward pass (Flow.backwardSnapped 0), with
+// the own kernel; 0 % costs as BM_TrackOwnKlt/150.
+void BM_TrackConfirmed(benchmark::State& state) {
+  abslam::FlowOptions options;
+  options.opencv_klt = false;
+  options.backward_snapped = false;
+  ShiftedPair pair(options, 150);
+  std::vector<cv::KeyPoint> keypoints;
+  for (const abslam::FlowQuery& q : pair.queries)
+    keypoints.emplace_back(q.uv_prev + cv::Point2f(6.5f, -3.2f), 31.f);
+  const int percent = static_cast<int>(state.range(0));
+  const abslam::SnapConfirm confirmed = [percent](int query, int) { return query % 100 < percent; };
+  for (auto _ : state)
+    benchmark::DoNotOptimize(pair.flow.Track(pair.queries, keypoints, confirmed));
+}
+BENCHMARK(BM_TrackConfirmed)
+    ->Arg(0)
+    ->Arg(50)
+    ->Arg(80)
     ->ComputeStatistics("min", Min)
     ->Unit(benchmark::kMillisecond);
 

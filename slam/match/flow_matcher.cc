@@ -208,7 +208,8 @@ std::optional<cv::Point2d> FlowMatcher::ShiftFromAnchor() const {
 }
 
 std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
-                                          const std::vector<cv::KeyPoint>& cur_keypoints) const {
+                                          const std::vector<cv::KeyPoint>& cur_keypoints,
+                                          const SnapConfirm& confirmed) const {
   std::vector<FlowMatch> out;
   if (!has_previous_ || queries.empty()) return out;
   const size_t n = queries.size();
@@ -240,39 +241,50 @@ std::vector<FlowMatch> FlowMatcher::Track(const std::vector<FlowQuery>& queries,
       }
     }
   }
-  // Forward-backward check.
-  std::vector<int> alive;
+  // Snapping, then the forward-backward check on the tracks the snap does not confirm.
+  const float snap = static_cast<float>(options_.snap_radius_px);
+  KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));
+  const bool by_snap = confirmed && !options_.backward_snapped;
+  std::vector<FlowMatch> tracked;  // inside the image, in query order
+  std::vector<int> unconfirmed;    // indices into `tracked` that need the backward pass
   std::vector<cv::Point2f> fwd, back;
   for (size_t i = 0; i < n; ++i) {
     const cv::Point2f& c = cur[i];
-    if (status[i] && c.x >= 0.f && c.y >= 0.f && c.x <= image_size_.width - 1.f &&
-        c.y <= image_size_.height - 1.f) {
-      alive.push_back(static_cast<int>(i));
+    if (!status[i] || c.x < 0.f || c.y < 0.f || c.x > image_size_.width - 1.f ||
+        c.y > image_size_.height - 1.f) {
+      continue;
+    }
+    FlowMatch m;
+    m.query = static_cast<int>(i);
+    m.uv_cur = c;
+    m.keypoint = snap > 0.f ? grid.Nearest(c, snap) : -1;
+    if (by_snap && m.keypoint >= 0 && confirmed(m.query, m.keypoint)) {
+      m.fb_error_px = -1.f;
+    } else {
+      unconfirmed.push_back(static_cast<int>(tracked.size()));
       fwd.push_back(c);
     }
+    tracked.push_back(m);
   }
-  if (alive.empty()) return out;
   std::vector<uchar> back_status;
-  // The backward pass starts from the tracked position itself, with no hint: seeding it with
-  // the original point would let a wrong forward track confirm itself. Fewer iterations
-  // suffice because a good track lands back within a fraction of a pixel.
-  back = fwd;
-  klt_->Track(cur_pyramid, prev_pyramid, fwd, &back, &back_status,
-              std::min(options_.max_iterations, 10));
-  const float snap = static_cast<float>(options_.snap_radius_px);
-  KeypointGrid grid(cur_keypoints, image_size_, std::max(4.0f, 2.0f * snap));
-  out.reserve(alive.size());
-  for (size_t k = 0; k < alive.size(); ++k) {
-    if (!back_status[k]) continue;
-    const cv::Point2f d = back[k] - prev[alive[k]];
-    const float fb = std::sqrt(d.x * d.x + d.y * d.y);
-    if (fb > options_.fb_threshold_px) continue;
-    FlowMatch m;
-    m.query = alive[k];
-    m.uv_cur = fwd[k];
-    m.fb_error_px = fb;
-    m.keypoint = snap > 0.f ? grid.Nearest(fwd[k], snap) : -1;
-    out.push_back(m);
+  if (!fwd.empty()) {
+    // The backward pass starts from the tracked position itself, with no hint: seeding it with
+    // the original point would let a wrong forward track confirm itself. Fewer iterations
+    // suffice because a good track lands back within a fraction of a pixel.
+    back = fwd;
+    klt_->Track(cur_pyramid, prev_pyramid, fwd, &back, &back_status,
+                std::min(options_.max_iterations, 10));
+  }
+  std::vector<bool> drop(tracked.size(), false);
+  for (size_t k = 0; k < unconfirmed.size(); ++k) {
+    FlowMatch& m = tracked[unconfirmed[k]];
+    const cv::Point2f d = back[k] - prev[m.query];
+    m.fb_error_px = std::sqrt(d.x * d.x + d.y * d.y);
+    drop[unconfirmed[k]] = !back_status[k] || m.fb_error_px > options_.fb_threshold_px;
+  }
+  out.reserve(tracked.size());
+  for (size_t k = 0; k < tracked.size(); ++k) {
+    if (!drop[k]) out.push_back(tracked[k]);
   }
   return out;
 }

@@ -4,6 +4,7 @@
 // descriptor, an octave and an angle. Pixels are measured (distorted) image coordinates.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -34,10 +35,16 @@ struct FlowOptions {
   // images) or the flow path's own kernel (klt.h, float, about 2.5x faster per pass), chosen
   // once when the matcher is made (klt_backend.h). On the same frames and points the two keep
   // the same tracks to about a ten-thousandth of a pixel, but a shaken run amplifies any
-  // difference, and over the seeded bumpy drives the own kernel loses a run where OpenCV's does
-  // not more often than the other way round; OpenCV's stays the default
-  // (docs/performance.md).
+  // difference, and over the seeded bumpy drives the own kernel loses more runs than OpenCV's;
+  // OpenCV's stays the default (docs/performance.md).
   bool opencv_klt = true;
+  // Flow.backwardSnapped: the backward (forward-backward) pass also for tracks whose snap the
+  // caller confirms (FlowMatcher::Track's `confirmed`; the KLT seeds confirm a seed that ends on
+  // a keypoint with an agreeing descriptor). Off, such a track is taken on its snap and the
+  // backward pass runs on the others only: cheaper, but over the seeded bumpy drives it loses
+  // runs that the check on every track completes, so the check stays on by default
+  // (docs/performance.md). The flow path confirms none of its own tracks.
+  bool backward_snapped = true;
   void Check() const;  // throws InputError naming "Flow.<key>"
 };
 
@@ -48,11 +55,15 @@ struct FlowQuery {
 };
 
 struct FlowMatch {
-  int query = -1;      // index into the queries
-  cv::Point2f uv_cur;  // tracked position in the current frame
-  int keypoint = -1;   // nearest current keypoint within snap radius, -1 = flow-only
-  float fb_error_px = 0.f;
+  int query = -1;           // index into the queries
+  cv::Point2f uv_cur;       // tracked position in the current frame
+  int keypoint = -1;        // nearest current keypoint within snap radius, -1 = flow-only
+  float fb_error_px = 0.f;  // -1: confirmed by its snap, no backward pass
 };
+
+// Whether the snap of a forward track to `keypoint` (a current keypoint) confirms the track of
+// query `query`, e.g. because the descriptors agree.
+using SnapConfirm = std::function<bool(int query, int keypoint)>;
 
 class FlowMatcher {
  public:
@@ -75,10 +86,13 @@ class FlowMatcher {
   void ResetPrevious() { has_previous_ = false; }
 
   // Tracks the queries from the previous into the current frame. Only successful tracks are
-  // returned, each passing the forward-backward check and lying inside the image.
+  // returned, each lying inside the image and passing the forward-backward check or, when
+  // `confirmed` is given (and Flow.backwardSnapped is off), confirmed by its snap: the backward
+  // pass, about half of the KLT's cost, then runs on the unconfirmed tracks only.
   // `cur_keypoints` are the current frame's ORB keypoints, for snapping.
   std::vector<FlowMatch> Track(const std::vector<FlowQuery>& queries,
-                               const std::vector<cv::KeyPoint>& cur_keypoints) const;
+                               const std::vector<cv::KeyPoint>& cur_keypoints,
+                               const SnapConfirm& confirmed = {}) const;
 
   // Dominant image motion from the previous to the current frame in pixels (content at x in the
   // previous frame is near x + shift in the current one). Empty without a previous frame, with

@@ -35,7 +35,8 @@ SettingsRegistry<FlowOptions> FlowMatcherKeys() {
       .Real("Flow.snapRadius", &O::snap_radius_px, 0.0, 20.0, "a track attaches to an ORB keypoint within this distance, pixels")
       .Bool("Flow.globalShift", &O::global_shift, "phase correlation of whole frames gives the dominant image shift")
       .Real("Flow.globalShiftMinResponse", &O::global_shift_min_response, 0.0, 1.0, "phase correlation peaks below this response give no shift")
-      .Bool("Flow.opencvKlt", &O::opencv_klt, "KLT by OpenCV's calcOpticalFlowPyrLK (1) or by the flow path's own, faster kernel (0)");
+      .Bool("Flow.opencvKlt", &O::opencv_klt, "KLT by OpenCV's calcOpticalFlowPyrLK (1) or by the flow path's own, faster kernel (0)")
+      .Bool("Flow.backwardSnapped", &O::backward_snapped, "the forward-backward check also for KLT seeds that end on a keypoint with an agreeing descriptor");
 }
 
 SettingsRegistry<FlowBudgetOptions> FlowBudgetKeys() {

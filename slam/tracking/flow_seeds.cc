@@ -38,6 +38,16 @@ void FlowSeeds::Advance(const Frame& frame, const std::optional<Frame>& last, co
                seeds_.end());
   std::vector<FlowQuery> queries;
   queries.reserve(seeds_.size());
+  // The seeds' keyframe descriptors, for the snap test that spares a track its backward pass
+  // (Flow.backwardSnapped 0); none when every track takes the backward check.
+  const bool by_snap = !flow_->options().backward_snapped;
+  cv::Mat seed_descriptors;
+  if (by_snap) {
+    seed_descriptors.create(static_cast<int>(seeds_.size()), kf_->descriptors.cols,
+                            kf_->descriptors.type());
+    for (size_t k = 0; k < seeds_.size(); ++k)
+      kf_->descriptors.row(seeds_[k].kf_index).copyTo(seed_descriptors.row(static_cast<int>(k)));
+  }
   for (const Seed& s : seeds_) {
     FlowQuery q{s.uv, s.uv};
     const Eigen::Vector2d un = camera_.Undistort({s.uv.x, s.uv.y});
@@ -53,9 +63,17 @@ void FlowSeeds::Advance(const Frame& frame, const std::optional<Frame>& last, co
   // The KLT needs only the matcher's two images and copies of the frame's keypoints; the map
   // (kf_'s map points, read above under the tracker's lock) is not touched.
   auto track = [this, queries = std::move(queries), keypoints = frame.keypoints,
-                flow_only = frame.flow_only] {
+                flow_only = frame.flow_only, descriptors = frame.descriptors,
+                seed_descriptors = std::move(seed_descriptors), by_snap] {
+    // A seed that ends on a real keypoint with an agreeing descriptor (the test of its link at
+    // the next keyframe) is carried without the backward pass.
+    const SnapConfirm agrees = [&](int query, int keypoint) {
+      return !flow_only[keypoint] &&
+             HammingDistance256(seed_descriptors.ptr<uint8_t>(query),
+                                descriptors.ptr<uint8_t>(keypoint)) <= kThHigh;
+    };
     std::vector<Seed> carried_seeds;
-    for (const FlowMatch& m : flow_->Track(queries, keypoints)) {
+    for (const FlowMatch& m : flow_->Track(queries, keypoints, by_snap ? agrees : SnapConfirm())) {
       const bool real = m.keypoint >= 0 && !flow_only[m.keypoint];
       carried_seeds.push_back({seeds_[m.query].kf_index, m.uv_cur, real ? m.keypoint : -1});
     }

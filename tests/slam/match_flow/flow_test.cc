@@ -93,6 +93,55 @@ TEST(FlowMatcher, ForwardBackwardRejectsUnrelatedImage) {
   EXPECT_LT(matches.size(), queries.size() / 5);
 }
 
+// A track whose snap the caller confirms skips the backward pass: on an unrelated image the
+// confirmed tracks survive (fb_error_px -1) where the backward check drops almost all others,
+// and the unconfirmed ones keep exactly the tracks of a matcher without confirmation. With
+// Flow.backwardSnapped every track takes the backward check again.
+TEST(FlowMatcher, ConfirmedSnapsSkipTheBackwardPass) {
+  const auto queries = GridQueries(320, 240, 20);
+  FlowOptions plain_options, checked_options;
+  plain_options.backward_snapped = false;
+  checked_options.backward_snapped = true;
+  FlowMatcher plain(plain_options), checked(checked_options);
+  for (FlowMatcher* f : {&plain, &checked}) {
+    f->PushFrame(Texture(320, 240, 3));
+    f->PushFrame(Texture(320, 240, 4));  // nothing in common
+  }
+  // A keypoint on every pixel: each forward track inside the image snaps.
+  std::vector<cv::KeyPoint> kps;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) kps.emplace_back(cv::Point2f(x, y), 31.f);
+  const SnapConfirm even = [](int query, int) { return query % 2 == 0; };
+  const auto unconfirmed = plain.Track(queries, kps);
+  const auto confirmed = plain.Track(queries, kps, even);
+  const auto all_checked = checked.Track(queries, kps, even);
+  EXPECT_LT(unconfirmed.size(), queries.size() / 5);
+  size_t n_even = 0;
+  std::vector<FlowMatch> odd;
+  for (const FlowMatch& m : confirmed) {
+    if (m.query % 2 == 0) {
+      ++n_even;
+      EXPECT_EQ(m.fb_error_px, -1.f);
+      EXPECT_GE(m.keypoint, 0);
+    } else {
+      odd.push_back(m);
+    }
+  }
+  EXPECT_GT(n_even, queries.size() / 4);
+  std::vector<FlowMatch> odd_unconfirmed;
+  for (const FlowMatch& m : unconfirmed)
+    if (m.query % 2 == 1) odd_unconfirmed.push_back(m);
+  ASSERT_EQ(odd.size(), odd_unconfirmed.size());
+  for (size_t k = 0; k < odd.size(); ++k) {
+    EXPECT_EQ(odd[k].query, odd_unconfirmed[k].query);
+    EXPECT_EQ(odd[k].uv_cur, odd_unconfirmed[k].uv_cur);
+    EXPECT_EQ(odd[k].fb_error_px, odd_unconfirmed[k].fb_error_px);
+  }
+  ASSERT_EQ(all_checked.size(), unconfirmed.size());
+  for (size_t k = 0; k < all_checked.size(); ++k)
+    EXPECT_EQ(all_checked[k].query, unconfirmed[k].query);
+}
+
 TEST(FlowMatcher, GlobalShiftMeasuresShiftsBeyondThePyramidsReach) {
   // A KITTI-like crop (1100 x 220): an 81 px vertical shift is over a third of the height, more
   // than a 3-level pyramid with a 21 px window captures from a zero guess.
