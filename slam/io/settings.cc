@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "slam/io/sequence.h"
+#include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 
 namespace abslam {
@@ -305,9 +306,17 @@ Settings LoadSettings(const fs::path& path) {
   if (!fs::is_regular_file(path, ec)) {
     throw InputError("'" + path.string() + "': no such settings file");
   }
+  // OpenCV's YAML reader wants the `%YAML:1.0` line ORB-SLAM3's files start with; a plain YAML
+  // file of a few override keys gets it added in memory.
+  std::string text = ReadFileToString(path);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(path.string() + ": empty settings file (expected YAML keys)");
+  }
+  if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
   cv::FileStorage storage;
   try {
-    storage.open(path.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+    storage.open(text,
+                 cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
     throw InputError(path.string() + ": malformed YAML (" + e.err + ")");
   }

@@ -215,7 +215,8 @@ std::string SettingsMarkdown() {
     << "a key below is strict: an unknown key in it, a value of the wrong type or out of its\n"
     << "range stops the run with exit code 2 and a message naming the key. `abslam run SEQ\n"
     << "--print-settings [--settings FILE]` prints the resolved values, each marked as read\n"
-    << "from the file or a default, and exits.\n\n"
+    << "from the file or a default, and exits. A file of a few override keys may be plain\n"
+    << "YAML; the `%YAML:1.0` first line of ORB-SLAM3's files is optional.\n\n"
     << "To add a namespace, give its options struct a registry and nest it into the system's\n"
     << "(see the first comment of slam/system/settings_keys.h), then regenerate this file.\n";
   std::string current_ns;

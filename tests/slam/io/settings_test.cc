@@ -274,6 +274,15 @@ TEST(Settings, MalformedOrMissingFileNamesIt) {
   EXPECT_NE(missing.find("nope.yaml"), std::string::npos);
 }
 
+TEST(Settings, APlainYamlFileWithoutTheOpenCvHeaderReads) {
+  const Settings s = LoadSettings(
+      Write("plain.yaml", "ORBextractor.nFeatures: 2500\nTracking.modeledMappingTime: 0.05\n"));
+  EXPECT_EQ(s.n_features, 2500);
+  ASSERT_EQ(s.project_keys.count("Tracking.modeledMappingTime"), 1u);
+  EXPECT_DOUBLE_EQ(s.project_keys.at("Tracking.modeledMappingTime").real_value, 0.05);
+  EXPECT_FALSE(s.camera);
+}
+
 TEST(Settings, OnlyExtractorKeysLeaveTheCameraAlone) {
   const Settings s = LoadSettings(Write("orb.yaml", "%YAML:1.0\nORBextractor.nFeatures: 2000\n"));
   EXPECT_FALSE(s.camera);
