@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ASan + UBSan (clang) build in build-asan, ONE `cmake --build -jN` of: the unit-labelled test
-# executables (tools/ci/unit-targets.sh), the programs they drive (abslam, make_scenes), and the
-# libFuzzer targets (built here so that tools/ci/fuzz.sh only runs them). Then `ctest -L unit` there. Any sanitizer
+# executables (tools/ci/unit-targets.sh), the abslam program they drive, and the libFuzzer targets
+# (built here so that tools/ci/fuzz.sh only runs them). Then `ctest -L unit` there. Any sanitizer
 # report fails: UBSan and ASan halt on the first error, LSan exits non-zero, and the log is also
 # searched for reports from children whose exit status a test did not check.
 # BUILD_DIR (default build-asan), ABSLAM_CI_JOBS (default: cores) and ABSLAM_ASAN_TARGETS
@@ -14,9 +14,9 @@ ci_configure_sanitize "$BUILD_DIR"
 mapfile -t targets < <(if [[ -n "${ABSLAM_ASAN_TARGETS:-}" ]]; then tr ' ,' '\n\n' <<<"$ABSLAM_ASAN_TARGETS"; else bash tools/ci/unit-targets.sh; fi)
 fuzz=()
 for t in $(ci_fuzz_targets); do fuzz+=("fuzz_$t"); done
-echo "asan: one build of ${#targets[@]} test target(s), abslam, make_scenes and ${#fuzz[@]} fuzz target(s) in $BUILD_DIR (-j$JOBS)"
+echo "asan: one build of ${#targets[@]} test target(s), abslam and ${#fuzz[@]} fuzz target(s) in $BUILD_DIR (-j$JOBS)"
 t0=$SECONDS
-cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}" abslam make_scenes "${fuzz[@]}"
+cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}" abslam "${fuzz[@]}"
 echo "asan: build took $((SECONDS - t0)) s"
 
 ci_sanitizer_env
