@@ -29,6 +29,8 @@ bool Aborted(const std::atomic<bool>* abort) { return abort && abort->load(); }
 
 void MappingOptions::Check() const {
   Require(triangulation_neighbours >= 1, "Mapping.triangulationNeighbours: expected >= 1");
+  Require(triangulation_ratio > 0 && triangulation_ratio <= 1,
+          "Mapping.triangulationRatio: expected a value in (0, 1]");
   Require(fuse_neighbours >= 1, "Mapping.fuseNeighbours: expected >= 1");
   Require(ba_iterations >= 1, "Mapping.baIterations: expected >= 1");
   Require(ba_function_tolerance >= 0 && ba_function_tolerance < 1,
@@ -118,7 +120,7 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
   KeyFrame* linked = kf->flow_links.empty() ? nullptr : kf->flow_link_kf;
   if (linked && std::find(neighbours.begin(), neighbours.end(), linked) == neighbours.end())
     neighbours.push_back(linked);
-  const OrbMatcher matcher(0.6, false);
+  const OrbMatcher matcher(options_.triangulation_ratio, false);
   std::vector<std::pair<int, int>> matches;
   const ScalePyramid& pyr = *kf->pyramid;
   const double ratio_factor = 1.5 * pyr.scale_factor;

@@ -25,6 +25,12 @@ bool LocalBaDiverged(const std::vector<KeyFrame*>& local,
 
 struct MappingOptions {
   int triangulation_neighbours = 30;  // mono: 30 best covisibles
+  // Nearest-neighbour ratio of the triangulation search: the best descriptor distance on the
+  // epipolar segment must be below this share of the second best. ORB-SLAM3 has no ratio test
+  // there, as its BoW node already keeps look-alikes apart; the segment holds every keypoint
+  // near the line, so repeated texture and snowflakes compete. A lower ratio rejects more of
+  // them and leaves a thin map in low-contrast scenes (docs/tracking.md has the figures).
+  double triangulation_ratio = 0.6;
   int fuse_neighbours = 30;           // first-level targets of SearchInNeighbors
   int fuse_second_neighbours = 20;    // covisibles of each target also fused
   int ba_iterations = 10;             // single optimize(10) of ORB-SLAM3

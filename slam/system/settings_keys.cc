@@ -111,6 +111,7 @@ SettingsRegistry<MappingOptions> MappingKeys() {
   using O = MappingOptions;
   return SettingsRegistry<O>()
       .Int("Mapping.triangulationNeighbours", &O::triangulation_neighbours, 1, kNoIntMax, "best covisible keyframes searched for new points")
+      .Real("Mapping.triangulationRatio", &O::triangulation_ratio, 0.0, 1.0, "triangulation search: best descriptor distance below this share of the second best", "(")
       .Int("Mapping.fuseNeighbours", &O::fuse_neighbours, 1, kNoIntMax, "first-level keyframes whose points are fused")
       .Int("Mapping.fuseSecondNeighbours", &O::fuse_second_neighbours, 0, kNoIntMax, "covisibles of each first-level keyframe also fused")
       .Int("Mapping.baIterations", &O::ba_iterations, 1, kNoIntMax, "local bundle adjustment iterations")

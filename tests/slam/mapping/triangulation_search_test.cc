@@ -120,5 +120,32 @@ TEST(TriangulationSearch, PointBeyondTheRangeIsNotMatchedAtAll) {
   EXPECT_EQ(MatchOf(matches, 0), -1);
 }
 
+// kf1's point has its true match (12 bits off) and a look-alike (17 bits off) on the same part of
+// the epipolar segment, both inside the depth range. The ratio decides: 12 > 0.6 x 17 rejects
+// both, 12 < 0.75 x 17 takes the true one.
+TEST(TriangulationSearch, RatioDecidesBetweenTwoLookAlikesOnTheSegment) {
+  std::mt19937 rng(5);
+  Map map(0);
+  const Rigid3d pose2(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-1.0, 0, 0));
+  const Eigen::Vector3d x_true(0.5, 0.2, 10.0);
+  const Eigen::Vector3d x_alike = x_true * 1.5;  // same ray of kf1, depth 15 m
+  const std::vector<Eigen::Vector2d> uv1{kCam.ProjectUnchecked(x_true)};
+  const std::vector<Eigen::Vector2d> uv2{kCam.ProjectUnchecked(pose2 * x_true),
+                                         kCam.ProjectUnchecked(pose2 * x_alike)};
+  const cv::Mat d = RandomDescriptor(&rng);
+  cv::Mat desc2 = Flip(d, 12);
+  desc2.push_back(Flip(d, 17));
+  KeyFrame* kf1 = MakeKeyFrame(&map, 1, Rigid3d(), uv1, d.clone());
+  KeyFrame* kf2 = MakeKeyFrame(&map, 2, pose2, uv2, desc2);
+  TriangulationLimits limits;
+  limits.min_depth = 3.0;
+  limits.max_depth = 40.0;
+  std::vector<std::pair<int, int>> matches;
+  OrbMatcher(0.6, false).SearchForTriangulation(kf1, kf2, Fundamental(kf1, kf2), limits, &matches);
+  EXPECT_EQ(MatchOf(matches, 0), -1);
+  OrbMatcher(0.75, false).SearchForTriangulation(kf1, kf2, Fundamental(kf1, kf2), limits, &matches);
+  EXPECT_EQ(MatchOf(matches, 0), 0);
+}
+
 }  // namespace
 }  // namespace abslam
