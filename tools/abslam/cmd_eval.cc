@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string>
 
+#include "slam/eval/drift.h"
 #include "slam/eval/evaluate.h"
 #include "slam/eval/frames.h"
 #include "slam/util/atomic_file.h"
@@ -21,6 +22,7 @@ struct EvalArgs {
   double max_diff_s = 0.01;
   double t_offset_s = 0.0;
   std::string json_path, plot_path;
+  int segments = 0;  // pairs per drift segment, 0 = no drift table
   std::string sequence_dir, frames_path;  // the frames the run was given (one or neither)
 };
 
@@ -39,10 +41,16 @@ int RunEval(const EvalArgs& a) {
     options.frame_timestamps_s = eval::SequenceFrameTimestamps(a.sequence_dir);
   if (!a.frames_path.empty()) options.frame_timestamps_s = eval::ReadFrameTimestamps(a.frames_path);
   options.Check();
+  Require(a.segments == 0 || a.segments >= 2,
+          "--segments: expected a number of pose pairs >= 2, got " + std::to_string(a.segments));
   const eval::Trajectory gt = eval::ReadTumTrajectory(a.gt_path);
   const eval::Trajectory est = eval::ReadTumTrajectory(a.est_path);
   const eval::EvalResult result = eval::EvaluateTrajectories(gt, est, options);
   std::fputs(eval::FormatTable(result).c_str(), stdout);
+  if (a.segments > 0) {
+    const auto drift = eval::SegmentDrifts(gt, est, result, static_cast<size_t>(a.segments));
+    std::fputs(eval::FormatSegmentTable(drift).c_str(), stdout);
+  }
   if (!a.json_path.empty()) WriteFileAtomic(a.json_path, eval::ToJson(result));
   if (!a.plot_path.empty()) {
     plot::EvalPlotOptions plot_options;
@@ -89,6 +97,9 @@ Command AddEval(CLI::App& parent) {
   cmd.app->add_option("--json", args->json_path,
                       "write the results as JSON (docs/formats.md#eval-json)");
   cmd.app->add_option("--plot", args->plot_path, "write a PNG: top-down view and ATE along time");
+  cmd.app->add_option("--segments", args->segments,
+                      "also print the drift per segment of this many matched poses: local scale, "
+                      "ATE and rotation drift (docs/evaluation.md#drift)");
   return cmd;
 }
 
