@@ -220,6 +220,7 @@ std::vector<Case> Cases() {
   eval("est_garbage", in + "gt.txt", in + "garbage.bin", {"garbage.bin"});
   eval("est_huge", in + "gt.txt", in + "huge.txt", {"huge.txt"});
   eval("badalign", in + "gt.txt", in + "gt.txt", {"--align"}, {"--align", "affine"});
+  eval("badsegments", in + "gt.txt", in + "gt.txt", {"--segments"}, {"--segments", "1"});
   c.push_back({"eval_unwritable_json",
                {"eval", in + "gt.txt", in + "gt.txt", "--json", unwritable + "r.json"},
                {"plainfile", "r.json"}});
