@@ -45,13 +45,15 @@ std::vector<SegmentDrift> SegmentDrifts(const Trajectory& gt, const Trajectory& 
 
 std::string FormatSegmentTable(const std::vector<SegmentDrift>& segments) {
   std::string out =
-      "segment  pairs      time [s]        GT path [m]  local scale  ATE rmse [m]  rot drift [deg]\n";
+      "segment  pairs      time [s]        GT path [m]  local scale  ATE rmse [m]  rot drift "
+      "[deg]\n";
   char line[160];
   for (size_t i = 0; i < segments.size(); ++i) {
     const SegmentDrift& s = segments[i];
-    std::snprintf(line, sizeof line, "%7zu  %5zu-%-5zu %8.2f-%-8.2f %11.2f  %11.3f  %12.4f  %15.3f\n",
-                  i, s.first_pair, s.last_pair, s.begin_s, s.end_s, s.gt_length_m, s.local_scale,
-                  s.ate_rmse_m, s.rotation_drift_deg);
+    std::snprintf(line, sizeof line,
+                  "%7zu  %5zu-%-5zu %8.2f-%-8.2f %11.2f  %11.3f  %12.4f  %15.3f\n", i, s.first_pair,
+                  s.last_pair, s.begin_s, s.end_s, s.gt_length_m, s.local_scale, s.ate_rmse_m,
+                  s.rotation_drift_deg);
     out += line;
   }
   return out;

@@ -22,7 +22,7 @@ struct EvalArgs {
   double max_diff_s = 0.01;
   double t_offset_s = 0.0;
   std::string json_path, plot_path;
-  int segments = 0;  // pairs per drift segment, 0 = no drift table
+  int segments = 0;                       // pairs per drift segment, 0 = no drift table
   std::string sequence_dir, frames_path;  // the frames the run was given (one or neither)
 };
 

@@ -19,8 +19,9 @@ Trajectory Arc(size_t n) {
   t.name = "gt";
   for (size_t i = 0; i < n; ++i) {
     const double a = 0.01 * i;
-    t.Add(10.0 + i / 30.0, Rigid3d(Eigen::Quaterniond::Identity(),
-                                   Eigen::Vector3d(100.0 * std::sin(a), 0.0, 100.0 * (1 - std::cos(a)))));
+    t.Add(10.0 + i / 30.0,
+          Rigid3d(Eigen::Quaterniond::Identity(),
+                  Eigen::Vector3d(100.0 * std::sin(a), 0.0, 100.0 * (1 - std::cos(a)))));
   }
   return t;
 }
