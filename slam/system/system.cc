@@ -284,7 +284,22 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   // One image ahead: the threaded runner extracts it while the current one is tracked.
   std::optional<cv::Mat> next;
   if (total > 0) next = LoadImage(sequence.frames[0]);
+  int late_frames = 0;
+  const auto paced_t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < total; ++i) {
+    if (options.realtime) {
+      const std::chrono::nanoseconds offset(sequence.frames[i].timestamp_ns -
+                                            sequence.frames[0].timestamp_ns);
+      const auto due = paced_t0 + offset;
+      const auto now = std::chrono::steady_clock::now();
+      if (now < due) {
+        std::this_thread::sleep_until(due);
+      } else if (i > 0) {
+        const std::chrono::nanoseconds interval(sequence.frames[i].timestamp_ns -
+                                                sequence.frames[i - 1].timestamp_ns);
+        if (now - due > interval) ++late_frames;
+      }
+    }
     const std::optional<cv::Mat> image = std::move(next);
     next.reset();
     if (i + 1 < total) {
@@ -297,6 +312,7 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   }
   system.Finish();
   RunSummary s;
+  s.late_frames = late_frames;
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<double> ms;
   std::string previous_state;

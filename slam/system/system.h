@@ -31,6 +31,11 @@ struct SystemOptions {
   MappingOptions mapping;
   loop::LoopCloserOptions loop;  // Loop.*: closing after local mapping (docs/loop-closing.md)
   bool deterministic = false;
+  // Threaded runner: each frame is handed over no earlier than its timestamp after the first
+  // frame's, as a live camera delivers them (ORB-SLAM3's example programs pace the same way), so
+  // mapping gets the time the camera gives it whatever the machine's speed. Frames that come
+  // late are not dropped.
+  bool realtime = false;
   int queue_capacity = 4;  // keyframes waiting for mapping (threaded runner)
   // Deterministic runner: how long mapping counts as busy after each keyframe
   // (mapping_cost_model.h); the threaded runner uses the mapper's real state.
@@ -147,6 +152,9 @@ struct RunSummary {
   // one-core figure that holds on a loaded machine).
   double extract_ms_median = 0, track_cpu_ms_median = 0, track_cpu_ms_p95 = 0;
   double extract_cpu_ms_median = 0;  // ORB extraction in the tracking thread's CPU time
+  // SystemOptions::realtime: frames handed over more than one frame interval after their
+  // timestamp (tracking slower than the camera there).
+  int late_frames = 0;
 };
 
 // The run's counts as one JSON object (abslam run --summary): frames, tracked, keyframes,

@@ -13,6 +13,8 @@ void SystemOptions::Check() const {
   mapping.Check();
   loop.Check();
   Require(queue_capacity >= 1 && queue_capacity <= 1000, "System.queueCapacity: expected 1..1000");
+  Require(!(realtime && deterministic),
+          "--realtime: the deterministic runner has no clock to pace (drop --deterministic)");
   mapping_cost.Check();
 }
 

@@ -31,6 +31,7 @@ struct RunArgs {
   std::string settings;
   std::string summary;
   bool deterministic = false;
+  bool realtime = false;
   bool quiet = false;
   bool print_settings = false;
   bool settings_doc = false;
@@ -81,6 +82,7 @@ int RunMain(const RunArgs& a) {
   }
   SystemOptions options = MakeSystemOptions(seq, settings ? &*settings : nullptr, a.mode == "ab");
   options.deterministic = a.deterministic;
+  options.realtime = a.realtime;
   std::vector<StampedPose> trajectory;
   std::vector<FrameStats> stats;
   RunSummary s;
@@ -144,6 +146,10 @@ int RunMain(const RunArgs& a) {
               ratio(s.track_cpu_ms_p95, s.extract_cpu_ms_median));
   std::printf("fps           %.1f (wall %.1f s, mode %s%s)\n", s.fps, s.wall_s, a.mode.c_str(),
               a.deterministic ? ", deterministic" : "");
+  if (a.realtime) {
+    std::printf("real time     %d of %d frames handed over more than a frame late\n", s.late_frames,
+                s.frames);
+  }
   return 0;
 }
 
@@ -163,8 +169,13 @@ Command AddRun(CLI::App& parent) {
   cmd.app->add_option("--summary", args->summary,
                       "run summary JSON (frames, tracked, keyframes, map_points, maps, loops, "
                       "merges, relocalisations)");
-  cmd.app->add_flag("--deterministic", args->deterministic,
-                    "mapping in the tracking thread; byte-identical output");
+  CLI::Option* deterministic =
+      cmd.app->add_flag("--deterministic", args->deterministic,
+                        "mapping in the tracking thread; byte-identical output");
+  cmd.app
+      ->add_flag("--realtime", args->realtime,
+                 "hand each frame over at its timestamp, as a live camera would (threaded runner)")
+      ->excludes(deterministic);
   cmd.app->add_flag("--quiet", args->quiet, "only warnings and the summary");
   cmd.app->add_flag("--print-settings", args->print_settings,
                     "print the resolved settings (file values and defaults marked) and exit");

@@ -183,6 +183,8 @@ std::vector<Case> Cases() {
   run("settings_huge", in + "kitti3", {"huge.txt"}, {"--settings", in + "huge.txt"});
   run("settings_folder", in + "kitti3", {"a_folder"}, {"--settings", in + "a_folder"});
   run("badmode", in + "kitti3", {"--mode", "mode"}, {"--mode", "fast"});
+  run("realtime_deterministic", in + "kitti3", {"--realtime", "--deterministic"},
+      {"--realtime", "--deterministic"});
   c.push_back({"run_unwritable_traj",
                {"run", in + "kitti3", "-o", unwritable + "traj.txt", "--quiet"},
                {"plainfile", "traj.txt"},

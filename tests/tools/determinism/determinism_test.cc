@@ -150,6 +150,27 @@ void CheckSequence(const fs::path& seq, const fs::path& gt, const fs::path& dir,
   ADD_FAILURE() << "the threaded runner missed the margins twice: " << miss;
 }
 
+// --realtime hands frame i over no earlier than (t_i - t_0) after the start, so the run lasts at
+// least the sequence's span (a lower bound kept by sleep_until, not a speed figure), and the
+// summary says how many frames came late.
+TEST(RealtimeRunner, RunLastsAtLeastTheSequenceSpan) {
+  ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
+  const fs::path dir = FreshDir("realtime-kitti");
+  CopyKittiSlice(dir / "seq", 0, 20);
+  const CliResult r = RunAbslam({"run", (dir / "seq").string(), "--mode", "orb", "--realtime", "-o",
+                                 (dir / "traj.txt").string()},
+                                dir, 300.0);
+  ASSERT_TRUE(r.exited && r.code == 0) << r.Describe();
+  const size_t wall = r.out.find("(wall ");
+  ASSERT_NE(wall, std::string::npos) << r.out;
+  const double wall_s = std::strtod(r.out.c_str() + wall + 6, nullptr);
+  // 20 KITTI frames at about 9.6 Hz span 1.97 s from the first to the last.
+  EXPECT_GE(wall_s, 1.9) << r.out;
+  EXPECT_NE(r.out.find("frames handed over more than a frame late"), std::string::npos) << r.out;
+  EXPECT_FALSE(ReadAll(dir / "traj.txt").empty());
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 class DeterminismKitti : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DeterminismKitti, TwoDeterministicRunsAreByteIdentical) {
