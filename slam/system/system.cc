@@ -300,8 +300,8 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
         if (now - due > interval) ++late_frames;
       }
     }
-    const std::optional<cv::Mat> image = std::move(next);
-    next.reset();
+    std::optional<cv::Mat> image;
+    image.swap(next);  // next is left empty for the image after this one
     if (i + 1 < total) {
       const SequenceFrame& n = sequence.frames[i + 1];
       next = LoadImage(n);
