@@ -286,18 +286,18 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
   if (total > 0) next = LoadImage(sequence.frames[0]);
   int late_frames = 0;
   const auto paced_t0 = std::chrono::steady_clock::now();
+  // SystemOptions::realtime: when frame i is due on the wall clock, as a live camera delivers it.
+  const auto due = [&](int i) {
+    return paced_t0 + std::chrono::nanoseconds(sequence.frames[i].timestamp_ns -
+                                               sequence.frames[0].timestamp_ns);
+  };
   for (int i = 0; i < total; ++i) {
     if (options.realtime) {
-      const std::chrono::nanoseconds offset(sequence.frames[i].timestamp_ns -
-                                            sequence.frames[0].timestamp_ns);
-      const auto due = paced_t0 + offset;
       const auto now = std::chrono::steady_clock::now();
-      if (now < due) {
-        std::this_thread::sleep_until(due);
-      } else if (i > 0) {
-        const std::chrono::nanoseconds interval(sequence.frames[i].timestamp_ns -
-                                                sequence.frames[i - 1].timestamp_ns);
-        if (now - due > interval) ++late_frames;
+      if (now < due(i)) {
+        std::this_thread::sleep_until(due(i));
+      } else if (i > 0 && now - due(i) > due(i) - due(i - 1)) {
+        ++late_frames;
       }
     }
     std::optional<cv::Mat> image;
@@ -305,7 +305,10 @@ RunSummary RunSequence(const Sequence& sequence, const SystemOptions& options,
     if (i + 1 < total) {
       const SequenceFrame& n = sequence.frames[i + 1];
       next = LoadImage(n);
-      system.SetNextFrame(next, n.timestamp_ns, sequence.rgb);
+      // A paced run extracts the next frame ahead only once the camera has delivered it, that
+      // is when tracking runs behind; an unpaced run always has it.
+      if (!options.realtime || std::chrono::steady_clock::now() >= due(i + 1))
+        system.SetNextFrame(next, n.timestamp_ns, sequence.rgb);
     }
     system.ProcessFrame(image, sequence.frames[i].timestamp_ns, sequence.rgb);
     if (on_frame) on_frame(++done, total);
