@@ -1,6 +1,7 @@
 #include "slam/map/keyframe.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "slam/map/map.h"
 
@@ -217,6 +218,33 @@ std::optional<KeyFrame::DepthRange> KeyFrame::ComputeSceneDepthRange() const {
     range->max_depth = std::max(range->max_depth, z);
   }
   return range;
+}
+
+std::vector<std::optional<KeyFrame::DepthRange>> KeyFrame::NeighbourDepthRanges(
+    double radius_px, int min_neighbours) const {
+  std::vector<std::optional<DepthRange>> ranges(map_points_.size());
+  const Eigen::Vector3d r2 = cam_from_world_.RotationMatrix().row(2).transpose();
+  const double t2 = cam_from_world_.translation.z();
+  // Depth of each keypoint's good point (0: none), computed once for all the windows.
+  std::vector<double> depth(map_points_.size(), 0.0);
+  for (size_t i = 0; i < map_points_.size(); ++i) {
+    const MapPoint* p = map_points_[i];
+    if (p && !p->bad()) depth[i] = std::max(0.0, r2.dot(p->position()) + t2);
+  }
+  for (size_t i = 0; i < map_points_.size(); ++i) {
+    if (map_points_[i]) continue;
+    const cv::Point2f& pt = keypoints_un[i].pt;
+    DepthRange range{std::numeric_limits<double>::infinity(), 0.0};
+    int n = 0;
+    for (int j : GetFeaturesInArea(pt.x, pt.y, radius_px)) {
+      if (!(depth[j] > 0)) continue;
+      range.min_depth = std::min(range.min_depth, depth[j]);
+      range.max_depth = std::max(range.max_depth, depth[j]);
+      ++n;
+    }
+    if (n >= min_neighbours && n > 0) ranges[i] = range;
+  }
+  return ranges;
 }
 
 }  // namespace abslam

@@ -80,6 +80,11 @@ class KeyFrame {
     double min_depth = 0, max_depth = 0;
   };
   std::optional<DepthRange> ComputeSceneDepthRange() const;
+  // For each keypoint without a map point: the depth range of the good points observed at the
+  // keypoints within radius_px of it (square window, any octave), when at least min_neighbours
+  // of them lie in front of the camera; nullopt otherwise, and for keypoints that have a point.
+  std::vector<std::optional<DepthRange>> NeighbourDepthRanges(double radius_px,
+                                                              int min_neighbours) const;
 
   // Immutable frame data.
   PinholeCamera camera;

@@ -40,6 +40,9 @@ void MappingOptions::Check() const {
           "Mapping.sceneNearFactor: expected a value in [0, 1]");
   Require(scene_far_factor >= 1, "Mapping.sceneFarFactor: expected >= 1");
   Require(parallax_distance_margin >= 1, "Mapping.parallaxDistanceMargin: expected >= 1");
+  Require(neighbour_depth_radius >= 0, "Mapping.neighbourDepthRadius: expected >= 0");
+  Require(neighbour_depth_min >= 1, "Mapping.neighbourDepthMin: expected >= 1");
+  Require(neighbour_depth_factor >= 1, "Mapping.neighbourDepthFactor: expected >= 1");
 }
 
 LocalMapper::LocalMapper(const MappingOptions& options) : options_(options) { options_.Check(); }
@@ -134,6 +137,16 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
   // parallax of the triangulation check below, which bounds the distance along each ray.
   const std::optional<KeyFrame::DepthRange> scene = kf->ComputeSceneDepthRange();
   constexpr double kMaxCosParallax = 0.9998;
+  std::vector<std::optional<KeyFrame::DepthRange>> neighbour_depth;
+  if (options_.restrict_epipolar_search && options_.neighbour_depth_radius > 0) {
+    neighbour_depth =
+        kf->NeighbourDepthRanges(options_.neighbour_depth_radius, options_.neighbour_depth_min);
+    for (std::optional<KeyFrame::DepthRange>& r : neighbour_depth) {
+      if (!r) continue;
+      r->min_depth /= options_.neighbour_depth_factor;
+      r->max_depth *= options_.neighbour_depth_factor;
+    }
+  }
   int n_matches = 0;
   const int new_before = stats->new_points;
   for (size_t n = 0; n < neighbours.size(); ++n) {
@@ -152,6 +165,7 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
         limits.min_depth = scene->min_depth * options_.scene_near_factor;
         limits.max_depth = scene->max_depth * options_.scene_far_factor;
       }
+      if (!neighbour_depth.empty()) limits.keypoint_depth = &neighbour_depth;
     }
     matcher.SearchForTriangulation(kf, kf2, FundamentalBetween(kf, kf2), limits, &matches);
     // KLT correspondences after the ORB ones: a keypoint the ORB search matched keeps that match.

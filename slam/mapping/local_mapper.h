@@ -48,6 +48,15 @@ struct MappingOptions {
   double scene_near_factor = 0.5;
   double scene_far_factor = 2.0;
   double parallax_distance_margin = 1.3;
+  // Depth prior of a new point (not in ORB-SLAM3): a keypoint with at least
+  // neighbour_depth_min mapped keypoints within neighbour_depth_radius px of it is searched only
+  // at depths between theirs divided and multiplied by neighbour_depth_factor. Neighbours in an
+  // image mostly lie on the same surface (a facade, the road), so this keeps the repeated
+  // texture of that surface (windows, kerb stones) from matching at another depth along the
+  // epipolar line, which two views alone cannot tell apart. 0 px: off.
+  double neighbour_depth_radius = 0.0;
+  int neighbour_depth_min = 3;
+  double neighbour_depth_factor = 2.0;
   void Check() const;
 };
 

@@ -330,9 +330,15 @@ class EpipolarSegment {
     min_z2_ = 1e-6 * std::max(1.0, baseline_);
   }
 
-  bool Project(double x, double y, double* u0, double* v0, double* u1, double* v1) const {
+  // The segment of kf1's keypoint `index` at pixel (x, y).
+  bool Project(int index, double x, double y, double* u0, double* v0, double* u1,
+               double* v1) const {
     const Eigen::Vector3d ray1 = k1_inv_ * Eigen::Vector3d(x, y, 1.0);  // z = 1: depth units
     double lo = std::max(0.0, limits_.min_depth), hi = limits_.max_depth;
+    if (limits_.keypoint_depth && (*limits_.keypoint_depth)[index]) {
+      lo = std::max(lo, (*limits_.keypoint_depth)[index]->min_depth);
+      hi = std::min(hi, (*limits_.keypoint_depth)[index]->max_depth);
+    }
     if (cot_min_parallax_ >= 0 && baseline_ > 0) {
       const double ray_norm = ray1.norm();
       const double cos_a1 = std::clamp(ray1.dot(c2_in_c1_) / (ray_norm * baseline_), -1.0, 1.0);
@@ -427,7 +433,7 @@ int OrbMatcher::SearchForTriangulation(const KeyFrame* kf1, const KeyFrame* kf2,
     if (kf1->MapPointAt(i)) continue;
     const cv::Point2f& p1 = kf1->keypoints_un[i].pt;
     double u0, v0, u1, v1;
-    if (!segment.Project(p1.x, p1.y, &u0, &v0, &u1, &v1)) continue;
+    if (!segment.Project(i, p1.x, p1.y, &u0, &v0, &u1, &v1)) continue;
     // Epipolar line in image 2: l = x1^T F12, normalised so that l . (x, y, 1) is a distance.
     const double la = p1.x * F12(0, 0) + p1.y * F12(1, 0) + F12(2, 0);
     const double lb = p1.x * F12(0, 1) + p1.y * F12(1, 1) + F12(2, 1);

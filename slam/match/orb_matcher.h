@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <optional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -37,6 +38,9 @@ struct TriangulationLimits {
   double max_depth = std::numeric_limits<double>::infinity();
   double max_cos_parallax = 1.0;  // 1: no parallax limit; ORB-SLAM3 triangulates below 0.9998
   double distance_margin = 1.2;
+  // Optional depth range per keypoint of kf1 (size kf1->N(); nullopt: none), intersected with
+  // the limits above for that keypoint's segment.
+  const std::vector<std::optional<KeyFrame::DepthRange>>* keypoint_depth = nullptr;
 };
 
 class OrbMatcher {

@@ -121,7 +121,10 @@ SettingsRegistry<MappingOptions> MappingKeys() {
       .Bool("Mapping.restrictEpipolarSearch", &O::restrict_epipolar_search, "the triangulation search walks only the plausible epipolar segment")
       .Real("Mapping.sceneNearFactor", &O::scene_near_factor, 0.0, 1.0, "the segment's near end: the keyframe's nearest scene depth x this")
       .Real("Mapping.sceneFarFactor", &O::scene_far_factor, 1.0, kNoMax, "the segment's far end: the keyframe's farthest scene depth x this")
-      .Real("Mapping.parallaxDistanceMargin", &O::parallax_distance_margin, 1.0, kNoMax, "widening of the distances at which the parallax check can pass");
+      .Real("Mapping.parallaxDistanceMargin", &O::parallax_distance_margin, 1.0, kNoMax, "widening of the distances at which the parallax check can pass")
+      .Real("Mapping.neighbourDepthRadius", &O::neighbour_depth_radius, 0.0, kNoMax, "a keypoint with mapped neighbours this close (px) is searched only near their depths (0: off)")
+      .Int("Mapping.neighbourDepthMin", &O::neighbour_depth_min, 1, kNoIntMax, "mapped neighbours that give a keypoint a depth prior")
+      .Real("Mapping.neighbourDepthFactor", &O::neighbour_depth_factor, 1.0, kNoMax, "the prior spans the neighbours' depths divided and multiplied by this");
 }
 
 SettingsRegistry<loop::LoopCloserOptions> LoopKeys() {

@@ -147,5 +147,87 @@ TEST(TriangulationSearch, RatioDecidesBetweenTwoLookAlikesOnTheSegment) {
   EXPECT_EQ(MatchOf(matches, 0), 0);
 }
 
+// A facade at 10 m in front of kf1: the keypoint to triangulate has four mapped neighbours on it
+// (9.5-10.5 m, within 30 px) and a look-alike window 2 bits off on its epipolar line at 15 m,
+// where the true match is 12 bits off. With no ratio test and the keyframe's depth range alone
+// the look-alike wins; the neighbours' depth prior (x 1.2) leaves only the true match.
+TEST(TriangulationSearch, NeighbourDepthPriorExcludesTheWindowOneFloorBack) {
+  std::mt19937 rng(7);
+  Map map(0);
+  const Rigid3d pose2(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-1.0, 0, 0));
+  const Eigen::Vector3d x_true(0.5, 0.2, 10.0);
+  const std::vector<Eigen::Vector3d> mapped{
+      {0.9, 0.2, 9.5}, {0.1, 0.2, 10.5}, {0.5, 0.6, 10.0}, {0.5, -0.2, 10.2}};
+  std::vector<Eigen::Vector2d> uv1{kCam.ProjectUnchecked(x_true)};
+  std::vector<Eigen::Vector2d> uv2{kCam.ProjectUnchecked(pose2 * x_true),
+                                   kCam.ProjectUnchecked(pose2 * (x_true * 1.5))};
+  const cv::Mat d = RandomDescriptor(&rng);
+  cv::Mat desc1 = d.clone(), desc2 = Flip(d, 12);
+  desc2.push_back(Flip(d, 2));
+  for (const Eigen::Vector3d& x : mapped) {
+    uv1.push_back(kCam.ProjectUnchecked(x));
+    desc1.push_back(RandomDescriptor(&rng));
+  }
+  KeyFrame* kf1 = MakeKeyFrame(&map, 1, Rigid3d(), uv1, desc1);
+  KeyFrame* kf2 = MakeKeyFrame(&map, 2, pose2, uv2, desc2);
+  for (size_t k = 0; k < mapped.size(); ++k) {
+    MapPoint* p = map.CreateMapPoint(mapped[k], kf1);
+    p->AddObservation(kf1, static_cast<int>(k) + 1);
+    kf1->SetMapPoint(static_cast<int>(k) + 1, p);
+  }
+  TriangulationLimits limits;
+  limits.min_depth = 3.0;
+  limits.max_depth = 40.0;
+  std::vector<std::pair<int, int>> matches;
+  const OrbMatcher matcher(1.0, false);
+  matcher.SearchForTriangulation(kf1, kf2, Fundamental(kf1, kf2), limits, &matches);
+  EXPECT_EQ(MatchOf(matches, 0), 1);
+
+  std::vector<std::optional<KeyFrame::DepthRange>> prior = kf1->NeighbourDepthRanges(30.0, 3);
+  ASSERT_TRUE(prior[0].has_value());
+  EXPECT_NEAR(prior[0]->min_depth, 9.5, 1e-9);
+  EXPECT_NEAR(prior[0]->max_depth, 10.5, 1e-9);
+  prior[0]->min_depth /= 1.2;
+  prior[0]->max_depth *= 1.2;
+  limits.keypoint_depth = &prior;
+  matcher.SearchForTriangulation(kf1, kf2, Fundamental(kf1, kf2), limits, &matches);
+  EXPECT_EQ(MatchOf(matches, 0), 0);
+}
+
+// NeighbourDepthRanges gives a range only to open keypoints with enough mapped neighbours in the
+// window, and ignores points behind the camera and points marked bad.
+TEST(TriangulationSearch, NeighbourDepthRangesNeedEnoughGoodNeighbours) {
+  std::mt19937 rng(9);
+  Map map(0);
+  // 0: open, three mapped neighbours within 20 px (one of them bad); 4: open, alone; 5: open,
+  // next to 0's neighbours but 60 px away from the nearest.
+  const std::vector<Eigen::Vector2d> uv{{300, 200}, {310, 200}, {300, 212}, {290, 195},
+                                        {100, 400}, {380, 200}};
+  cv::Mat desc;
+  for (size_t k = 0; k < uv.size(); ++k) desc.push_back(RandomDescriptor(&rng));
+  KeyFrame* kf = MakeKeyFrame(&map, 1, Rigid3d(), uv, desc);
+  const double depths[] = {8.0, 12.0, 20.0};
+  for (int k = 1; k <= 3; ++k) {
+    const Eigen::Vector3d x = kCam.Unproject(uv[k]) * depths[k - 1];
+    MapPoint* p = map.CreateMapPoint(x, kf);
+    p->AddObservation(kf, k);
+    kf->SetMapPoint(k, p);
+  }
+  std::vector<std::optional<KeyFrame::DepthRange>> r = kf->NeighbourDepthRanges(20.0, 3);
+  ASSERT_EQ(r.size(), uv.size());
+  ASSERT_TRUE(r[0].has_value());
+  EXPECT_NEAR(r[0]->min_depth, 8.0, 1e-9);
+  EXPECT_NEAR(r[0]->max_depth, 20.0, 1e-9);
+  EXPECT_FALSE(r[1].has_value());  // has its own point
+  EXPECT_FALSE(r[4].has_value());
+  EXPECT_FALSE(r[5].has_value());
+  kf->MapPointAt(3)->SetBadFlag();
+  r = kf->NeighbourDepthRanges(20.0, 3);
+  EXPECT_FALSE(r[0].has_value());
+  r = kf->NeighbourDepthRanges(20.0, 2);
+  ASSERT_TRUE(r[0].has_value());
+  EXPECT_NEAR(r[0]->max_depth, 12.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace abslam
