@@ -29,8 +29,9 @@ struct MappingOptions {
   // epipolar segment must be below this share of the second best. ORB-SLAM3 has no ratio test
   // there, as its BoW node already keeps look-alikes apart; the segment holds every keypoint
   // near the line, so repeated texture and snowflakes compete. A lower ratio rejects more of
-  // them and leaves a thin map in low-contrast scenes (docs/tracking.md has the figures).
-  double triangulation_ratio = 0.6;
+  // them and leaves a thin map in low-contrast scenes; with the neighbours' depth prior below
+  // shortening most segments, 0.8 keeps the map fed (docs/tracking.md has the figures).
+  double triangulation_ratio = 0.8;
   int fuse_neighbours = 30;           // first-level targets of SearchInNeighbors
   int fuse_second_neighbours = 20;    // covisibles of each target also fused
   int ba_iterations = 10;             // single optimize(10) of ORB-SLAM3
@@ -54,7 +55,7 @@ struct MappingOptions {
   // image mostly lie on the same surface (a facade, the road), so this keeps the repeated
   // texture of that surface (windows, kerb stones) from matching at another depth along the
   // epipolar line, which two views alone cannot tell apart. 0 px: off.
-  double neighbour_depth_radius = 0.0;
+  double neighbour_depth_radius = 40.0;
   int neighbour_depth_min = 3;
   double neighbour_depth_factor = 2.0;
   void Check() const;

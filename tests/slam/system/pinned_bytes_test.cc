@@ -72,32 +72,32 @@ void ExpectPinned(const Sequence& seq, const Pinned& pinned, size_t max_frames) 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsOrb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {false, "6a762433197a127a25c3529be1971a6209c1b40906ca9458c2bf956a4bb6a32f",
-                "550e065735cfe4325e2a17d8d72a35125dfbdc893c1e7e1c71709f6e7f53ac45"},
+               {false, "7bea3b4eec23e719e997547de3370f99d0b8fc34c66ee0123ed7fe5b453d81b3",
+                "9af3164712779924c50c8aeb98f2e7d8fd6e5d92cd5270073bb4a79afb165734"},
                SIZE_MAX);
 }
 
 TEST_F(GeneratedRunBytes, SnowyDayFourSecondsAb) {
   ASSERT_TRUE(sequence_->ok()) << "abslam generate failed";
   ExpectPinned(OpenSequence(sequence_->dir()),
-               {true, "4834a1954ca6c8e878274962f73282769ba6222caddfd49db6af9bd5bd554d98",
-                "24db5c9f1e769cd2f57787094128aae83583031523461db65372951646af023d"},
+               {true, "de16d3aa0fca7345bdb164989bad67a49e80ebb3f21ed426748d80a69c5b82e5",
+                "42bfa8aa7126bd4bd2a2a0e6a1356397d4d5ab6bbc28fe2e7b909b08240f1706"},
                SIZE_MAX);
 }
 
 TEST(KittiSliceBytes, Orb) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   ExpectPinned(OpenSequence(testing_data::KittiClip()),
-               {false, "13dc7f66d55652c97882c3f6b454c2a68b731eb0a8b6d3f17b7eed0df6bd3da3",
-                "2179a6e7a49a4bb49bbb05edbc3ce9e7d59137e9de37ea95cf0d413b1134a8ba"},
+               {false, "491cae3fbfcb916f3788992195e38e84a4a93efba66f003bf0cfcf0f253296e8",
+                "7796ad72489fe53c69012285ada72d050e453a73bf20d2bbf663b139316f339d"},
                kClipFrames);
 }
 
 TEST(KittiSliceBytes, Ab) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   ExpectPinned(OpenSequence(testing_data::KittiClip()),
-               {true, "b3c29c066dc7d81af3e02162608c44a9fcd0025ad967502091296ae3dc2f7f38",
-                "698834090f161b7651c689d5406dc30b4872f406d6e790308c7f46d825fa37ab"},
+               {true, "791a65dfd4d076ab8a430e52326b97eb37c9d14e0ff77ef7bfb1c1ae39e3acde",
+                "2adedba31b125b1cbb050a2609ba14a3409a182e3fab70de7341569d788ab219"},
                kClipFrames);
 }
 
