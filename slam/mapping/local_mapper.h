@@ -32,9 +32,9 @@ struct MappingOptions {
   // them and leaves a thin map in low-contrast scenes; with the neighbours' depth prior below
   // shortening most segments, 0.8 keeps the map fed (docs/tracking.md has the figures).
   double triangulation_ratio = 0.8;
-  int fuse_neighbours = 30;           // first-level targets of SearchInNeighbors
-  int fuse_second_neighbours = 20;    // covisibles of each target also fused
-  int ba_iterations = 10;             // single optimize(10) of ORB-SLAM3
+  int fuse_neighbours = 30;         // first-level targets of SearchInNeighbors
+  int fuse_second_neighbours = 20;  // covisibles of each target also fused
+  int ba_iterations = 10;           // single optimize(10) of ORB-SLAM3
   // Local BA stops before ba_iterations once an LM step lowers the cost by less than this share:
   // the last iterations of optimize(10) mostly move the map by a fraction of a pixel (the cost
   // and accuracy figures are in docs/tracking.md).

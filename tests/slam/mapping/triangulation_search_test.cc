@@ -199,10 +199,10 @@ TEST(TriangulationSearch, NeighbourDepthPriorExcludesTheWindowOneFloorBack) {
 TEST(TriangulationSearch, NeighbourDepthRangesNeedEnoughGoodNeighbours) {
   std::mt19937 rng(9);
   Map map(0);
-  // 0: open, three mapped neighbours within 20 px (one of them bad); 4: open, alone; 5: open,
-  // next to 0's neighbours but 60 px away from the nearest.
-  const std::vector<Eigen::Vector2d> uv{{300, 200}, {310, 200}, {300, 212}, {290, 195},
-                                        {100, 400}, {380, 200}};
+  // 0: open, three mapped neighbours within 20 px (one is marked bad below); 4: open, alone; 5:
+  // open, 70 px from the nearest of them.
+  const std::vector<Eigen::Vector2d> uv{{300, 200}, {310, 200}, {300, 212},
+                                        {290, 195}, {100, 400}, {380, 200}};
   cv::Mat desc;
   for (size_t k = 0; k < uv.size(); ++k) desc.push_back(RandomDescriptor(&rng));
   KeyFrame* kf = MakeKeyFrame(&map, 1, Rigid3d(), uv, desc);
