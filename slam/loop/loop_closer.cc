@@ -213,6 +213,7 @@ LoopCloser::Detection LoopCloser::BestVerified(
   query_ms->push_back(MsSince(t0));
   Detection best;
   for (KeyFrame* c : candidates) {
+    kf->map()->YieldToTracking();
     Detection d;
     if (Verify(kf, c, &d) && d.inliers > best.inliers) best = std::move(d);
   }

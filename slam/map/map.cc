@@ -1,6 +1,24 @@
 #include "slam/map/map.h"
 
+#include <thread>
+
 namespace abslam {
+
+std::unique_lock<std::mutex> Map::LockForTracking() const {
+  tracking_waits_.fetch_add(1, std::memory_order_acq_rel);
+  std::unique_lock<std::mutex> lock(mutex_);
+  tracking_waits_.fetch_sub(1, std::memory_order_acq_rel);
+  return lock;
+}
+
+void Map::YieldToTracking() const {
+  if (tracking_waits_.load(std::memory_order_acquire) == 0) return;
+  // The caller's lock object keeps owning the mutex: it is released and taken again here,
+  // after the waiting tracker has taken it (its count is back to zero only once it holds it).
+  mutex_.unlock();
+  while (tracking_waits_.load(std::memory_order_acquire) > 0) std::this_thread::yield();
+  mutex_.lock();
+}
 
 KeyFrame* Map::CreateKeyFrame(const Frame& frame) {
   kf_storage_.push_back(std::make_unique<KeyFrame>(next_kf_id_++, frame, this));

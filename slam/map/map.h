@@ -15,8 +15,15 @@
 //   to anything; mapping connects it), and the initial two-keyframe map, which it builds
 //   while the map is empty and before mapping has seen it.
 // - Mapping releases the mutex while Ceres solves a copied problem, then writes back under it.
+// - Tracking takes the mutex with LockForTracking. While it waits, the mapping thread's long
+//   work (triangulation against each neighbour, fusion into each target, verification of each
+//   loop candidate) hands the map over at its next YieldToTracking, so a frame waits for one
+//   unit of mapping work, not for a whole keyframe's. A yield happens only where the mapping
+//   thread holds this one map mutex and its own state does not depend on what tracking may
+//   write (counters, scratch fields, a new unconnected keyframe).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -35,6 +42,13 @@ class Map {
 
   int id() const { return id_; }
   std::mutex& mutex() const { return mutex_; }
+  // The tracking thread's lock of the map (see the lock policy above).
+  std::unique_lock<std::mutex> LockForTracking() const;
+  // Called with mutex() held, between units of long mapping work: when tracking waits for the
+  // map, lets it take the map first and returns once the mutex is held again; otherwise returns
+  // at once. Never called while another map's mutex is held (tracking, holding this map, may
+  // wait for that one).
+  void YieldToTracking() const;
 
   KeyFrame* CreateKeyFrame(const Frame& frame);
   MapPoint* CreateMapPoint(const Eigen::Vector3d& p_in_world, KeyFrame* reference_kf);
@@ -69,6 +83,7 @@ class Map {
  private:
   int id_;
   mutable std::mutex mutex_;
+  mutable std::atomic<int> tracking_waits_{0};  // tracking threads inside LockForTracking
   std::vector<std::unique_ptr<KeyFrame>> kf_storage_;
   std::vector<std::unique_ptr<MapPoint>> point_storage_;
   std::set<KeyFrame*, ById> keyframes_;

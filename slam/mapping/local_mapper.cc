@@ -58,8 +58,11 @@ MappingStats LocalMapper::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>*
   if (kf->bad()) return stats;
   ProcessNewKeyFrame(kf);
   MapPointCulling(kf, &stats);
+  map->YieldToTracking();
   CreateNewMapPoints(kf, abort, &stats);
+  map->YieldToTracking();
   if (!Aborted(abort)) SearchInNeighbors(kf, &stats);
+  map->YieldToTracking();
   if (!Aborted(abort) && map->NumKeyFrames() > 2) LocalBundleAdjustment(kf, &lock, abort, &stats);
   KeyFrameCulling(kf, &stats);
   spdlog::debug(
@@ -150,7 +153,10 @@ void LocalMapper::CreateNewMapPoints(KeyFrame* kf, const std::atomic<bool>* abor
   int n_matches = 0;
   const int new_before = stats->new_points;
   for (size_t n = 0; n < neighbours.size(); ++n) {
-    if (n > 0 && Aborted(abort)) return;
+    if (n > 0) {
+      if (Aborted(abort)) return;
+      map->YieldToTracking();
+    }
     KeyFrame* kf2 = neighbours[n];
     if (kf2->bad()) continue;
     const Eigen::Vector3d o2 = kf2->CameraCenter();
@@ -234,6 +240,7 @@ void LocalMapper::SearchInNeighbors(KeyFrame* kf, MappingStats* stats) {
   }
   const OrbMatcher matcher;
   for (KeyFrame* t : targets) {
+    kf->map()->YieldToTracking();
     std::vector<MapPoint*> points;
     for (MapPoint* p : kf->map_points()) {
       if (p && !p->bad()) points.push_back(p);

@@ -174,7 +174,7 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   row.track_ms = track_ms;
   row.track_cpu_ms = track_cpu_ms;
   if (out.map) {
-    std::lock_guard<std::mutex> lock(out.map->mutex());
+    const std::unique_lock<std::mutex> lock = out.map->LockForTracking();
     row.map_points = out.map->NumMapPoints();
     row.keyframes = out.map->NumKeyFrames();
     row.map_id = out.map->id();

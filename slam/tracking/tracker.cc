@@ -162,7 +162,7 @@ TrackOutput Tracker::TrackPrepared(Frame* frame) {
   TrackOutput out;
   out.n_features = frame->N();
   if (flow_path_) out.flow_budget = flow_path_->budget();
-  std::lock_guard<std::mutex> lock(map_->mutex());
+  const std::unique_lock<std::mutex> lock = map_->LockForTracking();
   out.map = map_;
   if (state_ == TrackState::kNotInitialized) {
     Initialize(frame, &out);

@@ -1,1 +1,1 @@
-abslam_test(NAME test_slam_map SOURCES map_test.cc DEPS slam_map LABELS unit)
+abslam_test(NAME test_slam_map SOURCES map_test.cc map_lock_test.cc DEPS slam_map LABELS unit)
