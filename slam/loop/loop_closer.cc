@@ -200,16 +200,22 @@ std::vector<KeyFrame*> LoopCloser::PlaceCandidates(const cv::Mat& descriptors, c
 
 LoopCloser::Detection LoopCloser::BestVerified(
     KeyFrame* kf, const std::function<bool(const place::PlaceId&)>& accept,
-    std::vector<double>* query_ms) {
+    std::unique_lock<std::mutex>* map_lock, std::vector<double>* query_ms) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<KeyFrame*> candidates;
   {
+    // The query reads kf's descriptors, this stage's place table, and through `accept` bad flags
+    // and covisibility weights: structure that only the mapping thread, this one, writes. It
+    // runs with the map mutex released, as a BA solve does, so that tracking need not wait the
+    // few milliseconds it takes; tracking only reads structure meanwhile.
+    map_lock->unlock();
     std::lock_guard<std::mutex> index_lock(index_mutex_);
     for (const place::PlaceCandidate& c :
          index_.Query(kf->descriptors, options_.candidates, options_.min_votes, accept)) {
       candidates.push_back(places_.at(c.id).kf);
     }
   }
+  map_lock->lock();
   query_ms->push_back(MsSince(t0));
   Detection best;
   for (KeyFrame* c : candidates) {
@@ -239,7 +245,7 @@ bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
       return e.map == map->id() && e.kf->id() + uint64_t(options_.min_keyframe_age) <= kf->id() &&
              !e.kf->bad() && kf->Weight(e.kf) == 0;
     };
-    Detection best = BestVerified(kf, accept, &timings_.query_ms);
+    Detection best = BestVerified(kf, accept, &lock, &timings_.query_ms);
     std::optional<place::PlaceId> match;
     if (best.matched) match = place::PlaceId{map->id(), best.matched->id()};
     if (consistency_.Add(match)) {
@@ -260,7 +266,7 @@ bool LoopCloser::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>* abort) {
       const PlaceEntry& e = places_.at(p);
       return e.map < map->id() && !e.kf->map()->discarded() && !e.kf->bad();
     };
-    const Detection best = BestVerified(kf, accept, &timings_.merge_query_ms);
+    const Detection best = BestVerified(kf, accept, &lock, &timings_.merge_query_ms);
     std::optional<place::PlaceId> match;
     if (best.matched) match = place::PlaceId{best.matched->map()->id(), best.matched->id()};
     if (merge_consistency_.Add(match)) {

@@ -127,9 +127,10 @@ class LoopCloser {
   // the closed loops and merge seams as shortcuts (path_distance.h).
   double PathSince(const KeyFrame* older, const KeyFrame* kf) const;
   // Candidates of `accept`, verified; the best (most Sim(3) inliers), or matched = nullptr.
-  // The query's time goes to query_ms.
+  // The query's time goes to query_ms. map_lock holds kf's map; it is released during the
+  // place query (see BestVerified).
   Detection BestVerified(KeyFrame* kf, const std::function<bool(const place::PlaceId&)>& accept,
-                         std::vector<double>* query_ms);
+                         std::unique_lock<std::mutex>* map_lock, std::vector<double>* query_ms);
   void CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort);
   void MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<bool>* abort);
   static std::vector<KeyFrame*> Window(KeyFrame* kf);  // kf and its 10 best covisibles

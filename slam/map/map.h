@@ -14,13 +14,16 @@
 //   scratch fields (track_*), allocating a new keyframe with CreateKeyFrame (not yet connected
 //   to anything; mapping connects it), and the initial two-keyframe map, which it builds
 //   while the map is empty and before mapping has seen it.
-// - Mapping releases the mutex while Ceres solves a copied problem, then writes back under it.
+// - Mapping releases the mutex while Ceres solves a copied problem, then writes back under it,
+//   and while loop closing queries the place index, which reads only structure that the mapping
+//   thread alone writes (bad flags, covisibility), and tracking only reads.
 // - Tracking takes the mutex with LockForTracking. While it waits, the mapping thread's long
-//   work (triangulation against each neighbour, fusion into each target, verification of each
-//   loop candidate) hands the map over at its next YieldToTracking, so a frame waits for one
-//   unit of mapping work, not for a whole keyframe's. A yield happens only where the mapping
-//   thread holds this one map mutex and its own state does not depend on what tracking may
-//   write (counters, scratch fields, a new unconnected keyframe).
+//   work (triangulation against each neighbour, fusion into each target, the culling check of
+//   each covisible keyframe, verification of each loop candidate) hands the map over at its
+//   next YieldToTracking, so a frame waits for one unit of mapping work, not for a whole
+//   keyframe's. A yield happens only where the mapping thread holds this one map mutex and its
+//   own state does not depend on what tracking may write (counters, scratch fields, a new
+//   unconnected keyframe).
 #pragma once
 
 #include <atomic>

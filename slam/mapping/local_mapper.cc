@@ -273,6 +273,7 @@ void LocalMapper::KeyFrameCulling(KeyFrame* kf, MappingStats* stats) {
   int checked = 0;
   for (KeyFrame* kf2 : kf->GetCovisibles()) {
     if (++checked > options_.max_culling_checks) break;
+    map->YieldToTracking();
     if (kf2 == map->origin() || kf2->bad()) continue;
     int n_points = 0, n_redundant = 0;
     for (int i = 0; i < kf2->N(); ++i) {
