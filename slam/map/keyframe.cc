@@ -2,10 +2,32 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "slam/map/map.h"
 
 namespace abslam {
+
+namespace {
+
+// The depth (z in the camera) of a keyframe's map points, for the scene-depth statistics below.
+class PointDepth {
+ public:
+  explicit PointDepth(const Rigid3d& cam_from_world)
+      : r2_(cam_from_world.RotationMatrix().row(2).transpose()),
+        t2_(cam_from_world.translation.z()) {}
+  // nullopt for no point or a bad one; the depth may be negative (behind the camera).
+  std::optional<double> operator()(const MapPoint* p) const {
+    if (!p || p->bad()) return std::nullopt;
+    return r2_.dot(p->position()) + t2_;
+  }
+
+ private:
+  Eigen::Vector3d r2_;
+  double t2_;
+};
+
+}  // namespace
 
 KeyFrame::KeyFrame(EntityId id, const Frame& frame, Map* map)
     : camera(frame.camera),
@@ -194,10 +216,9 @@ void KeyFrame::SetBadFlag() {
 double KeyFrame::ComputeSceneMedianDepth(int q) const {
   std::vector<double> depths;
   depths.reserve(map_points_.size());
-  const Eigen::Vector3d r2 = cam_from_world_.RotationMatrix().row(2).transpose();
-  const double t2 = cam_from_world_.translation.z();
-  for (MapPoint* p : map_points_) {
-    if (p && !p->bad()) depths.push_back(r2.dot(p->position()) + t2);
+  const PointDepth depth_of(cam_from_world_);
+  for (const MapPoint* p : map_points_) {
+    if (const std::optional<double> z = depth_of(p)) depths.push_back(*z);
   }
   if (depths.empty()) return -1.0;
   const size_t k = (depths.size() - 1) / q;
@@ -206,16 +227,14 @@ double KeyFrame::ComputeSceneMedianDepth(int q) const {
 }
 
 std::optional<KeyFrame::DepthRange> KeyFrame::ComputeSceneDepthRange() const {
-  const Eigen::Vector3d r2 = cam_from_world_.RotationMatrix().row(2).transpose();
-  const double t2 = cam_from_world_.translation.z();
+  const PointDepth depth_of(cam_from_world_);
   std::optional<DepthRange> range;
-  for (MapPoint* p : map_points_) {
-    if (!p || p->bad()) continue;
-    const double z = r2.dot(p->position()) + t2;
-    if (!(z > 0)) continue;
-    if (!range) range = DepthRange{z, z};
-    range->min_depth = std::min(range->min_depth, z);
-    range->max_depth = std::max(range->max_depth, z);
+  for (const MapPoint* p : map_points_) {
+    const std::optional<double> z = depth_of(p);
+    if (!z || !(*z > 0)) continue;
+    if (!range) range = DepthRange{*z, *z};
+    range->min_depth = std::min(range->min_depth, *z);
+    range->max_depth = std::max(range->max_depth, *z);
   }
   return range;
 }
@@ -223,13 +242,11 @@ std::optional<KeyFrame::DepthRange> KeyFrame::ComputeSceneDepthRange() const {
 std::vector<std::optional<KeyFrame::DepthRange>> KeyFrame::NeighbourDepthRanges(
     double radius_px, int min_neighbours) const {
   std::vector<std::optional<DepthRange>> ranges(map_points_.size());
-  const Eigen::Vector3d r2 = cam_from_world_.RotationMatrix().row(2).transpose();
-  const double t2 = cam_from_world_.translation.z();
-  // Depth of each keypoint's good point (0: none), computed once for all the windows.
+  // Depth of each keypoint's good point (0: none or behind), computed once for all the windows.
+  const PointDepth depth_of(cam_from_world_);
   std::vector<double> depth(map_points_.size(), 0.0);
   for (size_t i = 0; i < map_points_.size(); ++i) {
-    const MapPoint* p = map_points_[i];
-    if (p && !p->bad()) depth[i] = std::max(0.0, r2.dot(p->position()) + t2);
+    if (const std::optional<double> z = depth_of(map_points_[i])) depth[i] = std::max(0.0, *z);
   }
   for (size_t i = 0; i < map_points_.size(); ++i) {
     if (map_points_[i]) continue;
