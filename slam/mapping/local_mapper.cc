@@ -60,8 +60,7 @@ MappingStats LocalMapper::ProcessKeyFrame(KeyFrame* kf, const std::atomic<bool>*
   MapPointCulling(kf, &stats);
   map->YieldToTracking();
   CreateNewMapPoints(kf, abort, &stats);
-  map->YieldToTracking();
-  if (!Aborted(abort)) SearchInNeighbors(kf, &stats);
+  if (!Aborted(abort)) SearchInNeighbors(kf, &stats);  // yields before each fusion target
   map->YieldToTracking();
   if (!Aborted(abort) && map->NumKeyFrames() > 2) LocalBundleAdjustment(kf, &lock, abort, &stats);
   KeyFrameCulling(kf, &stats);
