@@ -110,7 +110,7 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
     m.sigma2_2 = candidate->pyramid->sigma2[k2.octave];
     if (m.p_in_cam1.z() <= 0 || m.p_in_cam2.z() <= 0) continue;
     matches.push_back(m);
-    pairs.push_back({i, j});
+    pairs.emplace_back(i, j);
   }
   if (static_cast<int>(matches.size()) < options_.min_matches) return false;
   Sim3RansacOptions ro;
@@ -159,7 +159,7 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
       }
       if (best_i < 0) continue;
       taken[best_i] = true;
-      found.push_back({best_i, p});
+      found.emplace_back(best_i, p);
     }
   }
   if (static_cast<int>(found.size()) < options_.min_projection_matches) return false;
@@ -177,7 +177,7 @@ double LoopCloser::PathSince(const KeyFrame* older, const KeyFrame* kf) const {
   std::vector<std::pair<double, double>> links;
   for (const auto& [a, b] : loop_edges_) {
     const auto pa = path_at_.find(a), pb = path_at_.find(b);
-    if (pa != path_at_.end() && pb != path_at_.end()) links.push_back({pa->second, pb->second});
+    if (pa != path_at_.end() && pb != path_at_.end()) links.emplace_back(pa->second, pb->second);
   }
   return PathDistance(from->second, to->second, links);
 }
@@ -386,12 +386,12 @@ void LoopCloser::CorrectLoop(KeyFrame* kf, const Detection& d, const std::atomic
   for (KeyFrame* k : neighbourhood) {
     if (!k->bad()) k->UpdateConnections();
   }
-  loop_edges_.push_back({kf, d.matched});
+  loop_edges_.emplace_back(kf, d.matched);
   std::vector<std::pair<KeyFrame*, KeyFrame*>> new_links;
   for (KeyFrame* k : neighbourhood) {
     if (k->bad()) continue;
     for (KeyFrame* c : k->GetCovisibles()) {
-      if (!previous[k].count(c) && !corrected.count(c)) new_links.push_back({k, c});
+      if (!previous[k].count(c) && !corrected.count(c)) new_links.emplace_back(k, c);
     }
   }
   PoseTable start = before;
@@ -523,7 +523,7 @@ void LoopCloser::MergeMaps(KeyFrame* kf, const Detection& d, const std::atomic<b
   }
   for (auto it = seam.begin(); it != seam.end();)
     it = (*it)->bad() ? seam.erase(it) : std::next(it);
-  loop_edges_.push_back({kf, d.matched});
+  loop_edges_.emplace_back(kf, d.matched);
   // Local BA on the seam, then the essential graph carries the rest of both maps along: edges
   // measured after the weld, before the seam moved; the seam held where its BA put it.
   PoseTable welded;

@@ -102,10 +102,10 @@ void LocalMapper::MapPointCulling(KeyFrame* kf, MappingStats* stats) {
   kept.reserve(recent_points_.size());
   for (MapPoint* p : recent_points_) {
     if (p->bad()) continue;
-    if (p->FoundRatio() < 0.25) {
-      p->SetBadFlag();
-      ++stats->culled_points;
-    } else if (cur >= p->first_kf_id() + 2 && p->NumObservations() <= kThObs) {
+    // Found in under a quarter of the frames that should see it, or seen by too few keyframes
+    // two keyframes after its creation.
+    if (p->FoundRatio() < 0.25 ||
+        (cur >= p->first_kf_id() + 2 && p->NumObservations() <= kThObs)) {
       p->SetBadFlag();
       ++stats->culled_points;
     } else if (cur >= p->first_kf_id() + 3) {
