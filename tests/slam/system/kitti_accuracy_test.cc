@@ -2,7 +2,10 @@
 // KittiAccuracy: with the mapping cost model's keyframe timing (Tracking.mappingCostFuse 1.35,
 // Tracking.mappingCostBA 0.375, no fixed charge; the defaults keep the fixed 0.15 s charge,
 // docs/tracking.md): completion at ORB-SLAM3's (0.975) and the ATE (sim3-aligned RMSE over the
-// 90.6 m path) under 0.36 %.
+// 90.6 m path) under 0.40 %. The neighbours' depth prior for new points (Mapping.neighbourDepth*,
+// on by default) costs this run a little accuracy in both modes, against the completion it wins
+// on the seeded drives (docs/results.md, "The neighbours' depth prior"); the bound holds the
+// level with the prior on.
 // KittiRadialTerm: at the default settings, with a radial term k1 = 0.02 added to the clip's
 // pinhole calibration. The clip's error is scale lost in its two turns, and that residual
 // pincushion of the rectified images is its cause (docs/results.md, "KITTI clip: where the
@@ -63,7 +66,7 @@ void ExpectLevel(const ClipRun& run, const char* label, double max_ate_pct) {
   EXPECT_EQ(run.summary.maps, 1);
 }
 
-TEST_P(KittiAccuracy, CompletesAtOrbSlam3sLevelWithAteUnderPointThreeSixPercent) {
+TEST_P(KittiAccuracy, CompletesAtOrbSlam3sLevelWithAteUnderPointFourPercent) {
   ABSLAM_SKIP_WITHOUT_KITTI_CLIP();
   const Sequence seq = OpenSequence(testing_data::KittiClip());
   SystemOptions options = MakeSystemOptions(seq, nullptr, GetParam());
@@ -71,7 +74,7 @@ TEST_P(KittiAccuracy, CompletesAtOrbSlam3sLevelWithAteUnderPointThreeSixPercent)
   options.mapping_cost.fixed_s = 0.0;
   options.mapping_cost.fuse_candidate_us = 1.35;
   options.mapping_cost.ba_observation_us = 0.375;
-  ExpectLevel(RunClip(seq, options), GetParam() ? "ab" : "orb", 0.36);
+  ExpectLevel(RunClip(seq, options), GetParam() ? "ab" : "orb", 0.40);
 }
 
 TEST_P(KittiRadialTerm, ReachesThreeTenthsPercentWithTheClipsRadialTerm) {
