@@ -2,8 +2,10 @@
 // frames of the map with the most keyframes) and optionally STATS.csv, prints a summary.
 // --print-settings prints the resolved settings (docs/settings.md) instead of running.
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -20,6 +22,33 @@
 #include "tools/suite/progress.h"
 
 namespace abslam::cli {
+
+void CheckRunSettingsText(const std::string& text) {
+  // The settings reader takes a file: the text goes to a private temporary one, and a message
+  // names its keys, not that file.
+  std::string path = (std::filesystem::temp_directory_path() / "abslam-settings-XXXXXX.yaml");
+  const int fd = ::mkstemps(path.data(), 5);
+  Require(fd >= 0, "cannot make a temporary settings file in " +
+                       std::filesystem::temp_directory_path().string());
+  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  ::close(fd);
+  struct Remove {
+    std::string path;
+    ~Remove() { std::remove(path.c_str()); }
+  } remove{path};
+  Require(written, "cannot write a temporary settings file " + path);
+  try {
+    const Settings settings = LoadSettings(path);
+    SystemOptions options;
+    settings.ApplyTo(&options.tracking.extractor);
+    ApplyProjectKeys(settings, &options);
+  } catch (const InputError& e) {
+    std::string message = e.what();
+    for (size_t at; (at = message.find(path)) != std::string::npos;) message.erase(at, path.size());
+    while (!message.empty() && (message[0] == ':' || message[0] == ' ')) message.erase(0, 1);
+    throw InputError(message);
+  }
+}
 
 namespace {
 

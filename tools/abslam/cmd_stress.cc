@@ -61,6 +61,7 @@ Command AddStress(CLI::App& parent) {
       if (c == '\0') c = ' ';
     }
     o->command_line = line;
+    o->check_settings = CheckRunSettingsText;
     return suite::RunStress(*o);
   };
   return cmd;

@@ -94,6 +94,7 @@ Command AddSuite(CLI::App& parent) {
     }
     if (opts->runner.abslam_exe == "/proc/self/exe") opts->runner.abslam_exe = SelfExe();
     opts->command_line = line;
+    opts->check_settings = CheckRunSettingsText;
     // Before any job: an output folder that cannot be made is bad input, not a failed run.
     RequireCreatableFolder(opts->runner.report_dir, "--report");
     RequireCreatableFolder(opts->runner.cache_dir, "--cache");

@@ -35,4 +35,8 @@ Command AddStress(CLI::App& parent);
 Command AddShake(CLI::App& parent);
 Command AddRealism(CLI::App& parent);
 
+// Checks the text of a settings file as `abslam run --settings` reads it (keys, types, ranges);
+// throws InputError naming the key. The suite checks its variants' overlays with it.
+void CheckRunSettingsText(const std::string& text);
+
 }  // namespace abslam::cli

@@ -131,8 +131,8 @@ Record BaseRecord(const Job& job) {
 // crops a margin that grows with the amplitude, and a crop can move the image below the 1200 px
 // width at which the default doubles (KITTI: 1226 px, 1194 at 2 degrees, 1164 at 4), so the curve
 // would compare different extractors across amplitudes instead of one SLAM under more shake.
-// Empty path when the original cannot be opened (run then uses its own defaults).
-fs::path ShakenRunSettings(const Job& job, const fs::path& dir) {
+// Nothing when the original cannot be opened (run then uses its own defaults).
+std::vector<std::pair<std::string, std::string>> ShakenRunSettings(const Job& job) {
   int width = 0;
   try {
     width = OpenSequence(job.input.path).camera.width;
@@ -140,10 +140,19 @@ fs::path ShakenRunSettings(const Job& job, const fs::path& dir) {
     spdlog::warn("{}: {}; the shaken copy runs with default settings", job.Id(), e.what());
     return {};
   }
+  return {{"ORBextractor.nFeatures", std::to_string(DefaultFeatureCount(width))}};
+}
+
+// The settings file of a built-in run in `dir`: the shaken copy's nFeatures and a variant's
+// overlay (which wins). Empty path when there is nothing to set.
+fs::path RunSettings(const Job& job, const fs::path& dir) {
+  std::vector<std::pair<std::string, std::string>> first;
+  if (job.input.is_sequence) first = ShakenRunSettings(job);
+  const std::string text =
+      job.system ? RunSettingsText(*job.system, first) : RunSettingsText(SystemSpec{}, first);
+  if (text.empty()) return {};
   const fs::path path = dir / "settings.yaml";
-  WriteFileAtomic(path, "%YAML:1.0\n# the unshaken original's feature count (" +
-                            std::to_string(width) + " px wide)\nORBextractor.nFeatures: " +
-                            std::to_string(DefaultFeatureCount(width)) + "\n");
+  WriteFileAtomic(path, text);
   return path;
 }
 
@@ -228,16 +237,19 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
                                        "run",
                                        seq_dir.string(),
                                        "--mode",
-                                       job.mode,
+                                       job.system ? job.system->builtin_mode : job.mode,
                                        "--deterministic",
                                        "--quiet",
                                        "-o",
                                        (dir / "traj.txt").string(),
                                        "--stats",
                                        (dir / "stats.csv").string()};
-  if (job.input.is_sequence) {
-    const fs::path settings = ShakenRunSettings(job, dir);
-    if (!settings.empty()) run_argv.insert(run_argv.end(), {"--settings", settings.string()});
+  const fs::path settings = RunSettings(job, dir);
+  if (!settings.empty()) run_argv.insert(run_argv.end(), {"--settings", settings.string()});
+  if (job.system && job.system->IsVariant()) {
+    r["builtin"] = job.system->builtin_mode;
+    r["label"] = job.system->Label();
+    if (!settings.empty()) r["settings"] = (rel / "settings.yaml").string();
   }
   const ProcessResult run = RunProcess(run_argv, log, o.job_timeout_s);
   r["run_wall_s"] = run.wall_s;

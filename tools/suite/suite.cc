@@ -78,8 +78,9 @@ fs::path DefaultSystemsDir() {
 
 int RunSuite(const SuiteOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<SystemSpec> systems = ResolveSystems(
-      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems/--modes");
+  const std::vector<SystemSpec> systems =
+      ResolveSystems(o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir,
+                     "--systems/--modes", o.check_settings);
   const std::vector<std::string> modes = SystemNames(systems);
   std::optional<Shard> shard;
   if (!o.shard.empty()) shard = ParseShard(o.shard);
@@ -219,8 +220,9 @@ int MergeReports(const MergeOptions& o) {
 
 int RunStress(const StressOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<SystemSpec> systems = ResolveSystems(
-      o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir, "--systems/--modes");
+  const std::vector<SystemSpec> systems =
+      ResolveSystems(o.modes, o.systems_dir.empty() ? DefaultSystemsDir() : o.systems_dir,
+                     "--systems/--modes", o.check_settings);
   const std::vector<std::string> modes = SystemNames(systems);
   const std::vector<double> amplitudes = ParseAmplitudes(o.amplitudes);
   Require(o.seeds >= 1, "--seeds: expected at least 1");

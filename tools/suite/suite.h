@@ -17,6 +17,7 @@ struct SuiteOptions {
   std::vector<std::string> inputs;    // scenario files or folders; empty = {"scenarios"}
   std::string modes = "orb,ab";       // --systems (alias --modes): names or system files
   std::filesystem::path systems_dir;  // where NAME.yaml is looked up; empty: systems/
+  SettingsCheck check_settings;       // of the variants' overlays; none: checked when they run
   RunnerOptions runner;
   std::string baseline;  // empty = scenarios/baseline.json when it exists
   bool update_baseline = false;
@@ -45,6 +46,7 @@ struct StressOptions {
   std::string amplitudes = "0,0.5,1,2,4";
   std::string modes = "orb,ab";       // --systems (alias --modes)
   std::filesystem::path systems_dir;  // empty: systems/
+  SettingsCheck check_settings;       // of the variants' overlays (see SuiteOptions)
   int seeds = 1;  // recorded sequences: vibration seeds 0..seeds-1 per amplitude
   double exposure_ms = 10.0;
   std::optional<double> duration_s;

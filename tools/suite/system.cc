@@ -81,12 +81,89 @@ const std::map<std::string, std::string>& ProcessEnvironment() {
   return env;
 }
 
+// A settings value as `abslam run --settings` reads it: numbers as written, anything else a
+// double-quoted string.
+std::string SettingsScalar(const YAML::Node& node, const fs::path& file, const std::string& key) {
+  if (!node.IsScalar()) Fail(file, key, "expected a number or a string, not a list or mapping");
+  const std::string v = node.Scalar();
+  static const std::regex kNumber("^[-+]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$");
+  if (std::regex_match(v, kNumber)) return v;
+  std::string quoted = "\"";
+  for (const char c : v) {
+    if (c == '\n' || c == '\r' || c == '\0') Fail(file, key, "a value holds a line break");
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// `builtin: orb|ab` with an optional `settings:`, a mapping of settings keys or the path of a
+// settings file (relative to the system file). A variant runs like its mode, so the keys of an
+// external program's run do not apply to it.
+void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
+  for (const char* key : {"argv", "env", "output", "calibration", "timeout_s", "repeats",
+                          "deterministic", "min_completion"}) {
+    if (root[key]) {
+      Fail(file, key,
+           std::string("not with builtin: (a variant runs as abslam run --mode M "
+                       "--deterministic, one run per input)"));
+    }
+  }
+  s->builtin_mode =
+      OneOf<std::string>(root["builtin"], file, "builtin", {{"orb", "orb"}, {"ab", "ab"}});
+  s->deterministic = true;
+  s->output.format = OutputFormat::kTum;
+  s->output.time_unit = TimeUnit::kS;
+  const YAML::Node settings = root["settings"];
+  if (!settings) return;
+  YAML::Node keys = settings;
+  std::string where = "settings";
+  if (settings.IsScalar()) {
+    // A settings file: plain YAML, or ORB-SLAM3's with its "%YAML:1.0" first line.
+    fs::path path = Scalar(settings, file, "settings");
+    if (path.is_relative()) path = file.parent_path() / path;
+    if (!fs::is_regular_file(path)) Fail(file, "settings", "'" + path.string() + "': no such file");
+    std::string text = ReadFileToString(path);
+    if (text.rfind("%YAML", 0) == 0) text = text.substr(std::min(text.size(), text.find('\n')));
+    try {
+      keys = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      Fail(file, "settings", path.string() + ": not valid YAML: " + e.what());
+    }
+    where = "settings (" + path.string() + ")";
+    if (keys.IsNull()) return;
+  }
+  if (!keys.IsMap())
+    Fail(file, where, "expected a mapping of settings keys, e.g. Flow.budget: 300");
+  for (const auto& kv : keys) {
+    const std::string k = kv.first.as<std::string>();
+    static const std::regex kKey("^[A-Za-z][A-Za-z0-9_]*(\\.[A-Za-z0-9_]+)+$");
+    if (!std::regex_match(k, kKey)) Fail(file, where + "." + k, "not a settings key");
+    s->settings.emplace_back(k, SettingsScalar(kv.second, file, where + "." + k));
+  }
+}
+
 }  // namespace
 
 std::string SystemSpec::Label() const {
-  if (builtin_mode == "orb") return "abslam orb (ORB-SLAM3-style)";
-  if (builtin_mode == "ab") return "abslam ab";
+  if (!IsVariant() && builtin_mode == "orb") return "abslam orb (ORB-SLAM3-style)";
+  if (!IsVariant() && builtin_mode == "ab") return "abslam ab";
   return description.empty() ? name : name + " (" + description + ")";
+}
+
+std::string RunSettingsText(const SystemSpec& system,
+                            const std::vector<std::pair<std::string, std::string>>& first) {
+  std::string text;
+  auto overlay_sets = [&](const std::string& key) {
+    return std::any_of(system.settings.begin(), system.settings.end(),
+                       [&](const auto& kv) { return kv.first == key; });
+  };
+  for (const auto& [key, value] : first) {
+    if (!overlay_sets(key)) text += key + ": " + value + "\n";
+  }
+  if (!system.settings.empty()) text += "# " + system.name + " (" + system.file.string() + ")\n";
+  for (const auto& [key, value] : system.settings) text += key + ": " + value + "\n";
+  return text.empty() ? text : "%YAML:1.0\n" + text;
 }
 
 std::optional<SystemSpec> BuiltinSystem(const std::string& name) {
@@ -205,8 +282,8 @@ SystemSpec ParseSystemFile(const std::string& text, const fs::path& file) {
     throw InputError(file.string() + ": not valid YAML: " + e.what());
   }
   OnlyKeys(root, file, "",
-           {"name", "description", "argv", "env", "output", "calibration", "timeout_s", "repeats",
-            "deterministic", "min_completion"});
+           {"name", "description", "builtin", "settings", "argv", "env", "output", "calibration",
+            "timeout_s", "repeats", "deterministic", "min_completion"});
   SystemSpec s;
   s.file = file;
   if (!root["name"]) Fail(file, "name", "required key missing");
@@ -217,6 +294,14 @@ SystemSpec ParseSystemFile(const std::string& text, const fs::path& file) {
   }
   if (s.name == "orb" || s.name == "ab") Fail(file, "name", "'" + s.name + "' is a built-in mode");
   if (root["description"]) s.description = Scalar(root["description"], file, "description");
+  if (root["builtin"]) {
+    ParseVariant(root, file, &s);
+    return s;
+  }
+  if (root["settings"]) {
+    Fail(file, "settings",
+         "only with builtin: (an external system takes its settings through its argv)");
+  }
   const YAML::Node argv = root["argv"];
   if (!argv) Fail(file, "argv", "required key missing");
   if (!argv.IsSequence() || argv.size() == 0) {
@@ -302,7 +387,8 @@ SystemSpec LoadSystemFile(const fs::path& file) {
 }
 
 std::vector<SystemSpec> ResolveSystems(const std::string& text, const fs::path& systems_dir,
-                                       const std::string& flag) {
+                                       const std::string& flag,
+                                       const SettingsCheck& check_settings) {
   std::vector<SystemSpec> out;
   std::stringstream ss(text);
   std::string item;
@@ -324,6 +410,13 @@ std::vector<SystemSpec> ResolveSystems(const std::string& text, const fs::path& 
       }
       s = LoadSystemFile(file);
       ValidateSystem(s);
+      if (s.IsVariant() && check_settings) {
+        try {
+          check_settings(RunSettingsText(s, {}));
+        } catch (const InputError& e) {
+          Fail(file, "settings", e.what());
+        }
+      }
     }
     const bool dup =
         std::any_of(out.begin(), out.end(), [&](const SystemSpec& o) { return o.name == s.name; });

@@ -1,10 +1,13 @@
-// SLAM systems as plug-ins of the suite (docs/systems.md): the built-in modes `orb` and `ab`, and
-// external programs described by a system file (systems/*.yaml). A system file is read strictly
-// (unknown key = InputError naming the file and key) and its argv is checked before any job runs:
-// placeholders are known, ${VAR} are set, the program exists and is executable.
+// SLAM systems as plug-ins of the suite (docs/systems.md): the built-in modes `orb` and `ab`,
+// variants of them (a system file with `builtin:` and a settings overlay), and external programs
+// described by a system file (systems/*.yaml). A system file is read strictly (unknown key =
+// InputError naming the file and key) and checked before any job runs: an external system's
+// placeholders are known, its ${VAR} are set and its program exists and is executable; a
+// variant's settings keys are those `abslam run --settings` takes (SettingsCheck).
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -31,7 +34,10 @@ struct SystemSpec {
   std::string name;
   std::string description;
   std::filesystem::path file;  // the system file; empty for a built-in mode
-  std::string builtin_mode;    // "orb" | "ab" for the built-in modes, else empty
+  std::string builtin_mode;    // "orb" | "ab" for the built-in modes and their variants
+  // A variant's settings overlay, in file order: key and value as `abslam run --settings`
+  // reads them (values are YAML scalars, strings quoted). Empty for everything else.
+  std::vector<std::pair<std::string, std::string>> settings;
   std::vector<std::string> argv;
   std::map<std::string, std::string> env;  // set in the child on top of the suite's environment
   SystemOutput output;
@@ -41,7 +47,10 @@ struct SystemSpec {
   bool deterministic = false;   // true: one run is enough
   double min_completion = 0.1;  // below it a run is `too_few_poses`
 
+  // The built-in modes and their variants run as `abslam run --mode M --deterministic`.
   bool IsBuiltin() const { return !builtin_mode.empty(); }
+  // A variant of a built-in mode (a system file with `builtin:`).
+  bool IsVariant() const { return IsBuiltin() && !file.empty(); }
   // Runs per input: 1 for a deterministic system, else `repeats`.
   int Runs() const { return deterministic ? 1 : repeats; }
   // The column heading of the report: what the system is.
@@ -51,6 +60,16 @@ struct SystemSpec {
 // The built-in modes: "orb" (abslam's ORB-SLAM3-style baseline) and "ab" (ORB + optical flow).
 std::optional<SystemSpec> BuiltinSystem(const std::string& name);
 
+// Checks a variant's settings overlay, given as the text of a settings file, against the keys
+// `abslam run --settings` takes; throws InputError naming the key. The suite library does not
+// link the SLAM core, so the program that does (tools/abslam) passes it in.
+using SettingsCheck = std::function<void(const std::string& settings_text)>;
+
+// The settings file of one built-in run: "%YAML:1.0", then one `key: value` line for each of
+// `first` whose key the overlay does not set, then the system's overlay. Empty when both are.
+std::string RunSettingsText(const SystemSpec& system,
+                            const std::vector<std::pair<std::string, std::string>>& first);
+
 // Parses a system file. Throws InputError naming the file and the key.
 SystemSpec ParseSystemFile(const std::string& text, const std::filesystem::path& file);
 SystemSpec LoadSystemFile(const std::filesystem::path& file);
@@ -58,10 +77,12 @@ SystemSpec LoadSystemFile(const std::filesystem::path& file);
 // "ab,orb,systems/dso.yaml,orbslam3-mono": built-in names, names of files in `systems_dir`
 // (NAME.yaml) or paths. Each external system is checked (ValidateSystem). Throws InputError
 // naming the item; duplicates are dropped, an empty list is an error. `flag` names the option
-// in messages (--systems or --modes).
+// in messages (--systems or --modes). A variant's overlay is checked with `check_settings`
+// when one is given.
 std::vector<SystemSpec> ResolveSystems(const std::string& text,
                                        const std::filesystem::path& systems_dir,
-                                       const std::string& flag = "--systems");
+                                       const std::string& flag = "--systems",
+                                       const SettingsCheck& check_settings = {});
 
 // Values of the placeholders of one run. Every key is a placeholder name without braces.
 using PlaceholderValues = std::map<std::string, std::string>;

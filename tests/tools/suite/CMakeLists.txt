@@ -31,6 +31,11 @@ abslam_test(NAME test_tools_suite_systems
 target_compile_definitions(test_tools_suite_systems PRIVATE
   STANDIN_SYSTEM="$<TARGET_FILE:standin_system>" REAL_ABSLAM="$<TARGET_FILE:abslam>")
 add_dependencies(test_tools_suite_systems standin_system abslam)
+# Variants of the built-in modes: system files with `builtin:` and a settings overlay.
+abslam_test(NAME test_tools_suite_variants
+  SOURCES variants_test.cc
+  DEPS abslam_suite slam_util
+  LABELS unit)
 abslam_test(NAME test_tools_progress
   SOURCES progress_test.cc
   DEPS abslam_suite

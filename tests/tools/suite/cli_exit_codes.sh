@@ -34,6 +34,8 @@ printf 'name: s7\nargv: ["${ABSLAM_CLI_TEST_UNSET}/slam"]\noutput: {path: t}\n' 
 printf 'name: s8\nargv: ["/bin/true", "{sequence}"]\noutput: {path: t}\n' > "$T/placeholder.yaml"
 : > "$T/not-exec"; chmod 644 "$T/not-exec"
 printf 'name: s9\nargv: ["%s/not-exec"]\noutput: {path: t}\n' "$T" > "$T/not-exec.yaml"
+printf 'name: v1\nbuiltin: ab\nsettings: {Flow.nosuch: 1}\n' > "$T/variant-key.yaml"
+printf 'name: v2\nbuiltin: orb\nsettings: {Flow.budget: -3}\n' > "$T/variant-range.yaml"
 unset ABSLAM_CLI_TEST_UNSET
 expect 2 "unknown-key.yaml: timeot_s: unknown key" -- "$ABSLAM" suite "$T/scen" --systems "ab,$T/unknown-key.yaml" "${common[@]}" --report "$T/rs"
 expect 2 "no-argv.yaml: argv: required key missing" -- "$ABSLAM" suite "$T/scen" --systems "$T/no-argv.yaml" "${common[@]}" --report "$T/rs"
@@ -43,6 +45,8 @@ expect 2 "bad-unit.yaml: output.time_unit" -- "$ABSLAM" suite "$T/scen" --system
 expect 2 "no-binary.yaml: argv\[0\]: .*no such program" -- "$ABSLAM" suite "$T/scen" --systems "$T/no-binary.yaml" "${common[@]}" --report "$T/rs"
 expect 2 "not-exec.yaml: argv\[0\]: .*not executable" -- "$ABSLAM" suite "$T/scen" --systems "$T/not-exec.yaml" "${common[@]}" --report "$T/rs"
 expect 2 "unset.yaml: argv\[0\]: environment variable ABSLAM_CLI_TEST_UNSET is not set" -- "$ABSLAM" stress "$T/scen/good.yaml" --systems "$T/unset.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "variant-key.yaml: settings: Flow.nosuch: unknown key" -- "$ABSLAM" suite "$T/scen" --systems "ab,$T/variant-key.yaml" "${common[@]}" --report "$T/rs"
+expect 2 "variant-range.yaml: settings: Flow.budget: expected an integer >= 1" -- "$ABSLAM" stress "$T/scen/good.yaml" --systems "$T/variant-range.yaml" "${common[@]}" --report "$T/rs"
 expect 2 "unknown placeholder {sequence}" -- "$ABSLAM" suite "$T/scen" --modes "$T/placeholder.yaml" "${common[@]}" --report "$T/rs"
 [[ -e "$T/rs" ]] && { echo "FAIL: a bad system file still ran jobs"; fail=1; }
 expect 2 "broken.json" -- "$ABSLAM" suite "$T/scen" --baseline "$T/broken.json" "${common[@]}" --report "$T/r"

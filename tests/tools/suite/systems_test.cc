@@ -17,6 +17,7 @@
 #include "slam/util/atomic_file.h"
 #include "slam/util/error.h"
 #include "tests/common/real_data.h"
+#include "tests/tools/suite/test_support.h"
 #include "tools/suite/aggregate.h"
 #include "tools/suite/process.h"
 #include "tools/suite/record.h"
@@ -33,22 +34,9 @@ using nlohmann::json;
 const std::string kFake = std::string(ABSLAM_SOURCE_DIR) + "/tests/tools/suite/fake_abslam.sh";
 
 fs::path TempRoot(const std::string& tag) {
-  const fs::path root = fs::temp_directory_path() /
-                        ("abslam-systems-" + std::to_string(::getpid()) + "-" + tag + "-" +
-                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(root);
-  fs::create_directories(root);
-  return root;
+  return testing_support::TempRoot("abslam-systems", tag);
 }
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing_support::ErrorOf;
 
 const char* kGood = R"(name: standin
 description: the test stand-in
