@@ -143,6 +143,13 @@ std::vector<std::pair<std::string, std::string>> ShakenRunSettings(const Job& jo
   return {{"ORBextractor.nFeatures", std::to_string(DefaultFeatureCount(width))}};
 }
 
+// A variant's overlay as a digest: --resume keeps a variant's result only for the same settings.
+// Empty for every other system.
+std::string VariantDigest(const Job& job) {
+  if (!job.system || !job.system->IsVariant()) return "";
+  return ContentHash(RunSettingsText(*job.system, {}));
+}
+
 // The settings file of a built-in run in `dir`: the shaken copy's nFeatures and a variant's
 // overlay (which wins). Empty path when there is nothing to set.
 fs::path RunSettings(const Job& job, const fs::path& dir) {
@@ -249,6 +256,7 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
   if (job.system && job.system->IsVariant()) {
     r["builtin"] = job.system->builtin_mode;
     r["label"] = job.system->Label();
+    r["settings_digest"] = VariantDigest(job);
     if (!settings.empty()) r["settings"] = (rel / "settings.yaml").string();
   }
   const ProcessResult run = RunProcess(run_argv, log, o.job_timeout_s);
@@ -279,7 +287,7 @@ std::optional<Record> LoadPrevious(const Job& job, const RunnerOptions& o) {
     // The typed reading refuses a mistyped record (then the job runs again).
     Record r = SuiteRecord::FromJson(json::parse(ReadFileToString(path)), path.string()).ToJson();
     if (r.value("cache_key", "") != job.CacheKey() || r.value("mode", "") != job.mode ||
-        r.value("repeat", 0) != job.repeat)
+        r.value("repeat", 0) != job.repeat || r.value("settings_digest", "") != VariantDigest(job))
       return std::nullopt;
     if (r.contains("error")) return std::nullopt;  // crashes and timeouts are retried
     return r;

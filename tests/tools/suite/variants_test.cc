@@ -158,7 +158,6 @@ TEST(Variant, ASuiteRunsTheVariantAsItsModeWithTheOverlay) {
   int checks = 0;
   o.check_settings = [&](const std::string&) { ++checks; };
   EXPECT_EQ(RunSuite(o), 0);
-  ::unsetenv("FAKE_CALLS");
   EXPECT_EQ(checks, 1);
   // Both runs are `run --mode ab`; only the variant's has a settings file, holding the overlay.
   std::ifstream in(calls);
@@ -191,6 +190,26 @@ TEST(Variant, ASuiteRunsTheVariantAsItsModeWithTheOverlay) {
   EXPECT_EQ(variants, 1);
   const std::string report = ReadFileToString(root / "rep" / "report.md");
   EXPECT_NE(report.find("ab-lean (a smaller flow budget)"), std::string::npos);
+  // --resume keeps both results while the overlay is the same, and runs the variant again once
+  // its settings change.
+  auto runs_now = [&] {
+    std::ifstream calls_in(calls);
+    int n = 0;
+    for (std::string l; std::getline(calls_in, l);) n += l.rfind("run ", 0) == 0 ? 1 : 0;
+    return n;
+  };
+  o.runner.resume = true;
+  EXPECT_EQ(RunSuite(o), 0);
+  EXPECT_EQ(runs_now(), 2);
+  WriteFileAtomic(root / "ab-lean.yaml",
+                  "name: ab-lean\ndescription: a smaller flow budget\nbuiltin: ab\n"
+                  "settings: {Flow.budget: 90}\n");
+  EXPECT_EQ(RunSuite(o), 0);
+  ::unsetenv("FAKE_CALLS");
+  EXPECT_EQ(runs_now(), 3);
+  EXPECT_NE(ReadFileToString(root / "rep" / "jobs" / "calm__ab-lean" / "settings.yaml")
+                .find("Flow.budget: 90\n"),
+            std::string::npos);
   fs::remove_all(root);
 }
 
