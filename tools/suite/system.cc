@@ -23,11 +23,17 @@ namespace {
   throw InputError(file.string() + ": " + key + ": " + what + " (docs/systems.md)");
 }
 
+// A mapping's key as text; a list or mapping used as a key is bad input, not a crash.
+std::string KeyName(const YAML::Node& key, const fs::path& file, const std::string& path) {
+  if (!key.IsScalar()) Fail(file, path.empty() ? "(top level)" : path, "a key must be a name");
+  return key.Scalar();
+}
+
 void OnlyKeys(const YAML::Node& node, const fs::path& file, const std::string& path,
               const std::set<std::string>& allowed) {
   if (!node.IsMap()) Fail(file, path.empty() ? "(top level)" : path, "expected a mapping");
   for (const auto& kv : node) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = KeyName(kv.first, file, path);
     if (!allowed.count(k)) Fail(file, path.empty() ? k : path + "." + k, "unknown key");
   }
 }
@@ -136,7 +142,7 @@ void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
   if (!keys.IsMap())
     Fail(file, where, "expected a mapping of settings keys, e.g. Flow.budget: 300");
   for (const auto& kv : keys) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = KeyName(kv.first, file, where);
     static const std::regex kKey("^[A-Za-z][A-Za-z0-9_]*(\\.[A-Za-z0-9_]+)+$");
     if (!std::regex_match(k, kKey)) Fail(file, where + "." + k, "not a settings key");
     s->settings.emplace_back(k, SettingsScalar(kv.second, file, where + "." + k));
@@ -315,7 +321,7 @@ SystemSpec ParseSystemFile(const std::string& text, const fs::path& file) {
     if (!env.IsMap()) Fail(file, "env", "expected a mapping NAME: value");
     static const std::regex kVar("^[A-Za-z_][A-Za-z0-9_]*$");
     for (const auto& kv : env) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = KeyName(kv.first, file, "env");
       if (!std::regex_match(k, kVar)) Fail(file, "env." + k, "not a variable name");
       s.env[k] = kv.second.IsNull() ? "" : Scalar(kv.second, file, "env." + k);
     }

@@ -95,6 +95,9 @@ TEST(Variant, StrictKeysNameTheFileAndKey) {
       {"name: v\nbuiltin: ab\nsettings: {budget: 3}\n",
        "v.yaml: settings.budget: not a settings key"},
       {"name: ab\nbuiltin: ab\n", "v.yaml: name: 'ab' is a built-in mode"},
+      {"name: v\nbuiltin: ab\nsettings: {[a, b]: 1}\n", "v.yaml: settings: a key must be a name"},
+      {"name: v\n{[a]: 1}: 2\n", "v.yaml: (top level): a key must be a name"},
+      {"name: v\nargv: [x]\nenv: {[a]: 1}\n", "v.yaml: env: a key must be a name"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string e = ErrorOf([&] { ParseSystemFile(text, "v.yaml"); });
