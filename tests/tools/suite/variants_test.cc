@@ -55,6 +55,15 @@ settings:
   EXPECT_EQ(BuiltinSystem("orb")->Label(), "abslam orb (ORB-SLAM3-style)");
 }
 
+TEST(Variant, TheShippedOwnKernelVariant) {
+  const SystemSpec s =
+      LoadSystemFile(fs::path(ABSLAM_SOURCE_DIR) / "systems" / "ab-own-kernel.yaml");
+  EXPECT_TRUE(s.IsVariant());
+  EXPECT_EQ(s.builtin_mode, "ab");
+  EXPECT_EQ(s.settings,
+            (std::vector<std::pair<std::string, std::string>>{{"Flow.opencvKlt", "0"}}));
+}
+
 TEST(Variant, SettingsFromAFileBesideTheSystemFile) {
   const fs::path root = TempRoot();
   fs::create_directories(root / "systems" / "cfg");
