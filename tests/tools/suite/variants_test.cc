@@ -108,7 +108,9 @@ TEST(Variant, StrictKeysNameTheFileAndKey) {
       {"name: v\n{[a]: 1}: 2\n", "v.yaml: (top level): a key must be a name"},
       {"name: v\nargv: [x]\nenv: {[a]: 1}\n", "v.yaml: env: a key must be a name"},
   };
-  for (const auto& [text, expected] : cases) {
+  for (const auto& c : cases) {
+    const std::string& text = c.first;
+    const std::string& expected = c.second;
     const std::string e = ErrorOf([&] { ParseSystemFile(text, "v.yaml"); });
     EXPECT_NE(e.find(expected), std::string::npos) << text << "\n-> " << e;
   }
