@@ -115,11 +115,13 @@ void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
                        "--deterministic, one run per input)"));
     }
   }
-  s->builtin_mode =
-      OneOf<std::string>(root["builtin"], file, "builtin", {{"orb", "orb"}, {"ab", "ab"}});
-  s->deterministic = true;
-  s->output.format = OutputFormat::kTum;
-  s->output.time_unit = TimeUnit::kS;
+  // The mode's own spec (deterministic, TUM output in seconds) under the variant's name.
+  SystemSpec variant = *BuiltinSystem(
+      OneOf<std::string>(root["builtin"], file, "builtin", {{"orb", "orb"}, {"ab", "ab"}}));
+  variant.name = s->name;
+  variant.description = s->description;
+  variant.file = s->file;
+  *s = std::move(variant);
   const YAML::Node settings = root["settings"];
   if (!settings) return;
   YAML::Node keys = settings;
