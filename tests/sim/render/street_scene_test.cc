@@ -2,6 +2,7 @@
 // rows give the densities scene.yaml asks for, and nothing below head height stands on the
 // drivable width of the road.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -103,7 +104,8 @@ TEST(StreetScene, NothingStandsOnTheDrivableWidth) {
 }
 
 TEST(StreetScene, NegativeClearanceIsAnInputErrorNamingTheKey) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "street_clearance";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("abslam-street-clearance-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "scene.yaml") << "name: bad\nclearance_m: -0.5\n";
   try {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -22,11 +24,13 @@ Sequence SmallSequence() {
   return seq;
 }
 
+// ctest runs each test in its own process, several at once: the name carries the process id and
+// a per-process count so that no two loads share a file.
 Settings Load(const std::string& body) {
+  static int count = 0;
   const fs::path path =
-      fs::temp_directory_path() /
-      ("abslam-settings-keys-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-       ".yaml");
+      fs::temp_directory_path() / ("abslam-settings-keys-" + std::to_string(::getpid()) + "-" +
+                                   std::to_string(count++) + ".yaml");
   std::ofstream(path) << "%YAML:1.0\n" << body << "\n";
   Settings s = LoadSettings(path);
   fs::remove(path);
