@@ -27,9 +27,7 @@ Command AddStress(CLI::App& parent) {
   app->add_option("--amplitudes", o->amplitudes,
                   "shake.scale values (degrees for a sequence folder)")
       ->capture_default_str();
-  app->add_option("--systems,--modes", o->modes,
-                  "comma-separated systems: orb, ab, NAME (systems/NAME.yaml) or a system file")
-      ->capture_default_str();
+  app->add_option("--systems,--modes", o->modes, kSystemsHelp)->capture_default_str();
   app->add_flag("--quiet", *quiet, "no progress display and no per-job lines");
   app->add_option("--seeds", o->seeds,
                   "seeds per amplitude: vibration seeds of a sequence folder's shaken copies, or "

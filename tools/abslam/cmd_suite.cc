@@ -61,9 +61,7 @@ Command AddSuite(CLI::App& parent) {
   CLI::App* app = cmd.app;
   opts->runner.parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app->add_option("scenarios", opts->inputs, "scenario files or folders (default: scenarios/)");
-  app->add_option("--systems,--modes", opts->modes,
-                  "comma-separated systems: orb, ab, NAME (systems/NAME.yaml) or a system file")
-      ->capture_default_str();
+  app->add_option("--systems,--modes", opts->modes, kSystemsHelp)->capture_default_str();
   app->add_flag("--quiet", *quiet, "no progress display and no per-job lines");
   app->add_option("--baseline", opts->baseline,
                   "baseline file (default: scenarios/baseline.json if present)");

@@ -35,6 +35,11 @@ Command AddStress(CLI::App& parent);
 Command AddShake(CLI::App& parent);
 Command AddRealism(CLI::App& parent);
 
+// The help text of the `--systems` option of suite and stress.
+inline constexpr const char* kSystemsHelp =
+    "comma-separated systems: orb, ab, NAME (systems/NAME.yaml) or a system file: an external "
+    "program, or a variant of orb or ab with its own settings (docs/systems.md)";
+
 // Checks the text of a settings file as `abslam run --settings` reads it (keys, types, ranges);
 // throws InputError naming the key. The suite checks its variants' overlays with it.
 void CheckRunSettingsText(const std::string& text);
