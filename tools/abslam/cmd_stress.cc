@@ -37,6 +37,13 @@ Command AddStress(CLI::App& parent) {
                   "sequence folder: exposure blur of the shaken copy")
       ->capture_default_str();
   app->add_option("--duration", o->duration_s, "scenario: cut to this many seconds");
+  app->add_option("--success-completion", o->success.min_completion,
+                  "a run is ok at this completion or more (and --success-ate); the breakdown "
+                  "amplitude is where the runs stop being ok")
+      ->capture_default_str();
+  app->add_option("--success-ate", o->success.max_ate_pct,
+                  "a run is ok at this ATE or less, in % of the path")
+      ->capture_default_str();
   app->add_option("-j,--jobs", o->runner.parallel, "jobs at once (default: number of cores)");
   app->add_option("--report", o->runner.report_dir, "report folder")->capture_default_str();
   app->add_option("--cache", o->runner.cache_dir, "cache folder for sequences")

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <tuple>
 
+#include "slam/util/error.h"
+
 namespace abslam::suite {
 using nlohmann::json;
 
@@ -29,11 +31,18 @@ const std::vector<std::string>& OutcomeNames() {
   return names;
 }
 
-bool IsSuccess(const Record& r) {
+void SuccessCriterion::Check() const {
+  Require(std::isfinite(min_completion) && min_completion >= 0 && min_completion <= 1,
+          "--success-completion: expected a number in [0, 1]");
+  Require(std::isfinite(max_ate_pct) && max_ate_pct > 0,
+          "--success-ate: expected a number > 0 (ATE in % of the path)");
+}
+
+bool IsSuccess(const Record& r, const SuccessCriterion& criterion) {
   const std::string outcome = r.value("outcome", r.contains("error") ? "crash" : "ok");
   if (outcome != "ok" && outcome != "ok_nonzero_exit") return false;
   const double c = RecordNumber(r, "completion"), ate = RecordNumber(r, "ate_pct");
-  return c >= kMinCompletion && ate <= kSuccessAtePct;
+  return c >= criterion.min_completion && ate <= criterion.max_ate_pct;
 }
 
 Spread SpreadOf(std::vector<double> v) {
@@ -57,7 +66,8 @@ std::string Aggregate::Cell(double value, int precision) const {
   return out;
 }
 
-std::vector<Aggregate> AggregateRecords(const std::vector<Record>& records) {
+std::vector<Aggregate> AggregateRecords(const std::vector<Record>& records,
+                                        const SuccessCriterion& criterion) {
   std::vector<Aggregate> out;
   std::vector<std::vector<const Record*>> members;
   for (const auto& r : records) {
@@ -87,7 +97,7 @@ std::vector<Aggregate> AggregateRecords(const std::vector<Record>& records) {
       ++a.runs;
       a.job_ids.push_back(r->value("job_id", ""));
       ++a.outcomes[r->value("outcome", r->contains("error") ? "crash" : "ok")];
-      if (!IsSuccess(*r)) continue;
+      if (!IsSuccess(*r, criterion)) continue;
       ++a.successes;
       ate_m.push_back(RecordNumber(*r, "ate", "rmse"));
       ate_pct.push_back(RecordNumber(*r, "ate_pct"));

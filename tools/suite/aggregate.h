@@ -1,8 +1,8 @@
 // Aggregation of repeated runs per input x system (docs/systems.md): the success rate k/N (a run
-// succeeds when its outcome is ok or ok_nonzero_exit, completion >= 0.9 and ATE <= 3 % of the
-// path), the median, min and max of ATE, RPE and completion over the successful runs, the
-// median scale, the outcome counts, and the comparison with a baseline entry (a drop in success
-// rate and figures beyond tolerance are reported apart).
+// succeeds when its outcome is ok or ok_nonzero_exit and it meets the success criterion, by
+// default completion >= 0.9 and ATE <= 3 % of the path), the median, min and max of ATE, RPE and
+// completion over the successful runs, the median scale, the outcome counts, and the comparison
+// with a baseline entry (a drop in success rate and figures beyond tolerance are reported apart).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -19,11 +19,22 @@ namespace abslam::suite {
 
 constexpr double kSuccessAtePct = 3.0;
 
+// When a run that produced a trajectory counts as a success: completion of at least
+// `min_completion` and ATE of at most `max_ate_pct` % of the path. `abslam stress` takes both
+// from the command line (--success-completion, --success-ate).
+struct SuccessCriterion {
+  double min_completion = kMinCompletion;
+  double max_ate_pct = kSuccessAtePct;
+
+  // Throws InputError naming the option when a bound is out of range.
+  void Check() const;
+};
+
 // The outcomes of a run (docs/systems.md).
 const std::vector<std::string>& OutcomeNames();
 
-// True when the record is a successful run.
-bool IsSuccess(const Record& record);
+// True when the record is a successful run under `criterion`.
+bool IsSuccess(const Record& record, const SuccessCriterion& criterion = {});
 
 struct Spread {
   double median = std::numeric_limits<double>::quiet_NaN();
@@ -54,7 +65,8 @@ struct Aggregate {
 };
 
 // One aggregate per (scenario, amplitude, seed, duration, system), in first-appearance order.
-std::vector<Aggregate> AggregateRecords(const std::vector<Record>& records);
+std::vector<Aggregate> AggregateRecords(const std::vector<Record>& records,
+                                        const SuccessCriterion& criterion = {});
 
 // Compares with the baseline entry of the aggregate's scenario, system and duration (none: no
 // reasons). A success rate below the entry's is a success regression; median ATE % or RPE over

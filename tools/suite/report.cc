@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "slam/util/atomic_file.h"
+#include "tools/suite/aggregate.h"
 #include "tools/suite/job.h"
 #include "tools/suite/process.h"
 
@@ -24,6 +25,24 @@ std::string Fmt(double v, int precision = 3) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", precision, v);
   return buf;
+}
+
+// The stress summary's success criterion and breakdown rule, in words ("<" and ">" escaped for
+// HTML when `html`).
+std::string StressRule(const json& stress, bool html) {
+  const SuccessCriterion defaults;
+  const json success = stress.value("success", json::object());
+  const double c = success.value("min_completion", defaults.min_completion);
+  const double a = success.value("max_ate_pct", defaults.max_ate_pct);
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%g", c);
+  const std::string cs = buf;
+  std::snprintf(buf, sizeof(buf), "%g", a);
+  const std::string as = buf;
+  const std::string ge = html ? "&ge;" : ">=", le = html ? "&le;" : "<=";
+  return "A run is ok at completion " + ge + " " + cs + " and ATE " + le + " " + as +
+         " % of the path. Breakdown = smallest amplitude where the mean completion is below " + cs +
+         ", fewer than half of the runs are ok, or the median ATE is above " + as + " %.";
 }
 
 std::string Html(const std::string& s) {
@@ -162,9 +181,8 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
   for (const auto& p : info.problems) md << "> **bad input skipped:** " << p << "\n\n";
   if (info.kind == "stress" && info.stress.is_object()) {
     md << "## Stress: completion and ATE against amplitude\n\n";
-    md << "Amplitude unit: " << info.stress.value("unit", "")
-       << ". Breakdown = smallest amplitude with "
-       << "completion < 0.9 or ATE > 3 % of the path.\n\n";
+    md << "Amplitude unit: " << info.stress.value("unit", "") << ". "
+       << StressRule(info.stress, false) << "\n\n";
     for (const auto& [mode, b] : info.stress["breakdown"].items()) {
       md << "- **" << Label(info, mode) << "** breakdown amplitude: "
          << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3))
@@ -289,9 +307,7 @@ std::string StatusSpan(const std::string& s) {
 std::string HtmlStress(const ReportInfo& info) {
   std::ostringstream h;
   h << "<h2>Stress: completion and ATE against amplitude</h2><p class=\"meta\">Amplitude unit: "
-    << Html(info.stress.value("unit", ""))
-    << ". Breakdown = smallest amplitude with completion &lt; 0.9 "
-    << "or ATE &gt; 3 % of the path.</p><ul>";
+    << Html(info.stress.value("unit", "")) << ". " << StressRule(info.stress, true) << "</p><ul>";
   for (const auto& [mode, b] : info.stress["breakdown"].items()) {
     h << "<li><b>" << Html(Label(info, mode)) << "</b> breakdown amplitude: "
       << (b.is_null() ? std::string("none up to the largest tried") : Fmt(b.get<double>(), 3))

@@ -32,8 +32,14 @@ std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<doubl
 }
 
 json SummarizeStress(const std::vector<Record>& records, const std::vector<double>& amplitudes,
-                     const std::vector<std::string>& modes, const std::string& unit) {
-  json summary = {{"unit", unit}, {"rows", json::array()}, {"breakdown", json::object()}};
+                     const std::vector<std::string>& modes, const std::string& unit,
+                     const SuccessCriterion& criterion) {
+  json summary = {
+      {"unit", unit},
+      {"success",
+       {{"min_completion", criterion.min_completion}, {"max_ate_pct", criterion.max_ate_pct}}},
+      {"rows", json::array()},
+      {"breakdown", json::object()}};
   for (const auto& m : modes) summary["breakdown"][m] = nullptr;
   for (double a : amplitudes) {
     json row = {{"amplitude", a}, {"modes", json::object()}};
@@ -53,17 +59,17 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
         const double e = RecordNumber(r, "ate_pct");
         ate.push_back(e);
         rpe.push_back(RecordNumber(r, "rpe_trans", "rmse"));
-        if (r.value("status", "") != "failed" && IsSuccess(r)) ++ok;
+        if (r.value("status", "") != "failed" && IsSuccess(r, criterion)) ++ok;
       }
       double mean_c = 0;
       for (double c : completion) mean_c += c;
       mean_c = runs ? mean_c / runs : std::nan("");
       const double ate_med = SpreadOf(ate).median;
       // A system breaks at an amplitude where its runs (repeats and seeds) do not hold: mean
-      // completion < 0.9, a success rate under 1/2, or median ATE beyond 3 % of the path (failed
-      // runs counting as unbounded error).
-      const bool broken =
-          runs > 0 && (mean_c < kMinCompletion || ok * 2 < runs || !(ate_med <= kBreakdownAtePct));
+      // completion under the criterion's, a success rate under 1/2, or median ATE beyond the
+      // criterion's (failed runs counting as unbounded error).
+      const bool broken = runs > 0 && (mean_c < criterion.min_completion || ok * 2 < runs ||
+                                       !(ate_med <= criterion.max_ate_pct));
       row["modes"][m] = {
           {"completion", NumberOrNull(mean_c)},
           {"runs", runs},
@@ -205,9 +211,13 @@ void Panel(std::ostringstream& s, double x0, double y0, double w, double h,
 }  // namespace
 
 std::string StressSvg(const json& summary, const std::vector<std::string>& modes) {
+  const SuccessCriterion defaults;
+  const json success = summary.value("success", json::object());
+  const double min_completion = success.value("min_completion", defaults.min_completion);
+  const double max_ate_pct = success.value("max_ate_pct", defaults.max_ate_pct);
   std::vector<double> xs;
   std::vector<std::vector<double>> completion(modes.size()), ate(modes.size());
-  double ate_max = kBreakdownAtePct * 1.5;
+  double ate_max = max_ate_pct * 1.5;
   for (const auto& row : summary["rows"]) {
     xs.push_back(row["amplitude"].get<double>());
     for (size_t m = 0; m < modes.size(); ++m) {
@@ -225,10 +235,10 @@ std::string StressSvg(const json& summary, const std::vector<std::string>& modes
        "font-family='DejaVu Sans,Arial,sans-serif'><rect width='960' height='360' fill='white'/>";
   if (!xs.empty()) {
     const std::string unit = summary.value("unit", "");
-    Panel(s, 60, 40, 380, 260, "completion", xs, completion, 1.0, modes, kMinCompletion, "0.9",
-          "amplitude (" + unit + ")");
+    Panel(s, 60, 40, 380, 260, "completion", xs, completion, 1.0, modes, min_completion,
+          Tick(min_completion), "amplitude (" + unit + ")");
     Panel(s, 540, 40, 380, 260, "ATE % of path (tracked part)", xs, ate, ate_max, modes,
-          kBreakdownAtePct, "3 %", "amplitude (" + unit + ")");
+          max_ate_pct, Tick(max_ate_pct) + " %", "amplitude (" + unit + ")");
   }
   s << "</svg>";
   return s.str();

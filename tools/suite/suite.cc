@@ -46,8 +46,9 @@ std::map<std::string, std::string> Labels(const std::vector<SystemSpec>& systems
 
 // Aggregates of the records, compared with the baseline (the built-in modes' figures are
 // compared run by run in AssignStatus; their success rate here).
-std::vector<Aggregate> Aggregates(const std::vector<Record>& records, const Baseline* baseline) {
-  std::vector<Aggregate> out = AggregateRecords(records);
+std::vector<Aggregate> Aggregates(const std::vector<Record>& records, const Baseline* baseline,
+                                  const SuccessCriterion& criterion = {}) {
+  std::vector<Aggregate> out = AggregateRecords(records, criterion);
   if (baseline) {
     for (auto& a : out) CompareAggregate(*baseline, !BuiltinSystem(a.system).has_value(), &a);
   }
@@ -227,6 +228,7 @@ int RunStress(const StressOptions& o) {
   const std::vector<double> amplitudes = ParseAmplitudes(o.amplitudes);
   Require(o.seeds >= 1, "--seeds: expected at least 1");
   Require(o.exposure_ms >= 0, "--exposure-ms: expected >= 0");
+  o.success.Check();
   o.runner.Check();
   const fs::path in(o.input);
   SuiteInput input;
@@ -246,8 +248,8 @@ int RunStress(const StressOptions& o) {
       BaseInfo("stress", "abslam stress: " + input.name, o.source_dir, o.command_line);
   info.modes = modes;
   info.labels = Labels(systems);
-  info.aggregates = Aggregates(records, nullptr);
-  info.stress = SummarizeStress(records, amplitudes, modes, unit);
+  info.aggregates = Aggregates(records, nullptr, o.success);
+  info.stress = SummarizeStress(records, amplitudes, modes, unit, o.success);
   info.stress_plot_svg = StressSvg(info.stress, modes);
   info.wall_s = Since(t0);
   WriteReport(o.runner.report_dir, records, info);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/suite/aggregate.h"
 #include "tools/suite/runner.h"
 
 namespace abslam::suite {
@@ -50,6 +51,7 @@ struct StressOptions {
   int seeds = 1;  // recorded sequences: vibration seeds 0..seeds-1 per amplitude
   double exposure_ms = 10.0;
   std::optional<double> duration_s;
+  SuccessCriterion success;  // when a run holds; sets the breakdown too
   RunnerOptions runner;
   std::string command_line;
   std::filesystem::path source_dir = ".";

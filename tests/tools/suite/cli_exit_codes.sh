@@ -58,6 +58,8 @@ expect 2 "bumps\[0\].height_m" -- "$ABSLAM" suite "$T/typo.yaml" "${common[@]}" 
 expect 2 "nothing.yaml" -- "$ABSLAM" suite "$T/nothing.yaml" "${common[@]}" --report "$T/r"
 expect 2 "results.json" -- "$ABSLAM" suite merge "$T/nowhere" --report "$T/m"
 expect 2 "amplitudes" -- "$ABSLAM" stress "$T/scen/good.yaml" --amplitudes 1,x "${common[@]}" --report "$T/s"
+expect 2 "success-ate: expected a number > 0" -- "$ABSLAM" stress "$T/scen/good.yaml" --success-ate -1 "${common[@]}" --report "$T/s"
+expect 2 "success-completion: expected a number in \[0, 1\]" -- "$ABSLAM" stress "$T/scen/good.yaml" --success-completion 2 "${common[@]}" --report "$T/s"
 expect 2 "not a sequence folder" -- "$ABSLAM" shake "$T/scen" -o "$T/shaken" --amp-deg 1
 expect 2 "amp-deg" -- "$ABSLAM" shake "$T/scen" -o "$T/shaken"
 # A good run: update the baseline, pass against it, shards 1/2 + 2/2 merged.

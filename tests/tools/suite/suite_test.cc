@@ -386,6 +386,35 @@ TEST_F(SuiteTest, StressFindsTheBreakdownAmplitudePerMode) {
   EXPECT_EQ(Calls("generate"), 5);  // one sequence per amplitude
 }
 
+TEST_F(SuiteTest, StressJudgesRunsByTheGivenSuccessCriterion) {
+  Scenario("bumpy", "ate=0.4");
+  StressOptions o = FakeStress((root_ / "scen/bumpy.yaml").string(), "0,1,2,4,8");
+  o.success.min_completion = 0.95;
+  o.success.max_ate_pct = 1.0;
+  EXPECT_EQ(RunStress(o), 0);
+  const json res = Results("stress");
+  // ATE % = 0.4 (1 + a): 0.8 % at a = 1 holds, 1.2 % at a = 2 does not, so ab now breaks at 2
+  // (at 8 under the default 3 %); orb still loses track at 2.
+  EXPECT_EQ(res["stress"]["breakdown"]["ab"], 2.0);
+  EXPECT_EQ(res["stress"]["breakdown"]["orb"], 2.0);
+  EXPECT_EQ(res["stress"]["success"]["min_completion"], 0.95);
+  EXPECT_EQ(res["stress"]["success"]["max_ate_pct"], 1.0);
+  EXPECT_EQ(res["stress"]["rows"][1]["modes"]["ab"]["runs_ok"], 1);
+  EXPECT_EQ(res["stress"]["rows"][2]["modes"]["ab"]["runs_ok"], 0);
+  EXPECT_EQ(res["stress"]["rows"][2]["modes"]["ab"]["broken"], true);
+  const std::string md = ReadFileToString(root_ / "stress/report.md");
+  EXPECT_NE(md.find("A run is ok at completion >= 0.95 and ATE <= 1 % of the path"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(ReadFileToString(root_ / "stress/stress.svg").find(">1 %<"), std::string::npos);
+
+  o.success.max_ate_pct = 0;
+  EXPECT_THROW(RunStress(o), InputError);
+  o.success = SuccessCriterion{};
+  o.success.min_completion = 1.5;
+  EXPECT_THROW(RunStress(o), InputError);
+}
+
 TEST_F(SuiteTest, StressOnAScenarioWithSeedsGeneratesEachSeed) {
   Scenario("bumpy", "ate=0.4");
   const StressOptions o = FakeStress((root_ / "scen/bumpy.yaml").string(), "0,2", 3);
