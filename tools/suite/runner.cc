@@ -150,11 +150,15 @@ std::string VariantDigest(const Job& job) {
   return ContentHash(RunSettingsText(*job.system, {}));
 }
 
-// The settings file of a built-in run in `dir`: the shaken copy's nFeatures and a variant's
-// overlay (which wins). Empty path when there is nothing to set.
+// The settings file of a built-in run in `dir`: the shaken copy's nFeatures, the RANSAC seed of
+// a variant's repeat, and a variant's overlay (which wins; it cannot set the seed when it
+// repeats). Empty path when there is nothing to set.
 fs::path RunSettings(const Job& job, const fs::path& dir) {
   std::vector<std::pair<std::string, std::string>> first;
   if (job.input.is_sequence) first = ShakenRunSettings(job);
+  if (job.system && job.system->Runs() > 1) {
+    first.emplace_back(kDrawnSetting, std::to_string(job.repeat));
+  }
   const std::string text =
       job.system ? RunSettingsText(*job.system, first) : RunSettingsText(SystemSpec{}, first);
   if (text.empty()) return {};

@@ -103,25 +103,16 @@ std::string SettingsScalar(const YAML::Node& node, const fs::path& file, const s
   return quoted + "\"";
 }
 
-// `builtin: orb|ab` with an optional `settings:`, a mapping of settings keys or the path of a
-// settings file (relative to the system file). A variant runs like its mode, so the keys of an
-// external program's run do not apply to it.
-void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
-  for (const char* key : {"argv", "env", "output", "calibration", "timeout_s", "repeats",
-                          "deterministic", "min_completion"}) {
-    if (root[key]) {
-      Fail(file, key,
-           std::string("not with builtin: (a variant runs as abslam run --mode M "
-                       "--deterministic, one run per input)"));
-    }
+int Repeats(const YAML::Node& node, const fs::path& file) {
+  const double r = Number(node, file, "repeats");
+  if (r < 1 || r > 1000 || r != std::floor(r)) {
+    Fail(file, "repeats", "expected a whole number from 1 to 1000");
   }
-  // The mode's own spec (deterministic, TUM output in seconds) under the variant's name.
-  SystemSpec variant = *BuiltinSystem(
-      OneOf<std::string>(root["builtin"], file, "builtin", {{"orb", "orb"}, {"ab", "ab"}}));
-  variant.name = s->name;
-  variant.description = s->description;
-  variant.file = s->file;
-  *s = std::move(variant);
+  return static_cast<int>(r);
+}
+
+// A variant's `settings:` into s->settings.
+void ParseVariantSettings(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
   const YAML::Node settings = root["settings"];
   if (!settings) return;
   YAML::Node keys = settings;
@@ -148,6 +139,37 @@ void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
     static const std::regex kKey("^[A-Za-z][A-Za-z0-9_]*(\\.[A-Za-z0-9_]+)+$");
     if (!std::regex_match(k, kKey)) Fail(file, where + "." + k, "not a settings key");
     s->settings.emplace_back(k, SettingsScalar(kv.second, file, where + "." + k));
+  }
+}
+
+// `builtin: orb|ab` with an optional `settings:`, a mapping of settings keys or the path of a
+// settings file (relative to the system file), and an optional `repeats:`, the number of draws
+// of its RANSAC seed. A variant runs like its mode, so the other keys of an external program's
+// run do not apply to it.
+void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
+  for (const char* key :
+       {"argv", "env", "output", "calibration", "timeout_s", "deterministic", "min_completion"}) {
+    if (root[key]) {
+      Fail(file, key,
+           std::string("not with builtin: (a variant runs as abslam run --mode M "
+                       "--deterministic)"));
+    }
+  }
+  // The mode's own spec (deterministic, TUM output in seconds) under the variant's name.
+  SystemSpec variant = *BuiltinSystem(
+      OneOf<std::string>(root["builtin"], file, "builtin", {{"orb", "orb"}, {"ab", "ab"}}));
+  variant.name = s->name;
+  variant.description = s->description;
+  variant.file = s->file;
+  *s = std::move(variant);
+  if (root["repeats"]) s->repeats = Repeats(root["repeats"], file);
+  ParseVariantSettings(root, file, s);
+  const bool sets_seed = std::any_of(s->settings.begin(), s->settings.end(),
+                                     [](const auto& kv) { return kv.first == kDrawnSetting; });
+  if (s->repeats > 1 && sets_seed) {
+    Fail(file, "repeats",
+         std::string("the repeats of a variant draw ") + kDrawnSetting +
+             " 0..N-1, so its settings must not set it");
   }
 }
 
@@ -372,13 +394,7 @@ SystemSpec ParseSystemFile(const std::string& text, const fs::path& file) {
     s.timeout_s = Number(root["timeout_s"], file, "timeout_s");
     if (s.timeout_s <= 0) Fail(file, "timeout_s", "expected a positive number of seconds");
   }
-  if (root["repeats"]) {
-    const double r = Number(root["repeats"], file, "repeats");
-    if (r < 1 || r > 1000 || r != std::floor(r)) {
-      Fail(file, "repeats", "expected a whole number from 1 to 1000");
-    }
-    s.repeats = static_cast<int>(r);
-  }
+  if (root["repeats"]) s.repeats = Repeats(root["repeats"], file);
   if (root["deterministic"]) s.deterministic = Bool(root["deterministic"], file, "deterministic");
   if (root["min_completion"]) {
     s.min_completion = Number(root["min_completion"], file, "min_completion");
@@ -418,7 +434,7 @@ std::vector<SystemSpec> ResolveSystems(const std::string& text, const fs::path& 
       }
       s = LoadSystemFile(file);
       ValidateSystem(s);
-      if (s.IsVariant() && check_settings) {
+      if (s.IsVariant() && !s.settings.empty() && check_settings) {
         try {
           check_settings(RunSettingsText(s, {}));
         } catch (const InputError& e) {

@@ -43,19 +43,24 @@ struct SystemSpec {
   SystemOutput output;
   CalibrationFormat calibration = CalibrationFormat::kOrbSlam3;
   double timeout_s = 900.0;
+  // Runs per input. A variant's repeats are draws of its RANSAC seed: repeat r runs with
+  // `Tracking.seed: r` (kDrawnSetting), as a deterministic run repeated alone gives the same bytes.
   int repeats = 1;
-  bool deterministic = false;   // true: one run is enough
+  bool deterministic = false;   // true: one run is enough (unless it is a variant with repeats)
   double min_completion = 0.1;  // below it a run is `too_few_poses`
 
   // The built-in modes and their variants run as `abslam run --mode M --deterministic`.
   bool IsBuiltin() const { return !builtin_mode.empty(); }
   // A variant of a built-in mode (a system file with `builtin:`).
   bool IsVariant() const { return IsBuiltin() && !file.empty(); }
-  // Runs per input: 1 for a deterministic system, else `repeats`.
-  int Runs() const { return deterministic ? 1 : repeats; }
+  // Runs per input: `repeats` for a variant or a system that is not deterministic, else 1.
+  int Runs() const { return IsVariant() || !deterministic ? repeats : 1; }
   // The column heading of the report: what the system is.
   std::string Label() const;
 };
+
+// The setting a variant's repeats draw: the seed of the two-view and PnP RANSAC steps.
+inline constexpr const char* kDrawnSetting = "Tracking.seed";
 
 // The built-in modes: "orb" (abslam's ORB-SLAM3-style baseline) and "ab" (ORB + optical flow).
 std::optional<SystemSpec> BuiltinSystem(const std::string& name);

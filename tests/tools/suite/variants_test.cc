@@ -2,7 +2,7 @@
 // `builtin:` and a settings overlay, inline or from a file; its strict keys; the settings file of
 // one run (a shaken copy's nFeatures, which the overlay overrides); the check of the overlay
 // before any job; and a suite through the stand-in abslam (fake_abslam.sh), whose run of the
-// variant gets the built-in mode and the overlay.
+// variant gets the built-in mode and the overlay; a variant's repeats as draws of its RANSAC seed.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -27,6 +27,23 @@ const std::string kFake = std::string(ABSLAM_SOURCE_DIR) + "/tests/tools/suite/f
 
 fs::path TempRoot() { return testing_support::TempRoot("abslam-variants"); }
 using testing_support::ErrorOf;
+
+// A suite of root/scen (one calm scenario, made here) through the stand-in abslam: the plain ab
+// and the variant in root/VARIANT.yaml (the caller writes it), one job at a time, no baseline.
+SuiteOptions FakeVariantSuite(const fs::path& root, const std::string& variant) {
+  fs::create_directories(root / "scen");
+  std::ofstream(root / "scen" / "calm.yaml") << "name: calm\n# fake: \n";
+  SuiteOptions o;
+  o.inputs = {(root / "scen").string()};
+  o.modes = "ab," + (root / (variant + ".yaml")).string();
+  o.runner.abslam_exe = kFake;
+  o.runner.report_dir = root / "rep";
+  o.runner.cache_dir = root / "cache";
+  o.runner.parallel = 1;
+  o.no_baseline = true;
+  o.duration_s = 10;
+  return o;
+}
 
 TEST(Variant, InlineSettingsKeepTheirOrderAndQuoteStrings) {
   const SystemSpec s = ParseSystemFile(R"(name: ab-own-kernel
@@ -94,7 +111,10 @@ TEST(Variant, StrictKeysNameTheFileAndKey) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"name: v\nbuiltin: fast\n", "v.yaml: builtin: 'fast' is not one of orb | ab"},
       {"name: v\nbuiltin: ab\nargv: [x]\n", "v.yaml: argv: not with builtin:"},
-      {"name: v\nbuiltin: ab\nrepeats: 3\n", "v.yaml: repeats: not with builtin:"},
+      {"name: v\nbuiltin: ab\ntimeout_s: 30\n", "v.yaml: timeout_s: not with builtin:"},
+      {"name: v\nbuiltin: ab\nrepeats: 0\n", "v.yaml: repeats: expected a whole number"},
+      {"name: v\nbuiltin: ab\nrepeats: 3\nsettings: {Tracking.seed: 2}\n",
+       "v.yaml: repeats: the repeats of a variant draw Tracking.seed 0..N-1"},
       {"name: v\nbuiltin: ab\noutput: {path: t.txt}\n", "v.yaml: output: not with builtin:"},
       {"name: v\nargv: [/bin/true]\noutput: {path: t.txt}\nsettings: {Flow.budget: 3}\n",
        "v.yaml: settings: only with builtin:"},
@@ -145,6 +165,12 @@ TEST(Variant, TheOverlayIsCheckedBeforeAnyJob) {
             std::string::npos)
       << e;
   EXPECT_NE(checked.find("Flow.nosuch: 1\n"), std::string::npos) << checked;
+  // A variant without an overlay (repeats alone) has nothing to check.
+  WriteFileAtomic(root / "d.yaml", "name: d\nbuiltin: orb\nrepeats: 2\n");
+  checked.clear();
+  EXPECT_EQ(SystemNames(ResolveSystems((root / "d.yaml").string(), root, "--systems", reject)),
+            (std::vector<std::string>{"d"}));
+  EXPECT_EQ(checked, "");
   // Without a check (a library caller) the variant resolves and is checked when it runs.
   EXPECT_EQ(SystemNames(ResolveSystems("ab," + (root / "v.yaml").string(), root)),
             (std::vector<std::string>{"ab", "v"}));
@@ -153,22 +179,12 @@ TEST(Variant, TheOverlayIsCheckedBeforeAnyJob) {
 
 TEST(Variant, ASuiteRunsTheVariantAsItsModeWithTheOverlay) {
   const fs::path root = TempRoot();
-  fs::create_directories(root / "scen");
-  std::ofstream(root / "scen" / "calm.yaml") << "name: calm\n# fake: \n";
   WriteFileAtomic(root / "ab-lean.yaml",
                   "name: ab-lean\ndescription: a smaller flow budget\nbuiltin: ab\n"
                   "settings: {Flow.budget: 120}\n");
   const fs::path calls = root / "calls.txt";
   ::setenv("FAKE_CALLS", calls.c_str(), 1);
-  SuiteOptions o;
-  o.inputs = {(root / "scen").string()};
-  o.modes = "ab," + (root / "ab-lean.yaml").string();
-  o.runner.abslam_exe = kFake;
-  o.runner.report_dir = root / "rep";
-  o.runner.cache_dir = root / "cache";
-  o.runner.parallel = 1;
-  o.no_baseline = true;
-  o.duration_s = 10;
+  SuiteOptions o = FakeVariantSuite(root, "ab-lean");
   int checks = 0;
   o.check_settings = [&](const std::string&) { ++checks; };
   EXPECT_EQ(RunSuite(o), 0);
@@ -224,6 +240,38 @@ TEST(Variant, ASuiteRunsTheVariantAsItsModeWithTheOverlay) {
   EXPECT_NE(ReadFileToString(root / "rep" / "jobs" / "calm__ab-lean" / "settings.yaml")
                 .find("Flow.budget: 90\n"),
             std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST(Variant, RepeatsDrawTheRansacSeed) {
+  const fs::path root = TempRoot();
+  WriteFileAtomic(root / "ab-draws.yaml",
+                  "name: ab-draws\nbuiltin: ab\nrepeats: 3\nsettings: {Flow.budget: 120}\n");
+  EXPECT_EQ(RunSuite(FakeVariantSuite(root, "ab-draws")), 0);
+  // The plain mode runs once; the variant three times, repeat r under Tracking.seed r and the
+  // overlay.
+  for (int r = 0; r < 3; ++r) {
+    const fs::path settings =
+        root / "rep" / "jobs" / ("calm__ab-draws__r" + std::to_string(r)) / "settings.yaml";
+    EXPECT_EQ(ReadFileToString(settings), "%YAML:1.0\nTracking.seed: " + std::to_string(r) +
+                                              "\n# ab-draws (" + (root / "ab-draws.yaml").string() +
+                                              ")\nFlow.budget: 120\n");
+  }
+  const json results = json::parse(ReadFileToString(root / "rep" / "results.json"));
+  int plain = 0, draws = 0;
+  for (const auto& r : results["results"]) {
+    if (r.value("system", r.value("mode", "")) == "ab") ++plain;
+    if (r.value("system", "") == "ab-draws") ++draws;
+  }
+  EXPECT_EQ(plain, 1);
+  EXPECT_EQ(draws, 3);
+  int aggregated = 0;
+  for (const auto& a : results["aggregates"]) {
+    if (a.value("system", "") != "ab-draws") continue;
+    ++aggregated;
+    EXPECT_EQ(a.value("runs", 0), 3);
+  }
+  EXPECT_EQ(aggregated, 1);
   fs::remove_all(root);
 }
 

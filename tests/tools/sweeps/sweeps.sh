@@ -18,6 +18,7 @@ for sub in generate run eval stress; do
 done
 cd "$SRC" || exit 2
 mkdir -p "$OUT"
+success=(--success-completion 0.95 --success-ate 1)  # the reports count runs by the same bar
 check() {  # check KIND REPORT...: the assertions over the reports' results.json
   python3 - "$@" <<'PY'
 import json, statistics, sys
@@ -66,7 +67,7 @@ if [[ $KIND == kitti ]]; then
     echo "real data: no KITTI clip at $CLIP; configure with -DABSLAM_REAL_DATA=DIR"; exit 77
   fi
   "$ABSLAM" stress "$CLIP" --amplitudes 4,5,6 --seeds 5 --systems ab --quiet -j "$(nproc)" \
-    --report "$OUT/kitti" --cache "$OUT/cache" || { echo "stress exit $?"; exit 1; }
+    "${success[@]}" --report "$OUT/kitti" --cache "$OUT/cache" || { echo "stress exit $?"; exit 1; }
   check kitti "$OUT/kitti"
   exit $?
 fi
@@ -75,7 +76,7 @@ for s in high-speed-bumps-snowy-day high-speed-bumps-snowy-night low-speed-bumpy
          low-speed-bumpy-sunny-night default; do
   amp=1; [[ $s == default ]] && amp=2
   "$ABSLAM" stress "scenarios/$s.yaml" --amplitudes "$amp" --seeds 3 --quiet -j "$(nproc)" \
-    --report "$OUT/rendered-$s" --cache "$OUT/cache" || { echo "stress $s exit $?"; exit 1; }
+    "${success[@]}" --report "$OUT/rendered-$s" --cache "$OUT/cache" || { echo "stress $s exit $?"; exit 1; }
   reports+=("$OUT/rendered-$s")
 done
 check rendered "${reports[@]}"
