@@ -95,12 +95,13 @@ std::filesystem::path TimingSidecarPath(const std::filesystem::path& stats_path)
 }
 
 std::string TimingCsvText(const std::vector<FrameStats>& rows) {
-  std::string out = "timestamp,track_ms,track_cpu_ms\n";
-  out.reserve(out.size() + rows.size() * 36);
-  char buffer[96];
+  std::string out = "timestamp,track_ms,track_cpu_ms,extract_ms,extract_cpu_ms\n";
+  out.reserve(out.size() + rows.size() * 52);
+  char buffer[160];
   for (const FrameStats& r : rows) {
-    std::snprintf(buffer, sizeof(buffer), "%s,%.3f,%.3f\n", FormatSeconds(r.timestamp_ns).c_str(),
-                  r.track_ms, r.track_cpu_ms);
+    std::snprintf(buffer, sizeof(buffer), "%s,%.3f,%.3f,%.3f,%.3f\n",
+                  FormatSeconds(r.timestamp_ns).c_str(), r.track_ms, r.track_cpu_ms, r.extract_ms,
+                  r.extract_cpu_ms);
     out += buffer;
   }
   return out;

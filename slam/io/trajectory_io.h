@@ -34,6 +34,9 @@ struct FrameStats {
   double track_ms = 0.0;
   int map_id = 0;
   double track_cpu_ms = 0.0;  // the tracking thread's CPU time for the frame (timing sidecar only)
+  // The frame's ORB extraction, wall and CPU ms (timing sidecar only): in place on the tracking
+  // thread, or on the thread that extracted it ahead. 0 for a skipped frame.
+  double extract_ms = 0.0, extract_cpu_ms = 0.0;
 };
 
 // Header: docs/formats.md#statscsv columns then map_id; timestamp in seconds (9 decimals), track_ms
@@ -45,9 +48,9 @@ void WriteStatsCsv(const std::filesystem::path& path, const std::vector<FrameSta
 std::string StatsCsvText(const std::vector<FrameStats>& rows, bool timings = true);
 
 // The timing sidecar of a STATS file: STATS.csv -> STATS.timing.csv. Columns
-// `timestamp,track_ms,track_cpu_ms` (wall and thread-CPU milliseconds, 3 decimals), one row per
-// input frame in STATS order. It is the one output of a --deterministic run that differs between
-// runs.
+// `timestamp,track_ms,track_cpu_ms,extract_ms,extract_cpu_ms` (wall and thread-CPU milliseconds, 3
+// decimals), one row per input frame in STATS order. It is the one output of a --deterministic run
+// that differs between runs.
 std::filesystem::path TimingSidecarPath(const std::filesystem::path& stats_path);
 std::string TimingCsvText(const std::vector<FrameStats>& rows);
 

@@ -119,7 +119,7 @@ void SlamSystem::SetNextFrame(const std::optional<cv::Mat>& image, int64_t times
 FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t timestamp_ns,
                                     bool rgb) {
   TrackOutput out;
-  double track_ms = 0.0, track_cpu_ms = 0.0;
+  double track_ms = 0.0, track_cpu_ms = 0.0, extract_ms = 0.0, extract_cpu_ms = 0.0;
   const bool usable = Usable(image);
   if (image && !image->empty() && !usable) {
     spdlog::warn("frame {}: image is {}x{}, calibration says {}x{}: skipped", timestamp_ns,
@@ -134,8 +134,10 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     track_cpu_ms = ThreadCpuMs() - c0;
     track_cpu_ms_.push_back(track_cpu_ms);
-    extract_ms_.push_back(out.extract_ms);
-    extract_cpu_ms_.push_back(out.extract_cpu_ms);
+    extract_ms = out.extract_ms;
+    extract_cpu_ms = out.extract_cpu_ms;
+    extract_ms_.push_back(extract_ms);
+    extract_cpu_ms_.push_back(extract_cpu_ms);
   } else {
     out = tracker_->SkipFrame(timestamp_ns);
   }
@@ -173,6 +175,8 @@ FrameStats SlamSystem::ProcessFrame(const std::optional<cv::Mat>& image, int64_t
   row.flow_budget = out.flow_budget;
   row.track_ms = track_ms;
   row.track_cpu_ms = track_cpu_ms;
+  row.extract_ms = extract_ms;
+  row.extract_cpu_ms = extract_cpu_ms;
   if (out.map) {
     const std::unique_lock<std::mutex> lock = out.map->LockForTracking();
     row.map_points = out.map->NumMapPoints();

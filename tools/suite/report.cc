@@ -27,6 +27,15 @@ std::string Fmt(double v, int precision = 3) {
   return buf;
 }
 
+// A built-in run's track_ms over its median ORB extraction in CPU time, "median / p95" (what
+// `abslam run` prints as `x extract ... cpu`); "–" for other systems.
+std::string ExtractionRatioCell(const Record& r) {
+  const double m = RecordNumber(r, "x_extract", "cpu_median"),
+               p = RecordNumber(r, "x_extract", "cpu_p95");
+  if (!std::isfinite(m)) return Fmt(m);
+  return Fmt(m, 2) + " / " + Fmt(p, 2);
+}
+
 // The stress summary's success criterion and breakdown rule, in words ("<" and ">" escaped for
 // HTML when `html`).
 std::string StressRule(const json& stress, bool html) {
@@ -191,9 +200,9 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
     md << "\n| amplitude |";
     for (const auto& m : info.modes)
       md << " " << m << " completion | " << m << " runs ok | " << m << " ATE % | " << m
-         << " RPE m |";
+         << " RPE m | " << m << " cpu x extract |";
     md << "\n|---|";
-    for (size_t i = 0; i < info.modes.size(); ++i) md << "---|---|---|---|";
+    for (size_t i = 0; i < info.modes.size(); ++i) md << "---|---|---|---|---|";
     md << "\n";
     for (const auto& row : info.stress["rows"]) {
       md << "| " << Fmt(row["amplitude"].get<double>(), 2) << " |";
@@ -201,7 +210,8 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
         const json& cell = row["modes"].contains(m) ? row["modes"][m] : json::object();
         md << " " << Fmt(CellNum(cell, "completion"), 3) << " | " << cell.value("runs_ok", 0) << "/"
            << cell.value("runs", 0) << " | " << Fmt(CellNum(cell, "ate_pct"), 3) << " | "
-           << Fmt(CellNum(cell, "rpe"), 4) << " |";
+           << Fmt(CellNum(cell, "rpe"), 4) << " | " << Fmt(CellNum(cell, "cpu_x_extract"), 2)
+           << " |";
       }
       md << "\n";
     }
@@ -265,8 +275,8 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
   if (n_failed == 0) md << "None.\n";
   md << "\n## All runs\n\n| run | status | outcome | completion | ATE m | ATE % | RPE m | RPE deg "
         "| frames | "
-        "track ms median | track ms p95 | fps | wall s "
-        "|\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "track ms median | track ms p95 | cpu x extract | fps | wall s "
+        "|\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : records) {
     const std::string outcome = r.value("outcome", "");
     md << "| `" << r.value("job_id", "") << "` | " << r.value("status", "") << " | "
@@ -276,8 +286,9 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
        << Fmt(RecordNumber(r, "rpe_trans", "rmse"), 4) << " | "
        << Fmt(RecordNumber(r, "rpe_rot_deg", "rmse"), 3) << " | "
        << Fmt(RecordNumber(r, "frames"), 0) << " | " << Fmt(RecordNumber(r, "track_ms_median"), 2)
-       << " | " << Fmt(RecordNumber(r, "track_ms_p95"), 2) << " | "
-       << Fmt(RecordNumber(r, "fps"), 1) << " | " << Fmt(RecordNumber(r, "wall_s"), 1) << " |\n";
+       << " | " << Fmt(RecordNumber(r, "track_ms_p95"), 2) << " | " << ExtractionRatioCell(r)
+       << " | " << Fmt(RecordNumber(r, "fps"), 1) << " | " << Fmt(RecordNumber(r, "wall_s"), 1)
+       << " |\n";
   }
   md << "\n## Trajectories\n\n";
   for (const auto& r : records) {
@@ -314,10 +325,10 @@ std::string HtmlStress(const ReportInfo& info) {
       << "</li>";
   }
   h << "</ul><table><tr><th rowspan=2>amplitude</th>";
-  for (const auto& m : info.modes) h << "<th colspan=4>" << Html(Label(info, m)) << "</th>";
+  for (const auto& m : info.modes) h << "<th colspan=5>" << Html(Label(info, m)) << "</th>";
   h << "</tr><tr>";
   for (size_t i = 0; i < info.modes.size(); ++i)
-    h << "<th>completion</th><th>runs ok</th><th>ATE %</th><th>RPE m</th>";
+    h << "<th>completion</th><th>runs ok</th><th>ATE %</th><th>RPE m</th><th>cpu x extract</th>";
   h << "</tr>";
   for (const auto& row : info.stress["rows"]) {
     h << "<tr><td class=n>" << Fmt(row["amplitude"].get<double>(), 2) << "</td>";
@@ -329,7 +340,8 @@ std::string HtmlStress(const ReportInfo& info) {
         << "</td><td class=\"" << cls << "\">" << cell.value("runs_ok", 0) << "/"
         << cell.value("runs", 0) << "</td><td class=\"" << cls << "\">"
         << Fmt(CellNum(cell, "ate_pct"), 3) << "</td><td class=\"" << cls << "\">"
-        << Fmt(CellNum(cell, "rpe"), 4) << "</td>";
+        << Fmt(CellNum(cell, "rpe"), 4) << "</td><td class=\"" << cls << "\">"
+        << Fmt(CellNum(cell, "cpu_x_extract"), 2) << "</td>";
     }
     h << "</tr>";
   }
@@ -423,7 +435,7 @@ std::string HtmlRuns(const std::vector<Record>& records, const ReportInfo& info)
   h << "<h2>All runs</h2><table><tr><th>run</th><th>status</th><th>outcome</th>"
        "<th>completion</th><th>ATE m</th><th>ATE %</th>"
        "<th>RPE m</th><th>RPE deg</th><th>frames</th><th>track ms median</th><th>track ms "
-       "p95</th><th>fps</th>"
+       "p95</th><th>cpu x extract</th><th>fps</th>"
        "<th>wall s</th><th>note</th></tr>";
   for (const auto& r : records) {
     const std::string status = r.value("status", "");
@@ -439,11 +451,12 @@ std::string HtmlRuns(const std::vector<Record>& records, const ReportInfo& info)
                                              {RecordNumber(r, "rpe_rot_deg", "rmse"), 3},
                                              {RecordNumber(r, "frames"), 0},
                                              {RecordNumber(r, "track_ms_median"), 2},
-                                             {RecordNumber(r, "track_ms_p95"), 2},
-                                             {RecordNumber(r, "fps"), 1},
-                                             {RecordNumber(r, "wall_s"), 1}}) {
+                                             {RecordNumber(r, "track_ms_p95"), 2}}) {
       h << "<td class=n>" << Fmt(v, p) << "</td>";
     }
+    h << "<td class=n>" << ExtractionRatioCell(r) << "</td><td class=n>"
+      << Fmt(RecordNumber(r, "fps"), 1) << "</td><td class=n>" << Fmt(RecordNumber(r, "wall_s"), 1)
+      << "</td>";
     h << "<td>" << Html(r.value("error", r.value("note", ""))) << " <a href=\""
       << Html(r.value("log", "")) << "\">log</a></td></tr>";
   }

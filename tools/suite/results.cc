@@ -56,6 +56,25 @@ std::optional<std::vector<std::vector<std::string>>> ReadColumns(
   return columns;
 }
 
+// The medians and p95s of a timing sidecar's track_ms and track_cpu_ms over the median of its
+// extract_ms and extract_cpu_ms, over the frames that were extracted (skipped frames have none).
+// Empty without those columns.
+std::optional<ExtractionRatios> ReadExtractionRatios(const fs::path& sidecar) {
+  auto cols = ReadColumns(sidecar, {"track_ms", "track_cpu_ms", "extract_ms", "extract_cpu_ms"});
+  if (!cols) return std::nullopt;
+  std::vector<double> v[4];
+  for (size_t i = 0; i < (*cols)[0].size(); ++i) {
+    double x[4];
+    for (int k = 0; k < 4; ++k) x[k] = std::strtod((*cols)[k][i].c_str(), nullptr);
+    if (!(x[2] > 0)) continue;
+    for (int k = 0; k < 4; ++k) v[k].push_back(x[k]);
+  }
+  const double extract = Percentile(v[2], 50), extract_cpu = Percentile(v[3], 50);
+  if (!(extract > 0) || !(extract_cpu > 0)) return std::nullopt;
+  return ExtractionRatios{Percentile(v[0], 50) / extract, Percentile(v[0], 95) / extract,
+                          Percentile(v[1], 50) / extract_cpu, Percentile(v[1], 95) / extract_cpu};
+}
+
 }  // namespace
 
 std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
@@ -66,12 +85,14 @@ std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
   // A --deterministic run leaves track_ms empty and writes its timings to the sidecar.
   const bool empty =
       std::any_of(ms_cells.begin(), ms_cells.end(), [](const std::string& c) { return c.empty(); });
+  TrackStats stats;
   if (empty) {
-    auto timing = ReadColumns(TimingSidecarPath(path), {"track_ms"});
+    const fs::path sidecar = TimingSidecarPath(path);
+    auto timing = ReadColumns(sidecar, {"track_ms"});
     if (!timing || (*timing)[0].size() != ms_cells.size()) return std::nullopt;
     ms_cells = (*timing)[0];
+    stats.x_extract = ReadExtractionRatios(sidecar);
   }
-  TrackStats stats;
   std::vector<double> ms;
   for (size_t i = 0; i < state.size(); ++i) {
     ++stats.frames;

@@ -18,16 +18,24 @@ using Record = nlohmann::json;
 // A run is `failed` below this completion.
 constexpr double kMinCompletion = 0.9;
 
+// track_ms as multiples of the median ORB extraction of the same run, as `abslam run` prints
+// them (`x extract`): the per-frame cost beyond the features, in wall and in CPU time.
+struct ExtractionRatios {
+  double median = 0.0, p95 = 0.0, cpu_median = 0.0, cpu_p95 = 0.0;
+};
+
 struct TrackStats {
   int frames = 0;  // rows of STATS.csv = input frames
   double track_ms_median = 0.0;
   double track_ms_p95 = 0.0;
   int tracked = 0;  // rows with state ok or relocalized
+  // From a timing sidecar with extraction columns (a --deterministic built-in run).
+  std::optional<ExtractionRatios> x_extract;
 };
 
 // Reads run's STATS.csv (header with `state` and `track_ms` columns); when its track_ms cells are
-// empty (a --deterministic run) the timings come from the sidecar (TimingSidecarPath). Empty when
-// missing or malformed.
+// empty (a --deterministic run) the timings come from the sidecar (TimingSidecarPath), and with
+// its extraction columns the ratios too. Empty when missing or malformed.
 std::optional<TrackStats> ReadStatsCsv(const std::filesystem::path& path);
 
 // The number at record[key] (or record[key][sub]); NaN when missing or not a number.

@@ -272,6 +272,12 @@ Record ExecuteJob(const Job& job, const SeqTask& seq, const RunnerOptions& o) {
       r["frames"] = stats->frames;
       r["track_ms_median"] = stats->track_ms_median;
       r["track_ms_p95"] = stats->track_ms_p95;
+      if (const auto& x = stats->x_extract) {
+        r["x_extract"] = {{"median", x->median},
+                          {"p95", x->p95},
+                          {"cpu_median", x->cpu_median},
+                          {"cpu_p95", x->cpu_p95}};
+      }
       r["fps"] = run.wall_s > 0 ? stats->frames / run.wall_s : 0.0;
     } else {
       r["error"] = "run wrote no readable STATS.csv";

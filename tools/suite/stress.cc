@@ -44,7 +44,7 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
   for (double a : amplitudes) {
     json row = {{"amplitude", a}, {"modes", json::object()}};
     for (const auto& m : modes) {
-      std::vector<double> completion, ate, rpe;
+      std::vector<double> completion, ate, rpe, x_extract;
       int runs = 0, ok = 0;
       for (const auto& r : records) {
         if (r.value("mode", "") != m || !r.contains("amplitude") ||
@@ -59,6 +59,7 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
         const double e = RecordNumber(r, "ate_pct");
         ate.push_back(e);
         rpe.push_back(RecordNumber(r, "rpe_trans", "rmse"));
+        x_extract.push_back(RecordNumber(r, "x_extract", "cpu_median"));
         if (r.value("status", "") != "failed" && IsSuccess(r, criterion)) ++ok;
       }
       double mean_c = 0;
@@ -77,6 +78,7 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
           {"success_rate", runs ? json(static_cast<double>(ok) / runs) : json(nullptr)},
           {"ate_pct", NumberOrNull(ate_med)},
           {"rpe", NumberOrNull(SpreadOf(rpe).median)},
+          {"cpu_x_extract", NumberOrNull(SpreadOf(x_extract).median)},
           {"broken", broken}};
       if (broken && summary["breakdown"][m].is_null()) summary["breakdown"][m] = a;
     }

@@ -23,7 +23,9 @@ std::vector<Job> MakeStressJobs(const SuiteInput& input, const std::vector<doubl
 
 // {"unit": ..., "success": {"min_completion", "max_ate_pct"}, "rows": [{"amplitude": a,
 //  "modes": {"orb": {"completion", "runs", "runs_ok", "success_rate", "ate_pct", "rpe",
-//  "broken"}}}], "breakdown": {"orb": a | null}, "ab_over_orb": ratio | null}. A run is ok when
+//  "cpu_x_extract" (the median over the runs of their CPU `x extract` median; built-in runs
+//  only), "broken"}}}], "breakdown": {"orb": a | null}, "ab_over_orb": ratio | null}. A run is ok
+//  when
 // it meets `criterion`; a mode breaks at an amplitude where its mean completion is below the
 // criterion's, fewer than half of its runs are ok, or its median ATE is above the criterion's.
 nlohmann::json SummarizeStress(const std::vector<Record>& records,

@@ -92,7 +92,11 @@ TEST(TrajectoryIo, StatsCsvHeaderAndRows) {
             "timestamp,state,n_features,n_orb_matches,n_flow_matches,n_inliers,flow_budget,"
             "map_points,keyframes,track_ms,map_id\n"
             "1.050000000,ok,1000,310,0,250,500,4000,12,,1\n");
-  EXPECT_EQ(TimingCsvText({row}), "timestamp,track_ms,track_cpu_ms\n1.050000000,12.346,11.000\n");
+  row.extract_ms = 4.25;
+  row.extract_cpu_ms = 4.0004;
+  EXPECT_EQ(TimingCsvText({row}),
+            "timestamp,track_ms,track_cpu_ms,extract_ms,extract_cpu_ms\n"
+            "1.050000000,12.346,11.000,4.250,4.000\n");
   EXPECT_EQ(TimingSidecarPath("out/STATS.csv"), fs::path("out/STATS.timing.csv"));
   EXPECT_EQ(TimingSidecarPath("stats"), fs::path("stats.timing.csv"));
 }

@@ -37,7 +37,7 @@ void CheckTimingSidecar(const fs::path& stats) {
   const fs::path timing = stats.parent_path() / (stats.stem().string() + ".timing.csv");
   const std::vector<std::string> s = Lines(stats), t = Lines(timing);
   ASSERT_FALSE(t.empty()) << timing << " missing";
-  EXPECT_EQ(t[0], "timestamp,track_ms,track_cpu_ms");
+  EXPECT_EQ(t[0], "timestamp,track_ms,track_cpu_ms,extract_ms,extract_cpu_ms");
   ASSERT_EQ(t.size(), s.size()) << timing << ": one row per STATS row";
   int timed = 0;
   for (size_t i = 1; i < t.size(); ++i) {

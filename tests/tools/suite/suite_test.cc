@@ -16,7 +16,9 @@
 #include "slam/util/error.h"
 #include "tests/common/real_data.h"
 #include "tests/tools/badinput/cli_run.h"
+#include "tests/tools/suite/test_support.h"
 #include "tools/suite/process.h"
+#include "tools/suite/results.h"
 #include "tools/suite/stress.h"
 #include "tools/suite/suite.h"
 
@@ -176,6 +178,35 @@ TEST(Parsing, ModesShardsAmplitudes) {
   }
   EXPECT_EQ(ParseAmplitudes("2,0,1,1"), (std::vector<double>{0, 1, 2}));
   EXPECT_THROW(ParseAmplitudes("1,-1"), InputError);
+}
+
+TEST(StatsCsv, ExtractionRatiosComeFromTheTimingSidecar) {
+  const fs::path dir = testing_support::TempRoot("abslam-stats-csv");
+  fs::create_directories(dir);
+  std::string stats = "timestamp,state,track_ms\n";
+  for (int i = 0; i < 5; ++i) stats += std::to_string(i) + "," + (i < 4 ? "ok" : "lost") + ",\n";
+  WriteFileAtomic(dir / "stats.csv", stats);
+  // Four extracted frames and a skipped one (no extraction), which the ratios leave out.
+  WriteFileAtomic(dir / "stats.timing.csv",
+                  "timestamp,track_ms,track_cpu_ms,extract_ms,extract_cpu_ms\n"
+                  "0,10,9,4,3\n1,8,7,4,3\n2,6,5,3,2\n3,12,11,5,4\n4,0,0,0,0\n");
+  std::optional<TrackStats> t = ReadStatsCsv(dir / "stats.csv");
+  ASSERT_TRUE(t && t->x_extract);
+  EXPECT_EQ(t->frames, 5);
+  EXPECT_EQ(t->tracked, 4);
+  // track_ms 6, 8, 10, 12: median 9, p95 11.7; extraction median 4. CPU: 8 and 10.7 over 3.
+  EXPECT_NEAR(t->x_extract->median, 9.0 / 4, 1e-12);
+  EXPECT_NEAR(t->x_extract->p95, 11.7 / 4, 1e-12);
+  EXPECT_NEAR(t->x_extract->cpu_median, 8.0 / 3, 1e-12);
+  EXPECT_NEAR(t->x_extract->cpu_p95, 10.7 / 3, 1e-12);
+  // A sidecar without the extraction columns still gives the timings, and no ratios.
+  WriteFileAtomic(dir / "stats.timing.csv",
+                  "timestamp,track_ms,track_cpu_ms\n0,10,9\n1,8,7\n2,6,5\n3,12,11\n4,0,0\n");
+  t = ReadStatsCsv(dir / "stats.csv");
+  ASSERT_TRUE(t);
+  EXPECT_FALSE(t->x_extract);
+  EXPECT_NEAR(t->track_ms_median, 8.0, 1e-12);
+  fs::remove_all(dir);
 }
 
 TEST(CacheKey, ChangesWithContentOverridesOnly) {
