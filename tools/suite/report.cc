@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "slam/util/atomic_file.h"
 #include "tools/suite/aggregate.h"
@@ -36,18 +37,22 @@ std::string ExtractionRatioCell(const Record& r) {
   return Fmt(m, 2) + " / " + Fmt(p, 2);
 }
 
+// The bounds of the success criterion the report's runs were judged by, as text: a stress
+// summary's own (results.json `stress.success`), else the default.
+std::pair<std::string, std::string> SuccessBounds(const json& stress) {
+  const SuccessCriterion defaults;
+  const json success =
+      stress.is_object() ? stress.value("success", json::object()) : json::object();
+  char c[32], a[32];
+  std::snprintf(c, sizeof(c), "%g", success.value("min_completion", defaults.min_completion));
+  std::snprintf(a, sizeof(a), "%g", success.value("max_ate_pct", defaults.max_ate_pct));
+  return {c, a};
+}
+
 // The stress summary's success criterion and breakdown rule, in words ("<" and ">" escaped for
 // HTML when `html`).
 std::string StressRule(const json& stress, bool html) {
-  const SuccessCriterion defaults;
-  const json success = stress.value("success", json::object());
-  const double c = success.value("min_completion", defaults.min_completion);
-  const double a = success.value("max_ate_pct", defaults.max_ate_pct);
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%g", c);
-  const std::string cs = buf;
-  std::snprintf(buf, sizeof(buf), "%g", a);
-  const std::string as = buf;
+  const auto [cs, as] = SuccessBounds(stress);
   const std::string ge = html ? "&ge;" : ">=", le = html ? "&le;" : "<=";
   return "A run is ok at completion " + ge + " " + cs + " and ATE " + le + " " + as +
          " % of the path. Breakdown = smallest amplitude where the mean completion is below " + cs +
@@ -351,10 +356,13 @@ std::string HtmlStress(const ReportInfo& info) {
 
 std::string HtmlSummary(const std::vector<Record>& records, const ReportInfo& info) {
   std::ostringstream h;
+  const auto [min_completion, max_ate] = SuccessBounds(info.stress);
   h << "<h2>Summary</h2><p class=\"meta\">Median ATE and RPE (translation) rmse in metres over "
        "the successful runs, Sim(3)-aligned. A run succeeds with outcome ok or ok_nonzero_exit, "
-       "completion &ge; 0.9 and ATE &le; 3 % of the path. (k/N) = success rate under 1, x = no "
-       "success. Red = regression against the baseline. Bold = best.</p>";
+       "completion &ge; "
+    << min_completion << " and ATE &le; " << max_ate
+    << " % of the path. (k/N) = success rate under 1, x = no success. Red = regression against "
+       "the baseline. Bold = best.</p>";
   h << "<table><tr><th rowspan=2>scenario</th>";
   for (const auto& m : info.modes) h << "<th colspan=2>" << Html(Label(info, m)) << "</th>";
   h << "</tr><tr>";

@@ -438,6 +438,9 @@ TEST_F(SuiteTest, StressJudgesRunsByTheGivenSuccessCriterion) {
             std::string::npos)
       << md;
   EXPECT_NE(ReadFileToString(root_ / "stress/stress.svg").find(">1 %<"), std::string::npos);
+  EXPECT_NE(ReadFileToString(root_ / "stress/index.html")
+                .find("completion &ge; 0.95 and ATE &le; 1 % of the path"),
+            std::string::npos);
 
   o.success.max_ate_pct = 0;
   EXPECT_THROW(RunStress(o), InputError);
