@@ -10,6 +10,7 @@
 #include "slam/feature/brief_pattern.h"
 #include "slam/feature/quadtree.h"
 #include "slam/util/error.h"
+#include "slam/util/popcount.h"
 
 namespace abslam {
 
@@ -248,12 +249,7 @@ int DescriptorDistance(const uint8_t* a, const uint8_t* b) {
     uint64_t wa, wb;
     std::memcpy(&wa, a + i, 8);
     std::memcpy(&wb, b + i, 8);
-    uint64_t v = wa ^ wb;
-    // Population count by the SWAR bit trick (portable, no -mpopcnt needed).
-    v = v - ((v >> 1) & 0x5555555555555555ULL);
-    v = (v & 0x3333333333333333ULL) + ((v >> 2) & 0x3333333333333333ULL);
-    v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
-    distance += static_cast<int>((v * 0x0101010101010101ULL) >> 56);
+    distance += Popcount64(wa ^ wb);
   }
   return distance;
 }

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <opencv2/core.hpp>
 
+#include "slam/util/popcount.h"
+
 namespace abslam {
 
 inline int HammingDistance256(const uint8_t* a, const uint8_t* b) {
@@ -13,7 +15,7 @@ inline int HammingDistance256(const uint8_t* a, const uint8_t* b) {
     uint64_t x, y;
     std::memcpy(&x, a + 8 * i, 8);
     std::memcpy(&y, b + 8 * i, 8);
-    d += __builtin_popcountll(x ^ y);
+    d += Popcount64(x ^ y);
   }
   return d;
 }

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "slam/util/error.h"
+#include "slam/util/popcount.h"
 
 namespace abslam::place {
 
@@ -169,8 +170,8 @@ std::vector<PlaceCandidate> PlaceIndex::Query(const cv::Mat& descriptors, int ma
         const int32_t slot = owner_[did];
         if (!allowed[slot] || place_stamp_[slot] == stamp) continue;
         const Descriptor& d = descriptors_[did];
-        const int dist = __builtin_popcountll(d[0] ^ q[0]) + __builtin_popcountll(d[1] ^ q[1]) +
-                         __builtin_popcountll(d[2] ^ q[2]) + __builtin_popcountll(d[3] ^ q[3]);
+        const int dist = Popcount64(d[0] ^ q[0]) + Popcount64(d[1] ^ q[1]) +
+                         Popcount64(d[2] ^ q[2]) + Popcount64(d[3] ^ q[3]);
         if (dist > options_.max_distance) continue;
         place_stamp_[slot] = stamp;
         matched.push_back(slot);

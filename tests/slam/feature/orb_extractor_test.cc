@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "slam/map/descriptor.h"
 #include "slam/util/error.h"
 #include "tests/common/real_data.h"
 
@@ -305,6 +306,7 @@ TEST(DescriptorDistance, ExactPopcount) {
       expected += static_cast<int>(std::bitset<8>(a[i] ^ b[i]).count());
     }
     ASSERT_EQ(DescriptorDistance(a, b), expected);
+    ASSERT_EQ(HammingDistance256(a, b), expected);  // the matchers' copy of the same count
   }
   uint8_t zeros[32] = {}, ones[32];
   std::fill(ones, ones + 32, 0xFF);
