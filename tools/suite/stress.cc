@@ -60,7 +60,9 @@ json SummarizeStress(const std::vector<Record>& records, const std::vector<doubl
         ate.push_back(e);
         rpe.push_back(RecordNumber(r, "rpe_trans", "rmse"));
         x_extract.push_back(RecordNumber(r, "x_extract", "cpu_median"));
-        if (r.value("status", "") != "failed" && IsSuccess(r, criterion)) ++ok;
+        // By the criterion alone: a run under the suite's 0.9 completion (status `failed`) holds
+        // when the user's bound is lower.
+        if (IsSuccess(r, criterion)) ++ok;
       }
       double mean_c = 0;
       for (double c : completion) mean_c += c;

@@ -442,6 +442,15 @@ TEST_F(SuiteTest, StressJudgesRunsByTheGivenSuccessCriterion) {
                 .find("completion &ge; 0.95 and ATE &le; 1 % of the path"),
             std::string::npos);
 
+  // A looser bound counts the runs that lose track (the fake keeps a third of the frames): orb at
+  // amplitude 2 now holds, and it breaks where its ATE passes 3 %, as ab does.
+  o.success = SuccessCriterion{};
+  o.success.min_completion = 0.3;
+  EXPECT_EQ(RunStress(o), 0);
+  const json loose = Results("stress");
+  EXPECT_EQ(loose["stress"]["rows"][2]["modes"]["orb"]["runs_ok"], 1);
+  EXPECT_EQ(loose["stress"]["breakdown"]["orb"], 8.0);
+
   o.success.max_ate_pct = 0;
   EXPECT_THROW(RunStress(o), InputError);
   o.success = SuccessCriterion{};
