@@ -72,13 +72,21 @@ settings:
   EXPECT_EQ(BuiltinSystem("orb")->Label(), "abslam orb (ORB-SLAM3-style)");
 }
 
-TEST(Variant, TheShippedOwnKernelVariant) {
-  const SystemSpec s =
-      LoadSystemFile(fs::path(ABSLAM_SOURCE_DIR) / "systems" / "ab-own-kernel.yaml");
-  EXPECT_TRUE(s.IsVariant());
-  EXPECT_EQ(s.builtin_mode, "ab");
-  EXPECT_EQ(s.settings,
+TEST(Variant, TheShippedVariants) {
+  const fs::path dir = fs::path(ABSLAM_SOURCE_DIR) / "systems";
+  const SystemSpec own = LoadSystemFile(dir / "ab-own-kernel.yaml");
+  EXPECT_TRUE(own.IsVariant());
+  EXPECT_EQ(own.builtin_mode, "ab");
+  EXPECT_EQ(own.settings,
             (std::vector<std::pair<std::string, std::string>>{{"Flow.opencvKlt", "0"}}));
+  // The default modes over the same three draws of the RANSAC seed, to judge a variant beside.
+  for (const char* mode : {"ab", "orb"}) {
+    const SystemSpec draws = LoadSystemFile(dir / (std::string(mode) + "-draws.yaml"));
+    EXPECT_EQ(draws.builtin_mode, mode);
+    EXPECT_TRUE(draws.settings.empty());
+    EXPECT_EQ(draws.Runs(), own.Runs());
+    EXPECT_EQ(draws.Runs(), 3);
+  }
 }
 
 TEST(Variant, SettingsFromAFileBesideTheSystemFile) {
