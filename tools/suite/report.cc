@@ -14,6 +14,7 @@
 #include "tools/suite/aggregate.h"
 #include "tools/suite/job.h"
 #include "tools/suite/process.h"
+#include "tools/suite/stress.h"
 
 namespace abslam::suite {
 namespace fs = std::filesystem;
@@ -40,12 +41,10 @@ std::string ExtractionRatioCell(const Record& r) {
 // The bounds of the success criterion the report's runs were judged by, as text: a stress
 // summary's own (results.json `stress.success`), else the default.
 std::pair<std::string, std::string> SuccessBounds(const json& stress) {
-  const SuccessCriterion defaults;
-  const json success =
-      stress.is_object() ? stress.value("success", json::object()) : json::object();
+  const SuccessCriterion criterion = CriterionOf(stress);
   char c[32], a[32];
-  std::snprintf(c, sizeof(c), "%g", success.value("min_completion", defaults.min_completion));
-  std::snprintf(a, sizeof(a), "%g", success.value("max_ate_pct", defaults.max_ate_pct));
+  std::snprintf(c, sizeof(c), "%g", criterion.min_completion);
+  std::snprintf(a, sizeof(a), "%g", criterion.max_ate_pct);
   return {c, a};
 }
 

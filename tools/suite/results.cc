@@ -57,15 +57,14 @@ std::optional<std::vector<std::vector<std::string>>> ReadColumns(
 }
 
 // The medians and p95s of a timing sidecar's track_ms and track_cpu_ms over the median of its
-// extract_ms and extract_cpu_ms, over the frames that were extracted (skipped frames have none).
-// Empty without those columns.
-std::optional<ExtractionRatios> ReadExtractionRatios(const fs::path& sidecar) {
-  auto cols = ReadColumns(sidecar, {"track_ms", "track_cpu_ms", "extract_ms", "extract_cpu_ms"});
-  if (!cols) return std::nullopt;
+// extract_ms and extract_cpu_ms (`cols`, in that order), over the frames that were extracted
+// (skipped frames have none). Empty when no frame was.
+std::optional<ExtractionRatios> ExtractionRatiosOf(
+    const std::vector<std::vector<std::string>>& cols) {
   std::vector<double> v[4];
-  for (size_t i = 0; i < (*cols)[0].size(); ++i) {
+  for (size_t i = 0; i < cols[0].size(); ++i) {
     double x[4];
-    for (int k = 0; k < 4; ++k) x[k] = std::strtod((*cols)[k][i].c_str(), nullptr);
+    for (int k = 0; k < 4; ++k) x[k] = std::strtod(cols[k][i].c_str(), nullptr);
     if (!(x[2] > 0)) continue;
     for (int k = 0; k < 4; ++k) v[k].push_back(x[k]);
   }
@@ -87,11 +86,15 @@ std::optional<TrackStats> ReadStatsCsv(const fs::path& path) {
       std::any_of(ms_cells.begin(), ms_cells.end(), [](const std::string& c) { return c.empty(); });
   TrackStats stats;
   if (empty) {
+    // One read: with the extraction columns when the sidecar has them, else track_ms alone.
     const fs::path sidecar = TimingSidecarPath(path);
-    auto timing = ReadColumns(sidecar, {"track_ms"});
+    auto timing =
+        ReadColumns(sidecar, {"track_ms", "track_cpu_ms", "extract_ms", "extract_cpu_ms"});
+    const bool with_extraction = timing.has_value();
+    if (!timing) timing = ReadColumns(sidecar, {"track_ms"});
     if (!timing || (*timing)[0].size() != ms_cells.size()) return std::nullopt;
     ms_cells = (*timing)[0];
-    stats.x_extract = ReadExtractionRatios(sidecar);
+    if (with_extraction) stats.x_extract = ExtractionRatiosOf(*timing);
   }
   std::vector<double> ms;
   for (size_t i = 0; i < state.size(); ++i) {

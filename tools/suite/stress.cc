@@ -214,11 +214,18 @@ void Panel(std::ostringstream& s, double x0, double y0, double w, double h,
 
 }  // namespace
 
+SuccessCriterion CriterionOf(const json& summary) {
+  SuccessCriterion c;
+  if (!summary.is_object() || !summary.contains("success")) return c;
+  const json& s = summary["success"];
+  c.min_completion = s.value("min_completion", c.min_completion);
+  c.max_ate_pct = s.value("max_ate_pct", c.max_ate_pct);
+  return c;
+}
+
 std::string StressSvg(const json& summary, const std::vector<std::string>& modes) {
-  const SuccessCriterion defaults;
-  const json success = summary.value("success", json::object());
-  const double min_completion = success.value("min_completion", defaults.min_completion);
-  const double max_ate_pct = success.value("max_ate_pct", defaults.max_ate_pct);
+  const SuccessCriterion criterion = CriterionOf(summary);
+  const double min_completion = criterion.min_completion, max_ate_pct = criterion.max_ate_pct;
   std::vector<double> xs;
   std::vector<std::vector<double>> completion(modes.size()), ate(modes.size());
   double ate_max = max_ate_pct * 1.5;

@@ -33,6 +33,9 @@ nlohmann::json SummarizeStress(const std::vector<Record>& records,
                                const std::vector<std::string>& modes, const std::string& unit,
                                const SuccessCriterion& criterion = {});
 
+// The criterion a stress summary was made with (its "success"), the default when it has none.
+SuccessCriterion CriterionOf(const nlohmann::json& summary);
+
 // Two panels (completion, ATE %) against amplitude, one polyline per mode, inline-ready SVG.
 std::string StressSvg(const nlohmann::json& summary, const std::vector<std::string>& modes);
 
