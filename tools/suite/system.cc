@@ -164,9 +164,7 @@ void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
   *s = std::move(variant);
   if (root["repeats"]) s->repeats = Repeats(root["repeats"], file);
   ParseVariantSettings(root, file, s);
-  const bool sets_seed = std::any_of(s->settings.begin(), s->settings.end(),
-                                     [](const auto& kv) { return kv.first == kDrawnSetting; });
-  if (s->repeats > 1 && sets_seed) {
+  if (s->repeats > 1 && s->SetsSetting(kDrawnSetting)) {
     Fail(file, "repeats",
          std::string("the repeats of a variant draw ") + kDrawnSetting +
              " 0..N-1, so its settings must not set it");
@@ -174,6 +172,11 @@ void ParseVariant(const YAML::Node& root, const fs::path& file, SystemSpec* s) {
 }
 
 }  // namespace
+
+bool SystemSpec::SetsSetting(const std::string& key) const {
+  return std::any_of(settings.begin(), settings.end(),
+                     [&](const auto& kv) { return kv.first == key; });
+}
 
 std::string SystemSpec::Label() const {
   if (!IsVariant() && builtin_mode == "orb") return "abslam orb (ORB-SLAM3-style)";
@@ -184,12 +187,8 @@ std::string SystemSpec::Label() const {
 std::string RunSettingsText(const SystemSpec& system,
                             const std::vector<std::pair<std::string, std::string>>& first) {
   std::string text;
-  auto overlay_sets = [&](const std::string& key) {
-    return std::any_of(system.settings.begin(), system.settings.end(),
-                       [&](const auto& kv) { return kv.first == key; });
-  };
   for (const auto& [key, value] : first) {
-    if (!overlay_sets(key)) text += key + ": " + value + "\n";
+    if (!system.SetsSetting(key)) text += key + ": " + value + "\n";
   }
   if (!system.settings.empty()) text += "# " + system.name + " (" + system.file.string() + ")\n";
   for (const auto& [key, value] : system.settings) text += key + ": " + value + "\n";

@@ -55,6 +55,8 @@ struct SystemSpec {
   bool IsVariant() const { return IsBuiltin() && !file.empty(); }
   // Runs per input: `repeats` for a variant or a system that is not deterministic, else 1.
   int Runs() const { return IsVariant() || !deterministic ? repeats : 1; }
+  // True when the variant's settings overlay sets `key`.
+  bool SetsSetting(const std::string& key) const;
   // The column heading of the report: what the system is.
   std::string Label() const;
 };
