@@ -17,7 +17,18 @@ add_custom_command(OUTPUT ${ABSLAM_FINGERPRINT_H}
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${ABSLAM_FINGERPRINT_H}
           -P ${PROJECT_SOURCE_DIR}/cmake/Fingerprint.cmake
   DEPENDS ${ABSLAM_GENERATOR_INPUTS} ${PROJECT_SOURCE_DIR}/tools/abslam/cmd_generate.cc
+          ${PROJECT_SOURCE_DIR}/cmake/WriteIfChanged.cmake
           ${PROJECT_SOURCE_DIR}/tools/abslam/cmd_shake.cc ${PROJECT_SOURCE_DIR}/cmake/Fingerprint.cmake
   COMMENT "Generator fingerprint for the suite's cache keys" VERBATIM)
 target_sources(abslam_suite PRIVATE ${ABSLAM_FINGERPRINT_H})
 target_include_directories(abslam_suite PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The commit the binary is built from (cmake/BuildCommit.cmake), for the reports' commit line.
+# The target runs at every build; the header changes, and its users rebuild, only when the
+# commit or the tree's dirty state does.
+set(ABSLAM_BUILD_COMMIT_H ${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.h)
+add_custom_target(abslam_build_commit
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${ABSLAM_BUILD_COMMIT_H}
+          -P ${PROJECT_SOURCE_DIR}/cmake/BuildCommit.cmake
+  BYPRODUCTS ${ABSLAM_BUILD_COMMIT_H}
+  COMMENT "Commit of the build for the reports" VERBATIM)
+add_dependencies(abslam_suite abslam_build_commit)

@@ -184,7 +184,10 @@ std::string Markdown(const std::vector<Record>& records, const ReportInfo& info)
   std::ostringstream md;
   const Counts c = Count(records);
   md << "# " << info.title << "\n\n";
-  md << "- commit: `" << info.commit << "`\n- machine: " << MachineLine(info.machine) << "\n";
+  md << "- commit: `" << info.commit << "`";
+  if (!info.tree_commit.empty())
+    md << " (the binary's; the source tree is at `" << info.tree_commit << "`)";
+  md << "\n- machine: " << MachineLine(info.machine) << "\n";
   md << "- wall time: " << Fmt(info.wall_s, 1) << " s\n";
   if (!info.command_line.empty()) md << "- command: `" << info.command_line << "`\n";
   md << "- baseline: " << (info.baseline_path.empty() ? "none" : "`" + info.baseline_path + "`")
@@ -495,8 +498,11 @@ std::string HtmlPage(const fs::path& dir, const std::vector<Record>& records,
   const Counts c = Count(records);
   h << "<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>" << Html(info.title)
     << "</title><style>" << kCss << "</style></head><body><h1>" << Html(info.title) << "</h1>";
-  h << "<div class=meta>commit <code>" << Html(info.commit) << "</code><br>machine "
-    << Html(MachineLine(info.machine)) << "<br>wall time " << Fmt(info.wall_s, 1) << " s";
+  h << "<div class=meta>commit <code>" << Html(info.commit) << "</code>";
+  if (!info.tree_commit.empty())
+    h << " (the binary's; the source tree is at <code>" << Html(info.tree_commit) << "</code>)";
+  h << "<br>machine " << Html(MachineLine(info.machine)) << "<br>wall time " << Fmt(info.wall_s, 1)
+    << " s";
   if (!info.command_line.empty()) h << "<br>command <code>" << Html(info.command_line) << "</code>";
   h << "<br>baseline "
     << (info.baseline_path.empty() ? "none" : "<code>" + Html(info.baseline_path) + "</code>");
@@ -522,6 +528,7 @@ void WriteReport(const fs::path& dir, const std::vector<Record>& records, const 
   root["results"] = records;
   root["kind"] = info.kind;
   root["commit"] = info.commit;
+  if (!info.tree_commit.empty()) root["tree_commit"] = info.tree_commit;
   root["machine"] = info.machine;
   root["wall_s"] = info.wall_s;
   root["modes"] = info.modes;

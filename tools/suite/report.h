@@ -26,8 +26,9 @@ struct ReportInfo {
   std::map<std::string, std::string> labels;       // system name -> what it is (Label())
   std::vector<Aggregate> aggregates;               // per input x system
   double wall_s = 0.0;
-  std::string commit;      // git rev-parse HEAD, or "unknown"
-  nlohmann::json machine;  // MachineInfo()
+  std::string commit;       // the commit the binary is built from (BuildCommit()), or "unknown"
+  std::string tree_commit;  // the source tree's commit where it differs from `commit`, else empty
+  nlohmann::json machine;   // MachineInfo()
   std::string command_line;
   std::vector<std::string> problems;  // inputs that failed validation (skipped with --keep-going)
   std::string baseline_path;          // empty = none compared
@@ -40,6 +41,14 @@ nlohmann::json MachineInfo();
 
 // `git rev-parse HEAD` (with "-dirty" when the tree has changes) in `dir`; "unknown" otherwise.
 std::string GitCommit(const std::filesystem::path& dir);
+
+// The commit this binary is built from, recorded at build time the same way (BuildCommit.cmake).
+std::string BuildCommit();
+
+// Sets info->commit to the binary's commit and info->tree_commit to the source tree's where the
+// tree is known and at another commit: the figures come from the binary, and a tree that has
+// moved on since the build would otherwise be named for them.
+void SetCommits(ReportInfo* info, const std::string& build_commit, const std::string& tree_commit);
 
 // Writes results.json, report.md and index.html into `dir`, each atomically. Per-job files
 // referenced by records (plot, log) are relative to `dir`.

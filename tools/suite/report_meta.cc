@@ -7,6 +7,7 @@
 #include <iterator>
 #include <thread>
 
+#include "build_commit.h"
 #include "tools/suite/job.h"
 #include "tools/suite/process.h"
 #include "tools/suite/report.h"
@@ -84,6 +85,14 @@ std::string GitCommit(const fs::path& where) {
   const std::string dirty =
       CaptureOutput({"git", "-C", dir.string(), "status", "--porcelain", "--untracked-files=no"});
   return dirty.empty() ? head : head + "-dirty";
+}
+
+std::string BuildCommit() { return ABSLAM_BUILD_COMMIT; }
+
+void SetCommits(ReportInfo* info, const std::string& build_commit, const std::string& tree_commit) {
+  info->commit = build_commit;
+  info->tree_commit =
+      tree_commit == "unknown" || tree_commit == build_commit ? std::string() : tree_commit;
 }
 
 }  // namespace abslam::suite

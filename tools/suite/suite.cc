@@ -60,7 +60,7 @@ ReportInfo BaseInfo(const std::string& kind, const std::string& title, const fs:
   ReportInfo info;
   info.kind = kind;
   info.title = title;
-  info.commit = GitCommit(source_dir);
+  SetCommits(&info, BuildCommit(), GitCommit(source_dir));
   info.machine = MachineInfo();
   info.command_line = command_line;
   return info;

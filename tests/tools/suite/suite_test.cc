@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "slam/util/atomic_file.h"
@@ -18,6 +19,7 @@
 #include "tests/tools/badinput/cli_run.h"
 #include "tests/tools/suite/test_support.h"
 #include "tools/suite/process.h"
+#include "tools/suite/report.h"
 #include "tools/suite/results.h"
 #include "tools/suite/stress.h"
 #include "tools/suite/suite.h"
@@ -331,6 +333,35 @@ TEST_F(SuiteTest, BaselineRegressionExitsOneAndUpdateRewritesIt) {
   EXPECT_EQ(res["regressions"].size(), 2u);
   EXPECT_NE(ReadFileToString(root_ / "rep/report.md").find("⚠ **one__ab**"), std::string::npos);
   EXPECT_NE(ReadFileToString(root_ / "rep/index.html").find("class=reg"), std::string::npos);
+}
+
+TEST_F(SuiteTest, ReportsNameTheBinarysCommitAndATreeThatHasMovedOn) {
+  // The build records a full hash (with "-dirty" for changed tracked files), or "unknown".
+  EXPECT_TRUE(std::regex_match(BuildCommit(), std::regex("[0-9a-f]{40}(-dirty)?|unknown")))
+      << BuildCommit();
+  Scenario("one", "ate=0.4");
+  ASSERT_EQ(RunSuite(Options()), 0);
+  EXPECT_EQ(Results()["commit"], BuildCommit());
+
+  ReportInfo info;
+  SetCommits(&info, "aaa", "aaa");
+  EXPECT_EQ(info.commit, "aaa");
+  EXPECT_EQ(info.tree_commit, "");
+  SetCommits(&info, "aaa", "unknown");  // no work tree at hand: nothing to compare
+  EXPECT_EQ(info.tree_commit, "");
+  info.machine = MachineInfo();
+  SetCommits(&info, "aaa", "bbb-dirty");
+  EXPECT_EQ(info.commit, "aaa");
+  EXPECT_EQ(info.tree_commit, "bbb-dirty");
+  WriteReport(root_ / "moved", {}, info);
+  const json moved = Results("moved");
+  EXPECT_EQ(moved["commit"], "aaa");
+  EXPECT_EQ(moved["tree_commit"], "bbb-dirty");
+  EXPECT_NE(ReadFileToString(root_ / "moved/report.md")
+                .find("- commit: `aaa` (the binary's; the source tree is at `bbb-dirty`)"),
+            std::string::npos);
+  EXPECT_NE(ReadFileToString(root_ / "moved/index.html").find("<code>bbb-dirty</code>"),
+            std::string::npos);
 }
 
 TEST_F(SuiteTest, BadInputThrowsNamingTheItem) {
