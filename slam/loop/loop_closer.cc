@@ -77,18 +77,25 @@ bool LoopCloser::Verify(KeyFrame* kf, KeyFrame* candidate, Detection* out) const
   std::vector<std::pair<int, int>> pairs;
   std::vector<int> best_for_j(candidate->N(), 257);
   std::vector<int> owner_of_j(candidate->N(), -1);
+  // The candidate's keypoints with a map point, their descriptors packed in keypoint order for
+  // the brute-force scan.
+  std::vector<int> with_point;
+  std::vector<uint8_t> packed;
+  for (int j = 0; j < candidate->N(); ++j) {
+    MapPoint* p2 = candidate->MapPointAt(j);
+    if (!p2 || p2->bad()) continue;
+    with_point.push_back(j);
+    const uint8_t* d2 = candidate->descriptors.ptr<uint8_t>(j);
+    packed.insert(packed.end(), d2, d2 + 32);
+  }
+  const int n_with_point = static_cast<int>(with_point.size());
   for (int i = 0; i < kf->N(); ++i) {
     MapPoint* p1 = kf->MapPointAt(i);
     if (!p1 || p1->bad()) continue;
-    const uint8_t* d1 = kf->descriptors.ptr<uint8_t>(i);
-    BestTwoDistances nn;
-    for (int j = 0; j < candidate->N(); ++j) {
-      MapPoint* p2 = candidate->MapPointAt(j);
-      if (!p2 || p2->bad()) continue;
-      nn.Offer(HammingDistance256(d1, candidate->descriptors.ptr<uint8_t>(j)), j);
-    }
+    const BestTwoDistances nn =
+        NearestTwo(kf->descriptors.ptr<uint8_t>(i), packed.data(), n_with_point);
     if (!nn.Passes(50, 0.9)) continue;
-    const int best = nn.best, best_j = nn.index;
+    const int best = nn.best, best_j = with_point[nn.index];
     if (best >= best_for_j[best_j]) continue;
     best_for_j[best_j] = best;
     owner_of_j[best_j] = i;

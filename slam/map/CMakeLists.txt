@@ -1,4 +1,4 @@
 # slam_map: data only (Frame, KeyFrame, MapPoint, covisibility, Map/Atlas).
 abslam_module(NAME slam_map
-  SOURCES frame.cc keyframe.cc map_point.cc map.cc
+  SOURCES descriptor.cc frame.cc keyframe.cc map_point.cc map.cc
   DEPS slam_geometry slam_util ${OpenCV_LIBS})

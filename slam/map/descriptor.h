@@ -43,4 +43,8 @@ inline int HammingDistance256(const cv::Mat& a, const cv::Mat& b) {
   return HammingDistance256(a.ptr<uint8_t>(), b.ptr<uint8_t>());
 }
 
+// The two nearest of `n` descriptors stored row after row (32 bytes each) from `rows` to
+// `query`, offered in row order (index: the row). A brute-force scan with a popcnt clone.
+BestTwoDistances NearestTwo(const uint8_t* query, const uint8_t* rows, int n);
+
 }  // namespace abslam

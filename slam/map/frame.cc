@@ -87,7 +87,16 @@ void FeatureGrid::Add(int index, const cv::Point2f& pt_un) {
 std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_un, double x,
                                      double y, double r, int min_level, int max_level) const {
   std::vector<int> out;
-  if (cells_.empty()) return out;
+  InAreaUnordered(keypoints_un, x, y, r, &out, min_level, max_level);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void FeatureGrid::InAreaUnordered(const std::vector<cv::KeyPoint>& keypoints_un, double x, double y,
+                                  double r, std::vector<int>* out, int min_level,
+                                  int max_level) const {
+  out->clear();
+  if (cells_.empty()) return;
   const int min_cx =
       std::max(0, static_cast<int>(std::floor((x - bounds_.min_x - r) * inv_cell_w_)));
   const int max_cx =
@@ -96,7 +105,7 @@ std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_
       std::max(0, static_cast<int>(std::floor((y - bounds_.min_y - r) * inv_cell_h_)));
   const int max_cy =
       std::min(kGridRows - 1, static_cast<int>(std::ceil((y - bounds_.min_y + r) * inv_cell_h_)));
-  if (min_cx >= kGridCols || max_cx < 0 || min_cy >= kGridRows || max_cy < 0) return out;
+  if (min_cx >= kGridCols || max_cx < 0 || min_cy >= kGridRows || max_cy < 0) return;
   const bool check_levels = min_level > 0 || max_level >= 0;
   for (int cy = min_cy; cy <= max_cy; ++cy) {
     for (int cx = min_cx; cx <= max_cx; ++cx) {
@@ -106,12 +115,10 @@ std::vector<int> FeatureGrid::InArea(const std::vector<cv::KeyPoint>& keypoints_
           if (kp.octave < min_level) continue;
           if (max_level >= 0 && kp.octave > max_level) continue;
         }
-        if (std::abs(kp.pt.x - x) < r && std::abs(kp.pt.y - y) < r) out.push_back(idx);
+        if (std::abs(kp.pt.x - x) < r && std::abs(kp.pt.y - y) < r) out->push_back(idx);
       }
     }
   }
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 std::vector<int> FeatureGrid::NearLine(double a, double b, double c, double band) const {

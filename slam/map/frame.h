@@ -52,6 +52,10 @@ class FeatureGrid {
   // in [min_level, max_level] (negative = no limit on that side).
   std::vector<int> InArea(const std::vector<cv::KeyPoint>& keypoints_un, double x, double y,
                           double r, int min_level = -1, int max_level = -1) const;
+  // The same indices in cell order, into a caller-owned buffer (cleared first) and not sorted,
+  // for hot loops whose result does not depend on the order.
+  void InAreaUnordered(const std::vector<cv::KeyPoint>& keypoints_un, double x, double y, double r,
+                       std::vector<int>* out, int min_level = -1, int max_level = -1) const;
   // Indices of keypoints in the cells crossed by the band |a x + b y + c| / |(a, b)| <= band
   // (a superset: callers test the exact distance), in a deterministic cell order.
   std::vector<int> NearLine(double a, double b, double c, double band) const;

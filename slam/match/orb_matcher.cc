@@ -1,6 +1,6 @@
 // ORB-SLAM3's matcher searches (orb_matcher.h). One file over 500 lines: the searches share the
-// popcnt clone set-up, the candidate loops and the orientation helpers below, which are
-// internal to this translation unit so that the compiler can inline them into each clone.
+// candidate loops and the orientation helpers below, which are internal to this translation
+// unit so that the compiler can inline them into each popcnt clone (ABSLAM_POPCNT_CLONES).
 #include "slam/match/orb_matcher.h"
 
 #include <algorithm>
@@ -9,14 +9,6 @@
 
 #include "slam/map/descriptor.h"
 #include "slam/match/rotation_histogram.h"
-
-// The matching loops are Hamming-distance bound: compile a popcnt clone, picked at load time
-// when the CPU has it (the baseline x86-64 target has no popcnt instruction; no -march=native).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ABSLAM_POPCNT_CLONES __attribute__((target_clones("popcnt", "default")))
-#else
-#define ABSLAM_POPCNT_CLONES
-#endif
 
 namespace abslam {
 

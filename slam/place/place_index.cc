@@ -131,6 +131,7 @@ void PlaceIndex::Compact() {
   stamp_ = 0;
 }
 
+ABSLAM_POPCNT_CLONES
 std::vector<PlaceCandidate> PlaceIndex::Query(const cv::Mat& descriptors, int max_results,
                                               int min_votes,
                                               const std::function<bool(const PlaceId&)>& accept,

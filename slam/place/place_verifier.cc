@@ -25,17 +25,20 @@ PlaceVerification VerifyPlace(const std::vector<cv::KeyPoint>& query_keypoints,
   Require(int(query_keypoints.size()) == query_descriptors.rows &&
               int(place_keypoints.size()) == place_descriptors.rows,
           "place verifier: one descriptor row per keypoint");
+  Require(place_descriptors.empty() ||
+              (place_descriptors.type() == CV_8UC1 && place_descriptors.cols == 32),
+          "place verifier: descriptors must be N x 32 CV_8U (256-bit ORB)");
   PlaceVerification out;
   std::vector<cv::Point2f> a, b;
   Require(!query_mask || int(query_mask->size()) == query_descriptors.rows,
           "place verifier: one mask entry per query descriptor");
+  // The place's rows back to back, as the scan reads them (a view when they are already).
+  const cv::Mat place_rows =
+      place_descriptors.isContinuous() ? place_descriptors : place_descriptors.clone();
   for (int i = 0; i < query_descriptors.rows; ++i) {
     if (query_mask && !(*query_mask)[i]) continue;
-    const uint8_t* q = query_descriptors.ptr<uint8_t>(i);
-    BestTwoDistances nn;
-    for (int j = 0; j < place_descriptors.rows; ++j) {
-      nn.Offer(HammingDistance256(q, place_descriptors.ptr<uint8_t>(j)), j);
-    }
+    const BestTwoDistances nn =
+        NearestTwo(query_descriptors.ptr<uint8_t>(i), place_rows.ptr<uint8_t>(), place_rows.rows);
     if (!nn.Passes(options.max_distance, options.ratio)) continue;
     const int best_j = nn.index;
     a.push_back(query_keypoints[i].pt);

@@ -5,6 +5,15 @@
 
 #include <cstdint>
 
+// Loops bound by Hamming distances carry this: GCC compiles a popcnt clone of the function,
+// picked at load time when the CPU has the instruction, and turns Popcount64 there into it
+// (the baseline x86-64 target has no popcnt; no -march=native). Same results on either clone.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ABSLAM_POPCNT_CLONES __attribute__((target_clones("popcnt", "default")))
+#else
+#define ABSLAM_POPCNT_CLONES
+#endif
+
 namespace abslam {
 
 inline int Popcount64(uint64_t v) {

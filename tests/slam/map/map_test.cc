@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <random>
 
+#include "slam/map/descriptor.h"
 #include "slam/map/map.h"
 
 namespace abslam {
@@ -48,6 +49,49 @@ TEST(FeatureGrid, InAreaMatchesBruteForce) {
     }
     EXPECT_EQ(got_inner, expect);
   }
+}
+
+// The unordered form returns the same set in cell order, into a reused buffer.
+TEST(FeatureGrid, InAreaUnorderedHoldsTheSameKeypoints) {
+  const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
+  const std::vector<cv::Point2f> pts = RandomPoints(2000, 2);
+  const Frame f = MakeFrame(1, pts, cam);
+  std::vector<int> buffer = {7, 7, 7};  // cleared first
+  for (const auto& [x, y, r] : std::vector<std::tuple<double, double, double>>{
+           {100, 100, 15}, {320, 240, 40}, {5, 470, 30}, {-100, -100, 10}}) {
+    const std::vector<int> sorted = f.GetFeaturesInArea(x, y, r);
+    f.grid.InAreaUnordered(f.keypoints_un, x, y, r, &buffer);
+    std::vector<int> got = buffer;
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, sorted);
+    if (x > 0) EXPECT_GT(sorted.size(), 0u);
+  }
+}
+
+// NearestTwo over packed rows gives what offering every row in order gives, ties included.
+TEST(Descriptors, NearestTwoMatchesOfferingEveryRow) {
+  std::mt19937 rng(3);
+  cv::Mat rows(500, 32, CV_8U);
+  cv::randu(rows, 0, 256);
+  rows.row(17).copyTo(rows.row(300));  // a tie for the queries near row 17
+  for (int q = 0; q < 40; ++q) {
+    cv::Mat query = rows.row(static_cast<int>(rng() % 500)).clone();
+    query.at<uint8_t>(0, static_cast<int>(rng() % 32)) ^= static_cast<uint8_t>(1u << (rng() % 8));
+    if (q == 0) rows.row(17).copyTo(query);
+    BestTwoDistances expect;
+    for (int j = 0; j < rows.rows; ++j)
+      expect.Offer(HammingDistance256(query.ptr<uint8_t>(), rows.ptr<uint8_t>(j)), j);
+    const BestTwoDistances got = NearestTwo(query.ptr<uint8_t>(), rows.ptr<uint8_t>(), rows.rows);
+    EXPECT_EQ(got.best, expect.best);
+    EXPECT_EQ(got.second, expect.second);
+    EXPECT_EQ(got.index, expect.index);
+    if (q == 0) {
+      EXPECT_EQ(got.index, 17);  // the first of the tied rows
+      EXPECT_EQ(got.best, 0);
+      EXPECT_EQ(got.second, 0);
+    }
+  }
+  EXPECT_EQ(NearestTwo(rows.ptr<uint8_t>(), rows.ptr<uint8_t>(), 0).index, -1);
 }
 
 // Copies of a frame share its descriptor buffer; rows appended to each copy stay its own, also
