@@ -79,6 +79,20 @@ bool FeatureGrid::CellOf(const cv::Point2f& pt, int* cx, int* cy) const {
   return *cx >= 0 && *cx < kGridCols && *cy >= 0 && *cy < kGridRows;
 }
 
+FeatureGrid FeatureGrid::Subset(const std::vector<bool>& keep) const {
+  FeatureGrid out;
+  out.bounds_ = bounds_;
+  out.inv_cell_w_ = inv_cell_w_;
+  out.inv_cell_h_ = inv_cell_h_;
+  out.cells_.resize(cells_.size());
+  for (size_t c = 0; c < cells_.size(); ++c) {
+    for (int idx : cells_[c]) {
+      if (static_cast<size_t>(idx) < keep.size() && keep[idx]) out.cells_[c].push_back(idx);
+    }
+  }
+  return out;
+}
+
 void FeatureGrid::Add(int index, const cv::Point2f& pt_un) {
   int cx, cy;
   if (CellOf(pt_un, &cx, &cy)) cells_[cy * kGridCols + cx].push_back(index);

@@ -69,6 +69,9 @@ class FeatureGrid {
   // keep their own per-cell subsets (see Cell()).
   void CellsNearSegment(double x0, double y0, double x1, double y1, double band,
                         std::vector<int>* cells) const;
+  // The same grid holding only the indices i with keep[i] (keep has one entry per index), for
+  // repeated window queries over a subset.
+  FeatureGrid Subset(const std::vector<bool>& keep) const;
   static constexpr int NumCells() { return kGridCols * kGridRows; }
   const std::vector<int>& Cell(int index) const { return cells_[index]; }
   bool empty() const { return cells_.empty(); }

@@ -248,15 +248,19 @@ std::vector<std::optional<KeyFrame::DepthRange>> KeyFrame::NeighbourDepthRanges(
   for (size_t i = 0; i < map_points_.size(); ++i) {
     if (const std::optional<double> z = depth_of(map_points_[i])) depth[i] = std::max(0.0, *z);
   }
-  std::vector<int> near;  // the window's keypoints; the minimum, maximum and count need no order
+  // The windows are read from a grid of the keypoints with a depth only, in no order: their
+  // minimum, maximum and count do not depend on it.
+  std::vector<bool> with_depth(depth.size());
+  for (size_t j = 0; j < depth.size(); ++j) with_depth[j] = depth[j] > 0;
+  const FeatureGrid mapped = grid.Subset(with_depth);
+  std::vector<int> near;
   for (size_t i = 0; i < map_points_.size(); ++i) {
     if (map_points_[i]) continue;
     const cv::Point2f& pt = keypoints_un[i].pt;
     DepthRange range{std::numeric_limits<double>::infinity(), 0.0};
     int n = 0;
-    grid.InAreaUnordered(keypoints_un, pt.x, pt.y, radius_px, &near);
+    mapped.InAreaUnordered(keypoints_un, pt.x, pt.y, radius_px, &near);
     for (int j : near) {
-      if (!(depth[j] > 0)) continue;
       range.min_depth = std::min(range.min_depth, depth[j]);
       range.max_depth = std::max(range.max_depth, depth[j]);
       ++n;

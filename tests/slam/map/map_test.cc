@@ -68,6 +68,28 @@ TEST(FeatureGrid, InAreaUnorderedHoldsTheSameKeypoints) {
   }
 }
 
+// A subset grid answers a window with the subset's members of the full grid's answer.
+TEST(FeatureGrid, SubsetKeepsOnlyTheChosenIndices) {
+  const PinholeCamera cam = PinholeCamera::FromHfov(640, 480, 90);
+  const std::vector<cv::Point2f> pts = RandomPoints(2000, 4);
+  const Frame f = MakeFrame(1, pts, cam);
+  std::vector<bool> keep(pts.size());
+  for (size_t i = 0; i < keep.size(); ++i) keep[i] = i % 3 == 0;
+  const FeatureGrid subset = f.grid.Subset(keep);
+  std::vector<int> got;
+  for (const auto& [x, y, r] : std::vector<std::tuple<double, double, double>>{
+           {100, 100, 30}, {320, 240, 40}, {590, 40, 30}}) {
+    std::vector<int> expect;
+    for (int i : f.GetFeaturesInArea(x, y, r)) {
+      if (keep[i]) expect.push_back(i);
+    }
+    subset.InAreaUnordered(f.keypoints_un, x, y, r, &got);
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expect);
+    EXPECT_GT(expect.size(), 0u);
+  }
+}
+
 // NearestTwo over packed rows gives what offering every row in order gives, ties included.
 TEST(Descriptors, NearestTwoMatchesOfferingEveryRow) {
   std::mt19937 rng(3);
