@@ -128,7 +128,6 @@ int FuzzResultsJson(const uint8_t* data, size_t size) {
   suite::MergeOptions options;
   options.shard_dirs = {shard};
   options.report_dir = report;
-  options.source_dir = Scratch();  // not a git work tree: the commit id is "unknown"
   return Expect([&] { (void)suite::MergeReports(options); });
 }
 

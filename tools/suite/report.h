@@ -39,8 +39,10 @@ struct ReportInfo {
 // Host name, CPU model, cores, OS, compiler and abslam version.
 nlohmann::json MachineInfo();
 
-// `git rev-parse HEAD` (with "-dirty" when the tree has changes) in `dir`; "unknown" otherwise.
-std::string GitCommit(const std::filesystem::path& dir);
+// The source tree this binary was built from, as it is now: `git rev-parse HEAD` there (with
+// "-dirty" when tracked files have changes), or "unknown". Not the working directory's
+// repository, which may be any project of the user's.
+std::string SourceTreeCommit();
 
 // The commit this binary is built from, recorded at build time the same way (BuildCommit.cmake).
 std::string BuildCommit();

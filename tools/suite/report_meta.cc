@@ -72,19 +72,17 @@ json MachineInfo() {
   return m;
 }
 
-std::string GitCommit(const fs::path& where) {
-  fs::path dir = where;
-  std::string head = CaptureOutput({"git", "-C", dir.string(), "rev-parse", "HEAD"});
+std::string SourceTreeCommit() {
 #ifdef ABSLAM_SOURCE_TREE
-  if (head.empty()) {  // run outside the work tree: the tree this binary was built from
-    dir = ABSLAM_SOURCE_TREE;
-    head = CaptureOutput({"git", "-C", dir.string(), "rev-parse", "HEAD"});
-  }
-#endif
+  const std::string dir = ABSLAM_SOURCE_TREE;
+  const std::string head = CaptureOutput({"git", "-C", dir, "rev-parse", "HEAD"});
   if (head.empty()) return "unknown";
   const std::string dirty =
-      CaptureOutput({"git", "-C", dir.string(), "status", "--porcelain", "--untracked-files=no"});
+      CaptureOutput({"git", "-C", dir, "status", "--porcelain", "--untracked-files=no"});
   return dirty.empty() ? head : head + "-dirty";
+#else
+  return "unknown";
+#endif
 }
 
 std::string BuildCommit() { return ABSLAM_BUILD_COMMIT; }

@@ -55,12 +55,12 @@ std::vector<Aggregate> Aggregates(const std::vector<Record>& records, const Base
   return out;
 }
 
-ReportInfo BaseInfo(const std::string& kind, const std::string& title, const fs::path& source_dir,
+ReportInfo BaseInfo(const std::string& kind, const std::string& title,
                     const std::string& command_line) {
   ReportInfo info;
   info.kind = kind;
   info.title = title;
-  SetCommits(&info, BuildCommit(), GitCommit(source_dir));
+  SetCommits(&info, BuildCommit(), SourceTreeCommit());
   info.machine = MachineInfo();
   info.command_line = command_line;
   return info;
@@ -135,7 +135,7 @@ int RunSuite(const SuiteOptions& o) {
     WriteFileAtomic(path, BaselineToJson(updated));
     spdlog::info("baseline rewritten: {} ({} entries)", path, updated.entries.size());
   }
-  ReportInfo info = BaseInfo("suite", "abslam suite", o.source_dir, o.command_line);
+  ReportInfo info = BaseInfo("suite", "abslam suite", o.command_line);
   info.modes = modes;
   info.labels = Labels(systems);
   info.aggregates = Aggregates(records, baseline && !o.update_baseline ? &*baseline : nullptr);
@@ -206,7 +206,7 @@ int MergeReports(const MergeOptions& o) {
   }
   ReportInfo info = BaseInfo(
       kind, "abslam suite (merged from " + std::to_string(o.shard_dirs.size()) + " shards)",
-      o.source_dir, o.command_line);
+      o.command_line);
   if (!modes.empty()) info.modes = modes;
   info.labels = labels;
   info.aggregates = Aggregates(records, baseline ? &*baseline : nullptr);
@@ -244,8 +244,7 @@ int RunStress(const StressOptions& o) {
                amplitudes.size(), o.seeds, modes.size(), jobs.size());
   std::vector<Record> records = RunJobs(jobs, o.runner);
   for (auto& r : records) AssignStatus(nullptr, &r);
-  ReportInfo info =
-      BaseInfo("stress", "abslam stress: " + input.name, o.source_dir, o.command_line);
+  ReportInfo info = BaseInfo("stress", "abslam stress: " + input.name, o.command_line);
   info.modes = modes;
   info.labels = Labels(systems);
   info.aggregates = Aggregates(records, nullptr, o.success);

@@ -22,12 +22,11 @@ struct SuiteOptions {
   RunnerOptions runner;
   std::string baseline;  // empty = scenarios/baseline.json when it exists
   bool update_baseline = false;
-  bool no_baseline = false;                // compare with nothing (e.g. cut --duration runs)
-  bool keep_going = false;                 // run the valid scenarios when some fail validation
-  std::optional<double> duration_s;        // generate --duration (short suites)
-  std::string shard;                       // "K/N"; empty = all jobs
-  std::string command_line;                // echoed in the report
-  std::filesystem::path source_dir = ".";  // for the commit id
+  bool no_baseline = false;          // compare with nothing (e.g. cut --duration runs)
+  bool keep_going = false;           // run the valid scenarios when some fail validation
+  std::optional<double> duration_s;  // generate --duration (short suites)
+  std::string shard;                 // "K/N"; empty = all jobs
+  std::string command_line;          // echoed in the report
 };
 
 int RunSuite(const SuiteOptions& options);
@@ -37,7 +36,6 @@ struct MergeOptions {
   std::filesystem::path report_dir = "out/suite";
   std::string baseline;  // non-empty: re-compare the merged records with this baseline
   std::string command_line;
-  std::filesystem::path source_dir = ".";
 };
 
 int MergeReports(const MergeOptions& options);
@@ -54,7 +52,6 @@ struct StressOptions {
   SuccessCriterion success;  // when a run holds; sets the breakdown too
   RunnerOptions runner;
   std::string command_line;
-  std::filesystem::path source_dir = ".";
 };
 
 int RunStress(const StressOptions& options);
